@@ -1,0 +1,94 @@
+cmake_minimum_required(VERSION 3.25)
+project(egads LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+# The project is always built on the machine that runs it, so native code is
+# the default; turn it off to build a portable binary.
+option(EGADS_NATIVE "Compile with -march=native" ON)
+option(EGADS_BUILD_TESTS "Build the Catch2 test suite" ON)
+
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+if(EGADS_NATIVE)
+  add_compile_options(-march=native)
+endif()
+set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
+
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(OpenCV REQUIRED COMPONENTS core imgproc imgcodecs videoio)
+find_package(Ceres REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C)
+
+# SUMO ships no CMake config: find its libraries and headers by hand.
+find_library(SUMOCPP_LIBRARY sumocpp REQUIRED)
+find_library(TRACICPP_LIBRARY tracicpp REQUIRED)
+find_path(LIBSUMO_INCLUDE_DIR libsumo/libsumo.h REQUIRED)
+add_library(sumo_libs INTERFACE)
+target_include_directories(sumo_libs INTERFACE ${LIBSUMO_INCLUDE_DIR})
+target_link_libraries(sumo_libs INTERFACE ${SUMOCPP_LIBRARY} ${TRACICPP_LIBRARY})
+
+if(EGADS_BUILD_TESTS)
+  find_package(Catch2 2 REQUIRED)
+  include(CTest)
+  include(Catch)
+  add_library(egads_catch_main OBJECT tests/catch_main.cpp)
+  target_link_libraries(egads_catch_main PUBLIC Catch2::Catch2)
+endif()
+
+# One static library per subsystem (src/<name>/*.cpp, headers in
+# include/egads/<name>/) and one test binary per subsystem (tests/<name>/*.cpp).
+# Dependencies on other subsystems that do not exist yet are skipped.
+function(egads_subsystem name)
+  cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
+  file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
+  if(NOT sources)
+    return()
+  endif()
+  add_library(egads_${name} STATIC ${sources})
+  target_include_directories(egads_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
+  set(links)
+  foreach(dep IN LISTS ARG_DEPS)
+    if(TARGET ${dep})
+      list(APPEND links ${dep})
+    endif()
+  endforeach()
+  target_link_libraries(egads_${name} PUBLIC ${links})
+  file(GLOB tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${name}/*.cpp)
+  if(EGADS_BUILD_TESTS AND tests)
+    add_executable(test_${name} ${tests} $<TARGET_OBJECTS:egads_catch_main>)
+    target_link_libraries(test_${name} PRIVATE egads_${name} Catch2::Catch2)
+    target_compile_definitions(test_${name} PRIVATE
+      EGADS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+      EGADS_BINARY_DIR="${PROJECT_BINARY_DIR}")
+    # Each test case runs in its own process: libsumo holds one simulation
+    # per process.
+    catch_discover_tests(test_${name} PROPERTIES TIMEOUT 300)
+  endif()
+endfunction()
+
+egads_subsystem(common DEPS nlohmann_json::nlohmann_json)
+egads_subsystem(ad DEPS egads_common Eigen3::Eigen OpenMP::OpenMP_CXX)
+egads_subsystem(nn DEPS egads_ad egads_common)
+egads_subsystem(optim DEPS egads_nn egads_ad)
+egads_subsystem(sim DEPS egads_common sumo_libs Eigen3::Eigen nlohmann_json::nlohmann_json)
+egads_subsystem(sense DEPS egads_sim egads_common Eigen3::Eigen ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
+egads_subsystem(env DEPS egads_sense egads_sim egads_common)
+egads_subsystem(agent DEPS egads_env egads_nn egads_optim egads_ad)
+egads_subsystem(demo DEPS egads_env egads_agent Ceres::ceres hdf5::hdf5)
+egads_subsystem(bench DEPS egads_env egads_agent egads_optim egads_nn egads_ad)
+egads_subsystem(cli DEPS egads_env egads_sense egads_sim egads_agent egads_demo
+                egads_bench egads_nn egads_optim egads_ad CLI11::CLI11)
+
+if(TARGET egads_cli)
+  add_executable(egads src/egads_main.cpp)
+  target_link_libraries(egads PRIVATE egads_cli)
+  set_target_properties(egads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
