@@ -1,7 +1,8 @@
 // Lane geometry of a SUMO network, read once and indexed on a uniform grid
 // so that "which lanes are near this point" costs a few cell look-ups.
 //
-//   egads::RoadNetwork net = egads::RoadNetwork::FromSumo();   // after SumoSession start
+//   egads::NetFile file = egads::ReadNetFile("networks/town03/town03.net.xml");
+//   egads::RoadNetwork net(file.DrivableLanes());
 //   // or, in tests: egads::RoadNetwork net({lane_a, lane_b});
 //   if (auto hit = net.NearestLane({x, y}, 10.0)) {
 //     double off = hit->lateral_m;              // signed, + = left of lane direction
@@ -13,6 +14,7 @@
 #include <Eigen/Core>
 #include <optional>
 #include <string>
+#include <unordered_map>
 #include <vector>
 
 namespace egads {
@@ -38,10 +40,6 @@ class RoadNetwork {
  public:
   RoadNetwork() = default;
   explicit RoadNetwork(std::vector<Lane> lanes, double cell_size_m = 25.0);
-
-  // Reads every lane (including junction-internal ones) of the network that
-  // the running libsumo simulation has loaded.
-  static RoadNetwork FromSumo();
 
   const std::vector<Lane>& lanes() const { return lanes_; }
   const Lane& lane(int index) const { return lanes_[index]; }
@@ -72,6 +70,7 @@ class RoadNetwork {
   std::vector<int> CellsOf(const Eigen::Vector2d& lo, const Eigen::Vector2d& hi) const;
 
   std::vector<Lane> lanes_;
+  std::unordered_map<std::string, int> index_of_;
   std::vector<std::vector<double>> cumulative_s_;
   std::vector<Segment> segments_;
   std::vector<std::vector<int>> cells_;  // cell -> segment indices

@@ -1,0 +1,75 @@
+// Routes on a SUMO network's edge graph: seeded random origin-destination
+// routes for the ego (across junctions, optionally through a roundabout),
+// long random routes for background traffic, and the geometry of a route
+// (the centre line the ego should follow and the lanes that count as "in
+// lane").
+//
+//   egads::NetFile net = egads::ReadNetFile(path);
+//   egads::RoutePlanner planner(net);
+//   std::mt19937_64 rng(7);
+//   egads::RouteRequest req{.min_length_m = 200, .max_length_m = 350};
+//   std::optional<egads::Route> r = planner.RandomRoute(rng, req);
+//   egads::Route given = planner.MakeRoute({"E1", "E2", "E7"});   // throws if not connected
+#pragma once
+
+#include <Eigen/Core>
+#include <optional>
+#include <random>
+#include <string>
+#include <unordered_map>
+#include <unordered_set>
+#include <vector>
+
+#include "egads/sim/net_file.h"
+
+namespace egads {
+
+struct Route {
+  std::vector<std::string> edges;
+  std::vector<Eigen::Vector2d> polyline_m;  // centre line from the first to the last edge's end
+  std::unordered_set<std::string> corridor_lane_ids;  // all lanes of route edges and their junction links
+  double length_m = 0.0;                   // length of polyline_m
+  bool through_roundabout = false;
+};
+
+struct RouteRequest {
+  double min_length_m = 200.0;
+  double max_length_m = 350.0;
+  bool through_roundabout = false;
+  int max_tries = 4000;
+};
+
+class RoutePlanner {
+ public:
+  explicit RoutePlanner(const NetFile& net);
+
+  // A random route whose centre-line length is within the request's range;
+  // nullopt when none was found in max_tries attempts.
+  std::optional<Route> RandomRoute(std::mt19937_64& rng, const RouteRequest& request) const;
+
+  // Geometry of a given edge sequence. Throws egads::ConfigError naming the
+  // first edge that does not exist or does not connect to the next one.
+  Route MakeRoute(const std::vector<std::string>& edges) const;
+
+  bool HasRoundabout() const { return !roundabout_edges_.empty(); }
+  int NumRoutableEdges() const { return static_cast<int>(routable_.size()); }
+
+ private:
+  struct Link {
+    int to_edge;
+    int from_lane, to_lane;  // lane indices within their edges
+    std::string via_lane;
+  };
+  std::vector<int> RandomWalk(std::mt19937_64& rng, int start, double min_length_m,
+                              double max_length_m, bool through_roundabout) const;
+  bool IsTurnaround(int from_edge, int to_edge) const;
+
+  const NetFile& net_;
+  std::vector<std::vector<Link>> links_;     // per edge index
+  std::vector<int> routable_;                // normal edges with a passenger lane and a successor
+  std::unordered_set<int> roundabout_edges_;
+  std::vector<double> distance_to_roundabout_m_;
+  std::unordered_map<std::string, std::string> internal_next_lane_;  // internal lane -> next internal lane  // shortest driving distance to a roundabout edge
+};
+
+}  // namespace egads

@@ -1,0 +1,99 @@
+// The one owner of the SUMO simulation: starts it (libsumo in-process, or
+// sumo-gui through libtraci with options.gui), reloads it between episodes,
+// steps it, and converts between SUMO's conventions and ours (VehicleState:
+// box centre, yaw CCW from east). libsumo holds one simulation per process,
+// so at most one SumoSession may be alive at a time.
+//
+//   egads::SumoSession sumo({.net_file = "networks/town03/town03.net.xml", .seed = 1});
+//   sumo.AddRoute("r0", {"E1", "E2"});
+//   sumo.AddVehicle("car0", "r0", {});
+//   sumo.Step();
+//   std::vector<egads::VehicleState> cars;
+//   sumo.QueryVehicles(&cars);
+//
+// Every libsumo failure surfaces as egads::SimError naming the call and the
+// object (vehicle, route) involved.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "egads/sim/vehicle_state.h"
+
+namespace egads {
+namespace detail {
+class SumoBackend;
+}
+
+struct SumoOptions {
+  std::string net_file;
+  std::vector<std::string> route_files;  // passed to SUMO with -r (vehicles, flows, routes)
+  uint64_t seed = 1;
+  double step_length_s = 0.1;
+  bool gui = false;                      // sumo-gui through libtraci
+  std::vector<std::string> extra_args;   // appended to SUMO's command line
+};
+
+struct VehicleSpawn {
+  std::string type = "DEFAULT_VEHTYPE";
+  std::string depart_lane = "best";
+  std::string depart_pos = "base";
+  std::string depart_speed = "0";
+};
+
+class SumoSession {
+ public:
+  explicit SumoSession(SumoOptions options);
+  ~SumoSession();
+  SumoSession(const SumoSession&) = delete;
+  SumoSession& operator=(const SumoSession&) = delete;
+
+  // A fresh simulation of the same network and files with a new seed.
+  void Reload(uint64_t seed);
+  void Step();
+  double time_s() const;
+  const SumoOptions& options() const { return options_; }
+
+  void AddRoute(const std::string& route_id, const std::vector<std::string>& edges);
+  // A vehicle type copied from SUMO's default passenger car, with its own
+  // size and speed cap.
+  void AddVehicleType(const std::string& type_id, double length_m, double width_m,
+                      double max_speed_mps);
+  void AddVehicle(const std::string& vehicle_id, const std::string& route_id, const VehicleSpawn& spawn);
+  void RemoveVehicle(const std::string& vehicle_id);
+
+  // The vehicle's state, or nullopt when it is not in the network (not yet
+  // inserted, arrived, or teleporting).
+  std::optional<VehicleState> Vehicle(const std::string& vehicle_id);
+  // States of all vehicles in the network except `exclude_id`, into *out
+  // (cleared first; its capacity is reused between steps).
+  void QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id = "");
+  int VehicleCount();
+  int PendingCount();
+
+  // Places a vehicle at a pose of ours (moveToXY, keepRoute=2), with the
+  // speed it has there; SUMO's traffic reacts to it.
+  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose);
+  // Turns off SUMO's own speed and lane-change control of a vehicle.
+  void SetExternalControl(const std::string& vehicle_id);
+  void TrackInGui(const std::string& vehicle_id);
+
+ private:
+  std::vector<std::string> CommandLine(uint64_t seed) const;
+  const std::pair<double, double>& Shape(const std::string& vehicle_id);
+
+  SumoOptions options_;
+  std::unique_ptr<detail::SumoBackend> backend_;
+  std::unordered_map<std::string, std::pair<double, double>> shapes_;  // id -> (length, width)
+  std::vector<std::string> ids_;
+};
+
+// Sets SUMO_HOME to /usr/share/sumo when it is unset, so that SUMO validates
+// XML against its local schemas instead of fetching them from the web.
+void EnsureSumoHome();
+
+}  // namespace egads

@@ -1,0 +1,179 @@
+#include "egads/sim/sumo_session.h"
+
+#include <cstdlib>
+#include <filesystem>
+
+#include "egads/common/error.h"
+#include "sumo_backend.h"
+
+namespace egads {
+namespace {
+
+// Runs one backend call, turning SUMO's exceptions into ours with context.
+template <typename F>
+auto Guarded(const std::string& what, F&& f) -> decltype(f()) {
+  try {
+    return f();
+  } catch (const Error&) {
+    throw;
+  } catch (const std::exception& e) {
+    throw SimError("SUMO " + what + " failed: " + e.what());
+  }
+}
+
+bool g_session_alive = false;
+
+}  // namespace
+
+void EnsureSumoHome() {
+  if (std::getenv("SUMO_HOME") == nullptr) setenv("SUMO_HOME", "/usr/share/sumo", 0);
+}
+
+SumoSession::SumoSession(SumoOptions options) : options_(std::move(options)) {
+  EGADS_CHECK(!g_session_alive, "only one SumoSession may exist per process (libsumo is global)");
+  if (!std::filesystem::is_regular_file(options_.net_file))
+    throw IoError(options_.net_file, "an existing SUMO .net.xml file", "no such file");
+  for (const std::string& f : options_.route_files)
+    if (!std::filesystem::is_regular_file(f)) throw IoError(f, "an existing SUMO routes file", "no such file");
+  if (!(options_.step_length_s > 0.0 && options_.step_length_s <= 1.0))
+    throw ConfigError("sim.step_length_s", std::to_string(options_.step_length_s), "a value in (0, 1]");
+  EnsureSumoHome();
+  backend_ = options_.gui ? detail::MakeLibtraciBackend() : detail::MakeLibsumoBackend();
+  Guarded("start of " + options_.net_file, [&] { backend_->Start(CommandLine(options_.seed)); });
+  g_session_alive = true;
+}
+
+SumoSession::~SumoSession() {
+  try {
+    backend_->Close();
+  } catch (...) {
+    // Closing a simulation that failed half-way may throw again; nothing to do.
+  }
+  g_session_alive = false;
+}
+
+std::vector<std::string> SumoSession::CommandLine(uint64_t seed) const {
+  std::vector<std::string> args = {options_.gui ? "sumo-gui" : "sumo",
+                                   "--net-file", options_.net_file,
+                                   "--step-length", std::to_string(options_.step_length_s),
+                                   "--seed", std::to_string(seed % 2147483647),
+                                   // The ego is teleported every step and its collisions are ours
+                                   // to detect; SUMO must not remove or teleport anyone for them.
+                                   "--collision.action", "none",
+                                   "--collision.check-junctions", "false",
+                                   "--time-to-teleport", "120",
+                                   "--ignore-route-errors", "true",
+                                   "--no-step-log", "true", "--no-warnings", "true",
+                                   "--xml-validation", "never",
+                                   "--duration-log.disable", "true"};
+  if (!options_.route_files.empty()) {
+    std::string joined;
+    for (const std::string& f : options_.route_files) joined += (joined.empty() ? "" : ",") + f;
+    args.insert(args.end(), {"--route-files", joined});
+  }
+  if (options_.gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true", "--delay", "50"});
+  args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
+  return args;
+}
+
+void SumoSession::Reload(uint64_t seed) {
+  shapes_.clear();
+  Guarded("reload of " + options_.net_file, [&] { backend_->Load(CommandLine(seed)); });
+}
+
+void SumoSession::Step() { Guarded("step", [&] { backend_->Step(); }); }
+
+double SumoSession::time_s() const { return backend_->Time(); }
+
+void SumoSession::AddRoute(const std::string& route_id, const std::vector<std::string>& edges) {
+  Guarded("Route::add(" + route_id + ")", [&] { backend_->AddRoute(route_id, edges); });
+}
+
+void SumoSession::AddVehicleType(const std::string& type_id, double length_m, double width_m,
+                                 double max_speed_mps) {
+  Guarded("VehicleType setup of " + type_id, [&] {
+    backend_->CopyType("DEFAULT_VEHTYPE", type_id);
+    backend_->SetTypeShape(type_id, length_m, width_m);
+    backend_->SetTypeMaxSpeed(type_id, max_speed_mps);
+  });
+}
+
+void SumoSession::AddVehicle(const std::string& vehicle_id, const std::string& route_id,
+                             const VehicleSpawn& spawn) {
+  Guarded("Vehicle::add(" + vehicle_id + ", route " + route_id + ")", [&] {
+    backend_->AddVehicle(vehicle_id, route_id, spawn.type, spawn.depart_lane, spawn.depart_pos,
+                         spawn.depart_speed);
+  });
+}
+
+void SumoSession::RemoveVehicle(const std::string& vehicle_id) {
+  Guarded("Vehicle::remove(" + vehicle_id + ")", [&] { backend_->RemoveVehicle(vehicle_id); });
+  shapes_.erase(vehicle_id);
+}
+
+const std::pair<double, double>& SumoSession::Shape(const std::string& vehicle_id) {
+  auto it = shapes_.find(vehicle_id);
+  if (it != shapes_.end()) return it->second;
+  return shapes_[vehicle_id] = {backend_->VehicleLength(vehicle_id), backend_->VehicleWidth(vehicle_id)};
+}
+
+namespace {
+VehicleState ToState(const std::string& id, const detail::RawVehicle& raw,
+                     const std::pair<double, double>& shape) {
+  VehicleState s;
+  s.id = id;
+  s.yaw_rad = YawFromSumoAngle(raw.angle_deg);
+  s.length_m = shape.first;
+  s.width_m = shape.second;
+  s.speed_mps = std::max(0.0, raw.speed_mps);
+  s.center_m = Eigen::Vector2d(raw.front_x, raw.front_y) - 0.5 * s.length_m * s.Heading();
+  return s;
+}
+}  // namespace
+
+std::optional<VehicleState> SumoSession::Vehicle(const std::string& vehicle_id) {
+  return Guarded("state of vehicle " + vehicle_id, [&]() -> std::optional<VehicleState> {
+    ids_ = backend_->VehicleIds();
+    if (std::find(ids_.begin(), ids_.end(), vehicle_id) == ids_.end()) return std::nullopt;
+    return ToState(vehicle_id, backend_->Vehicle(vehicle_id), Shape(vehicle_id));
+  });
+}
+
+void SumoSession::QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id) {
+  Guarded("vehicle query", [&] {
+    ids_ = backend_->VehicleIds();
+    out->resize(ids_.size());
+    size_t n = 0;
+    for (const std::string& id : ids_) {
+      if (id == exclude_id) continue;
+      (*out)[n++] = ToState(id, backend_->Vehicle(id), Shape(id));
+    }
+    out->resize(n);
+  });
+}
+
+int SumoSession::VehicleCount() {
+  return Guarded("vehicle count", [&] { return static_cast<int>(backend_->VehicleIds().size()); });
+}
+
+int SumoSession::PendingCount() {
+  return Guarded("pending vehicles", [&] { return backend_->PendingCount(); });
+}
+
+void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose) {
+  Guarded("moveToXY(" + vehicle_id + ")", [&] {
+    Eigen::Vector2d front = pose.Front();
+    backend_->MoveToXY(vehicle_id, front.x(), front.y(), SumoAngleFromYaw(pose.yaw_rad));
+    backend_->SetSpeed(vehicle_id, pose.speed_mps);
+  });
+}
+
+void SumoSession::SetExternalControl(const std::string& vehicle_id) {
+  Guarded("external control of " + vehicle_id, [&] { backend_->SetExternalControl(vehicle_id); });
+}
+
+void SumoSession::TrackInGui(const std::string& vehicle_id) {
+  Guarded("GUI tracking of " + vehicle_id, [&] { backend_->TrackInGui(vehicle_id); });
+}
+
+}  // namespace egads
