@@ -23,6 +23,8 @@ SPEED_RAMP = 19.44
 SPEED_HIGHWAY = 33.33
 SPEED_HIGHWAY_TOWN = 27.78
 
+LANE_WIDTH = 3.2  # SUMO's default
+
 PRIO_HIGHWAY = 10
 PRIO_RAMP = 6
 PRIO_ARTERIAL = 5
@@ -59,15 +61,19 @@ class Net:
         return (n["x"], n["y"], n["z"])
 
     # -- edges -----------------------------------------------------------
-    def edge(self, eid, a, b, lanes, speed, prio, shape=None, name=None):
+    def edge(self, eid, a, b, lanes, speed, prio, shape=None, name=None,
+             exact_shape=False):
         """One-way edge a->b. shape: intermediate points [(x,y) or (x,y,z)]
-        (the node positions are added at both ends)."""
+        (the node positions are added at both ends), or with exact_shape the
+        whole geometry, which may start/end off the node where the edge
+        leaves/enters the junction."""
         if eid in self.edges:
             raise ValueError("duplicate edge " + eid)
         if a not in self.nodes or b not in self.nodes:
             raise ValueError("edge %s: unknown node" % eid)
         self.edges[eid] = dict(a=a, b=b, lanes=lanes, speed=speed, prio=prio,
-                               shape=list(shape) if shape else None, name=name)
+                               shape=list(shape) if shape else None, name=name,
+                               exact=exact_shape)
         self.edge_order.append(eid)
         return eid
 
@@ -94,12 +100,15 @@ class Net:
 
     # -- output ----------------------------------------------------------
     def _full_shape(self, e):
-        pa = self.pos(e["a"])
-        pb = self.pos(e["b"])
-        pts = [pa]
+        pts = [] if e["exact"] else [self.pos(e["a"])]
         for p in e["shape"]:
             pts.append(p if len(p) == 3 else (p[0], p[1], None))
-        pts.append(pb)
+        if not e["exact"]:
+            pts.append(self.pos(e["b"]))
+        if pts[0][2] is None:
+            pts[0] = (pts[0][0], pts[0][1], self.pos(e["a"])[2])
+        if pts[-1][2] is None:
+            pts[-1] = (pts[-1][0], pts[-1][1], self.pos(e["b"])[2])
         # Points without z: interpolate linearly in z along the polyline.
         total = 0.0
         acc = [0.0]
@@ -363,14 +372,21 @@ def interchange_ramps(net, cw, s0, terminal, tag, L=220.0, aux_len=180.0,
     mx, my, mtx, mty = cw.path.at(s0 + L)
     a = 0.5 * L
     b = 0.45 * L
-    off_shape = bezier((dx, dy), (dx + dtx * a, dy + dty * a),
-                       (tx_ - ctx * b, ty_ - cty * b), (tx_, ty_))
-    on_shape = bezier((tx_, ty_), (tx_ + ctx * b, ty_ + cty * b),
-                      (mx - mtx * a, my - mty * a), (mx, my))
+    # The ramps leave / join the carriageway where its auxiliary lane is:
+    # offset to the right of the carriageway line by its base lanes' width.
+    o = cw.lanes * LANE_WIDTH
+    dx, dy = dx + dty * o, dy - dtx * o
+    mx, my = mx + mty * o, my - mtx * o
+    off_shape = [(dx, dy)] + bezier(
+        (dx, dy), (dx + dtx * a, dy + dty * a),
+        (tx_ - ctx * b, ty_ - cty * b), (tx_, ty_)) + [(tx_, ty_)]
+    on_shape = [(tx_, ty_)] + bezier(
+        (tx_, ty_), (tx_ + ctx * b, ty_ + cty * b),
+        (mx - mtx * a, my - mty * a), (mx, my)) + [(mx, my)]
     off = net.edge("%s_off" % tag, dv, terminal, 1, ramp_speed, PRIO_RAMP,
-                   shape=off_shape)
+                   shape=off_shape, exact_shape=True)
     on = net.edge("%s_on" % tag, terminal, mg, 1, ramp_speed, PRIO_RAMP,
-                  shape=on_shape)
+                  shape=on_shape, exact_shape=True)
     return dict(dec=d0, div=dv, mrg=mg, acc=a1, off=off, on=on)
 
 
