@@ -1,0 +1,323 @@
+// Convolutions as im2col + GEMM (and col2im for the way back), NCHW.
+//
+// The batch is folded into the GEMM: a chunk of nb images becomes one column
+// matrix col (C k k, nb P) with P = Ho Wo output pixels per image, so each
+// GEMM is large. Chunks bound the scratch memory; im2col/col2im run in
+// parallel over the images of a chunk (each image owns its own columns and
+// its own dx, so there are no races and results are deterministic).
+#include <algorithm>
+#include <cstring>
+
+#include "egads/ad/ops.h"
+#include "egads/common/error.h"
+#include "internal.h"
+
+namespace egads::ad {
+
+namespace {
+
+// Geometry of one convolution seen from the image side:
+// image (c, h, w) --kernel k, stride s, pad p--> output (ho, wo).
+struct ConvGeom {
+  int64_t c, h, w, k, s, p, ho, wo;
+  int64_t rows() const { return c * k * k; }  // K of the GEMM
+  int64_t pixels() const { return ho * wo; }  // P per image
+};
+
+// Images per chunk so that a (rows, nb * P) column matrix stays near 8M floats.
+int64_t ChunkImages(const ConvGeom& g, int64_t n) {
+  const int64_t per = g.rows() * g.pixels();
+  return std::clamp<int64_t>((int64_t{8} << 20) / std::max<int64_t>(per, 1), 1, n);
+}
+
+// Reused scratch (ops run one at a time on a thread); grows to the largest need.
+float* Scratch(int slot, int64_t n) {
+  thread_local std::vector<float> bufs[3];
+  auto& b = bufs[slot];
+  if (static_cast<int64_t>(b.size()) < n) b.resize(static_cast<size_t>(n));
+  return b.data();
+}
+
+// Output columns ow whose input column ow*s - p + kj lies inside [0, w).
+void ValidRange(const ConvGeom& g, int64_t kj, int64_t* lo, int64_t* hi) {
+  const int64_t a = g.p - kj;          // need ow*s >= a
+  const int64_t b = g.w - 1 + g.p - kj;  // need ow*s <= b
+  *lo = a <= 0 ? 0 : (a + g.s - 1) / g.s;
+  *hi = b < 0 ? 0 : b / g.s + 1;
+  *lo = std::min(*lo, g.wo);
+  *hi = std::max(*lo, std::min(*hi, g.wo));
+}
+
+// col[r, off + oh*wo + ow] = img[c, oh*s - p + ki, ow*s - p + kj] (0 outside),
+// r = (c*k + ki)*k + kj. img: (c, h, w); col: (rows, ld).
+void Im2Col(const ConvGeom& g, const float* img, float* col, int64_t ld, int64_t off) {
+  for (int64_t c = 0; c < g.c; ++c)
+    for (int64_t ki = 0; ki < g.k; ++ki)
+      for (int64_t kj = 0; kj < g.k; ++kj) {
+        float* row = col + ((c * g.k + ki) * g.k + kj) * ld + off;
+        // valid ow: 0 <= ow*s - p + kj < w
+        int64_t ow_lo, ow_hi;
+        ValidRange(g, kj, &ow_lo, &ow_hi);
+        for (int64_t oh = 0; oh < g.ho; ++oh) {
+          float* out = row + oh * g.wo;
+          const int64_t ih = oh * g.s - g.p + ki;
+          if (ih < 0 || ih >= g.h) {
+            std::fill(out, out + g.wo, 0.0f);
+            continue;
+          }
+          const float* in = img + (c * g.h + ih) * g.w - g.p + kj;
+          for (int64_t ow = 0; ow < ow_lo; ++ow) out[ow] = 0.0f;
+          for (int64_t ow = ow_lo; ow < ow_hi; ++ow) out[ow] = in[ow * g.s];
+          for (int64_t ow = ow_hi; ow < g.wo; ++ow) out[ow] = 0.0f;
+        }
+      }
+}
+
+// Adjoint of Im2Col: img[c, ih, iw] += col[r, off + oh*wo + ow].
+void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float* img) {
+  for (int64_t c = 0; c < g.c; ++c)
+    for (int64_t ki = 0; ki < g.k; ++ki)
+      for (int64_t kj = 0; kj < g.k; ++kj) {
+        const float* row = col + ((c * g.k + ki) * g.k + kj) * ld + off;
+        int64_t ow_lo, ow_hi;
+        ValidRange(g, kj, &ow_lo, &ow_hi);
+        for (int64_t oh = 0; oh < g.ho; ++oh) {
+          const int64_t ih = oh * g.s - g.p + ki;
+          if (ih < 0 || ih >= g.h) continue;
+          const float* in = row + oh * g.wo;
+          float* out = img + (c * g.h + ih) * g.w - g.p + kj;
+          for (int64_t ow = ow_lo; ow < ow_hi; ++ow) out[ow * g.s] += in[ow];
+        }
+      }
+}
+
+// (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
+void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* cols) {
+#pragma omp parallel for schedule(static)
+  for (int64_t n = 0; n < nb; ++n)
+    for (int64_t c = 0; c < ch; ++c)
+      std::memcpy(cols + c * nb * pix + n * pix, x + (n * ch + c) * pix, static_cast<size_t>(pix) * 4);
+}
+// x[n, c, :] (+)= cols[c, n*P:] (+ bias[c]).
+template <bool kAccumulate>
+void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const float* bias, float* x) {
+#pragma omp parallel for schedule(static)
+  for (int64_t n = 0; n < nb; ++n)
+    for (int64_t c = 0; c < ch; ++c) {
+      const float* src = cols + c * nb * pix + n * pix;
+      float* dst = x + (n * ch + c) * pix;
+      const float b = bias != nullptr ? bias[c] : 0.0f;
+      for (int64_t i = 0; i < pix; ++i) {
+        if constexpr (kAccumulate) {
+          dst[i] += src[i] + b;
+        } else {
+          dst[i] = src[i] + b;
+        }
+      }
+    }
+}
+
+// dbias[c] += sum_{n, i} dy[n, c, i]; dy: (n, ch, pix). Fixed order.
+void BiasGrad(const float* dy, int64_t n, int64_t ch, int64_t pix, float* db) {
+  for (int64_t c = 0; c < ch; ++c) {
+    double s = 0.0;
+    for (int64_t i = 0; i < n; ++i) {
+      const float* r = dy + (i * ch + c) * pix;
+      float part = 0.0f;
+      for (int64_t j = 0; j < pix; ++j) part += r[j];
+      s += part;
+    }
+    db[c] += static_cast<float>(s);
+  }
+}
+
+// iarg layout shared by both convs: {N, C, H, W, O, k, stride, pad}.
+ConvGeom Conv2dGeom(const Node& node) {
+  const int64_t h = node.iarg[2], w = node.iarg[3], k = node.iarg[5], s = node.iarg[6], p = node.iarg[7];
+  return {node.iarg[1], h, w, k, s, p, (h + 2 * p - k) / s + 1, (w + 2 * p - k) / s + 1};
+}
+
+}  // namespace
+
+// ---------------------------------------------------------------------------
+// Conv2d: x: (N, C, H, W), w: (O, C, k, k), bias: (O) -> y: (N, O, Ho, Wo),
+// Ho = (H + 2p - k)/s + 1. Per chunk of nb images (K = C k k, P = Ho Wo):
+//   forward   col (K, nb P) = im2col(x)           ; Y (O, nb P) = W (O, K) col
+//             y[n, o, :] = Y[o, n P:] + bias[o]
+//   backward  dY (O, nb P) <- dy                   ; dbias[o] += sum dy[:, o]
+//             col = im2col(x) (recomputed, not saved)
+//             dW (O, K) += dY col^T               ; dcol (K, nb P) = W^T dY
+//             dx += col2im(dcol)
+// ---------------------------------------------------------------------------
+namespace {
+void Conv2dBackward(Tape& tape, const Node& node) {
+  const Node& nx = tape.input(node, 0);
+  const Node& nw = tape.input(node, 1);
+  const ConvGeom g = Conv2dGeom(node);
+  const int64_t n_total = node.iarg[0], o = node.iarg[4], kk = g.rows(), pix = g.pixels();
+  float* dx = tape.InputGrad(node, 0);
+  float* dw = tape.InputGrad(node, 1);
+  float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
+  if (db != nullptr) BiasGrad(node.grad, n_total, o, pix, db);
+  if (dx == nullptr && dw == nullptr) return;
+  ConstMapRM wm(nw.value, o, kk);                                   // W: (O, K)
+  const int64_t chunk = ChunkImages(g, n_total);
+  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
+    const int64_t nb = std::min(chunk, n_total - n0);
+    const int64_t cols = nb * pix;
+    float* dyc = Scratch(0, o * cols);                              // dY: (O, nb P)
+    BatchToCols(node.grad + n0 * o * pix, nb, o, pix, dyc);
+    float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
+    if (dw != nullptr) {
+#pragma omp parallel for schedule(static)
+      for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
+      MapRM(dw, o, kk).noalias() += ConstMapRM(dyc, o, cols) * ConstMapRM(col, kk, cols).transpose();  // (O, K)
+      tape.AddFlops(2.0 * o * kk * cols);
+    }
+    if (dx != nullptr) {
+      MapRM(col, kk, cols).noalias() = wm.transpose() * ConstMapRM(dyc, o, cols);  // dcol: (K, nb P)
+      tape.AddFlops(2.0 * o * kk * cols);
+#pragma omp parallel for schedule(static)
+      for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * g.c * g.h * g.w);
+    }
+  }
+}
+}  // namespace
+
+Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
+  const Shape& sx = x.shape();
+  const Shape& sw = w.shape();
+  EGADS_CHECK(sx.ndim() == 4, "Conv2d x must be (N, C, H, W), got " << sx.ToString());
+  EGADS_CHECK(sw.ndim() == 4 && sw[1] == sx[1] && sw[2] == sw[3],
+              "Conv2d w must be (O, " << sx[1] << ", k, k), got " << sw.ToString());
+  EGADS_CHECK(stride >= 1 && pad >= 0, "Conv2d stride " << stride << ", pad " << pad);
+  if (bias.valid())
+    EGADS_CHECK(bias.shape().ndim() == 1 && bias.shape()[0] == sw[0],
+                "Conv2d bias must be (" << sw[0] << "), got " << bias.shape().ToString());
+  const int64_t n_total = sx[0], o = sw[0], k = sw[2];
+  const ConvGeom g{sx[1], sx[2], sx[3], k, stride, pad, (sx[2] + 2 * pad - k) / stride + 1,
+                   (sx[3] + 2 * pad - k) / stride + 1};
+  EGADS_CHECK(g.ho >= 1 && g.wo >= 1, "Conv2d output would be empty for " << sx.ToString() << ", k " << k);
+  Tape& tape = *x.tape();
+  const Shape out_shape{n_total, o, g.ho, g.wo};
+  Var y = bias.valid() ? tape.AddNode(out_shape, {x, w, bias}, &Conv2dBackward)
+                       : tape.AddNode(out_shape, {x, w}, &Conv2dBackward);
+  Node& node = tape.node(y.id());
+  node.iarg = {n_total, g.c, g.h, g.w, o, k, stride, pad};
+  const float* xv = tape.node(x.id()).value;
+  const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
+  ConstMapRM wm(tape.node(w.id()).value, o, g.rows());              // W: (O, K)
+  const int64_t kk = g.rows(), pix = g.pixels();
+  const int64_t chunk = ChunkImages(g, n_total);
+  float* yv = node.value;
+  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
+    const int64_t nb = std::min(chunk, n_total - n0);
+    const int64_t cols = nb * pix;
+    float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
+#pragma omp parallel for schedule(static)
+    for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
+    float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
+    MapRM(yc, o, cols).noalias() = wm * ConstMapRM(col, kk, cols);
+    ColsToBatch<false>(yc, nb, o, pix, bv, yv + n0 * o * pix);      // y: (nb, O, Ho, Wo)
+  }
+  tape.AddFlops(2.0 * o * kk * pix * n_total);
+  return y;
+}
+
+// ---------------------------------------------------------------------------
+// ConvTranspose2d: x: (N, C, H, W), w: (C, O, k, k), bias: (O)
+//   -> y: (N, O, Ho, Wo), Ho = (H - 1)s - 2p + k. It is the adjoint of a
+// Conv2d from y-space (O, Ho, Wo) to x-space (C, H, W); g below is that
+// conv's geometry (K = O k k rows, P = H W pixels). Per chunk of nb images:
+//   forward   X (C, nb P) <- x                     ; col (K, nb P) = W^T (K, C) X
+//             y = col2im(col) + bias
+//   backward  dcol (K, nb P) = im2col(dy)          ; dbias[o] += sum dy[:, o]
+//             dX (C, nb P) = W (C, K) dcol -> dx  ; dW (C, K) += X dcol^T
+// ---------------------------------------------------------------------------
+namespace {
+ConvGeom ConvTGeom(const Node& node) {
+  // iarg = {N, C, H, W, O, k, s, p}; g is the conv from (O, Ho, Wo) to (H, W).
+  const int64_t h = node.iarg[2], w = node.iarg[3], o = node.iarg[4], k = node.iarg[5], s = node.iarg[6],
+                p = node.iarg[7];
+  return {o, (h - 1) * s - 2 * p + k, (w - 1) * s - 2 * p + k, k, s, p, h, w};
+}
+
+void ConvTranspose2dBackward(Tape& tape, const Node& node) {
+  const Node& nx = tape.input(node, 0);
+  const Node& nw = tape.input(node, 1);
+  const ConvGeom g = ConvTGeom(node);
+  const int64_t n_total = node.iarg[0], c = node.iarg[1], kk = g.rows(), pix = g.pixels();
+  const int64_t out_img = g.c * g.h * g.w;  // O Ho Wo
+  float* dx = tape.InputGrad(node, 0);
+  float* dw = tape.InputGrad(node, 1);
+  float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
+  if (db != nullptr) BiasGrad(node.grad, n_total, g.c, g.h * g.w, db);
+  if (dx == nullptr && dw == nullptr) return;
+  ConstMapRM wm(nw.value, c, kk);                                   // W: (C, K)
+  const int64_t chunk = ChunkImages(g, n_total);
+  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
+    const int64_t nb = std::min(chunk, n_total - n0);
+    const int64_t cols = nb * pix;
+    float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
+#pragma omp parallel for schedule(static)
+    for (int64_t n = 0; n < nb; ++n) Im2Col(g, node.grad + (n0 + n) * out_img, dcol, cols, n * pix);
+    float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
+    if (dw != nullptr) {
+      BatchToCols(nx.value + n0 * c * pix, nb, c, pix, xc);
+      MapRM(dw, c, kk).noalias() += ConstMapRM(xc, c, cols) * ConstMapRM(dcol, kk, cols).transpose();  // (C, K)
+      tape.AddFlops(2.0 * c * kk * cols);
+    }
+    if (dx != nullptr) {
+      MapRM(xc, c, cols).noalias() = wm * ConstMapRM(dcol, kk, cols);  // dX: (C, nb P)
+      tape.AddFlops(2.0 * c * kk * cols);
+      ColsToBatch<true>(xc, nb, c, pix, nullptr, dx + n0 * c * pix);
+    }
+  }
+}
+}  // namespace
+
+Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
+  const Shape& sx = x.shape();
+  const Shape& sw = w.shape();
+  EGADS_CHECK(sx.ndim() == 4, "ConvTranspose2d x must be (N, C, H, W), got " << sx.ToString());
+  EGADS_CHECK(sw.ndim() == 4 && sw[0] == sx[1] && sw[2] == sw[3],
+              "ConvTranspose2d w must be (" << sx[1] << ", O, k, k), got " << sw.ToString());
+  EGADS_CHECK(stride >= 1 && pad >= 0, "ConvTranspose2d stride " << stride << ", pad " << pad);
+  if (bias.valid())
+    EGADS_CHECK(bias.shape().ndim() == 1 && bias.shape()[0] == sw[1],
+                "ConvTranspose2d bias must be (" << sw[1] << "), got " << bias.shape().ToString());
+  Tape& tape = *x.tape();
+  const int64_t n_total = sx[0], c = sx[1], o = sw[1], k = sw[2];
+  const int64_t ho = (sx[2] - 1) * stride - 2 * pad + k, wo = (sx[3] - 1) * stride - 2 * pad + k;
+  EGADS_CHECK(ho >= 1 && wo >= 1, "ConvTranspose2d output would be empty");
+  const Shape out_shape{n_total, o, ho, wo};
+  Var y = bias.valid() ? tape.AddNode(out_shape, {x, w, bias}, &ConvTranspose2dBackward)
+                       : tape.AddNode(out_shape, {x, w}, &ConvTranspose2dBackward);
+  Node& node = tape.node(y.id());
+  node.iarg = {n_total, c, sx[2], sx[3], o, k, stride, pad};
+  const ConvGeom g = ConvTGeom(node);
+  const int64_t kk = g.rows(), pix = g.pixels(), out_img = o * ho * wo;
+  const float* xv = tape.node(x.id()).value;
+  const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
+  ConstMapRM wm(tape.node(w.id()).value, c, kk);                    // W: (C, K)
+  float* yv = node.value;
+  const int64_t chunk = ChunkImages(g, n_total);
+  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
+    const int64_t nb = std::min(chunk, n_total - n0);
+    const int64_t cols = nb * pix;
+    float* xc = Scratch(0, c * cols);                               // X: (C, nb P)
+    BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
+    float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
+    MapRM(col, kk, cols).noalias() = wm.transpose() * ConstMapRM(xc, c, cols);
+#pragma omp parallel for schedule(static)
+    for (int64_t n = 0; n < nb; ++n) {
+      float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)
+      for (int64_t oc = 0; oc < o; ++oc) std::fill(img + oc * ho * wo, img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);
+      Col2Im(g, col, cols, n * pix, img);
+    }
+  }
+  tape.AddFlops(2.0 * c * kk * pix * n_total);
+  return y;
+}
+
+}  // namespace egads::ad

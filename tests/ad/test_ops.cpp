@@ -1,0 +1,208 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "egads/ad/gradcheck.h"
+#include "egads/ad/ops.h"
+
+using namespace egads::ad;
+
+namespace {
+
+Parameter RandParam(const Shape& s, Rng& rng, float lo = -1.0f, float hi = 1.0f) {
+  Parameter p(s);
+  p.value = Tensor::Uniform(s, rng, lo, hi);
+  return p;
+}
+
+void Check(const std::function<Var(Tape&)>& f, std::vector<Parameter*> ps, GradcheckOptions o = {}) {
+  GradcheckResult r = Gradcheck(f, ps, o);
+  INFO(r.message);
+  REQUIRE(r.ok);
+  REQUIRE(r.checked > 0);
+}
+
+}  // namespace
+
+TEST_CASE("unary ops pass gradcheck", "[ad][gradcheck]") {
+  Rng rng(1);
+  Parameter x = RandParam({3, 4}, rng);
+  Parameter pos = RandParam({3, 4}, rng, 0.5f, 2.0f);
+  Parameter away = RandParam({3, 4}, rng, 0.2f, 1.0f);  // away from kinks at 0
+  for (int i = 0; i < away.value.numel(); i += 2) away.value[i] = -away.value[i];
+  Check([&](Tape& t) { return Neg(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Exp(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Log(t.Param(pos)); }, {&pos});
+  Check([&](Tape& t) { return Tanh(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Sigmoid(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Softplus(t.Param(x) * 3.0f); }, {&x});
+  Check([&](Tape& t) { return Relu(t.Param(away)); }, {&away});
+  Check([&](Tape& t) { return Elu(t.Param(away)); }, {&away});
+  Check([&](Tape& t) { return Square(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Sqrt(t.Param(pos)); }, {&pos});
+  Check([&](Tape& t) { return Abs(t.Param(away)); }, {&away});
+  Check([&](Tape& t) { return LogAbs(t.Param(away)); }, {&away}, {.eps = 1e-3f});
+  Check([&](Tape& t) { return Atanh(t.Param(x) * 0.7f); }, {&x});
+  Check([&](Tape& t) { return Clamp(t.Param(away), -0.5f, 0.5f); }, {&away}, {.eps = 1e-3f});
+  Check([&](Tape& t) { return PowScalar(t.Param(pos), 1.5f); }, {&pos});
+  Check([&](Tape& t) { return 2.0f - t.Param(x) * 3.0f + 1.0f; }, {&x});
+}
+
+TEST_CASE("broadcasting binary ops pass gradcheck", "[ad][gradcheck]") {
+  Rng rng(2);
+  Parameter a = RandParam({2, 3, 4}, rng);
+  Parameter b = RandParam({3, 1}, rng, 0.5f, 1.5f);
+  Parameter c = RandParam({2, 1, 4}, rng, 0.5f, 1.5f);
+  Parameter s = RandParam({}, rng, 0.5f, 1.5f);
+  Check([&](Tape& t) { return t.Param(a) + t.Param(b); }, {&a, &b});
+  Check([&](Tape& t) { return t.Param(a) - t.Param(c); }, {&a, &c});
+  Check([&](Tape& t) { return t.Param(b) * t.Param(c); }, {&b, &c});
+  Check([&](Tape& t) { return t.Param(a) / t.Param(c); }, {&a, &c});
+  Check([&](Tape& t) { return t.Param(a) * t.Param(s); }, {&a, &s});
+  Check([&](Tape& t) { return Maximum(t.Param(a), t.Param(b) - 1.0f); }, {&a, &b}, {.eps = 1e-3f});
+  Check([&](Tape& t) { return Minimum(t.Param(a), t.Param(c) - 1.0f); }, {&a, &c}, {.eps = 1e-3f});
+  REQUIRE(BroadcastShape({2, 3, 4}, {3, 1}) == Shape({2, 3, 4}));
+  REQUIRE_THROWS(BroadcastShape({2, 3}, {4}));
+}
+
+TEST_CASE("reductions and shape ops pass gradcheck", "[ad][gradcheck]") {
+  Rng rng(3);
+  Parameter x = RandParam({2, 3, 4}, rng);
+  Parameter y = RandParam({2, 5, 4}, rng);
+  Check([&](Tape& t) { return Sum(t.Param(x), 1); }, {&x});
+  Check([&](Tape& t) { return Mean(t.Param(x), -1, true); }, {&x});
+  Check([&](Tape& t) { return SumAll(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return MeanAll(t.Param(x)); }, {&x});
+  Check([&](Tape& t) { return Reshape(t.Param(x), {4, -1}) * 2.0f; }, {&x});
+  Check([&](Tape& t) { return Slice(t.Param(x), 1, 1, 3); }, {&x});
+  Check([&](Tape& t) { return Concat({t.Param(x), t.Param(y)}, 1); }, {&x, &y});
+  Check([&](Tape& t) { return Stack({t.Param(x), t.Param(x) * 2.0f}, 0); }, {&x});
+  Check([&](Tape& t) { return IndexSelect(t.Param(x), 2, {3, 0, 0, 1}); }, {&x});
+  Check([&](Tape& t) { return Permute(t.Param(x), {2, 0, 1}); }, {&x});
+  Parameter m = RandParam({3, 5}, rng);
+  Check([&](Tape& t) { return Transpose(t.Param(m)); }, {&m});
+}
+
+TEST_CASE("shape ops: closed form values and shape asserts", "[ad]") {
+  Tape t;
+  Var x = t.Constant(Tensor({2, 3}, {1, 2, 3, 4, 5, 6}));
+  REQUIRE(Sum(x, 0).ToTensor().vec() == std::vector<float>{5, 7, 9});
+  REQUIRE(Mean(x, 1).ToTensor().vec() == std::vector<float>{2, 5});
+  REQUIRE(Transpose(x).ToTensor().vec() == std::vector<float>{1, 4, 2, 5, 3, 6});
+  REQUIRE(Slice(x, 1, 1, 3).ToTensor().vec() == std::vector<float>{2, 3, 5, 6});
+  REQUIRE(Concat({x, x}, 0).shape() == Shape({4, 3}));
+  REQUIRE(Stack({x, x, x}, 1).shape() == Shape({2, 3, 3}));
+  REQUIRE(IndexSelect(x, 1, {2, 0}).ToTensor().vec() == std::vector<float>{3, 1, 6, 4});
+  REQUIRE_THROWS_AS(MatMul(x, x), std::logic_error);
+  REQUIRE_THROWS_AS(Reshape(x, {4, 2}), std::logic_error);
+  REQUIRE_THROWS_AS(Slice(x, 1, 2, 5), std::logic_error);
+}
+
+TEST_CASE("matmul, linear and inverse pass gradcheck", "[ad][gradcheck]") {
+  Rng rng(4);
+  Parameter a = RandParam({3, 5}, rng);
+  Parameter b = RandParam({5, 2}, rng);
+  Parameter w = RandParam({4, 5}, rng);
+  Parameter bias = RandParam({4}, rng);
+  Check([&](Tape& t) { return MatMul(t.Param(a), t.Param(b)); }, {&a, &b});
+  Check([&](Tape& t) { return Linear(t.Param(a), t.Param(w), t.Param(bias)); }, {&a, &w, &bias});
+  Check([&](Tape& t) { return Linear(t.Param(a), t.Param(w)); }, {&a, &w});
+  Parameter sq = RandParam({4, 4}, rng, -0.3f, 0.3f);
+  for (int i = 0; i < 4; ++i) sq.value.at(i, i) += 2.0f;
+  Check([&](Tape& t) { return Inverse(t.Param(sq)); }, {&sq}, {.eps = 1e-3f});
+  Tape t;
+  Var m = MatMul(t.Constant(Tensor({2, 2}, {1, 2, 3, 4})), t.Constant(Tensor({2, 1}, {1, 1})));
+  REQUIRE(m.ToTensor().vec() == std::vector<float>{3, 7});
+}
+
+TEST_CASE("conv2d and conv_transpose2d pass gradcheck with stride and padding", "[ad][gradcheck][conv]") {
+  Rng rng(5);
+  for (auto [k, s, p] : {std::tuple{3, 1, 1}, {4, 2, 0}, {3, 2, 1}, {2, 3, 1}}) {
+    INFO("k=" << k << " s=" << s << " p=" << p);
+    Parameter x = RandParam({2, 2, 7, 6}, rng);
+    Parameter w = RandParam({3, 2, k, k}, rng);
+    Parameter b = RandParam({3}, rng);
+    Check([&](Tape& t) { return Conv2d(t.Param(x), t.Param(w), t.Param(b), s, p); }, {&x, &w, &b});
+    Parameter xt = RandParam({2, 3, 3, 4}, rng);
+    Parameter wt = RandParam({3, 2, k, k}, rng);
+    Parameter bt = RandParam({2}, rng);
+    Check([&](Tape& t) { return ConvTranspose2d(t.Param(xt), t.Param(wt), t.Param(bt), s, p); }, {&xt, &wt, &bt});
+  }
+}
+
+TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {
+  // x: (1, 1, 3, 3) = 1..9, w: (1, 1, 2, 2) = [[1, 0], [0, -1]], stride 1, no pad:
+  // y[i, j] = x[i, j] - x[i+1, j+1] = -4 everywhere, plus bias 0.5.
+  Tape t;
+  Var x = t.Constant(Tensor({1, 1, 3, 3}, {1, 2, 3, 4, 5, 6, 7, 8, 9}));
+  Var w = t.Constant(Tensor({1, 1, 2, 2}, {1, 0, 0, -1}));
+  Var b = t.Constant(Tensor({1}, {0.5f}));
+  Var y = Conv2d(x, w, b, 1, 0);
+  REQUIRE(y.shape() == Shape({1, 1, 2, 2}));
+  REQUIRE(y.ToTensor().vec() == std::vector<float>{-3.5f, -3.5f, -3.5f, -3.5f});
+  // Stride 2, pad 1 with a 3x3 box filter of ones: corners see 2x2 windows.
+  Var w3 = t.Full({1, 1, 3, 3}, 1.0f);
+  Var y2 = Conv2d(x, w3, Var(), 2, 1);
+  REQUIRE(y2.ToTensor().vec() == std::vector<float>{12, 16, 24, 28});
+  // Transposed conv of a single 1 with stride 2 stamps the kernel.
+  Var one = t.Constant(Tensor({1, 1, 1, 1}, {1}));
+  Var k = t.Constant(Tensor({1, 1, 2, 2}, {1, 2, 3, 4}));
+  REQUIRE(ConvTranspose2d(one, k, Var(), 2, 0).ToTensor().vec() == std::vector<float>{1, 2, 3, 4});
+  REQUIRE_THROWS_AS(Conv2d(x, t.Full({1, 2, 2, 2}, 1.0f), Var(), 1, 0), std::logic_error);
+}
+
+TEST_CASE("tape: accumulation, skipping, no-grad and reuse", "[ad][tape]") {
+  Parameter w({2, 2});
+  w.value = Tensor({2, 2}, {1, 2, 3, 4});
+  Tape tape;
+  Tensor xin({1, 2}, {1, 1});
+  int64_t bytes_after_first = 0;
+  for (int step = 0; step < 3; ++step) {
+    tape.Reset();
+    w.grad.Fill(0.0f);
+    Var x = tape.Constant(xin);
+    Var loss = SumAll(Linear(x, tape.Param(w)));
+    REQUIRE(!x.requires_grad());
+    tape.Backward(loss);
+    REQUIRE(x.grad() == nullptr);  // constants are skipped
+    REQUIRE(w.grad.vec() == std::vector<float>{1, 1, 1, 1});
+    if (step == 0) bytes_after_first = tape.arena_bytes();
+    REQUIRE(tape.arena_bytes() == bytes_after_first);  // buffers are reused
+  }
+  // Without zeroing, gradients accumulate.
+  tape.Reset();
+  tape.Backward(SumAll(Linear(tape.Constant(xin), tape.Param(w))));
+  REQUIRE(w.grad.vec() == std::vector<float>{2, 2, 2, 2});
+  {
+    NoGradGuard no_grad;
+    tape.Reset();
+    Var y = Linear(tape.Constant(xin), tape.Param(w));
+    REQUIRE(!y.requires_grad());
+    REQUIRE(y.ToTensor().vec() == std::vector<float>{3, 7});
+  }
+  // Detach stops the gradient.
+  tape.Reset();
+  w.grad.Fill(0.0f);
+  Var wp = tape.Param(w);
+  tape.Backward(SumAll(wp * Detach(wp)));
+  REQUIRE(w.grad.vec() == std::vector<float>{1, 2, 3, 4});
+}
+
+TEST_CASE("results are identical run to run with two threads", "[ad][threads]") {
+  SetNumThreads(2);
+  Rng rng(9);
+  Parameter x = RandParam({8, 3, 20, 20}, rng);
+  Parameter w = RandParam({16, 3, 4, 4}, rng);
+  auto run = [&]() {
+    Tape t;
+    x.grad.Fill(0.0f);
+    w.grad.Fill(0.0f);
+    Var y = Elu(Conv2d(t.Param(x), t.Param(w), Var(), 2, 1));
+    Var loss = MeanAll(Square(y));
+    t.Backward(loss);
+    return std::make_pair(loss.item(), w.grad.vec());
+  };
+  auto a = run();
+  auto b = run();
+  REQUIRE(a.first == b.first);
+  REQUIRE(a.second == b.second);
+}
