@@ -20,6 +20,22 @@ void AppendPoints(std::vector<Eigen::Vector2d>* poly, const std::vector<Eigen::V
     if (poly->empty() || (p - poly->back()).norm() > 0.1) poly->push_back(p);
 }
 
+// Inserts points so that no two consecutive ones are more than max_gap_m
+// apart: route waypoints are used as "the two nearest waypoints" for the
+// route direction, as in gym-carla, so they must be dense.
+std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& pts, double max_gap_m) {
+  std::vector<Eigen::Vector2d> out;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    if (i > 0) {
+      const Eigen::Vector2d d = pts[i] - pts[i - 1];
+      int pieces = static_cast<int>(std::ceil(d.norm() / max_gap_m));
+      for (int k = 1; k < pieces; ++k) out.push_back(pts[i - 1] + d * (static_cast<double>(k) / pieces));
+    }
+    out.push_back(pts[i]);
+  }
+  return out;
+}
+
 }  // namespace
 
 RoutePlanner::RoutePlanner(const NetFile& net) : net_(net), links_(net.edges.size()) {
@@ -189,6 +205,7 @@ Route RoutePlanner::MakeRoute(const std::vector<std::string>& edge_ids) const {
     AppendPoints(&route.polyline_m, lane_of(edges[i + 1], cur_lane).shape_m);
     for (int lane : net_.edges[edges[i + 1]].lanes) route.corridor_lane_ids.insert(net_.lanes[lane].id);
   }
+  route.polyline_m = Densify(route.polyline_m, kWaypointSpacingM);
   route.length_m = PolylineLength(route.polyline_m);
   for (int e : edges) route.through_roundabout |= roundabout_edges_.count(e) > 0;
   return route;

@@ -24,9 +24,12 @@
 
 namespace egads {
 
+// Route centre lines carry a waypoint at least every this many metres.
+inline constexpr double kWaypointSpacingM = 2.0;
+
 struct Route {
   std::vector<std::string> edges;
-  std::vector<Eigen::Vector2d> polyline_m;  // centre line from the first to the last edge's end
+  std::vector<Eigen::Vector2d> polyline_m;  // centre line, waypoints <= kWaypointSpacingM apart
   std::unordered_set<std::string> corridor_lane_ids;  // all lanes of route edges and their junction links
   double length_m = 0.0;                   // length of polyline_m
   bool through_roundabout = false;
