@@ -1,0 +1,92 @@
+// What the agent sees: which images, how large, and the frame they live in.
+//
+//   egads::ObservationOptions opts =
+//       egads::ObservationOptions::FromJson(config);   // reads config["obs"]
+//   // or by hand:
+//   opts.types = {"birdeye", "lidar_noground", "fusion:birdeye+lidar.obstacle"};
+//   opts.image_size_px = 64;
+//   opts.Validate();                                  // throws egads::ConfigError
+//   int c = egads::ObservationChannels("fusion:birdeye+lidar");   // 6
+//
+// Frame (gym-carla): ego-centred, the ego's heading points to the top of the
+// image, the view is range_m x range_m, and the ego sits d_behind_m above the
+// bottom edge. Pixels per metre = image_size_px / range_m (4 at 128 px).
+// Images are uint8 HWC, channels in RGB order.
+//
+// Types and their channels:
+//   birdeye         r, g, b: road grey, lane markings light, route blue,
+//                   vehicles green, ego red; past `history` frames of all
+//                   vehicles fade towards the road colour.
+//   lidar           ground, obstacle, route: 2-D ray casting from the ego
+//                   centre (lidar_rays rays over 360 degrees, lidar_range_m);
+//                   obstacle = first vehicle-box hit of each ray, ground =
+//                   road surface the rays reach before they hit something,
+//                   route = the route polyline.
+//   lidar_noground  the same, ground channel all zero.
+//   semantic        r, g, b: one colour per class (see SemanticClass).
+//   fusion:<a>+<b>+...  channels stacked in order; each part is a type
+//                   (all its channels) or type.channel, e.g.
+//                   "fusion:birdeye+lidar" (6 channels) or
+//                   "fusion:lidar.obstacle+lidar.route+birdeye.r" (3).
+//
+// JSON keys (section "obs"): types (array or comma-separated string),
+// image_size, range_m, d_behind_m, history, lidar_rays, lidar_range_m,
+// road_layer ("direct" | "tiles"), tile_px, tile_cache_mb.
+#pragma once
+
+#include <nlohmann/json_fwd.hpp>
+#include <string>
+#include <vector>
+
+namespace egads {
+
+// How the static road layer reaches each frame (see rasterizer.h for the
+// measured costs of each).
+enum class RoadLayerStrategy {
+  kDirect,  // draw the lanes LanesInBox returns straight into the ego frame
+  kTiles,   // draw world-aligned tiles once, then crop + rotate (warpAffine)
+};
+
+// Classes of the semantic image, and their colours (RGB).
+enum class SemanticClass : unsigned char {
+  kOffRoad = 0,   // (0, 0, 0)
+  kRoad = 1,      // (128, 64, 128)
+  kMarking = 2,   // (157, 234, 50)
+  kRoute = 3,     // (0, 160, 255)
+  kVehicle = 4,   // (0, 0, 142)
+  kEgo = 5,       // (220, 20, 60)
+};
+
+struct ObservationOptions {
+  std::vector<std::string> types;  // empty: no images at all
+  int image_size_px = 128;         // S: images are S x S; a positive multiple of 8
+  double range_m = 32.0;           // side of the square view
+  double d_behind_m = 12.0;        // ego centre to the bottom edge
+  int history = 4;                 // birdeye frames drawn, current one included (1 = no fading)
+  int lidar_rays = 360;            // rays over the full circle
+  double lidar_range_m = 32.0;     // maximum ray length
+  RoadLayerStrategy road_layer = RoadLayerStrategy::kDirect;
+  int tile_px = 256;               // side of one road tile (kTiles), pixels
+  double tile_cache_mb = 64.0;     // bound on the memory all road tiles may hold
+
+  double pixels_per_m() const { return image_size_px / range_m; }
+
+  // Throws egads::ConfigError naming the key ("obs.image_size", ...), the
+  // bad value and what is allowed.
+  void Validate() const;
+
+  // Reads j["obs"] when j has that key, else j itself as the "obs" section.
+  // Missing keys keep their defaults; unknown keys and wrong value types are
+  // ConfigErrors. Validates the result.
+  static ObservationOptions FromJson(const nlohmann::json& j);
+};
+
+// The plain types, without fusions.
+const std::vector<std::string>& BaseObservationTypes();  // birdeye, lidar, lidar_noground, semantic
+// Channel names of a base type ("lidar" -> ground, obstacle, route).
+const std::vector<std::string>& ChannelNames(const std::string& base_type);
+// Number of channels of any valid type, fusions included; throws ConfigError
+// (key "obs.types") for an invalid one.
+int ObservationChannels(const std::string& type);
+
+}  // namespace egads

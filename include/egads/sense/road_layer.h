@@ -1,0 +1,133 @@
+// The static part of every image: which pixels of the ego's view are road,
+// lane marking or off-road. Two interchangeable strategies (see
+// rasterizer.h for their measured costs):
+//
+//   egads::ViewFrame view(ego, opts);                  // ego pose -> pixel frame
+//   egads::DirectRoadLayer direct(net, markings);
+//   direct.Render(view, classes);                       // classes: S x S CV_8UC1
+//   egads::TiledRoadLayer tiled(net, markings, view.pixels_per_m, 256, 64.0);
+//   tiled.Render(view, classes);                        // same picture, crop + rotate
+//
+// `classes` holds SemanticClass values: kOffRoad, kRoad or kMarking.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <opencv2/core.hpp>
+#include <unordered_map>
+#include <utility>
+#include <vector>
+
+#include "egads/sense/observation.h"
+#include "egads/sim/road_network.h"
+#include "egads/sim/vehicle_state.h"
+
+namespace egads {
+
+// World (x east, y north, metres) -> OpenCV pixel coordinates (x right,
+// y down, pixel centres at integers): px = m * (x, y, 1).
+struct PixelAffine {
+  double m[2][3] = {{1, 0, 0}, {0, 1, 0}};
+  cv::Point2d operator()(const Eigen::Vector2d& p) const {
+    return {m[0][0] * p.x() + m[0][1] * p.y() + m[0][2],
+            m[1][0] * p.x() + m[1][1] * p.y() + m[1][2]};
+  }
+  // The same point in the fixed-point form OpenCV drawing takes (shift bits).
+  cv::Point Fixed(const Eigen::Vector2d& p, int shift) const {
+    cv::Point2d q = (*this)(p);
+    const double s = double(1 << shift);
+    return {int(std::lround(q.x * s)), int(std::lround(q.y * s))};
+  }
+};
+
+// The ego-centred, heading-up view of one frame.
+struct ViewFrame {
+  ViewFrame(const VehicleState& ego, const ObservationOptions& opts);
+  ViewFrame(const Eigen::Vector2d& center_m, double yaw_rad, const ObservationOptions& opts);
+
+  Eigen::Vector2d ego_m;                   // world position of the ego centre
+  double yaw_rad = 0.0;
+  int size_px = 0;                         // S
+  double pixels_per_m = 0.0;
+  double ego_u = 0.0, ego_v = 0.0;         // continuous image coords of the ego (pixel (c,r) spans [c,c+1))
+  PixelAffine to_pixel;                    // world -> OpenCV pixel coords of the S x S image
+  Eigen::Vector2d lo_m, hi_m;              // world axis-aligned box around the view
+  Eigen::Vector2d corners_m[4];            // world corners of the view
+};
+
+// Lane markings, prepared once per network: for each lane, the world
+// segments to draw along its left border (dashed between lanes of one edge
+// driving the same way, solid on the left border of an edge's leftmost lane).
+struct LaneMarkings {
+  explicit LaneMarkings(const RoadNetwork& net, double dash_m = 3.0, double gap_m = 3.0);
+  std::vector<std::vector<std::pair<Eigen::Vector2d, Eigen::Vector2d>>> per_lane;
+};
+
+// Draws the surfaces (value kRoad) of `lanes`, then their markings (value
+// kMarking), into `classes` through `to_pixel`. Segment quads plus a joint
+// patch at every bend, so curved lanes have no gaps.
+void DrawLanes(const RoadNetwork& net, const LaneMarkings& markings, const std::vector<int>& lanes,
+               const PixelAffine& to_pixel, double pixels_per_m, cv::Mat& classes);
+
+class RoadLayer {
+ public:
+  virtual ~RoadLayer() = default;
+  // classes: S x S CV_8UC1, overwritten.
+  virtual void Render(const ViewFrame& view, cv::Mat& classes) = 0;
+};
+
+class DirectRoadLayer : public RoadLayer {
+ public:
+  DirectRoadLayer(const RoadNetwork& net, const LaneMarkings& markings)
+      : net_(net), markings_(markings) {}
+  void Render(const ViewFrame& view, cv::Mat& classes) override;
+
+ private:
+  const RoadNetwork& net_;
+  const LaneMarkings& markings_;
+};
+
+struct TileStats {
+  std::size_t resident_tiles = 0;   // tiles holding pixels now
+  std::size_t resident_bytes = 0;   // their pixel memory
+  std::size_t empty_tiles = 0;      // tiles known to hold no road (no pixels kept)
+  std::size_t created = 0;          // tiles drawn so far
+  std::size_t evicted = 0;          // tiles dropped to stay within the budget
+  std::size_t budget_bytes = 0;
+  double tile_side_m = 0.0;
+};
+
+class TiledRoadLayer : public RoadLayer {
+ public:
+  // Tiles are tile_px x tile_px at pixels_per_m, aligned with the world
+  // axes (north up), drawn on first use and kept while the total stays within
+  // cache_mb (least recently used ones go first).
+  TiledRoadLayer(const RoadNetwork& net, const LaneMarkings& markings, double pixels_per_m,
+                 int tile_px, double cache_mb);
+  void Render(const ViewFrame& view, cv::Mat& classes) override;
+  TileStats stats() const;
+
+ private:
+  struct Tile {
+    cv::Mat pixels;       // empty when the tile holds no road
+    std::uint64_t last_used = 0;
+  };
+  const Tile& GetTile(int tx, int ty);
+  static std::int64_t Key(int tx, int ty) {
+    return (std::int64_t(tx) << 32) ^ std::int64_t(std::uint32_t(ty));
+  }
+
+  const RoadNetwork& net_;
+  const LaneMarkings& markings_;
+  double ppm_;
+  int tile_px_;
+  std::size_t budget_bytes_;
+  Eigen::Vector2d origin_m_;  // world position of the global pixel grid's top-left corner
+  std::unordered_map<std::int64_t, Tile> tiles_;
+  std::uint64_t clock_ = 0;
+  std::size_t resident_bytes_ = 0, created_ = 0, evicted_ = 0;
+  cv::Mat mosaic_;            // scratch: the tiles' pixels under the view's bounding box
+};
+
+}  // namespace egads

@@ -1,0 +1,463 @@
+#include "egads/sense/rasterizer.h"
+
+#include <algorithm>
+#include <cmath>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <stdexcept>
+
+#include "egads/common/error.h"
+
+namespace egads {
+namespace {
+
+constexpr int kShift = 4;  // fixed-point bits for OpenCV drawing
+constexpr int kBirdeye = 0, kLidar = 1, kLidarNoGround = 2, kSemantic = 3;
+
+struct Rgb {
+  unsigned char r, g, b;
+};
+// Birdeye colours.
+constexpr Rgb kBevOffRoad{0, 0, 0}, kBevRoad{96, 96, 96}, kBevMarking{224, 224, 224};
+constexpr Rgb kBevRoute{0, 0, 255}, kBevVehicle{0, 255, 0}, kBevEgo{255, 0, 0};
+// Semantic colours, by SemanticClass.
+constexpr Rgb kSemColor[6] = {{0, 0, 0},      {128, 64, 128}, {157, 234, 50},
+                              {0, 160, 255},  {0, 0, 142},    {220, 20, 60}};
+
+cv::Scalar ToScalar(Rgb c) { return cv::Scalar(c.r, c.g, c.b); }
+
+// Colour of something drawn `age` frames ago out of `history`: fades from
+// `c` towards the road colour.
+cv::Scalar Faded(Rgb c, int age, int history) {
+  const double a = double(age) / history;
+  return cv::Scalar((1 - a) * c.r + a * kBevRoad.r, (1 - a) * c.g + a * kBevRoad.g,
+                    (1 - a) * c.b + a * kBevRoad.b);
+}
+
+int BaseIndexOf(const std::string& name) {
+  const auto& b = BaseObservationTypes();
+  return int(std::find(b.begin(), b.end(), name) - b.begin());
+}
+
+void PaletteFill(const cv::Mat& classes, const Rgb* palette, cv::Mat& rgb) {
+  const int n = classes.rows * classes.cols;
+  const unsigned char* src = classes.ptr<unsigned char>();
+  unsigned char* dst = rgb.ptr<unsigned char>();
+  for (int i = 0; i < n; ++i) {
+    const Rgb c = palette[src[i]];
+    dst[3 * i] = c.r;
+    dst[3 * i + 1] = c.g;
+    dst[3 * i + 2] = c.b;
+  }
+}
+
+std::string FileName(const std::string& name) {
+  std::string s = name;
+  for (char& ch : s) {
+    if (ch == ':' || ch == '+' || ch == '.' || ch == '/') ch = '_';
+  }
+  return s;
+}
+
+}  // namespace
+
+const cv::Mat* Observation::Find(const std::string& name) const {
+  for (const auto& im : images) {
+    if (im.name == name) return &im.image;
+  }
+  return nullptr;
+}
+
+const cv::Mat& Observation::Get(const std::string& name) const {
+  if (const cv::Mat* m = Find(name)) return *m;
+  throw std::out_of_range("observation has no image '" + name + "'");
+}
+
+Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
+    : net_(net), options_(std::move(options)) {
+  options_.Validate();
+  const int S = options_.image_size_px;
+  for (const auto& type : options_.types) {
+    Output out;
+    out.name = type;
+    const int b = BaseIndexOf(type);
+    if (b < int(BaseObservationTypes().size())) {
+      out.base = b;
+      need_[b] = true;
+    } else {
+      // "fusion:a+b.ch+..." (validated already)
+      const std::string spec = type.substr(std::string("fusion:").size());
+      std::size_t start = 0;
+      while (true) {
+        const std::size_t plus = spec.find('+', start);
+        const std::string part = spec.substr(start, plus == std::string::npos ? plus : plus - start);
+        const std::size_t dot = part.find('.');
+        const std::string base = part.substr(0, dot);
+        const int src = BaseIndexOf(base);
+        need_[src] = true;
+        const auto& names = ChannelNames(base);
+        if (dot == std::string::npos) {
+          for (int ch = 0; ch < int(names.size()); ++ch) out.parts.push_back({src, ch});
+        } else {
+          const int ch = int(std::find(names.begin(), names.end(), part.substr(dot + 1)) - names.begin());
+          out.parts.push_back({src, ch});
+        }
+        if (plus == std::string::npos) break;
+        start = plus + 1;
+      }
+    }
+    outputs_.push_back(std::move(out));
+  }
+  if (outputs_.empty()) return;  // nothing to render, nothing to prepare
+
+  for (int b = 0; b < 4; ++b) {
+    if (need_[b]) base_[b] = cv::Mat::zeros(S, S, CV_8UC3);
+  }
+  for (const auto& out : outputs_) {
+    cv::Mat img = out.base >= 0 ? base_[out.base]
+                                : cv::Mat::zeros(S, S, CV_8UC(int(out.parts.size())));
+    obs_.images.push_back({out.name, img});
+  }
+  markings_ = std::make_unique<LaneMarkings>(net_);
+  if (options_.road_layer == RoadLayerStrategy::kTiles) {
+    road_ = std::make_unique<TiledRoadLayer>(net_, *markings_, options_.pixels_per_m(),
+                                             options_.tile_px, options_.tile_cache_mb);
+  } else {
+    road_ = std::make_unique<DirectRoadLayer>(net_, *markings_);
+  }
+  classes_ = cv::Mat::zeros(S, S, CV_8UC1);
+  frames_.resize(options_.history);
+  for (auto& f : frames_) f.others.reserve(64);
+  if (need_[kLidar] || need_[kLidarNoGround]) {
+    const int n = options_.lidar_rays;
+    ray_cos_.resize(n);
+    ray_sin_.resize(n);
+    hit_m_.resize(n);
+    fan_.resize(n);
+    for (int i = 0; i < n; ++i) {
+      const double a = 2.0 * M_PI * i / n;
+      ray_cos_[i] = std::cos(a);
+      ray_sin_[i] = std::sin(a);
+    }
+    for (auto& ch : lidar_ch_) ch = cv::Mat::zeros(S, S, CV_8UC1);
+    zeros_ = cv::Mat::zeros(S, S, CV_8UC1);
+  }
+}
+
+Rasterizer::~Rasterizer() = default;
+
+void Rasterizer::Reset() {
+  head_ = -1;
+  filled_ = 0;
+  for (auto& f : frames_) f.others.clear();
+}
+
+TileStats Rasterizer::tile_stats() const {
+  if (const auto* tiled = dynamic_cast<const TiledRoadLayer*>(road_.get())) return tiled->stats();
+  return {};
+}
+
+Rasterizer::Box Rasterizer::MakeBox(const VehicleState& v) {
+  Box b;
+  b.center = v.center_m;
+  b.axis_f = v.Heading();
+  b.axis_l = {-b.axis_f.y(), b.axis_f.x()};
+  b.half_len = 0.5 * v.length_m;
+  b.half_wid = 0.5 * v.width_m;
+  return b;
+}
+
+bool Rasterizer::BoxInView(const ViewFrame& view, const Box& b) const {
+  // Circle test around the view's centre: cheap and conservative.
+  const double r = options_.range_m;
+  const Eigen::Vector2d h(std::cos(view.yaw_rad), std::sin(view.yaw_rad));
+  const Eigen::Vector2d mid = view.ego_m + (0.5 * r - options_.d_behind_m) * h;
+  const double reach = r * M_SQRT1_2 + b.half_len + b.half_wid;
+  return (b.center - mid).squaredNorm() <= reach * reach;
+}
+
+void Rasterizer::DrawBox(cv::Mat& img, const ViewFrame& view, const Box& b,
+                         const cv::Scalar& color) const {
+  const Eigen::Vector2d f = b.half_len * b.axis_f, l = b.half_wid * b.axis_l;
+  const cv::Point pts[4] = {view.to_pixel.Fixed(b.center + f + l, kShift),
+                            view.to_pixel.Fixed(b.center + f - l, kShift),
+                            view.to_pixel.Fixed(b.center - f - l, kShift),
+                            view.to_pixel.Fixed(b.center - f + l, kShift)};
+  cv::fillConvexPoly(img, pts, 4, color, cv::LINE_8, kShift);
+}
+
+void Rasterizer::DrawRoute(cv::Mat& img, const ViewFrame& view,
+                           const std::vector<Eigen::Vector2d>& route, const cv::Scalar& color) const {
+  if (route.size() < 2) return;
+  const int thickness = std::max(1, int(std::lround(0.75 * view.pixels_per_m)));
+  const double S = view.size_px, pad = thickness + 1;
+  // Outcode of a point relative to the (padded) image, for trivial rejection.
+  auto code = [&](const cv::Point2d& p) {
+    return (p.x < -pad ? 1 : 0) | (p.x > S + pad ? 2 : 0) | (p.y < -pad ? 4 : 0) |
+           (p.y > S + pad ? 8 : 0);
+  };
+  const double scale = 1 << kShift;
+  cv::Point run[64];
+  int n = 0;
+  cv::Point2d prev = view.to_pixel(route[0]);
+  int prev_code = code(prev);
+  auto flush = [&] {
+    if (n >= 2) {
+      const cv::Point* p = run;
+      cv::polylines(img, &p, &n, 1, false, color, thickness, cv::LINE_8, kShift);
+    }
+    n = 0;
+  };
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    const cv::Point2d cur = view.to_pixel(route[i]);
+    const int cur_code = code(cur);
+    if ((prev_code & cur_code) != 0) {
+      flush();
+    } else {
+      if (n == 0) run[n++] = cv::Point(int(std::lround(prev.x * scale)), int(std::lround(prev.y * scale)));
+      run[n++] = cv::Point(int(std::lround(cur.x * scale)), int(std::lround(cur.y * scale)));
+      if (n == 64) {
+        const cv::Point last = run[63];
+        flush();
+        run[n++] = last;
+      }
+    }
+    prev = cur;
+    prev_code = cur_code;
+  }
+  flush();
+}
+
+const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector<VehicleState>& others,
+                                      const std::vector<Eigen::Vector2d>& route) {
+  if (outputs_.empty()) return obs_;
+  const ViewFrame view(ego, options_);
+
+  // Record this step; vehicles far from the view can not enter it within
+  // the history, so they are not kept.
+  head_ = (head_ + 1) % options_.history;
+  filled_ = std::min(filled_ + 1, options_.history);
+  Frame& frame = frames_[head_];
+  frame.ego = MakeBox(ego);
+  frame.others.clear();
+  const double keep = options_.range_m * M_SQRT1_2 + options_.range_m + 40.0;
+  for (const auto& v : others) {
+    if ((v.center_m - ego.center_m).squaredNorm() <= keep * keep) frame.others.push_back(MakeBox(v));
+  }
+
+  road_->Render(view, classes_);
+  if (need_[kBirdeye]) RenderBirdeye(view, route);
+  if (need_[kSemantic]) RenderSemantic(view, route);
+  if (need_[kLidar] || need_[kLidarNoGround]) {
+    CastRays(view);
+    RenderLidar(view, route, need_[kLidar]);
+  }
+
+  // Fusions: stack the channels of the base images.
+  for (std::size_t o = 0; o < outputs_.size(); ++o) {
+    const Output& out = outputs_[o];
+    if (out.base >= 0) continue;
+    // mixChannels numbers the channels of all sources consecutively: source b
+    // is base_[b] with 3 channels, so channel ch of b is 3 b + ch.
+    cv::Mat srcs[4];
+    for (int b = 0; b < 4; ++b) srcs[b] = need_[b] ? base_[b] : base_[std::find(need_, need_ + 4, true) - need_];
+    int from_to[2 * 64];
+    const int np = int(out.parts.size());
+    for (int k = 0; k < np; ++k) {
+      from_to[2 * k] = 3 * out.parts[k].source + out.parts[k].channel;
+      from_to[2 * k + 1] = k;
+    }
+    cv::mixChannels(srcs, 4, &obs_.images[o].image, 1, from_to, np);
+  }
+  return obs_;
+}
+
+void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
+  cv::Mat& img = base_[kBirdeye];
+  const Rgb palette[3] = {kBevOffRoad, kBevRoad, kBevMarking};
+  PaletteFill(classes_, palette, img);
+  DrawRoute(img, view, route, ToScalar(kBevRoute));
+  const int H = options_.history;
+  for (int age = filled_ - 1; age >= 0; --age) {
+    const Frame& f = frames_[(head_ - age + H) % H];
+    const cv::Scalar vehicle = Faded(kBevVehicle, age, H), ego = Faded(kBevEgo, age, H);
+    for (const Box& b : f.others) {
+      if (BoxInView(view, b)) DrawBox(img, view, b, vehicle);
+    }
+    if (BoxInView(view, f.ego)) DrawBox(img, view, f.ego, ego);
+  }
+}
+
+void Rasterizer::RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
+  cv::Mat& img = base_[kSemantic];
+  PaletteFill(classes_, kSemColor, img);
+  DrawRoute(img, view, route, ToScalar(kSemColor[int(SemanticClass::kRoute)]));
+  const Frame& f = frames_[head_];
+  const cv::Scalar vehicle = ToScalar(kSemColor[int(SemanticClass::kVehicle)]);
+  for (const Box& b : f.others) {
+    if (BoxInView(view, b)) DrawBox(img, view, b, vehicle);
+  }
+  DrawBox(img, view, f.ego, ToScalar(kSemColor[int(SemanticClass::kEgo)]));
+}
+
+void Rasterizer::CastRays(const ViewFrame& view) {
+  const int n = options_.lidar_rays;
+  const double range = options_.lidar_range_m, dtheta = 2.0 * M_PI / n;
+  std::fill(hit_m_.begin(), hit_m_.end(), range);
+  const Frame& f = frames_[head_];
+  const Eigen::Vector2d h(std::cos(view.yaw_rad), std::sin(view.yaw_rad)), nl(-h.y(), h.x());
+  for (const Box& b : f.others) {
+    // The box in the ego frame (x forward, y left).
+    const Eigen::Vector2d d = b.center - view.ego_m;
+    const Eigen::Vector2d c(d.dot(h), d.dot(nl));
+    const Eigen::Vector2d ax(b.axis_f.dot(h), b.axis_f.dot(nl));  // box forward axis
+    const Eigen::Vector2d ay(-ax.y(), ax.x());                     // box left axis
+    const double radius = std::hypot(b.half_len, b.half_wid), dist = c.norm();
+    if (dist - radius > range) continue;
+    // Rays that can meet the box: the angular span of its corners.
+    int i0 = 0, i1 = n - 1;
+    if (dist > radius + 1e-9) {
+      const double theta_c = std::atan2(c.y(), c.x());
+      double lo = 0.0, hi = 0.0;
+      for (int sx = -1; sx <= 1; sx += 2) {
+        for (int sy = -1; sy <= 1; sy += 2) {
+          const Eigen::Vector2d k = c + sx * b.half_len * ax + sy * b.half_wid * ay;
+          const double a = std::remainder(std::atan2(k.y(), k.x()) - theta_c, 2.0 * M_PI);
+          lo = std::min(lo, a);
+          hi = std::max(hi, a);
+        }
+      }
+      i0 = int(std::ceil((theta_c + lo) / dtheta));
+      i1 = int(std::floor((theta_c + hi) / dtheta));
+    }
+    // Ray origin in the box frame.
+    const double ox = -c.dot(ax), oy = -c.dot(ay);
+    for (int i = i0; i <= i1; ++i) {
+      const int r = ((i % n) + n) % n;
+      const double dx = ray_cos_[r] * ax.x() + ray_sin_[r] * ax.y();
+      const double dy = ray_cos_[r] * ay.x() + ray_sin_[r] * ay.y();
+      // Slab test.
+      double t0 = 0.0, t1 = hit_m_[r];
+      auto slab = [&](double o, double dd, double half) {
+        if (std::abs(dd) < 1e-12) return std::abs(o) <= half;
+        double ta = (-half - o) / dd, tb = (half - o) / dd;
+        if (ta > tb) std::swap(ta, tb);
+        t0 = std::max(t0, ta);
+        t1 = std::min(t1, tb);
+        return t0 <= t1;
+      };
+      if (slab(ox, dx, b.half_len) && slab(oy, dy, b.half_wid)) hit_m_[r] = t0;
+    }
+  }
+}
+
+void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                             bool ground) {
+  const int n = options_.lidar_rays, S = options_.image_size_px;
+  const double ppm = view.pixels_per_m, range = options_.lidar_range_m;
+  const double scale = 1 << kShift;
+  cv::Mat& ground_ch = lidar_ch_[0];
+  cv::Mat& obstacle_ch = lidar_ch_[1];
+  cv::Mat& route_ch = lidar_ch_[2];
+
+  obstacle_ch.setTo(cv::Scalar(0));
+  for (int i = 0; i < n; ++i) {
+    if (hit_m_[i] >= range) continue;
+    // Ego frame (f, l) -> continuous image (u, v) -> pixel.
+    const double u = view.ego_u - hit_m_[i] * ray_sin_[i] * ppm;
+    const double v = view.ego_v - hit_m_[i] * ray_cos_[i] * ppm;
+    const int col = int(std::floor(u)), row = int(std::floor(v));
+    if (col >= 0 && col < S && row >= 0 && row < S) obstacle_ch.at<unsigned char>(row, col) = 255;
+  }
+  route_ch.setTo(cv::Scalar(0));
+  DrawRoute(route_ch, view, route, cv::Scalar(255));
+
+  if (ground) {
+    // Ground: road surface inside the polygon the rays sweep before they stop.
+    ground_ch.setTo(cv::Scalar(0));
+    for (int i = 0; i < n; ++i) {
+      const double u = view.ego_u - 0.5 - hit_m_[i] * ray_sin_[i] * ppm;
+      const double v = view.ego_v - 0.5 - hit_m_[i] * ray_cos_[i] * ppm;
+      fan_[i] = cv::Point(int(std::lround(u * scale)), int(std::lround(v * scale)));
+    }
+    const cv::Point* fan = fan_.data();
+    cv::fillPoly(ground_ch, &fan, &n, 1, cv::Scalar(255), cv::LINE_8, kShift);
+    unsigned char* g = ground_ch.ptr<unsigned char>();
+    const unsigned char* c = classes_.ptr<unsigned char>();
+    for (int p = 0; p < S * S; ++p) g[p] = c[p] ? g[p] : 0;
+    cv::merge(lidar_ch_, 3, base_[kLidar]);
+  }
+  if (need_[kLidarNoGround]) {
+    const cv::Mat chans[3] = {zeros_, obstacle_ch, route_ch};
+    cv::merge(chans, 3, base_[kLidarNoGround]);
+  }
+}
+
+void Rasterizer::WritePng(const cv::Mat& image, const std::string& path) {
+  cv::Mat out;
+  const int c = image.channels();
+  if (c == 1) {
+    out = image;
+  } else if (c == 3) {
+    cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
+  } else {
+    // A row of RGB panels, 3 channels each, the last one zero-padded.
+    const int panels = (c + 2) / 3;
+    cv::Mat row(image.rows, image.cols * panels, CV_8UC3, cv::Scalar(0, 0, 0));
+    std::vector<int> from_to;
+    for (int ch = 0; ch < c; ++ch) {
+      from_to.push_back(ch);
+      from_to.push_back(ch);
+    }
+    cv::Mat flat(image.rows, image.cols, CV_8UC(panels * 3), cv::Scalar::all(0));
+    cv::mixChannels(&image, 1, &flat, 1, from_to.data(), c);
+    for (int p = 0; p < panels; ++p) {
+      cv::Mat panel = row(cv::Rect(p * image.cols, 0, image.cols, image.rows));
+      const int ft[6] = {3 * p, 2, 3 * p + 1, 1, 3 * p + 2, 0};  // RGB -> BGR
+      cv::mixChannels(&flat, 1, &panel, 1, ft, 3);
+    }
+    out = row;
+  }
+  bool ok = false;
+  try {
+    ok = cv::imwrite(path, out);
+  } catch (const cv::Exception& e) {
+    throw IoError(path, "a writable PNG path", e.what());
+  }
+  if (!ok) throw IoError(path, "a writable PNG path");
+}
+
+void Rasterizer::WritePngs(const std::string& path_prefix) const {
+  for (const auto& im : obs_.images) WritePng(im.image, path_prefix + FileName(im.name) + ".png");
+}
+
+void WriteNetworkOverview(const RoadNetwork& net, const std::string& path, double pixels_per_m,
+                          int max_side_px) {
+  EGADS_CHECK(pixels_per_m > 0 && max_side_px > 0, "pixels_per_m " << pixels_per_m
+                                                                    << ", max_side_px " << max_side_px);
+  const double margin_m = 10.0;
+  const Eigen::Vector2d lo = net.min_corner() - Eigen::Vector2d::Constant(margin_m);
+  const Eigen::Vector2d hi = net.max_corner() + Eigen::Vector2d::Constant(margin_m);
+  const double extent = std::max(hi.x() - lo.x(), hi.y() - lo.y());
+  const double ppm = std::min(pixels_per_m, max_side_px / extent);
+  const int w = std::max(1, int(std::ceil((hi.x() - lo.x()) * ppm)));
+  const int h = std::max(1, int(std::ceil((hi.y() - lo.y()) * ppm)));
+  PixelAffine T;
+  T.m[0][0] = ppm;
+  T.m[0][1] = 0.0;
+  T.m[0][2] = -lo.x() * ppm - 0.5;
+  T.m[1][0] = 0.0;
+  T.m[1][1] = -ppm;
+  T.m[1][2] = hi.y() * ppm - 0.5;
+  cv::Mat classes = cv::Mat::zeros(h, w, CV_8UC1);
+  const LaneMarkings markings(net);
+  std::vector<int> all(net.lanes().size());
+  for (int i = 0; i < int(all.size()); ++i) all[i] = i;
+  DrawLanes(net, markings, all, T, ppm, classes);
+  cv::Mat rgb(h, w, CV_8UC3);
+  const Rgb palette[3] = {kBevOffRoad, kBevRoad, kBevMarking};
+  PaletteFill(classes, palette, rgb);
+  Rasterizer::WritePng(rgb, path);
+}
+
+}  // namespace egads

@@ -1,0 +1,390 @@
+// Pixel-level tests of the rasterizer on hand-made lanes.
+//
+// Frame at 128 px (4 px/m): the ego centre is at continuous image point
+// (u, v) = (64, 80); a point f metres ahead and l metres to the left lies at
+// (64 - 4 l, 80 - 4 f); pixel (col, row) spans [col, col+1) x [row, row+1).
+#include <catch2/catch.hpp>
+#include <cmath>
+#include <filesystem>
+#include <cstring>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "egads/common/error.h"
+#include "egads/sense/rasterizer.h"
+
+namespace {
+
+using egads::Lane;
+using egads::ObservationOptions;
+using egads::Rasterizer;
+using egads::RoadNetwork;
+using egads::VehicleState;
+using Vec = Eigen::Vector2d;
+
+// A straight two-lane road along +x (lanes e_0 at y = -1.6, e_1 at y = +1.6,
+// 3.2 m wide: surface y in [-3.2, 3.2]) and a crossing one-lane road along +y
+// at x = 100.
+RoadNetwork StraightRoad() {
+  std::vector<Lane> lanes;
+  Lane a{.id = "e_0", .edge_id = "e", .shape_m = {{-300, -1.6}, {300, -1.6}}, .width_m = 3.2};
+  Lane b{.id = "e_1", .edge_id = "e", .shape_m = {{-300, 1.6}, {300, 1.6}}, .width_m = 3.2};
+  Lane c{.id = "n_0", .edge_id = "n", .shape_m = {{100, -300}, {100, 300}}, .width_m = 3.2};
+  lanes.push_back(a);
+  lanes.push_back(b);
+  lanes.push_back(c);
+  return RoadNetwork(lanes);
+}
+
+VehicleState Car(Vec c, double yaw, double len = 4.8, double wid = 1.9) {
+  VehicleState v;
+  v.id = "v";
+  v.center_m = c;
+  v.yaw_rad = yaw;
+  v.length_m = len;
+  v.width_m = wid;
+  return v;
+}
+
+ObservationOptions Opts(std::vector<std::string> types, int size = 128, int history = 1) {
+  ObservationOptions o;
+  o.types = std::move(types);
+  o.image_size_px = size;
+  o.history = history;
+  return o;
+}
+
+cv::Vec3b Px(const cv::Mat& img, int row, int col) { return img.at<cv::Vec3b>(row, col); }
+bool IsRgb(const cv::Mat& img, int row, int col, int r, int g, int b) {
+  const cv::Vec3b p = Px(img, row, col);
+  return p[0] == r && p[1] == g && p[2] == b;
+}
+int CountRgb(const cv::Mat& img, int r, int g, int b) {
+  int n = 0;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x) n += IsRgb(img, y, x, r, g, b);
+  return n;
+}
+// Rows and columns spanned by pixels of one colour.
+cv::Rect BoundsOf(const cv::Mat& img, int r, int g, int b) {
+  int x0 = img.cols, y0 = img.rows, x1 = -1, y1 = -1;
+  for (int y = 0; y < img.rows; ++y)
+    for (int x = 0; x < img.cols; ++x)
+      if (IsRgb(img, y, x, r, g, b)) {
+        x0 = std::min(x0, x), x1 = std::max(x1, x), y0 = std::min(y0, y), y1 = std::max(y1, y);
+      }
+  return x1 < 0 ? cv::Rect() : cv::Rect(x0, y0, x1 - x0 + 1, y1 - y0 + 1);
+}
+
+const std::vector<Vec> kNoRoute;
+
+}  // namespace
+
+TEST_CASE("raster: ego is red at the expected pixels, heading up", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  for (double yaw : {0.0, M_PI / 2, 2.4}) {
+    Rasterizer r(net, Opts({"birdeye"}));
+    const VehicleState ego = Car({0, -1.6}, yaw);
+    const cv::Mat& bev = r.Render(ego, {}, kNoRoute).Get("birdeye");
+    REQUIRE(bev.type() == CV_8UC3);
+    REQUIRE(bev.rows == 128);
+    REQUIRE(bev.cols == 128);
+    // 4.8 m x 1.9 m heading up: rows 80 +- 9.6, cols 64 +- 3.8.
+    const cv::Rect red = BoundsOf(bev, 255, 0, 0);
+    CHECK(std::abs(red.x - 60) <= 1);
+    CHECK(std::abs(red.x + red.width - 68) <= 1);
+    CHECK(std::abs(red.y - 70) <= 1);
+    CHECK(std::abs(red.y + red.height - 90) <= 1);
+    CHECK(IsRgb(bev, 79, 63, 255, 0, 0));
+    CHECK(IsRgb(bev, 80, 64, 255, 0, 0));
+  }
+}
+
+TEST_CASE("raster: a long thin vehicle lies along or across the image by its heading",
+          "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye"}));
+  for (double ego_yaw : {0.0, M_PI / 2, -1.0}) {
+    const VehicleState ego = Car({0, 0}, ego_yaw);
+    const Vec ahead = 10.0 * ego.Heading();
+    // Parallel to the ego: a vertical strip 40 px tall, 4 px wide around (64, 40).
+    const VehicleState along = Car(ahead, ego_yaw, 10.0, 1.0);
+    cv::Rect g = BoundsOf(r.Render(ego, {along}, kNoRoute).Get("birdeye"), 0, 255, 0);
+    CHECK(std::abs(g.height - 40) <= 2);
+    CHECK(std::abs(g.width - 4) <= 2);
+    CHECK(std::abs(g.y + g.height / 2 - 40) <= 1);
+    CHECK(std::abs(g.x + g.width / 2 - 64) <= 1);
+    // Rotated by 90 degrees: a horizontal strip.
+    const VehicleState across = Car(ahead, ego_yaw + M_PI / 2, 10.0, 1.0);
+    g = BoundsOf(r.Render(ego, {across}, kNoRoute).Get("birdeye"), 0, 255, 0);
+    CHECK(std::abs(g.width - 40) <= 2);
+    CHECK(std::abs(g.height - 4) <= 2);
+    CHECK(std::abs(g.y + g.height / 2 - 40) <= 1);
+    CHECK(std::abs(g.x + g.width / 2 - 64) <= 1);
+    // 8 m to the ego's right, 5 m ahead: column 64 + 32, row 80 - 20.
+    const Vec right(ego.Heading().y(), -ego.Heading().x());
+    const VehicleState side = Car(5.0 * ego.Heading() + 8.0 * right, ego_yaw);
+    const cv::Mat& bev = r.Render(ego, {side}, kNoRoute).Get("birdeye");
+    CHECK(IsRgb(bev, 60, 96, 0, 255, 0));
+    CHECK(IsRgb(bev, 59, 95, 0, 255, 0));
+    CHECK_FALSE(IsRgb(bev, 60, 32, 0, 255, 0));
+  }
+}
+
+TEST_CASE("raster: vehicles outside the view are absent", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye", "semantic"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  // The view spans 20 m ahead, 12 m behind, 16 m to each side.
+  const std::vector<VehicleState> far = {Car({23.0, -1.6}, 0.0), Car({-15.0, -1.6}, 0.0),
+                                         Car({0.0, 19.0}, 0.0), Car({300.0, 0.0}, 1.0)};
+  const egads::Observation& obs = r.Render(ego, far, kNoRoute);
+  CHECK(CountRgb(obs.Get("birdeye"), 0, 255, 0) == 0);
+  CHECK(CountRgb(obs.Get("semantic"), 0, 0, 142) == 0);
+  // One just inside, 18 m ahead: its rear half shows.
+  const cv::Mat& bev = r.Render(ego, {Car({18.0, -1.6}, 0.0)}, kNoRoute).Get("birdeye");
+  CHECK(CountRgb(bev, 0, 255, 0) > 20);
+}
+
+TEST_CASE("raster: road, markings and the blue route in birdeye", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  std::vector<Vec> route;
+  for (double x = -20; x <= 40; x += 2.0) route.push_back({x, -1.6});
+  const cv::Mat& bev = r.Render(ego, {}, route).Get("birdeye");
+  // Route along the lane centre, ahead of the ego: column 64, rows < 70.
+  CHECK(IsRgb(bev, 40, 64, 0, 0, 255));
+  CHECK(IsRgb(bev, 5, 63, 0, 0, 255));
+  // Road surface (other lane, 1.6 m left of the divider): row 40, col 64 - 4 * 4.8.
+  CHECK(IsRgb(bev, 40, 45, 96, 96, 96));
+  // Off-road: 10 m to the right.
+  CHECK(IsRgb(bev, 40, 104, 0, 0, 0));
+  // The dashed divider at y = 0 (6.4 px left of the ego: column 57) has
+  // marking pixels, and gaps between dashes.
+  int marks = 0;
+  for (int row = 0; row < 128; ++row) marks += IsRgb(bev, row, 57, 224, 224, 224);
+  CHECK(marks > 20);
+  CHECK(marks < 100);
+}
+
+TEST_CASE("raster: past frames fade", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye"}, 128, 4));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  for (int k = 0; k < 4; ++k) r.Render(ego, {Car({5.0 + 3.0 * k, -1.6}, M_PI / 2, 1.0, 1.0)}, kNoRoute);
+  const cv::Mat& bev = r.last().Get("birdeye");
+  // Current frame at f = 14 (row 24), oldest at f = 5 (row 60), both at column 64.
+  CHECK(IsRgb(bev, 24, 64, 0, 255, 0));
+  const cv::Vec3b old = Px(bev, 60, 64);
+  CHECK(old[1] > 96);
+  CHECK(old[1] < 255);
+  CHECK(old[0] > 0);
+  // After Reset, no trail.
+  r.Reset();
+  const cv::Mat& fresh = r.Render(ego, {Car({14.0, -1.6}, M_PI / 2, 1.0, 1.0)}, kNoRoute).Get("birdeye");
+  CHECK(IsRgb(fresh, 60, 64, 96, 96, 96));
+}
+
+TEST_CASE("raster: lidar rays stop at the first box", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"lidar", "lidar_noground"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  const VehicleState near = Car({8.0, -1.6}, 0.0), far = Car({16.0, -1.6}, 0.0);
+  auto obstacle_rows = [](const cv::Mat& img, int row0, int row1) {
+    int n = 0;
+    for (int y = row0; y < row1; ++y)
+      for (int x = 0; x < img.cols; ++x) n += img.at<cv::Vec3b>(y, x)[1] == 255;
+    return n;
+  };
+  // Far box alone: its rear face (f = 13.6, row 25.6) gets returns.
+  {
+    const cv::Mat& lidar = r.Render(ego, {far}, kNoRoute).Get("lidar");
+    CHECK(obstacle_rows(lidar, 4, 28) >= 3);
+  }
+  // Both: the near box's rear face (f = 5.6, row 57.6) gets returns, the far
+  // box, in its shadow, none.
+  const egads::Observation& obs = r.Render(ego, {far, near}, kNoRoute);
+  const cv::Mat& lidar = obs.Get("lidar");
+  CHECK(obstacle_rows(lidar, 56, 60) >= 5);
+  CHECK(obstacle_rows(lidar, 0, 50) == 0);
+  // Ground: the road behind the near box is shadowed; beside it, it is seen.
+  CHECK(lidar.at<cv::Vec3b>(32, 64)[0] == 0);    // f = 12, l = 0
+  CHECK(lidar.at<cv::Vec3b>(32, 52)[0] == 255);  // f = 12, l = 3 (other lane)
+  CHECK(lidar.at<cv::Vec3b>(70, 64)[0] == 255);  // behind the ego, on the road
+  CHECK(lidar.at<cv::Vec3b>(40, 110)[0] == 0);   // off-road
+  // lidar_noground: same obstacles, no ground at all.
+  const cv::Mat& ng = obs.Get("lidar_noground");
+  std::vector<cv::Mat> ch;
+  cv::split(ng, ch);
+  CHECK(cv::countNonZero(ch[0]) == 0);
+  std::vector<cv::Mat> ch_full;
+  cv::split(lidar, ch_full);
+  CHECK(cv::countNonZero(ch_full[0]) > 1000);
+  CHECK(cv::countNonZero(ch[1] != ch_full[1]) == 0);
+}
+
+TEST_CASE("raster: lidar route channel and rays through a rotated box", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"lidar"}, 64));
+  const VehicleState ego = Car({0, -1.6}, M_PI);  // heading west
+  std::vector<Vec> route = {{0, -1.6}, {-30, -1.6}};
+  // A box 6 m to the ego's left (south of it, since it heads west), crossing.
+  const cv::Mat& img = r.Render(ego, {Car({0, -7.6}, M_PI / 2)}, route).Get("lidar");
+  // 64 px: 2 px/m, ego at (32, 40). Route straight up: column 32 (or 31).
+  CHECK((img.at<cv::Vec3b>(20, 32)[2] == 255 || img.at<cv::Vec3b>(20, 31)[2] == 255));
+  // The box's near face at l = +3.6 -> column 32 - 7.2 = 24.8: returns in columns 23..25.
+  int near = 0, beyond = 0;
+  for (int y = 0; y < 64; ++y) {
+    for (int x = 0; x < 64; ++x) {
+      if (img.at<cv::Vec3b>(y, x)[1] != 255) continue;
+      if (x >= 23 && x <= 25) ++near;
+      else ++beyond;
+    }
+  }
+  CHECK(near >= 4);
+  CHECK(beyond == 0);
+}
+
+TEST_CASE("raster: semantic classes have their colours", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"semantic"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  std::vector<Vec> route = {{-20, -1.6}, {40, -1.6}};
+  const cv::Mat& sem = r.Render(ego, {Car({0, 1.6}, 0.0)}, route).Get("semantic");
+  CHECK(IsRgb(sem, 80, 64, 220, 20, 60));   // ego
+  CHECK(IsRgb(sem, 80, 51, 0, 0, 142));     // vehicle, 3.2 m left
+  CHECK(IsRgb(sem, 40, 64, 0, 160, 255));   // route
+  CHECK(IsRgb(sem, 40, 45, 128, 64, 128));  // road
+  CHECK(IsRgb(sem, 40, 110, 0, 0, 0));      // off-road
+  CHECK(CountRgb(sem, 157, 234, 50) > 20);  // markings
+}
+
+TEST_CASE("raster: fusion stacks channels of its parts", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"fusion:birdeye+lidar", "fusion:lidar.obstacle+lidar.route", "birdeye"}, 64));
+  const VehicleState ego = Car({0, -1.6}, 0.3);
+  const egads::Observation& obs = r.Render(ego, {Car({8, 1.6}, 0.0)}, {{0, -1.6}, {30, -1.6}});
+  const cv::Mat& f6 = obs.Get("fusion:birdeye+lidar");
+  const cv::Mat& f2 = obs.Get("fusion:lidar.obstacle+lidar.route");
+  REQUIRE(f6.channels() == 6);
+  REQUIRE(f2.channels() == 2);
+  REQUIRE(f6.isContinuous());
+  CHECK(egads::ObservationChannels("fusion:birdeye+lidar") == 6);
+  std::vector<cv::Mat> ch6, ch2, bev;
+  cv::split(f6, ch6);
+  cv::split(f2, ch2);
+  cv::split(obs.Get("birdeye"), bev);
+  for (int c = 0; c < 3; ++c) CHECK(cv::countNonZero(ch6[c] != bev[c]) == 0);
+  CHECK(cv::countNonZero(ch6[4] != ch2[0]) == 0);
+  CHECK(cv::countNonZero(ch6[5] != ch2[1]) == 0);
+  CHECK(cv::countNonZero(ch2[0]) > 0);
+  CHECK(cv::countNonZero(ch2[1]) > 0);
+}
+
+TEST_CASE("raster: identical states give identical frames", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  const std::vector<std::string> types = {"birdeye", "lidar", "semantic", "fusion:birdeye+lidar_noground"};
+  Rasterizer a(net, Opts(types, 64, 4)), b(net, Opts(types, 64, 4));
+  std::vector<cv::Mat> first;
+  for (int pass = 0; pass < 2; ++pass) {
+    a.Reset();
+    for (int k = 0; k < 6; ++k) {
+      const VehicleState ego = Car({2.0 * k, -1.6}, 0.05 * k);
+      const std::vector<VehicleState> others = {Car({8.0 + k, 1.6}, 0.0), Car({-6.0, -1.6 + 0.3 * k}, 0.2)};
+      const std::vector<Vec> route = {{0, -1.6}, {50, -1.6}};
+      const egads::Observation& oa = a.Render(ego, others, route);
+      const egads::Observation& ob = b.Render(ego, others, route);
+      for (std::size_t i = 0; i < oa.images.size(); ++i) {
+        const cv::Mat& x = oa.images[i].image;
+        const cv::Mat& y = ob.images[i].image;
+        REQUIRE(x.total() * x.elemSize() == y.total() * y.elemSize());
+        CHECK(std::memcmp(x.data, y.data, x.total() * x.elemSize()) == 0);
+        if (pass == 0) first.push_back(x.clone());
+        else CHECK(std::memcmp(x.data, first[k * oa.images.size() + i].data, x.total() * x.elemSize()) == 0);
+      }
+    }
+    b.Reset();
+  }
+}
+
+TEST_CASE("raster: no types, no images", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({}));
+  CHECK(r.Render(Car({0, 0}, 0), {Car({5, 0}, 0)}, kNoRoute).empty());
+}
+
+TEST_CASE("raster: options validate and name the bad key", "[sense][raster]") {
+  auto message = [](const ObservationOptions& o) -> std::string {
+    try {
+      o.Validate();
+    } catch (const egads::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  ObservationOptions o = Opts({"birdeye"});
+  CHECK(message(o).empty());
+  o.image_size_px = 100;
+  std::string m = message(o);
+  CHECK_THAT(m, Catch::Contains("obs.image_size") && Catch::Contains("100") && Catch::Contains("multiple of 8"));
+  o.image_size_px = 0;
+  CHECK_THAT(message(o), Catch::Contains("obs.image_size"));
+  o = Opts({"birdeye", "camera"});
+  m = message(o);
+  CHECK_THAT(m, Catch::Contains("obs.types") && Catch::Contains("camera") &&
+                    Catch::Contains("birdeye") && Catch::Contains("lidar_noground") &&
+                    Catch::Contains("semantic"));
+  o = Opts({"fusion:birdeye+lidar.height"});
+  CHECK_THAT(message(o), Catch::Contains("height") && Catch::Contains("obstacle"));
+  o = Opts({"fusion:"});
+  CHECK_THAT(message(o), Catch::Contains("obs.types"));
+  o = Opts({"lidar"});
+  o.d_behind_m = 40;
+  CHECK_THAT(message(o), Catch::Contains("obs.d_behind_m") && Catch::Contains("40"));
+  o = Opts({"lidar"});
+  o.history = 0;
+  CHECK_THAT(message(o), Catch::Contains("obs.history"));
+  CHECK_THROWS_AS(Rasterizer(StraightRoad(), Opts({"bird"})), egads::ConfigError);
+}
+
+TEST_CASE("raster: options from JSON", "[sense][raster]") {
+  const auto j = nlohmann::json::parse(R"({"obs": {"types": ["birdeye", "fusion:birdeye+lidar"],
+      "image_size": 64, "range_m": 32, "d_behind_m": 12, "history": 2, "road_layer": "tiles"}})");
+  const ObservationOptions o = ObservationOptions::FromJson(j);
+  CHECK(o.types.size() == 2);
+  CHECK(o.image_size_px == 64);
+  CHECK(o.history == 2);
+  CHECK(o.road_layer == egads::RoadLayerStrategy::kTiles);
+  CHECK(ObservationOptions::FromJson(nlohmann::json::parse(R"({"types": "lidar, semantic"})")).types ==
+        std::vector<std::string>{"lidar", "semantic"});
+  auto message = [](const char* text) -> std::string {
+    try {
+      ObservationOptions::FromJson(nlohmann::json::parse(text));
+    } catch (const egads::ConfigError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  CHECK_THAT(message(R"({"obs": {"image_size": 60}})"), Catch::Contains("obs.image_size") && Catch::Contains("60"));
+  CHECK_THAT(message(R"({"obs": {"image_size": "big"}})"), Catch::Contains("obs.image_size") && Catch::Contains("big"));
+  CHECK_THAT(message(R"({"obs": {"typs": ["birdeye"]}})"), Catch::Contains("obs.typs") && Catch::Contains("types"));
+  CHECK_THAT(message(R"({"obs": {"types": ["radar"]}})"), Catch::Contains("radar") && Catch::Contains("lidar"));
+  CHECK_THAT(message(R"({"obs": {"road_layer": "cached"}})"), Catch::Contains("obs.road_layer") && Catch::Contains("cached"));
+}
+
+TEST_CASE("raster: PNGs are written", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye", "fusion:birdeye+lidar"}, 64));
+  r.Render(Car({0, -1.6}, 0.0), {Car({6, 1.6}, 0.0)}, {{0, -1.6}, {30, -1.6}});
+  const auto dir = std::filesystem::temp_directory_path() / "egads_test_raster_png";
+  std::filesystem::create_directories(dir);
+  r.WritePngs((dir / "f_").string());
+  CHECK(std::filesystem::exists(dir / "f_birdeye.png"));
+  CHECK(std::filesystem::exists(dir / "f_fusion_birdeye_lidar.png"));
+  const cv::Mat back = cv::imread((dir / "f_fusion_birdeye_lidar.png").string());
+  CHECK(back.cols == 128);
+  CHECK(back.rows == 64);
+  CHECK_THROWS_AS(r.WritePngs("/nonexistent_dir_egads/x_"), egads::IoError);
+  std::filesystem::remove_all(dir);
+}
