@@ -59,24 +59,84 @@
     <edge id="i1_w_acc_hw_w" from="i1_w_acc" to="hw_w" priority="10" numLanes="5" speed="33.33" shape="80.00,15.00 0.00,15.00 -60.00,0.00"/>
     <edge id="fs_w_i1_fs" from="fs_w" to="i1_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
     <edge id="i1_fs_fs_w" from="i1_fs" to="fs_w" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
-    <edge id="i1_fs_i2_fs" from="i1_fs" to="i2_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
-    <edge id="i2_fs_i1_fs" from="i2_fs" to="i1_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
-    <edge id="i2_fs_i3_fs" from="i2_fs" to="i3_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
-    <edge id="i3_fs_i2_fs" from="i3_fs" to="i2_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="i1_fs_fs_m1" from="i1_fs" to="fs_m1" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="fs_m1_i1_fs" from="fs_m1" to="i1_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="fs_m1_i2_fs" from="fs_m1" to="i2_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="i2_fs_fs_m1" from="i2_fs" to="fs_m1" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="i2_fs_fs_m2" from="i2_fs" to="fs_m2" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="fs_m2_i2_fs" from="fs_m2" to="i2_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="fs_m2_i3_fs" from="fs_m2" to="i3_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="i3_fs_fs_m2" from="i3_fs" to="fs_m2" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
     <edge id="i3_fs_fs_e" from="i3_fs" to="fs_e" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
     <edge id="fs_e_i3_fs" from="fs_e" to="i3_fs" priority="4" numLanes="2" speed="16.67" name="South Frontage Rd"/>
+    <edge id="fs_w_bs_0" from="fs_w" to="bs_0" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_0_fs_w" from="bs_0" to="fs_w" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i1_fs_bs_1" from="i1_fs" to="bs_1" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_1_i1_fs" from="bs_1" to="i1_fs" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fs_m1_bs_2" from="fs_m1" to="bs_2" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_2_fs_m1" from="bs_2" to="fs_m1" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i2_fs_bs_3" from="i2_fs" to="bs_3" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_3_i2_fs" from="bs_3" to="i2_fs" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fs_m2_bs_4" from="fs_m2" to="bs_4" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_4_fs_m2" from="bs_4" to="fs_m2" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i3_fs_bs_5" from="i3_fs" to="bs_5" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_5_i3_fs" from="bs_5" to="i3_fs" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fs_e_bs_6" from="fs_e" to="bs_6" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_6_fs_e" from="bs_6" to="fs_e" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bs_0_bs_1" from="bs_0" to="bs_1" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_1_bs_0" from="bs_1" to="bs_0" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_1_bs_2" from="bs_1" to="bs_2" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_2_bs_1" from="bs_2" to="bs_1" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_2_bs_3" from="bs_2" to="bs_3" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_3_bs_2" from="bs_3" to="bs_2" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_3_bs_4" from="bs_3" to="bs_4" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_4_bs_3" from="bs_4" to="bs_3" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_4_bs_5" from="bs_4" to="bs_5" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_5_bs_4" from="bs_5" to="bs_4" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_5_bs_6" from="bs_5" to="bs_6" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
+    <edge id="bs_6_bs_5" from="bs_6" to="bs_5" priority="2" numLanes="1" speed="13.89" name="South Back St"/>
     <edge id="hw_w_fs_w" from="hw_w" to="fs_w" priority="4" numLanes="2" speed="13.89" shape="-60.00,0.00 -78.96,-21.86 -83.28,-50.08 -75.12,-82.62 -56.64,-117.44 -30.00,-152.50 2.64,-185.76 39.12,-215.18 77.28,-238.72 114.96,-254.34 150.00,-260.00"/>
     <edge id="fs_w_hw_w" from="fs_w" to="hw_w" priority="4" numLanes="2" speed="13.89" shape="150.00,-260.00 114.96,-254.34 77.28,-238.72 39.12,-215.18 2.64,-185.76 -30.00,-152.50 -56.64,-117.44 -75.12,-82.62 -83.28,-50.08 -78.96,-21.86 -60.00,0.00"/>
     <edge id="hw_e_fs_e" from="hw_e" to="fs_e" priority="4" numLanes="2" speed="13.89" shape="2060.00,0.00 2078.96,-21.86 2083.28,-50.08 2075.12,-82.62 2056.64,-117.44 2030.00,-152.50 1997.36,-185.76 1960.88,-215.18 1922.72,-238.72 1885.04,-254.34 1850.00,-260.00"/>
     <edge id="fs_e_hw_e" from="fs_e" to="hw_e" priority="4" numLanes="2" speed="13.89" shape="1850.00,-260.00 1885.04,-254.34 1922.72,-238.72 1960.88,-215.18 1997.36,-185.76 2030.00,-152.50 2056.64,-117.44 2075.12,-82.62 2083.28,-50.08 2078.96,-21.86 2060.00,0.00"/>
     <edge id="fn_w_i1_fn" from="fn_w" to="i1_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
     <edge id="i1_fn_fn_w" from="i1_fn" to="fn_w" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
-    <edge id="i1_fn_i2_fn" from="i1_fn" to="i2_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
-    <edge id="i2_fn_i1_fn" from="i2_fn" to="i1_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
-    <edge id="i2_fn_i3_fn" from="i2_fn" to="i3_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
-    <edge id="i3_fn_i2_fn" from="i3_fn" to="i2_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="i1_fn_fn_m1" from="i1_fn" to="fn_m1" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="fn_m1_i1_fn" from="fn_m1" to="i1_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="fn_m1_i2_fn" from="fn_m1" to="i2_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="i2_fn_fn_m1" from="i2_fn" to="fn_m1" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="i2_fn_fn_m2" from="i2_fn" to="fn_m2" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="fn_m2_i2_fn" from="fn_m2" to="i2_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="fn_m2_i3_fn" from="fn_m2" to="i3_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="i3_fn_fn_m2" from="i3_fn" to="fn_m2" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
     <edge id="i3_fn_fn_e" from="i3_fn" to="fn_e" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
     <edge id="fn_e_i3_fn" from="fn_e" to="i3_fn" priority="4" numLanes="2" speed="16.67" name="North Frontage Rd"/>
+    <edge id="fn_w_bn_0" from="fn_w" to="bn_0" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_0_fn_w" from="bn_0" to="fn_w" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i1_fn_bn_1" from="i1_fn" to="bn_1" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_1_i1_fn" from="bn_1" to="i1_fn" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fn_m1_bn_2" from="fn_m1" to="bn_2" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_2_fn_m1" from="bn_2" to="fn_m1" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i2_fn_bn_3" from="i2_fn" to="bn_3" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_3_i2_fn" from="bn_3" to="i2_fn" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fn_m2_bn_4" from="fn_m2" to="bn_4" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_4_fn_m2" from="bn_4" to="fn_m2" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="i3_fn_bn_5" from="i3_fn" to="bn_5" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_5_i3_fn" from="bn_5" to="i3_fn" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="fn_e_bn_6" from="fn_e" to="bn_6" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_6_fn_e" from="bn_6" to="fn_e" priority="2" numLanes="1" speed="13.89"/>
+    <edge id="bn_0_bn_1" from="bn_0" to="bn_1" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_1_bn_0" from="bn_1" to="bn_0" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_1_bn_2" from="bn_1" to="bn_2" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_2_bn_1" from="bn_2" to="bn_1" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_2_bn_3" from="bn_2" to="bn_3" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_3_bn_2" from="bn_3" to="bn_2" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_3_bn_4" from="bn_3" to="bn_4" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_4_bn_3" from="bn_4" to="bn_3" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_4_bn_5" from="bn_4" to="bn_5" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_5_bn_4" from="bn_5" to="bn_4" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_5_bn_6" from="bn_5" to="bn_6" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
+    <edge id="bn_6_bn_5" from="bn_6" to="bn_5" priority="2" numLanes="1" speed="13.89" name="North Back St"/>
     <edge id="hw_w_fn_w" from="hw_w" to="fn_w" priority="4" numLanes="2" speed="13.89" shape="-60.00,0.00 -78.96,21.86 -83.28,50.08 -75.12,82.62 -56.64,117.44 -30.00,152.50 2.64,185.76 39.12,215.18 77.28,238.72 114.96,254.34 150.00,260.00"/>
     <edge id="fn_w_hw_w" from="fn_w" to="hw_w" priority="4" numLanes="2" speed="13.89" shape="150.00,260.00 114.96,254.34 77.28,238.72 39.12,215.18 2.64,185.76 -30.00,152.50 -56.64,117.44 -75.12,82.62 -83.28,50.08 -78.96,21.86 -60.00,0.00"/>
     <edge id="hw_e_fn_e" from="hw_e" to="fn_e" priority="4" numLanes="2" speed="13.89" shape="2060.00,0.00 2078.96,21.86 2083.28,50.08 2075.12,82.62 2056.64,117.44 2030.00,152.50 1997.36,185.76 1960.88,215.18 1922.72,238.72 1885.04,254.34 1850.00,260.00"/>

@@ -40,1004 +40,1968 @@
 
 <net version="1.9" junctionCornerDetail="5" limitTurnSpeed="5.50" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance" xsi:noNamespaceSchemaLocation="http://sumo.dlr.de/xsd/net_file.xsd">
 
-    <location netOffset="83.28,260.00" convBoundary="0.00,0.00,2166.56,520.00" origBoundary="-83.28,-260.00,2083.28,260.00" projParameter="!"/>
+    <location netOffset="83.28,430.00" convBoundary="0.00,0.00,2166.56,860.00" origBoundary="-83.28,-430.00,2083.28,430.00" projParameter="!"/>
 
+    <edge id=":bn_0_0" function="internal">
+        <lane id=":bn_0_0_0" index="0" speed="6.08" length="7.74" shape="236.48,861.60 234.38,861.30 232.88,860.40 231.98,858.90 231.68,856.80"/>
+    </edge>
+    <edge id=":bn_0_1" function="internal">
+        <lane id=":bn_0_1_0" index="0" speed="3.90" length="2.58" shape="234.88,856.80 234.98,857.50 235.28,858.00 235.78,858.30 236.48,858.40"/>
+    </edge>
+    <edge id=":bn_1_0" function="internal">
+        <lane id=":bn_1_0_0" index="0" speed="13.89" length="14.40" shape="440.48,861.60 426.08,861.60"/>
+    </edge>
+    <edge id=":bn_1_1" function="internal">
+        <lane id=":bn_1_1_0" index="0" speed="8.00" length="4.07" shape="440.48,861.60 436.63,861.05 436.48,860.96"/>
+    </edge>
+    <edge id=":bn_1_2" function="internal">
+        <lane id=":bn_1_2_0" index="0" speed="3.65" length="1.44" shape="440.48,861.60 439.28,860.80"/>
+    </edge>
+    <edge id=":bn_1_9" function="internal">
+        <lane id=":bn_1_9_0" index="0" speed="8.00" length="10.13" shape="436.48,860.96 433.88,859.40 432.23,856.65 431.68,852.80"/>
+    </edge>
+    <edge id=":bn_1_10" function="internal">
+        <lane id=":bn_1_10_0" index="0" speed="3.65" length="3.23" shape="439.28,860.80 438.88,860.00 439.28,859.20 440.48,858.40"/>
+    </edge>
+    <edge id=":bn_1_3" function="internal">
+        <lane id=":bn_1_3_0" index="0" speed="6.51" length="9.03" shape="434.88,852.80 435.23,855.25 436.28,857.00 438.03,858.05 440.48,858.40"/>
+    </edge>
+    <edge id=":bn_1_4" function="internal">
+        <lane id=":bn_1_4_0" index="0" speed="8.00" length="14.19" shape="434.88,852.80 434.33,856.65 432.68,859.40 429.93,861.05 426.08,861.60"/>
+    </edge>
+    <edge id=":bn_1_5" function="internal">
+        <lane id=":bn_1_5_0" index="0" speed="3.65" length="4.67" shape="434.88,852.80 434.08,854.00 433.28,854.40 432.48,854.00 431.68,852.80"/>
+    </edge>
+    <edge id=":bn_1_6" function="internal">
+        <lane id=":bn_1_6_0" index="0" speed="6.51" length="9.03" shape="426.08,858.40 428.53,858.05 430.28,857.00 431.33,855.25 431.68,852.80"/>
+    </edge>
+    <edge id=":bn_1_7" function="internal">
+        <lane id=":bn_1_7_0" index="0" speed="13.89" length="14.40" shape="426.08,858.40 440.48,858.40"/>
+    </edge>
+    <edge id=":bn_1_8" function="internal">
+        <lane id=":bn_1_8_0" index="0" speed="3.65" length="1.44" shape="426.08,858.40 427.28,859.20"/>
+    </edge>
+    <edge id=":bn_1_11" function="internal">
+        <lane id=":bn_1_11_0" index="0" speed="3.65" length="3.23" shape="427.28,859.20 427.68,860.00 427.28,860.80 426.08,861.60"/>
+    </edge>
+    <edge id=":bn_2_0" function="internal">
+        <lane id=":bn_2_0_0" index="0" speed="13.89" length="14.40" shape="765.48,861.60 751.08,861.60"/>
+    </edge>
+    <edge id=":bn_2_1" function="internal">
+        <lane id=":bn_2_1_0" index="0" speed="8.00" length="4.07" shape="765.48,861.60 761.63,861.05 761.48,860.96"/>
+    </edge>
+    <edge id=":bn_2_2" function="internal">
+        <lane id=":bn_2_2_0" index="0" speed="3.65" length="1.44" shape="765.48,861.60 764.28,860.80"/>
+    </edge>
+    <edge id=":bn_2_9" function="internal">
+        <lane id=":bn_2_9_0" index="0" speed="8.00" length="10.13" shape="761.48,860.96 758.88,859.40 757.23,856.65 756.68,852.80"/>
+    </edge>
+    <edge id=":bn_2_10" function="internal">
+        <lane id=":bn_2_10_0" index="0" speed="3.65" length="3.23" shape="764.28,860.80 763.88,860.00 764.28,859.20 765.48,858.40"/>
+    </edge>
+    <edge id=":bn_2_3" function="internal">
+        <lane id=":bn_2_3_0" index="0" speed="6.51" length="9.03" shape="759.88,852.80 760.23,855.25 761.28,857.00 763.03,858.05 765.48,858.40"/>
+    </edge>
+    <edge id=":bn_2_4" function="internal">
+        <lane id=":bn_2_4_0" index="0" speed="8.00" length="14.19" shape="759.88,852.80 759.33,856.65 757.68,859.40 754.93,861.05 751.08,861.60"/>
+    </edge>
+    <edge id=":bn_2_5" function="internal">
+        <lane id=":bn_2_5_0" index="0" speed="3.65" length="4.67" shape="759.88,852.80 759.08,854.00 758.28,854.40 757.48,854.00 756.68,852.80"/>
+    </edge>
+    <edge id=":bn_2_6" function="internal">
+        <lane id=":bn_2_6_0" index="0" speed="6.51" length="9.03" shape="751.08,858.40 753.53,858.05 755.28,857.00 756.33,855.25 756.68,852.80"/>
+    </edge>
+    <edge id=":bn_2_7" function="internal">
+        <lane id=":bn_2_7_0" index="0" speed="13.89" length="14.40" shape="751.08,858.40 765.48,858.40"/>
+    </edge>
+    <edge id=":bn_2_8" function="internal">
+        <lane id=":bn_2_8_0" index="0" speed="3.65" length="1.44" shape="751.08,858.40 752.28,859.20"/>
+    </edge>
+    <edge id=":bn_2_11" function="internal">
+        <lane id=":bn_2_11_0" index="0" speed="3.65" length="3.23" shape="752.28,859.20 752.68,860.00 752.28,860.80 751.08,861.60"/>
+    </edge>
+    <edge id=":bn_3_0" function="internal">
+        <lane id=":bn_3_0_0" index="0" speed="13.89" length="14.40" shape="1090.48,861.60 1076.08,861.60"/>
+    </edge>
+    <edge id=":bn_3_1" function="internal">
+        <lane id=":bn_3_1_0" index="0" speed="8.00" length="4.07" shape="1090.48,861.60 1086.63,861.05 1086.48,860.96"/>
+    </edge>
+    <edge id=":bn_3_2" function="internal">
+        <lane id=":bn_3_2_0" index="0" speed="3.65" length="1.44" shape="1090.48,861.60 1089.28,860.80"/>
+    </edge>
+    <edge id=":bn_3_9" function="internal">
+        <lane id=":bn_3_9_0" index="0" speed="8.00" length="10.13" shape="1086.48,860.96 1083.88,859.40 1082.23,856.65 1081.68,852.80"/>
+    </edge>
+    <edge id=":bn_3_10" function="internal">
+        <lane id=":bn_3_10_0" index="0" speed="3.65" length="3.23" shape="1089.28,860.80 1088.88,860.00 1089.28,859.20 1090.48,858.40"/>
+    </edge>
+    <edge id=":bn_3_3" function="internal">
+        <lane id=":bn_3_3_0" index="0" speed="6.51" length="9.03" shape="1084.88,852.80 1085.23,855.25 1086.28,857.00 1088.03,858.05 1090.48,858.40"/>
+    </edge>
+    <edge id=":bn_3_4" function="internal">
+        <lane id=":bn_3_4_0" index="0" speed="8.00" length="14.19" shape="1084.88,852.80 1084.33,856.65 1082.68,859.40 1079.93,861.05 1076.08,861.60"/>
+    </edge>
+    <edge id=":bn_3_5" function="internal">
+        <lane id=":bn_3_5_0" index="0" speed="3.65" length="4.67" shape="1084.88,852.80 1084.08,854.00 1083.28,854.40 1082.48,854.00 1081.68,852.80"/>
+    </edge>
+    <edge id=":bn_3_6" function="internal">
+        <lane id=":bn_3_6_0" index="0" speed="6.51" length="9.03" shape="1076.08,858.40 1078.53,858.05 1080.28,857.00 1081.33,855.25 1081.68,852.80"/>
+    </edge>
+    <edge id=":bn_3_7" function="internal">
+        <lane id=":bn_3_7_0" index="0" speed="13.89" length="14.40" shape="1076.08,858.40 1090.48,858.40"/>
+    </edge>
+    <edge id=":bn_3_8" function="internal">
+        <lane id=":bn_3_8_0" index="0" speed="3.65" length="1.44" shape="1076.08,858.40 1077.28,859.20"/>
+    </edge>
+    <edge id=":bn_3_11" function="internal">
+        <lane id=":bn_3_11_0" index="0" speed="3.65" length="3.23" shape="1077.28,859.20 1077.68,860.00 1077.28,860.80 1076.08,861.60"/>
+    </edge>
+    <edge id=":bn_4_0" function="internal">
+        <lane id=":bn_4_0_0" index="0" speed="13.89" length="14.40" shape="1415.48,861.60 1401.08,861.60"/>
+    </edge>
+    <edge id=":bn_4_1" function="internal">
+        <lane id=":bn_4_1_0" index="0" speed="8.00" length="4.07" shape="1415.48,861.60 1411.63,861.05 1411.48,860.96"/>
+    </edge>
+    <edge id=":bn_4_2" function="internal">
+        <lane id=":bn_4_2_0" index="0" speed="3.65" length="1.44" shape="1415.48,861.60 1414.28,860.80"/>
+    </edge>
+    <edge id=":bn_4_9" function="internal">
+        <lane id=":bn_4_9_0" index="0" speed="8.00" length="10.13" shape="1411.48,860.96 1408.88,859.40 1407.23,856.65 1406.68,852.80"/>
+    </edge>
+    <edge id=":bn_4_10" function="internal">
+        <lane id=":bn_4_10_0" index="0" speed="3.65" length="3.23" shape="1414.28,860.80 1413.88,860.00 1414.28,859.20 1415.48,858.40"/>
+    </edge>
+    <edge id=":bn_4_3" function="internal">
+        <lane id=":bn_4_3_0" index="0" speed="6.51" length="9.03" shape="1409.88,852.80 1410.23,855.25 1411.28,857.00 1413.03,858.05 1415.48,858.40"/>
+    </edge>
+    <edge id=":bn_4_4" function="internal">
+        <lane id=":bn_4_4_0" index="0" speed="8.00" length="14.19" shape="1409.88,852.80 1409.33,856.65 1407.68,859.40 1404.93,861.05 1401.08,861.60"/>
+    </edge>
+    <edge id=":bn_4_5" function="internal">
+        <lane id=":bn_4_5_0" index="0" speed="3.65" length="4.67" shape="1409.88,852.80 1409.08,854.00 1408.28,854.40 1407.48,854.00 1406.68,852.80"/>
+    </edge>
+    <edge id=":bn_4_6" function="internal">
+        <lane id=":bn_4_6_0" index="0" speed="6.51" length="9.03" shape="1401.08,858.40 1403.53,858.05 1405.28,857.00 1406.33,855.25 1406.68,852.80"/>
+    </edge>
+    <edge id=":bn_4_7" function="internal">
+        <lane id=":bn_4_7_0" index="0" speed="13.89" length="14.40" shape="1401.08,858.40 1415.48,858.40"/>
+    </edge>
+    <edge id=":bn_4_8" function="internal">
+        <lane id=":bn_4_8_0" index="0" speed="3.65" length="1.44" shape="1401.08,858.40 1402.28,859.20"/>
+    </edge>
+    <edge id=":bn_4_11" function="internal">
+        <lane id=":bn_4_11_0" index="0" speed="3.65" length="3.23" shape="1402.28,859.20 1402.68,860.00 1402.28,860.80 1401.08,861.60"/>
+    </edge>
+    <edge id=":bn_5_0" function="internal">
+        <lane id=":bn_5_0_0" index="0" speed="13.89" length="14.40" shape="1740.48,861.60 1726.08,861.60"/>
+    </edge>
+    <edge id=":bn_5_1" function="internal">
+        <lane id=":bn_5_1_0" index="0" speed="8.00" length="4.07" shape="1740.48,861.60 1736.63,861.05 1736.48,860.96"/>
+    </edge>
+    <edge id=":bn_5_2" function="internal">
+        <lane id=":bn_5_2_0" index="0" speed="3.65" length="1.44" shape="1740.48,861.60 1739.28,860.80"/>
+    </edge>
+    <edge id=":bn_5_9" function="internal">
+        <lane id=":bn_5_9_0" index="0" speed="8.00" length="10.13" shape="1736.48,860.96 1733.88,859.40 1732.23,856.65 1731.68,852.80"/>
+    </edge>
+    <edge id=":bn_5_10" function="internal">
+        <lane id=":bn_5_10_0" index="0" speed="3.65" length="3.23" shape="1739.28,860.80 1738.88,860.00 1739.28,859.20 1740.48,858.40"/>
+    </edge>
+    <edge id=":bn_5_3" function="internal">
+        <lane id=":bn_5_3_0" index="0" speed="6.51" length="9.03" shape="1734.88,852.80 1735.23,855.25 1736.28,857.00 1738.03,858.05 1740.48,858.40"/>
+    </edge>
+    <edge id=":bn_5_4" function="internal">
+        <lane id=":bn_5_4_0" index="0" speed="8.00" length="14.19" shape="1734.88,852.80 1734.33,856.65 1732.68,859.40 1729.93,861.05 1726.08,861.60"/>
+    </edge>
+    <edge id=":bn_5_5" function="internal">
+        <lane id=":bn_5_5_0" index="0" speed="3.65" length="4.67" shape="1734.88,852.80 1734.08,854.00 1733.28,854.40 1732.48,854.00 1731.68,852.80"/>
+    </edge>
+    <edge id=":bn_5_6" function="internal">
+        <lane id=":bn_5_6_0" index="0" speed="6.51" length="9.03" shape="1726.08,858.40 1728.53,858.05 1730.28,857.00 1731.33,855.25 1731.68,852.80"/>
+    </edge>
+    <edge id=":bn_5_7" function="internal">
+        <lane id=":bn_5_7_0" index="0" speed="13.89" length="14.40" shape="1726.08,858.40 1740.48,858.40"/>
+    </edge>
+    <edge id=":bn_5_8" function="internal">
+        <lane id=":bn_5_8_0" index="0" speed="3.65" length="1.44" shape="1726.08,858.40 1727.28,859.20"/>
+    </edge>
+    <edge id=":bn_5_11" function="internal">
+        <lane id=":bn_5_11_0" index="0" speed="3.65" length="3.23" shape="1727.28,859.20 1727.68,860.00 1727.28,860.80 1726.08,861.60"/>
+    </edge>
+    <edge id=":bn_6_0" function="internal">
+        <lane id=":bn_6_0_0" index="0" speed="6.08" length="7.74" shape="1934.88,856.80 1934.58,858.90 1933.68,860.40 1932.18,861.30 1930.08,861.60"/>
+    </edge>
+    <edge id=":bn_6_1" function="internal">
+        <lane id=":bn_6_1_0" index="0" speed="3.90" length="2.58" shape="1930.08,858.40 1930.78,858.30 1931.28,858.00 1931.58,857.50 1931.68,856.80"/>
+    </edge>
+    <edge id=":bs_0_0" function="internal">
+        <lane id=":bs_0_0_0" index="0" speed="6.08" length="7.74" shape="231.68,3.20 231.98,1.10 232.88,-0.40 234.38,-1.30 236.48,-1.60"/>
+    </edge>
+    <edge id=":bs_0_1" function="internal">
+        <lane id=":bs_0_1_0" index="0" speed="3.90" length="2.58" shape="236.48,1.60 235.78,1.70 235.28,2.00 234.98,2.50 234.88,3.20"/>
+    </edge>
+    <edge id=":bs_1_0" function="internal">
+        <lane id=":bs_1_0_0" index="0" speed="6.51" length="9.03" shape="431.68,7.20 431.33,4.75 430.28,3.00 428.53,1.95 426.08,1.60"/>
+    </edge>
+    <edge id=":bs_1_1" function="internal">
+        <lane id=":bs_1_1_0" index="0" speed="8.00" length="14.19" shape="431.68,7.20 432.23,3.35 433.88,0.60 436.63,-1.05 440.48,-1.60"/>
+    </edge>
+    <edge id=":bs_1_2" function="internal">
+        <lane id=":bs_1_2_0" index="0" speed="3.65" length="4.67" shape="431.68,7.20 432.48,6.00 433.28,5.60 434.08,6.00 434.88,7.20"/>
+    </edge>
+    <edge id=":bs_1_3" function="internal">
+        <lane id=":bs_1_3_0" index="0" speed="6.51" length="9.03" shape="440.48,1.60 438.03,1.95 436.28,3.00 435.23,4.75 434.88,7.20"/>
+    </edge>
+    <edge id=":bs_1_4" function="internal">
+        <lane id=":bs_1_4_0" index="0" speed="13.89" length="14.40" shape="440.48,1.60 426.08,1.60"/>
+    </edge>
+    <edge id=":bs_1_5" function="internal">
+        <lane id=":bs_1_5_0" index="0" speed="3.65" length="1.44" shape="440.48,1.60 439.28,0.80"/>
+    </edge>
+    <edge id=":bs_1_9" function="internal">
+        <lane id=":bs_1_9_0" index="0" speed="3.65" length="3.23" shape="439.28,0.80 438.88,0.00 439.28,-0.80 440.48,-1.60"/>
+    </edge>
+    <edge id=":bs_1_6" function="internal">
+        <lane id=":bs_1_6_0" index="0" speed="13.89" length="14.40" shape="426.08,-1.60 440.48,-1.60"/>
+    </edge>
+    <edge id=":bs_1_7" function="internal">
+        <lane id=":bs_1_7_0" index="0" speed="8.00" length="4.07" shape="426.08,-1.60 429.93,-1.05 430.08,-0.96"/>
+    </edge>
+    <edge id=":bs_1_8" function="internal">
+        <lane id=":bs_1_8_0" index="0" speed="3.65" length="1.44" shape="426.08,-1.60 427.28,-0.80"/>
+    </edge>
+    <edge id=":bs_1_10" function="internal">
+        <lane id=":bs_1_10_0" index="0" speed="8.00" length="10.13" shape="430.08,-0.96 432.68,0.60 434.33,3.35 434.88,7.20"/>
+    </edge>
+    <edge id=":bs_1_11" function="internal">
+        <lane id=":bs_1_11_0" index="0" speed="3.65" length="3.23" shape="427.28,-0.80 427.68,0.00 427.28,0.80 426.08,1.60"/>
+    </edge>
+    <edge id=":bs_2_0" function="internal">
+        <lane id=":bs_2_0_0" index="0" speed="6.51" length="9.03" shape="756.68,7.20 756.33,4.75 755.28,3.00 753.53,1.95 751.08,1.60"/>
+    </edge>
+    <edge id=":bs_2_1" function="internal">
+        <lane id=":bs_2_1_0" index="0" speed="8.00" length="14.19" shape="756.68,7.20 757.23,3.35 758.88,0.60 761.63,-1.05 765.48,-1.60"/>
+    </edge>
+    <edge id=":bs_2_2" function="internal">
+        <lane id=":bs_2_2_0" index="0" speed="3.65" length="4.67" shape="756.68,7.20 757.48,6.00 758.28,5.60 759.08,6.00 759.88,7.20"/>
+    </edge>
+    <edge id=":bs_2_3" function="internal">
+        <lane id=":bs_2_3_0" index="0" speed="6.51" length="9.03" shape="765.48,1.60 763.03,1.95 761.28,3.00 760.23,4.75 759.88,7.20"/>
+    </edge>
+    <edge id=":bs_2_4" function="internal">
+        <lane id=":bs_2_4_0" index="0" speed="13.89" length="14.40" shape="765.48,1.60 751.08,1.60"/>
+    </edge>
+    <edge id=":bs_2_5" function="internal">
+        <lane id=":bs_2_5_0" index="0" speed="3.65" length="1.44" shape="765.48,1.60 764.28,0.80"/>
+    </edge>
+    <edge id=":bs_2_9" function="internal">
+        <lane id=":bs_2_9_0" index="0" speed="3.65" length="3.23" shape="764.28,0.80 763.88,0.00 764.28,-0.80 765.48,-1.60"/>
+    </edge>
+    <edge id=":bs_2_6" function="internal">
+        <lane id=":bs_2_6_0" index="0" speed="13.89" length="14.40" shape="751.08,-1.60 765.48,-1.60"/>
+    </edge>
+    <edge id=":bs_2_7" function="internal">
+        <lane id=":bs_2_7_0" index="0" speed="8.00" length="4.07" shape="751.08,-1.60 754.93,-1.05 755.08,-0.96"/>
+    </edge>
+    <edge id=":bs_2_8" function="internal">
+        <lane id=":bs_2_8_0" index="0" speed="3.65" length="1.44" shape="751.08,-1.60 752.28,-0.80"/>
+    </edge>
+    <edge id=":bs_2_10" function="internal">
+        <lane id=":bs_2_10_0" index="0" speed="8.00" length="10.13" shape="755.08,-0.96 757.68,0.60 759.33,3.35 759.88,7.20"/>
+    </edge>
+    <edge id=":bs_2_11" function="internal">
+        <lane id=":bs_2_11_0" index="0" speed="3.65" length="3.23" shape="752.28,-0.80 752.68,0.00 752.28,0.80 751.08,1.60"/>
+    </edge>
+    <edge id=":bs_3_0" function="internal">
+        <lane id=":bs_3_0_0" index="0" speed="6.51" length="9.03" shape="1081.68,7.20 1081.33,4.75 1080.28,3.00 1078.53,1.95 1076.08,1.60"/>
+    </edge>
+    <edge id=":bs_3_1" function="internal">
+        <lane id=":bs_3_1_0" index="0" speed="8.00" length="14.19" shape="1081.68,7.20 1082.23,3.35 1083.88,0.60 1086.63,-1.05 1090.48,-1.60"/>
+    </edge>
+    <edge id=":bs_3_2" function="internal">
+        <lane id=":bs_3_2_0" index="0" speed="3.65" length="4.67" shape="1081.68,7.20 1082.48,6.00 1083.28,5.60 1084.08,6.00 1084.88,7.20"/>
+    </edge>
+    <edge id=":bs_3_3" function="internal">
+        <lane id=":bs_3_3_0" index="0" speed="6.51" length="9.03" shape="1090.48,1.60 1088.03,1.95 1086.28,3.00 1085.23,4.75 1084.88,7.20"/>
+    </edge>
+    <edge id=":bs_3_4" function="internal">
+        <lane id=":bs_3_4_0" index="0" speed="13.89" length="14.40" shape="1090.48,1.60 1076.08,1.60"/>
+    </edge>
+    <edge id=":bs_3_5" function="internal">
+        <lane id=":bs_3_5_0" index="0" speed="3.65" length="1.44" shape="1090.48,1.60 1089.28,0.80"/>
+    </edge>
+    <edge id=":bs_3_9" function="internal">
+        <lane id=":bs_3_9_0" index="0" speed="3.65" length="3.23" shape="1089.28,0.80 1088.88,0.00 1089.28,-0.80 1090.48,-1.60"/>
+    </edge>
+    <edge id=":bs_3_6" function="internal">
+        <lane id=":bs_3_6_0" index="0" speed="13.89" length="14.40" shape="1076.08,-1.60 1090.48,-1.60"/>
+    </edge>
+    <edge id=":bs_3_7" function="internal">
+        <lane id=":bs_3_7_0" index="0" speed="8.00" length="4.07" shape="1076.08,-1.60 1079.93,-1.05 1080.08,-0.96"/>
+    </edge>
+    <edge id=":bs_3_8" function="internal">
+        <lane id=":bs_3_8_0" index="0" speed="3.65" length="1.44" shape="1076.08,-1.60 1077.28,-0.80"/>
+    </edge>
+    <edge id=":bs_3_10" function="internal">
+        <lane id=":bs_3_10_0" index="0" speed="8.00" length="10.13" shape="1080.08,-0.96 1082.68,0.60 1084.33,3.35 1084.88,7.20"/>
+    </edge>
+    <edge id=":bs_3_11" function="internal">
+        <lane id=":bs_3_11_0" index="0" speed="3.65" length="3.23" shape="1077.28,-0.80 1077.68,0.00 1077.28,0.80 1076.08,1.60"/>
+    </edge>
+    <edge id=":bs_4_0" function="internal">
+        <lane id=":bs_4_0_0" index="0" speed="6.51" length="9.03" shape="1406.68,7.20 1406.33,4.75 1405.28,3.00 1403.53,1.95 1401.08,1.60"/>
+    </edge>
+    <edge id=":bs_4_1" function="internal">
+        <lane id=":bs_4_1_0" index="0" speed="8.00" length="14.19" shape="1406.68,7.20 1407.23,3.35 1408.88,0.60 1411.63,-1.05 1415.48,-1.60"/>
+    </edge>
+    <edge id=":bs_4_2" function="internal">
+        <lane id=":bs_4_2_0" index="0" speed="3.65" length="4.67" shape="1406.68,7.20 1407.48,6.00 1408.28,5.60 1409.08,6.00 1409.88,7.20"/>
+    </edge>
+    <edge id=":bs_4_3" function="internal">
+        <lane id=":bs_4_3_0" index="0" speed="6.51" length="9.03" shape="1415.48,1.60 1413.03,1.95 1411.28,3.00 1410.23,4.75 1409.88,7.20"/>
+    </edge>
+    <edge id=":bs_4_4" function="internal">
+        <lane id=":bs_4_4_0" index="0" speed="13.89" length="14.40" shape="1415.48,1.60 1401.08,1.60"/>
+    </edge>
+    <edge id=":bs_4_5" function="internal">
+        <lane id=":bs_4_5_0" index="0" speed="3.65" length="1.44" shape="1415.48,1.60 1414.28,0.80"/>
+    </edge>
+    <edge id=":bs_4_9" function="internal">
+        <lane id=":bs_4_9_0" index="0" speed="3.65" length="3.23" shape="1414.28,0.80 1413.88,0.00 1414.28,-0.80 1415.48,-1.60"/>
+    </edge>
+    <edge id=":bs_4_6" function="internal">
+        <lane id=":bs_4_6_0" index="0" speed="13.89" length="14.40" shape="1401.08,-1.60 1415.48,-1.60"/>
+    </edge>
+    <edge id=":bs_4_7" function="internal">
+        <lane id=":bs_4_7_0" index="0" speed="8.00" length="4.07" shape="1401.08,-1.60 1404.93,-1.05 1405.08,-0.96"/>
+    </edge>
+    <edge id=":bs_4_8" function="internal">
+        <lane id=":bs_4_8_0" index="0" speed="3.65" length="1.44" shape="1401.08,-1.60 1402.28,-0.80"/>
+    </edge>
+    <edge id=":bs_4_10" function="internal">
+        <lane id=":bs_4_10_0" index="0" speed="8.00" length="10.13" shape="1405.08,-0.96 1407.68,0.60 1409.33,3.35 1409.88,7.20"/>
+    </edge>
+    <edge id=":bs_4_11" function="internal">
+        <lane id=":bs_4_11_0" index="0" speed="3.65" length="3.23" shape="1402.28,-0.80 1402.68,0.00 1402.28,0.80 1401.08,1.60"/>
+    </edge>
+    <edge id=":bs_5_0" function="internal">
+        <lane id=":bs_5_0_0" index="0" speed="6.51" length="9.03" shape="1731.68,7.20 1731.33,4.75 1730.28,3.00 1728.53,1.95 1726.08,1.60"/>
+    </edge>
+    <edge id=":bs_5_1" function="internal">
+        <lane id=":bs_5_1_0" index="0" speed="8.00" length="14.19" shape="1731.68,7.20 1732.23,3.35 1733.88,0.60 1736.63,-1.05 1740.48,-1.60"/>
+    </edge>
+    <edge id=":bs_5_2" function="internal">
+        <lane id=":bs_5_2_0" index="0" speed="3.65" length="4.67" shape="1731.68,7.20 1732.48,6.00 1733.28,5.60 1734.08,6.00 1734.88,7.20"/>
+    </edge>
+    <edge id=":bs_5_3" function="internal">
+        <lane id=":bs_5_3_0" index="0" speed="6.51" length="9.03" shape="1740.48,1.60 1738.03,1.95 1736.28,3.00 1735.23,4.75 1734.88,7.20"/>
+    </edge>
+    <edge id=":bs_5_4" function="internal">
+        <lane id=":bs_5_4_0" index="0" speed="13.89" length="14.40" shape="1740.48,1.60 1726.08,1.60"/>
+    </edge>
+    <edge id=":bs_5_5" function="internal">
+        <lane id=":bs_5_5_0" index="0" speed="3.65" length="1.44" shape="1740.48,1.60 1739.28,0.80"/>
+    </edge>
+    <edge id=":bs_5_9" function="internal">
+        <lane id=":bs_5_9_0" index="0" speed="3.65" length="3.23" shape="1739.28,0.80 1738.88,0.00 1739.28,-0.80 1740.48,-1.60"/>
+    </edge>
+    <edge id=":bs_5_6" function="internal">
+        <lane id=":bs_5_6_0" index="0" speed="13.89" length="14.40" shape="1726.08,-1.60 1740.48,-1.60"/>
+    </edge>
+    <edge id=":bs_5_7" function="internal">
+        <lane id=":bs_5_7_0" index="0" speed="8.00" length="4.07" shape="1726.08,-1.60 1729.93,-1.05 1730.08,-0.96"/>
+    </edge>
+    <edge id=":bs_5_8" function="internal">
+        <lane id=":bs_5_8_0" index="0" speed="3.65" length="1.44" shape="1726.08,-1.60 1727.28,-0.80"/>
+    </edge>
+    <edge id=":bs_5_10" function="internal">
+        <lane id=":bs_5_10_0" index="0" speed="8.00" length="10.13" shape="1730.08,-0.96 1732.68,0.60 1734.33,3.35 1734.88,7.20"/>
+    </edge>
+    <edge id=":bs_5_11" function="internal">
+        <lane id=":bs_5_11_0" index="0" speed="3.65" length="3.23" shape="1727.28,-0.80 1727.68,0.00 1727.28,0.80 1726.08,1.60"/>
+    </edge>
+    <edge id=":bs_6_0" function="internal">
+        <lane id=":bs_6_0_0" index="0" speed="3.90" length="2.58" shape="1931.68,3.20 1931.58,2.50 1931.28,2.00 1930.78,1.70 1930.08,1.60"/>
+    </edge>
+    <edge id=":bs_6_1" function="internal">
+        <lane id=":bs_6_1_0" index="0" speed="6.08" length="7.74" shape="1930.08,-1.60 1932.18,-1.30 1933.68,-0.40 1934.58,1.10 1934.88,3.20"/>
+    </edge>
     <edge id=":fn_e_0" function="internal">
-        <lane id=":fn_e_0_0" index="0" speed="15.28" length="1.54" shape="1934.55,524.66 1934.03,524.74 1933.66,524.78 1933.30,524.80 1932.77,524.80"/>
-        <lane id=":fn_e_0_1" index="1" speed="15.28" length="1.54" shape="1934.04,521.50 1933.67,521.56 1933.41,521.59 1933.15,521.60 1932.77,521.60"/>
+        <lane id=":fn_e_0_0" index="0" speed="6.51" length="9.03" shape="1931.68,700.40 1931.33,697.95 1930.28,696.20 1928.53,695.15 1926.08,694.80"/>
+    </edge>
+    <edge id=":fn_e_1" function="internal">
+        <lane id=":fn_e_1_0" index="0" speed="9.10" length="16.38" shape="1931.68,700.40 1932.15,695.18 1933.55,691.28 1935.88,688.69 1939.15,687.43"/>
     </edge>
     <edge id=":fn_e_2" function="internal">
-        <lane id=":fn_e_2_0" index="0" speed="15.28" length="0.51" shape="1932.77,515.20 1932.84,515.20 1932.89,515.20 1932.95,515.19 1933.02,515.18"/>
-        <lane id=":fn_e_2_1" index="1" speed="15.28" length="0.51" shape="1932.77,518.40 1932.99,518.40 1933.15,518.39 1933.31,518.37 1933.53,518.34"/>
+        <lane id=":fn_e_2_0" index="0" speed="3.65" length="4.67" shape="1931.68,700.40 1932.48,699.20 1933.28,698.80 1934.08,699.20 1934.88,700.40"/>
+    </edge>
+    <edge id=":fn_e_3" function="internal">
+        <lane id=":fn_e_3_0" index="0" speed="7.02" length="9.39" shape="1940.17,693.75 1937.86,694.49 1936.20,695.84 1935.21,697.81 1934.88,700.40"/>
+    </edge>
+    <edge id=":fn_e_4" function="internal">
+        <lane id=":fn_e_4_0" index="0" speed="15.28" length="13.90" shape="1940.17,693.75 1936.02,694.39 1933.16,694.70 1930.28,694.79 1926.08,694.80"/>
+        <lane id=":fn_e_4_1" index="1" speed="15.28" length="13.90" shape="1939.66,690.59 1935.66,691.21 1932.90,691.50 1930.13,691.59 1926.08,691.60"/>
+    </edge>
+    <edge id=":fn_e_6" function="internal">
+        <lane id=":fn_e_6_0" index="0" speed="3.65" length="1.44" shape="1939.66,690.59 1938.35,689.99"/>
+    </edge>
+    <edge id=":fn_e_11" function="internal">
+        <lane id=":fn_e_11_0" index="0" speed="3.65" length="3.23" shape="1938.35,689.99 1937.83,689.27 1938.10,688.41 1939.15,687.43"/>
+    </edge>
+    <edge id=":fn_e_7" function="internal">
+        <lane id=":fn_e_7_0" index="0" speed="15.28" length="12.88" shape="1926.08,685.20 1929.83,685.20 1932.39,685.11 1934.94,684.84 1938.64,684.27"/>
+        <lane id=":fn_e_7_1" index="1" speed="15.28" length="12.88" shape="1926.08,688.40 1929.98,688.40 1932.65,688.31 1935.30,688.02 1939.15,687.43"/>
+    </edge>
+    <edge id=":fn_e_9" function="internal">
+        <lane id=":fn_e_9_0" index="0" speed="8.67" length="3.70" shape="1926.08,688.40 1929.72,689.11"/>
+    </edge>
+    <edge id=":fn_e_10" function="internal">
+        <lane id=":fn_e_10_0" index="0" speed="3.65" length="1.44" shape="1926.08,688.40 1927.28,689.20"/>
+    </edge>
+    <edge id=":fn_e_12" function="internal">
+        <lane id=":fn_e_12_0" index="0" speed="8.67" length="13.15" shape="1929.72,689.11 1929.93,689.15 1932.68,691.40 1934.33,695.15 1934.88,700.40"/>
+    </edge>
+    <edge id=":fn_e_13" function="internal">
+        <lane id=":fn_e_13_0" index="0" speed="3.65" length="3.23" shape="1927.28,689.20 1927.68,690.00 1927.28,690.80 1926.08,691.60"/>
+    </edge>
+    <edge id=":fn_m1_0" function="internal">
+        <lane id=":fn_m1_0_0" index="0" speed="6.51" length="9.03" shape="756.68,700.40 756.33,697.95 755.28,696.20 753.53,695.15 751.08,694.80"/>
+    </edge>
+    <edge id=":fn_m1_1" function="internal">
+        <lane id=":fn_m1_1_0" index="0" speed="8.67" length="16.85" shape="756.68,700.40 757.23,695.15 758.88,691.40 761.63,689.15 765.48,688.40"/>
+    </edge>
+    <edge id=":fn_m1_2" function="internal">
+        <lane id=":fn_m1_2_0" index="0" speed="3.65" length="4.67" shape="756.68,700.40 757.48,699.20 758.28,698.80 759.08,699.20 759.88,700.40"/>
+    </edge>
+    <edge id=":fn_m1_3" function="internal">
+        <lane id=":fn_m1_3_0" index="0" speed="6.51" length="9.03" shape="765.48,694.80 763.03,695.15 761.28,696.20 760.23,697.95 759.88,700.40"/>
+    </edge>
+    <edge id=":fn_m1_4" function="internal">
+        <lane id=":fn_m1_4_0" index="0" speed="16.67" length="14.40" shape="765.48,694.80 751.08,694.80"/>
+        <lane id=":fn_m1_4_1" index="1" speed="16.67" length="14.40" shape="765.48,691.60 751.08,691.60"/>
+    </edge>
+    <edge id=":fn_m1_6" function="internal">
+        <lane id=":fn_m1_6_0" index="0" speed="3.65" length="1.44" shape="765.48,691.60 764.28,690.80"/>
+    </edge>
+    <edge id=":fn_m1_11" function="internal">
+        <lane id=":fn_m1_11_0" index="0" speed="3.65" length="3.23" shape="764.28,690.80 763.88,690.00 764.28,689.20 765.48,688.40"/>
+    </edge>
+    <edge id=":fn_m1_7" function="internal">
+        <lane id=":fn_m1_7_0" index="0" speed="16.67" length="14.40" shape="751.08,685.20 765.48,685.20"/>
+        <lane id=":fn_m1_7_1" index="1" speed="16.67" length="14.40" shape="751.08,688.40 765.48,688.40"/>
+    </edge>
+    <edge id=":fn_m1_9" function="internal">
+        <lane id=":fn_m1_9_0" index="0" speed="8.67" length="3.71" shape="751.08,688.40 754.72,689.11"/>
+    </edge>
+    <edge id=":fn_m1_10" function="internal">
+        <lane id=":fn_m1_10_0" index="0" speed="3.65" length="1.44" shape="751.08,688.40 752.28,689.20"/>
+    </edge>
+    <edge id=":fn_m1_12" function="internal">
+        <lane id=":fn_m1_12_0" index="0" speed="8.67" length="13.14" shape="754.72,689.11 754.93,689.15 757.68,691.40 759.33,695.15 759.88,700.40"/>
+    </edge>
+    <edge id=":fn_m1_13" function="internal">
+        <lane id=":fn_m1_13_0" index="0" speed="3.65" length="3.23" shape="752.28,689.20 752.68,690.00 752.28,690.80 751.08,691.60"/>
+    </edge>
+    <edge id=":fn_m2_0" function="internal">
+        <lane id=":fn_m2_0_0" index="0" speed="6.51" length="9.03" shape="1406.68,700.40 1406.33,697.95 1405.28,696.20 1403.53,695.15 1401.08,694.80"/>
+    </edge>
+    <edge id=":fn_m2_1" function="internal">
+        <lane id=":fn_m2_1_0" index="0" speed="8.67" length="16.85" shape="1406.68,700.40 1407.23,695.15 1408.88,691.40 1411.63,689.15 1415.48,688.40"/>
+    </edge>
+    <edge id=":fn_m2_2" function="internal">
+        <lane id=":fn_m2_2_0" index="0" speed="3.65" length="4.67" shape="1406.68,700.40 1407.48,699.20 1408.28,698.80 1409.08,699.20 1409.88,700.40"/>
+    </edge>
+    <edge id=":fn_m2_3" function="internal">
+        <lane id=":fn_m2_3_0" index="0" speed="6.51" length="9.03" shape="1415.48,694.80 1413.03,695.15 1411.28,696.20 1410.23,697.95 1409.88,700.40"/>
+    </edge>
+    <edge id=":fn_m2_4" function="internal">
+        <lane id=":fn_m2_4_0" index="0" speed="16.67" length="14.40" shape="1415.48,694.80 1401.08,694.80"/>
+        <lane id=":fn_m2_4_1" index="1" speed="16.67" length="14.40" shape="1415.48,691.60 1401.08,691.60"/>
+    </edge>
+    <edge id=":fn_m2_6" function="internal">
+        <lane id=":fn_m2_6_0" index="0" speed="3.65" length="1.44" shape="1415.48,691.60 1414.28,690.80"/>
+    </edge>
+    <edge id=":fn_m2_11" function="internal">
+        <lane id=":fn_m2_11_0" index="0" speed="3.65" length="3.23" shape="1414.28,690.80 1413.88,690.00 1414.28,689.20 1415.48,688.40"/>
+    </edge>
+    <edge id=":fn_m2_7" function="internal">
+        <lane id=":fn_m2_7_0" index="0" speed="16.67" length="14.40" shape="1401.08,685.20 1415.48,685.20"/>
+        <lane id=":fn_m2_7_1" index="1" speed="16.67" length="14.40" shape="1401.08,688.40 1415.48,688.40"/>
+    </edge>
+    <edge id=":fn_m2_9" function="internal">
+        <lane id=":fn_m2_9_0" index="0" speed="8.67" length="3.71" shape="1401.08,688.40 1404.72,689.11"/>
+    </edge>
+    <edge id=":fn_m2_10" function="internal">
+        <lane id=":fn_m2_10_0" index="0" speed="3.65" length="1.44" shape="1401.08,688.40 1402.28,689.20"/>
+    </edge>
+    <edge id=":fn_m2_12" function="internal">
+        <lane id=":fn_m2_12_0" index="0" speed="8.67" length="13.14" shape="1404.72,689.11 1404.93,689.15 1407.68,691.40 1409.33,695.15 1409.88,700.40"/>
+    </edge>
+    <edge id=":fn_m2_13" function="internal">
+        <lane id=":fn_m2_13_0" index="0" speed="3.65" length="3.23" shape="1402.28,689.20 1402.68,690.00 1402.28,690.80 1401.08,691.60"/>
     </edge>
     <edge id=":fn_w_0" function="internal">
-        <lane id=":fn_w_0_0" index="0" speed="15.28" length="1.54" shape="233.79,524.80 233.26,524.80 232.90,524.78 232.53,524.74 232.01,524.66"/>
-        <lane id=":fn_w_0_1" index="1" speed="15.28" length="1.54" shape="233.79,521.60 233.41,521.60 233.15,521.59 232.89,521.56 232.52,521.50"/>
+        <lane id=":fn_w_0_0" index="0" speed="7.02" length="9.39" shape="231.68,700.40 231.35,697.81 230.36,695.84 228.70,694.49 226.39,693.75"/>
+    </edge>
+    <edge id=":fn_w_1" function="internal">
+        <lane id=":fn_w_1_0" index="0" speed="8.67" length="16.85" shape="231.68,700.40 232.23,695.15 233.88,691.40 236.63,689.15 240.48,688.40"/>
     </edge>
     <edge id=":fn_w_2" function="internal">
-        <lane id=":fn_w_2_0" index="0" speed="15.28" length="0.51" shape="233.54,515.18 233.61,515.19 233.67,515.20 233.72,515.20 233.79,515.20"/>
-        <lane id=":fn_w_2_1" index="1" speed="15.28" length="0.51" shape="233.03,518.34 233.25,518.37 233.41,518.39 233.57,518.40 233.79,518.40"/>
+        <lane id=":fn_w_2_0" index="0" speed="3.65" length="4.67" shape="231.68,700.40 232.48,699.20 233.28,698.80 234.08,699.20 234.88,700.40"/>
+    </edge>
+    <edge id=":fn_w_3" function="internal">
+        <lane id=":fn_w_3_0" index="0" speed="6.51" length="9.03" shape="240.48,694.80 238.03,695.15 236.28,696.20 235.23,697.95 234.88,700.40"/>
+    </edge>
+    <edge id=":fn_w_4" function="internal">
+        <lane id=":fn_w_4_0" index="0" speed="15.28" length="13.90" shape="240.48,694.80 236.28,694.79 233.40,694.70 230.54,694.39 226.39,693.75"/>
+        <lane id=":fn_w_4_1" index="1" speed="15.28" length="13.90" shape="240.48,691.60 236.43,691.59 233.66,691.50 230.90,691.21 226.90,690.59"/>
+    </edge>
+    <edge id=":fn_w_6" function="internal">
+        <lane id=":fn_w_6_0" index="0" speed="3.65" length="1.44" shape="240.48,691.60 239.28,690.80"/>
+    </edge>
+    <edge id=":fn_w_11" function="internal">
+        <lane id=":fn_w_11_0" index="0" speed="3.65" length="3.23" shape="239.28,690.80 238.88,690.00 239.28,689.20 240.48,688.40"/>
+    </edge>
+    <edge id=":fn_w_7" function="internal">
+        <lane id=":fn_w_7_0" index="0" speed="15.28" length="12.88" shape="227.92,684.27 231.62,684.84 234.17,685.11 236.73,685.20 240.48,685.20"/>
+        <lane id=":fn_w_7_1" index="1" speed="15.28" length="12.88" shape="227.41,687.43 231.26,688.02 233.91,688.31 236.58,688.40 240.48,688.40"/>
+    </edge>
+    <edge id=":fn_w_9" function="internal">
+        <lane id=":fn_w_9_0" index="0" speed="9.10" length="3.32" shape="227.41,687.43 230.50,688.63"/>
+    </edge>
+    <edge id=":fn_w_10" function="internal">
+        <lane id=":fn_w_10_0" index="0" speed="3.65" length="1.44" shape="227.41,687.43 228.46,688.41"/>
+    </edge>
+    <edge id=":fn_w_12" function="internal">
+        <lane id=":fn_w_12_0" index="0" speed="9.10" length="13.06" shape="230.50,688.63 230.68,688.69 233.01,691.28 234.41,695.18 234.88,700.40"/>
+    </edge>
+    <edge id=":fn_w_13" function="internal">
+        <lane id=":fn_w_13_0" index="0" speed="3.65" length="3.23" shape="228.46,688.41 228.73,689.27 228.21,689.99 226.90,690.59"/>
     </edge>
     <edge id=":fs_e_0" function="internal">
-        <lane id=":fs_e_0_0" index="0" speed="15.28" length="0.51" shape="1933.02,4.82 1932.95,4.81 1932.89,4.80 1932.84,4.80 1932.77,4.80"/>
-        <lane id=":fs_e_0_1" index="1" speed="15.28" length="0.51" shape="1933.53,1.66 1933.31,1.63 1933.15,1.61 1932.99,1.60 1932.77,1.60"/>
+        <lane id=":fs_e_0_0" index="0" speed="15.28" length="12.88" shape="1938.64,175.73 1934.94,175.16 1932.39,174.89 1929.83,174.80 1926.08,174.80"/>
+        <lane id=":fs_e_0_1" index="1" speed="15.28" length="12.88" shape="1939.15,172.57 1935.30,171.98 1932.65,171.69 1929.98,171.60 1926.08,171.60"/>
     </edge>
     <edge id=":fs_e_2" function="internal">
-        <lane id=":fs_e_2_0" index="0" speed="15.28" length="1.54" shape="1932.77,-4.80 1933.30,-4.80 1933.66,-4.78 1934.03,-4.74 1934.55,-4.66"/>
-        <lane id=":fs_e_2_1" index="1" speed="15.28" length="1.54" shape="1932.77,-1.60 1933.15,-1.60 1933.41,-1.59 1933.67,-1.56 1934.04,-1.50"/>
+        <lane id=":fs_e_2_0" index="0" speed="9.10" length="3.32" shape="1939.15,172.57 1936.06,171.37"/>
+    </edge>
+    <edge id=":fs_e_3" function="internal">
+        <lane id=":fs_e_3_0" index="0" speed="3.65" length="1.44" shape="1939.15,172.57 1938.10,171.59"/>
+    </edge>
+    <edge id=":fs_e_11" function="internal">
+        <lane id=":fs_e_11_0" index="0" speed="9.10" length="13.06" shape="1936.06,171.37 1935.88,171.31 1933.55,168.72 1932.15,164.82 1931.68,159.60"/>
+    </edge>
+    <edge id=":fs_e_12" function="internal">
+        <lane id=":fs_e_12_0" index="0" speed="3.65" length="3.23" shape="1938.10,171.59 1937.83,170.73 1938.35,170.01 1939.66,169.41"/>
+    </edge>
+    <edge id=":fs_e_4" function="internal">
+        <lane id=":fs_e_4_0" index="0" speed="7.02" length="9.39" shape="1934.88,159.60 1935.21,162.19 1936.20,164.16 1937.86,165.51 1940.17,166.25"/>
+    </edge>
+    <edge id=":fs_e_5" function="internal">
+        <lane id=":fs_e_5_0" index="0" speed="8.67" length="16.85" shape="1934.88,159.60 1934.33,164.85 1932.68,168.60 1929.93,170.85 1926.08,171.60"/>
+    </edge>
+    <edge id=":fs_e_6" function="internal">
+        <lane id=":fs_e_6_0" index="0" speed="3.65" length="4.67" shape="1934.88,159.60 1934.08,160.80 1933.28,161.20 1932.48,160.80 1931.68,159.60"/>
+    </edge>
+    <edge id=":fs_e_7" function="internal">
+        <lane id=":fs_e_7_0" index="0" speed="6.51" length="9.03" shape="1926.08,165.20 1928.53,164.85 1930.28,163.80 1931.33,162.05 1931.68,159.60"/>
+    </edge>
+    <edge id=":fs_e_8" function="internal">
+        <lane id=":fs_e_8_0" index="0" speed="15.28" length="13.90" shape="1926.08,165.20 1930.28,165.21 1933.16,165.30 1936.02,165.61 1940.17,166.25"/>
+        <lane id=":fs_e_8_1" index="1" speed="15.28" length="13.90" shape="1926.08,168.40 1930.13,168.41 1932.90,168.50 1935.66,168.79 1939.66,169.41"/>
+    </edge>
+    <edge id=":fs_e_10" function="internal">
+        <lane id=":fs_e_10_0" index="0" speed="3.65" length="1.44" shape="1926.08,168.40 1927.28,169.20"/>
+    </edge>
+    <edge id=":fs_e_13" function="internal">
+        <lane id=":fs_e_13_0" index="0" speed="3.65" length="3.23" shape="1927.28,169.20 1927.68,170.00 1927.28,170.80 1926.08,171.60"/>
+    </edge>
+    <edge id=":fs_m1_0" function="internal">
+        <lane id=":fs_m1_0_0" index="0" speed="16.67" length="14.40" shape="765.48,174.80 751.08,174.80"/>
+        <lane id=":fs_m1_0_1" index="1" speed="16.67" length="14.40" shape="765.48,171.60 751.08,171.60"/>
+    </edge>
+    <edge id=":fs_m1_2" function="internal">
+        <lane id=":fs_m1_2_0" index="0" speed="8.67" length="3.71" shape="765.48,171.60 761.84,170.89"/>
+    </edge>
+    <edge id=":fs_m1_3" function="internal">
+        <lane id=":fs_m1_3_0" index="0" speed="3.65" length="1.44" shape="765.48,171.60 764.28,170.80"/>
+    </edge>
+    <edge id=":fs_m1_11" function="internal">
+        <lane id=":fs_m1_11_0" index="0" speed="8.67" length="13.14" shape="761.84,170.89 761.63,170.85 758.88,168.60 757.23,164.85 756.68,159.60"/>
+    </edge>
+    <edge id=":fs_m1_12" function="internal">
+        <lane id=":fs_m1_12_0" index="0" speed="3.65" length="3.23" shape="764.28,170.80 763.88,170.00 764.28,169.20 765.48,168.40"/>
+    </edge>
+    <edge id=":fs_m1_4" function="internal">
+        <lane id=":fs_m1_4_0" index="0" speed="6.51" length="9.03" shape="759.88,159.60 760.23,162.05 761.28,163.80 763.03,164.85 765.48,165.20"/>
+    </edge>
+    <edge id=":fs_m1_5" function="internal">
+        <lane id=":fs_m1_5_0" index="0" speed="8.67" length="16.85" shape="759.88,159.60 759.33,164.85 757.68,168.60 754.93,170.85 751.08,171.60"/>
+    </edge>
+    <edge id=":fs_m1_6" function="internal">
+        <lane id=":fs_m1_6_0" index="0" speed="3.65" length="4.67" shape="759.88,159.60 759.08,160.80 758.28,161.20 757.48,160.80 756.68,159.60"/>
+    </edge>
+    <edge id=":fs_m1_7" function="internal">
+        <lane id=":fs_m1_7_0" index="0" speed="6.51" length="9.03" shape="751.08,165.20 753.53,164.85 755.28,163.80 756.33,162.05 756.68,159.60"/>
+    </edge>
+    <edge id=":fs_m1_8" function="internal">
+        <lane id=":fs_m1_8_0" index="0" speed="16.67" length="14.40" shape="751.08,165.20 765.48,165.20"/>
+        <lane id=":fs_m1_8_1" index="1" speed="16.67" length="14.40" shape="751.08,168.40 765.48,168.40"/>
+    </edge>
+    <edge id=":fs_m1_10" function="internal">
+        <lane id=":fs_m1_10_0" index="0" speed="3.65" length="1.44" shape="751.08,168.40 752.28,169.20"/>
+    </edge>
+    <edge id=":fs_m1_13" function="internal">
+        <lane id=":fs_m1_13_0" index="0" speed="3.65" length="3.23" shape="752.28,169.20 752.68,170.00 752.28,170.80 751.08,171.60"/>
+    </edge>
+    <edge id=":fs_m2_0" function="internal">
+        <lane id=":fs_m2_0_0" index="0" speed="16.67" length="14.40" shape="1415.48,174.80 1401.08,174.80"/>
+        <lane id=":fs_m2_0_1" index="1" speed="16.67" length="14.40" shape="1415.48,171.60 1401.08,171.60"/>
+    </edge>
+    <edge id=":fs_m2_2" function="internal">
+        <lane id=":fs_m2_2_0" index="0" speed="8.67" length="3.71" shape="1415.48,171.60 1411.84,170.89"/>
+    </edge>
+    <edge id=":fs_m2_3" function="internal">
+        <lane id=":fs_m2_3_0" index="0" speed="3.65" length="1.44" shape="1415.48,171.60 1414.28,170.80"/>
+    </edge>
+    <edge id=":fs_m2_11" function="internal">
+        <lane id=":fs_m2_11_0" index="0" speed="8.67" length="13.14" shape="1411.84,170.89 1411.63,170.85 1408.88,168.60 1407.23,164.85 1406.68,159.60"/>
+    </edge>
+    <edge id=":fs_m2_12" function="internal">
+        <lane id=":fs_m2_12_0" index="0" speed="3.65" length="3.23" shape="1414.28,170.80 1413.88,170.00 1414.28,169.20 1415.48,168.40"/>
+    </edge>
+    <edge id=":fs_m2_4" function="internal">
+        <lane id=":fs_m2_4_0" index="0" speed="6.51" length="9.03" shape="1409.88,159.60 1410.23,162.05 1411.28,163.80 1413.03,164.85 1415.48,165.20"/>
+    </edge>
+    <edge id=":fs_m2_5" function="internal">
+        <lane id=":fs_m2_5_0" index="0" speed="8.67" length="16.85" shape="1409.88,159.60 1409.33,164.85 1407.68,168.60 1404.93,170.85 1401.08,171.60"/>
+    </edge>
+    <edge id=":fs_m2_6" function="internal">
+        <lane id=":fs_m2_6_0" index="0" speed="3.65" length="4.67" shape="1409.88,159.60 1409.08,160.80 1408.28,161.20 1407.48,160.80 1406.68,159.60"/>
+    </edge>
+    <edge id=":fs_m2_7" function="internal">
+        <lane id=":fs_m2_7_0" index="0" speed="6.51" length="9.03" shape="1401.08,165.20 1403.53,164.85 1405.28,163.80 1406.33,162.05 1406.68,159.60"/>
+    </edge>
+    <edge id=":fs_m2_8" function="internal">
+        <lane id=":fs_m2_8_0" index="0" speed="16.67" length="14.40" shape="1401.08,165.20 1415.48,165.20"/>
+        <lane id=":fs_m2_8_1" index="1" speed="16.67" length="14.40" shape="1401.08,168.40 1415.48,168.40"/>
+    </edge>
+    <edge id=":fs_m2_10" function="internal">
+        <lane id=":fs_m2_10_0" index="0" speed="3.65" length="1.44" shape="1401.08,168.40 1402.28,169.20"/>
+    </edge>
+    <edge id=":fs_m2_13" function="internal">
+        <lane id=":fs_m2_13_0" index="0" speed="3.65" length="3.23" shape="1402.28,169.20 1402.68,170.00 1402.28,170.80 1401.08,171.60"/>
     </edge>
     <edge id=":fs_w_0" function="internal">
-        <lane id=":fs_w_0_0" index="0" speed="15.28" length="0.51" shape="233.79,4.80 233.72,4.80 233.67,4.80 233.61,4.81 233.54,4.82"/>
-        <lane id=":fs_w_0_1" index="1" speed="15.28" length="0.51" shape="233.79,1.60 233.57,1.60 233.41,1.61 233.25,1.63 233.03,1.66"/>
+        <lane id=":fs_w_0_0" index="0" speed="15.28" length="12.88" shape="240.48,174.80 236.73,174.80 234.17,174.89 231.62,175.16 227.92,175.73"/>
+        <lane id=":fs_w_0_1" index="1" speed="15.28" length="12.88" shape="240.48,171.60 236.58,171.60 233.91,171.69 231.26,171.98 227.41,172.57"/>
     </edge>
     <edge id=":fs_w_2" function="internal">
-        <lane id=":fs_w_2_0" index="0" speed="15.28" length="1.54" shape="232.01,-4.66 232.53,-4.74 232.90,-4.78 233.26,-4.80 233.79,-4.80"/>
-        <lane id=":fs_w_2_1" index="1" speed="15.28" length="1.54" shape="232.52,-1.50 232.89,-1.56 233.15,-1.59 233.41,-1.60 233.79,-1.60"/>
+        <lane id=":fs_w_2_0" index="0" speed="8.67" length="3.70" shape="240.48,171.60 236.84,170.89"/>
+    </edge>
+    <edge id=":fs_w_3" function="internal">
+        <lane id=":fs_w_3_0" index="0" speed="3.65" length="1.44" shape="240.48,171.60 239.28,170.80"/>
+    </edge>
+    <edge id=":fs_w_11" function="internal">
+        <lane id=":fs_w_11_0" index="0" speed="8.67" length="13.15" shape="236.84,170.89 236.63,170.85 233.88,168.60 232.23,164.85 231.68,159.60"/>
+    </edge>
+    <edge id=":fs_w_12" function="internal">
+        <lane id=":fs_w_12_0" index="0" speed="3.65" length="3.23" shape="239.28,170.80 238.88,170.00 239.28,169.20 240.48,168.40"/>
+    </edge>
+    <edge id=":fs_w_4" function="internal">
+        <lane id=":fs_w_4_0" index="0" speed="6.51" length="9.03" shape="234.88,159.60 235.23,162.05 236.28,163.80 238.03,164.85 240.48,165.20"/>
+    </edge>
+    <edge id=":fs_w_5" function="internal">
+        <lane id=":fs_w_5_0" index="0" speed="9.10" length="16.38" shape="234.88,159.60 234.41,164.82 233.01,168.72 230.68,171.31 227.41,172.57"/>
+    </edge>
+    <edge id=":fs_w_6" function="internal">
+        <lane id=":fs_w_6_0" index="0" speed="3.65" length="4.67" shape="234.88,159.60 234.08,160.80 233.28,161.20 232.48,160.80 231.68,159.60"/>
+    </edge>
+    <edge id=":fs_w_7" function="internal">
+        <lane id=":fs_w_7_0" index="0" speed="7.02" length="9.39" shape="226.39,166.25 228.70,165.51 230.36,164.16 231.35,162.19 231.68,159.60"/>
+    </edge>
+    <edge id=":fs_w_8" function="internal">
+        <lane id=":fs_w_8_0" index="0" speed="15.28" length="13.90" shape="226.39,166.25 230.54,165.61 233.40,165.30 236.28,165.21 240.48,165.20"/>
+        <lane id=":fs_w_8_1" index="1" speed="15.28" length="13.90" shape="226.90,169.41 230.90,168.79 233.66,168.50 236.43,168.41 240.48,168.40"/>
+    </edge>
+    <edge id=":fs_w_10" function="internal">
+        <lane id=":fs_w_10_0" index="0" speed="3.65" length="1.44" shape="226.90,169.41 228.21,170.01"/>
+    </edge>
+    <edge id=":fs_w_13" function="internal">
+        <lane id=":fs_w_13_0" index="0" speed="3.65" length="3.23" shape="228.21,170.01 228.73,170.73 228.46,171.59 227.41,172.57"/>
     </edge>
     <edge id=":hw_e_0" function="internal">
-        <lane id=":hw_e_0_0" index="0" speed="7.91" length="8.87" shape="2151.56,276.87 2149.95,275.48 2148.06,274.67 2145.88,274.45 2143.41,274.81"/>
-        <lane id=":hw_e_0_1" index="1" speed="9.26" length="12.40" shape="2153.97,274.77 2151.69,272.76 2149.03,271.58 2146.02,271.23 2142.63,271.71"/>
-        <lane id=":hw_e_0_2" index="2" speed="9.89" length="14.26" shape="2153.97,274.77 2150.76,271.55 2147.67,269.45 2144.70,268.47 2141.85,268.60"/>
+        <lane id=":hw_e_0_0" index="0" speed="7.91" length="8.87" shape="2151.56,446.87 2149.95,445.48 2148.06,444.67 2145.88,444.45 2143.41,444.81"/>
+        <lane id=":hw_e_0_1" index="1" speed="9.26" length="12.40" shape="2153.97,444.77 2151.69,442.76 2149.03,441.58 2146.02,441.23 2142.63,441.71"/>
+        <lane id=":hw_e_0_2" index="2" speed="9.89" length="14.26" shape="2153.97,444.77 2150.76,441.55 2147.67,439.45 2144.70,438.47 2141.85,438.60"/>
     </edge>
     <edge id=":hw_e_3" function="internal">
-        <lane id=":hw_e_3_0" index="0" speed="12.03" length="14.45" shape="2153.97,274.77 2149.02,267.55 2147.40,262.09"/>
+        <lane id=":hw_e_3_0" index="0" speed="12.03" length="14.45" shape="2153.97,444.77 2149.02,437.55 2147.40,432.09"/>
     </edge>
     <edge id=":hw_e_11" function="internal">
-        <lane id=":hw_e_11_0" index="0" speed="12.03" length="15.33" shape="2147.40,262.09 2146.98,260.68 2147.85,254.14 2151.62,247.94"/>
+        <lane id=":hw_e_11_0" index="0" speed="12.03" length="15.33" shape="2147.40,432.09 2146.98,430.68 2147.85,424.14 2151.62,417.94"/>
     </edge>
     <edge id=":hw_e_4" function="internal">
-        <lane id=":hw_e_4_0" index="0" speed="10.05" length="20.51" shape="2156.46,252.13 2154.04,256.24 2153.63,260.68 2155.22,265.46 2158.81,270.58"/>
+        <lane id=":hw_e_4_0" index="0" speed="10.05" length="20.51" shape="2156.46,422.13 2154.04,426.24 2153.63,430.68 2155.22,435.46 2158.81,440.58"/>
     </edge>
     <edge id=":hw_e_5" function="internal">
-        <lane id=":hw_e_5_0" index="0" speed="19.08" length="20.98" shape="2156.46,252.13 2152.91,257.52 2150.70,262.20 2147.72,265.97 2141.85,268.60"/>
-        <lane id=":hw_e_5_1" index="1" speed="18.30" length="20.98" shape="2154.04,250.04 2150.63,255.30 2148.77,259.68 2146.31,263.11 2141.08,265.50"/>
-        <lane id=":hw_e_5_2" index="2" speed="17.45" length="20.98" shape="2154.04,250.04 2150.60,254.60 2148.26,257.99 2145.38,260.50 2140.30,262.39"/>
+        <lane id=":hw_e_5_0" index="0" speed="19.08" length="20.98" shape="2156.46,422.13 2152.91,427.52 2150.70,432.20 2147.72,435.97 2141.85,438.60"/>
+        <lane id=":hw_e_5_1" index="1" speed="18.30" length="20.98" shape="2154.04,420.04 2150.63,425.30 2148.77,429.68 2146.31,433.11 2141.08,435.50"/>
+        <lane id=":hw_e_5_2" index="2" speed="17.45" length="20.98" shape="2154.04,420.04 2150.60,424.60 2148.26,427.99 2145.38,430.50 2140.30,432.39"/>
     </edge>
     <edge id=":hw_e_8" function="internal">
-        <lane id=":hw_e_8_0" index="0" speed="7.54" length="8.01" shape="2141.97,248.13 2144.04,248.39 2145.94,248.10 2147.66,247.25 2149.20,245.84"/>
+        <lane id=":hw_e_8_0" index="0" speed="7.54" length="8.01" shape="2141.97,418.13 2144.04,418.39 2145.94,418.10 2147.66,417.25 2149.20,415.84"/>
     </edge>
     <edge id=":hw_e_9" function="internal">
-        <lane id=":hw_e_9_0" index="0" speed="20.77" length="26.19" shape="2141.19,251.23 2148.38,254.53 2152.30,259.26 2155.08,264.81 2158.81,270.58"/>
-        <lane id=":hw_e_9_1" index="1" speed="20.05" length="26.19" shape="2140.42,254.34 2146.97,257.38 2150.37,261.78 2152.79,267.04 2156.39,272.67"/>
+        <lane id=":hw_e_9_0" index="0" speed="20.77" length="26.19" shape="2141.19,421.23 2148.38,424.53 2152.30,429.26 2155.08,434.81 2158.81,440.58"/>
+        <lane id=":hw_e_9_1" index="1" speed="20.05" length="26.19" shape="2140.42,424.34 2146.97,427.38 2150.37,431.78 2152.79,437.04 2156.39,442.67"/>
     </edge>
     <edge id=":hw_w_0" function="internal">
-        <lane id=":hw_w_0_0" index="0" speed="7.91" length="8.87" shape="23.15,274.81 20.68,274.45 18.50,274.67 16.61,275.48 15.00,276.87"/>
+        <lane id=":hw_w_0_0" index="0" speed="7.91" length="8.87" shape="23.15,444.81 20.68,444.45 18.50,444.67 16.61,445.48 15.00,446.87"/>
     </edge>
     <edge id=":hw_w_1" function="internal">
-        <lane id=":hw_w_1_0" index="0" speed="19.98" length="24.22" shape="23.93,271.71 17.79,268.49 15.11,263.66 13.39,257.97 10.10,252.13"/>
-        <lane id=":hw_w_1_1" index="1" speed="19.28" length="24.22" shape="24.71,268.60 19.18,265.63 17.03,261.14 15.67,255.75 12.52,250.04"/>
+        <lane id=":hw_w_1_0" index="0" speed="19.98" length="24.22" shape="23.93,441.71 17.79,438.49 15.11,433.66 13.39,427.97 10.10,422.13"/>
+        <lane id=":hw_w_1_1" index="1" speed="19.28" length="24.22" shape="24.71,438.60 19.18,435.63 17.03,431.14 15.67,425.75 12.52,420.04"/>
     </edge>
     <edge id=":hw_w_3" function="internal">
-        <lane id=":hw_w_3_0" index="0" speed="7.54" length="8.01" shape="17.36,245.84 18.90,247.25 20.62,248.10 22.52,248.39 24.59,248.13"/>
-        <lane id=":hw_w_3_1" index="1" speed="8.95" length="11.55" shape="14.94,247.94 17.17,249.96 19.65,251.19 22.38,251.61 25.37,251.23"/>
-        <lane id=":hw_w_3_2" index="2" speed="9.63" length="13.47" shape="14.94,247.94 18.10,251.17 21.02,253.32 23.70,254.37 26.14,254.34"/>
+        <lane id=":hw_w_3_0" index="0" speed="7.54" length="8.01" shape="17.36,415.84 18.90,417.25 20.62,418.10 22.52,418.39 24.59,418.13"/>
+        <lane id=":hw_w_3_1" index="1" speed="8.95" length="11.55" shape="14.94,417.94 17.17,419.96 19.65,421.19 22.38,421.61 25.37,421.23"/>
+        <lane id=":hw_w_3_2" index="2" speed="9.63" length="13.47" shape="14.94,417.94 18.10,421.17 21.02,423.32 23.70,424.37 26.14,424.34"/>
     </edge>
     <edge id=":hw_w_6" function="internal">
-        <lane id=":hw_w_6_0" index="0" speed="12.03" length="13.44" shape="14.94,247.94 18.71,254.14 19.53,260.27"/>
+        <lane id=":hw_w_6_0" index="0" speed="12.03" length="13.44" shape="14.94,417.94 18.71,424.14 19.53,430.27"/>
     </edge>
     <edge id=":hw_w_10" function="internal">
-        <lane id=":hw_w_10_0" index="0" speed="12.03" length="16.34" shape="19.53,260.27 19.58,260.68 17.54,267.55 12.59,274.77"/>
+        <lane id=":hw_w_10_0" index="0" speed="12.03" length="16.34" shape="19.53,430.27 19.58,430.68 17.54,437.55 12.59,444.77"/>
     </edge>
     <edge id=":hw_w_7" function="internal">
-        <lane id=":hw_w_7_0" index="0" speed="10.05" length="20.51" shape="7.75,270.58 11.34,265.46 12.93,260.68 12.52,256.24 10.10,252.13"/>
+        <lane id=":hw_w_7_0" index="0" speed="10.05" length="20.51" shape="7.75,440.58 11.34,435.46 12.93,430.68 12.52,426.24 10.10,422.13"/>
     </edge>
     <edge id=":hw_w_8" function="internal">
-        <lane id=":hw_w_8_0" index="0" speed="20.05" length="24.31" shape="7.75,270.58 11.72,265.27 14.94,260.74 19.17,257.07 26.14,254.34"/>
-        <lane id=":hw_w_8_1" index="1" speed="19.28" length="24.31" shape="10.17,272.67 14.01,267.49 16.88,263.25 20.59,259.92 26.92,257.44"/>
+        <lane id=":hw_w_8_0" index="0" speed="20.05" length="24.31" shape="7.75,440.58 11.72,435.27 14.94,430.74 19.17,427.07 26.14,424.34"/>
+        <lane id=":hw_w_8_1" index="1" speed="19.28" length="24.31" shape="10.17,442.67 14.01,437.49 16.88,433.25 20.59,429.92 26.92,427.44"/>
     </edge>
     <edge id=":i1_e_acc_0" function="internal">
-        <lane id=":i1_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="699.28,233.80 707.28,233.80"/>
-        <lane id=":i1_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="699.28,237.00 707.28,237.00"/>
-        <lane id=":i1_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="699.28,240.20 707.28,240.20"/>
-        <lane id=":i1_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="699.28,243.40 707.28,243.40"/>
+        <lane id=":i1_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="699.28,403.80 707.28,403.80"/>
+        <lane id=":i1_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="699.28,407.00 707.28,407.00"/>
+        <lane id=":i1_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="699.28,410.20 707.28,410.20"/>
+        <lane id=":i1_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="699.28,413.40 707.28,413.40"/>
     </edge>
     <edge id=":i1_e_dec_0" function="internal">
-        <lane id=":i1_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="159.28,233.80 167.28,233.80"/>
-        <lane id=":i1_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="159.28,237.00 167.28,237.00"/>
-        <lane id=":i1_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="159.28,240.20 167.28,240.20"/>
-        <lane id=":i1_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="159.28,243.40 167.28,243.40"/>
+        <lane id=":i1_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="159.28,403.80 167.28,403.80"/>
+        <lane id=":i1_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="159.28,407.00 167.28,407.00"/>
+        <lane id=":i1_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="159.28,410.20 167.28,410.20"/>
+        <lane id=":i1_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="159.28,413.40 167.28,413.40"/>
     </edge>
     <edge id=":i1_e_div_0" function="internal">
-        <lane id=":i1_e_div_0_0" index="0" speed="26.38" length="3.21" shape="281.57,230.60 282.52,230.60 283.17,230.57 283.82,230.51 284.77,230.39"/>
+        <lane id=":i1_e_div_0_0" index="0" speed="26.38" length="3.21" shape="281.57,400.60 282.52,400.60 283.17,400.57 283.82,400.51 284.77,400.39"/>
     </edge>
     <edge id=":i1_e_div_1" function="internal">
-        <lane id=":i1_e_div_1_0" index="0" speed="33.33" length="3.21" shape="281.57,233.80 284.78,233.80"/>
-        <lane id=":i1_e_div_1_1" index="1" speed="33.33" length="3.21" shape="281.57,237.00 284.78,237.00"/>
-        <lane id=":i1_e_div_1_2" index="2" speed="33.33" length="3.21" shape="281.57,240.20 284.78,240.20"/>
-        <lane id=":i1_e_div_1_3" index="3" speed="33.33" length="3.21" shape="281.57,243.40 284.78,243.40"/>
+        <lane id=":i1_e_div_1_0" index="0" speed="33.33" length="3.21" shape="281.57,403.80 284.78,403.80"/>
+        <lane id=":i1_e_div_1_1" index="1" speed="33.33" length="3.21" shape="281.57,407.00 284.78,407.00"/>
+        <lane id=":i1_e_div_1_2" index="2" speed="33.33" length="3.21" shape="281.57,410.20 284.78,410.20"/>
+        <lane id=":i1_e_div_1_3" index="3" speed="33.33" length="3.21" shape="281.57,413.40 284.78,413.40"/>
     </edge>
     <edge id=":i1_e_mrg_0" function="internal">
-        <lane id=":i1_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="581.79,230.39 582.74,230.51 583.39,230.57 584.04,230.60 584.99,230.60"/>
+        <lane id=":i1_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="581.79,400.39 582.74,400.51 583.39,400.57 584.04,400.60 584.99,400.60"/>
     </edge>
     <edge id=":i1_e_mrg_1" function="internal">
-        <lane id=":i1_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="581.78,233.80 584.99,233.80"/>
-        <lane id=":i1_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="581.78,237.00 584.99,237.00"/>
-        <lane id=":i1_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="581.78,240.20 584.99,240.20"/>
-        <lane id=":i1_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="581.78,243.40 584.99,243.40"/>
+        <lane id=":i1_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="581.78,403.80 584.99,403.80"/>
+        <lane id=":i1_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="581.78,407.00 584.99,407.00"/>
+        <lane id=":i1_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="581.78,410.20 584.99,410.20"/>
+        <lane id=":i1_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="581.78,413.40 584.99,413.40"/>
     </edge>
     <edge id=":i1_fn_0" function="internal">
-        <lane id=":i1_fn_0_0" index="0" speed="16.67" length="20.80" shape="443.68,524.80 422.88,524.80"/>
-        <lane id=":i1_fn_0_1" index="1" speed="16.67" length="20.80" shape="443.68,521.60 422.88,521.60"/>
+        <lane id=":i1_fn_0_0" index="0" speed="7.33" length="11.73" shape="431.68,700.40 431.13,697.95 429.48,696.20 426.73,695.15 422.88,694.80"/>
+    </edge>
+    <edge id=":i1_fn_1" function="internal">
+        <lane id=":i1_fn_1_0" index="0" speed="13.89" length="20.80" shape="431.68,700.40 431.68,679.60"/>
     </edge>
     <edge id=":i1_fn_2" function="internal">
-        <lane id=":i1_fn_2_0" index="0" speed="9.26" length="19.35" shape="443.68,521.60 438.43,520.85 434.68,518.60 432.43,514.85 431.68,509.60"/>
+        <lane id=":i1_fn_2_0" index="0" speed="9.26" length="19.35" shape="431.68,700.40 432.43,695.15 434.68,691.40 438.43,689.15 443.68,688.40"/>
     </edge>
     <edge id=":i1_fn_3" function="internal">
-        <lane id=":i1_fn_3_0" index="0" speed="3.65" length="4.67" shape="443.68,521.60 442.48,520.80 442.08,520.00 442.48,519.20 443.68,518.40"/>
+        <lane id=":i1_fn_3_0" index="0" speed="3.65" length="4.67" shape="431.68,700.40 432.48,699.20 433.28,698.80 434.08,699.20 434.88,700.40"/>
     </edge>
     <edge id=":i1_fn_4" function="internal">
-        <lane id=":i1_fn_4_0" index="0" speed="6.51" length="9.03" shape="438.08,509.60 438.43,512.05 439.48,513.80 441.23,514.85 443.68,515.20"/>
-        <lane id=":i1_fn_4_1" index="1" speed="8.00" length="14.19" shape="434.88,509.60 435.43,513.45 437.08,516.20 439.83,517.85 443.68,518.40"/>
+        <lane id=":i1_fn_4_0" index="0" speed="7.33" length="11.73" shape="443.68,694.80 439.83,695.15 437.08,696.20 435.43,697.95 434.88,700.40"/>
     </edge>
-    <edge id=":i1_fn_6" function="internal">
-        <lane id=":i1_fn_6_0" index="0" speed="9.26" length="19.35" shape="434.88,509.60 434.13,514.85 431.88,518.60 428.13,520.85 422.88,521.60"/>
+    <edge id=":i1_fn_5" function="internal">
+        <lane id=":i1_fn_5_0" index="0" speed="16.67" length="20.80" shape="443.68,694.80 422.88,694.80"/>
+        <lane id=":i1_fn_5_1" index="1" speed="16.67" length="20.80" shape="443.68,691.60 422.88,691.60"/>
     </edge>
     <edge id=":i1_fn_7" function="internal">
-        <lane id=":i1_fn_7_0" index="0" speed="3.65" length="4.67" shape="434.88,509.60 434.08,510.80 433.28,511.20 432.48,510.80 431.68,509.60"/>
+        <lane id=":i1_fn_7_0" index="0" speed="9.26" length="19.35" shape="443.68,691.60 438.43,690.85 434.68,688.60 432.43,684.85 431.68,679.60"/>
     </edge>
     <edge id=":i1_fn_8" function="internal">
-        <lane id=":i1_fn_8_0" index="0" speed="6.51" length="9.03" shape="422.88,515.20 425.33,514.85 427.08,513.80 428.13,512.05 428.48,509.60"/>
-        <lane id=":i1_fn_8_1" index="1" speed="8.00" length="14.19" shape="422.88,518.40 426.73,517.85 429.48,516.20 431.13,513.45 431.68,509.60"/>
+        <lane id=":i1_fn_8_0" index="0" speed="3.65" length="4.67" shape="443.68,691.60 442.48,690.80 442.08,690.00 442.48,689.20 443.68,688.40"/>
+    </edge>
+    <edge id=":i1_fn_9" function="internal">
+        <lane id=":i1_fn_9_0" index="0" speed="6.51" length="9.03" shape="438.08,679.60 438.43,682.05 439.48,683.80 441.23,684.85 443.68,685.20"/>
     </edge>
     <edge id=":i1_fn_10" function="internal">
-        <lane id=":i1_fn_10_0" index="0" speed="16.67" length="20.80" shape="422.88,518.40 443.68,518.40"/>
+        <lane id=":i1_fn_10_0" index="0" speed="13.89" length="21.09" shape="438.08,679.60 437.58,686.37 436.48,691.88 435.38,696.45 434.88,700.40"/>
     </edge>
     <edge id=":i1_fn_11" function="internal">
-        <lane id=":i1_fn_11_0" index="0" speed="3.65" length="4.67" shape="422.88,518.40 424.08,519.20 424.48,520.00 424.08,520.80 422.88,521.60"/>
+        <lane id=":i1_fn_11_0" index="0" speed="9.26" length="19.35" shape="434.88,679.60 434.13,684.85 431.88,688.60 428.13,690.85 422.88,691.60"/>
+    </edge>
+    <edge id=":i1_fn_12" function="internal">
+        <lane id=":i1_fn_12_0" index="0" speed="3.65" length="4.67" shape="434.88,679.60 434.08,680.80 433.28,681.20 432.48,680.80 431.68,679.60"/>
+    </edge>
+    <edge id=":i1_fn_13" function="internal">
+        <lane id=":i1_fn_13_0" index="0" speed="6.51" length="9.03" shape="422.88,685.20 425.33,684.85 427.08,683.80 428.13,682.05 428.48,679.60"/>
+    </edge>
+    <edge id=":i1_fn_14" function="internal">
+        <lane id=":i1_fn_14_0" index="0" speed="16.67" length="20.80" shape="422.88,685.20 443.68,685.20"/>
+        <lane id=":i1_fn_14_1" index="1" speed="16.67" length="20.80" shape="422.88,688.40 443.68,688.40"/>
+    </edge>
+    <edge id=":i1_fn_16" function="internal">
+        <lane id=":i1_fn_16_0" index="0" speed="9.26" length="19.35" shape="422.88,688.40 428.13,689.15 431.88,691.40 434.13,695.15 434.88,700.40"/>
+    </edge>
+    <edge id=":i1_fn_17" function="internal">
+        <lane id=":i1_fn_17_0" index="0" speed="3.65" length="4.67" shape="422.88,688.40 424.08,689.20 424.48,690.00 424.08,690.80 422.88,691.60"/>
     </edge>
     <edge id=":i1_fs_0" function="internal">
-        <lane id=":i1_fs_0_0" index="0" speed="6.51" length="9.03" shape="428.48,10.40 428.13,7.95 427.08,6.20 425.33,5.15 422.88,4.80"/>
-        <lane id=":i1_fs_0_1" index="1" speed="8.00" length="14.19" shape="431.68,10.40 431.13,6.55 429.48,3.80 426.73,2.15 422.88,1.60"/>
+        <lane id=":i1_fs_0_0" index="0" speed="6.51" length="9.03" shape="428.48,180.40 428.13,177.95 427.08,176.20 425.33,175.15 422.88,174.80"/>
+    </edge>
+    <edge id=":i1_fs_1" function="internal">
+        <lane id=":i1_fs_1_0" index="0" speed="13.89" length="21.09" shape="428.48,180.40 428.98,173.63 430.08,168.12 431.18,163.55 431.68,159.60"/>
     </edge>
     <edge id=":i1_fs_2" function="internal">
-        <lane id=":i1_fs_2_0" index="0" speed="9.26" length="19.35" shape="431.68,10.40 432.43,5.15 434.68,1.40 438.43,-0.85 443.68,-1.60"/>
+        <lane id=":i1_fs_2_0" index="0" speed="9.26" length="19.35" shape="431.68,180.40 432.43,175.15 434.68,171.40 438.43,169.15 443.68,168.40"/>
     </edge>
     <edge id=":i1_fs_3" function="internal">
-        <lane id=":i1_fs_3_0" index="0" speed="3.65" length="4.67" shape="431.68,10.40 432.48,9.20 433.28,8.80 434.08,9.20 434.88,10.40"/>
+        <lane id=":i1_fs_3_0" index="0" speed="3.65" length="4.67" shape="431.68,180.40 432.48,179.20 433.28,178.80 434.08,179.20 434.88,180.40"/>
     </edge>
     <edge id=":i1_fs_4" function="internal">
-        <lane id=":i1_fs_4_0" index="0" speed="6.51" length="9.03" shape="443.68,4.80 441.23,5.15 439.48,6.20 438.43,7.95 438.08,10.40"/>
-        <lane id=":i1_fs_4_1" index="1" speed="8.00" length="14.19" shape="443.68,1.60 439.83,2.15 437.08,3.80 435.43,6.55 434.88,10.40"/>
+        <lane id=":i1_fs_4_0" index="0" speed="6.51" length="9.03" shape="443.68,174.80 441.23,175.15 439.48,176.20 438.43,177.95 438.08,180.40"/>
     </edge>
-    <edge id=":i1_fs_6" function="internal">
-        <lane id=":i1_fs_6_0" index="0" speed="16.67" length="20.80" shape="443.68,1.60 422.88,1.60"/>
+    <edge id=":i1_fs_5" function="internal">
+        <lane id=":i1_fs_5_0" index="0" speed="16.67" length="20.80" shape="443.68,174.80 422.88,174.80"/>
+        <lane id=":i1_fs_5_1" index="1" speed="16.67" length="20.80" shape="443.68,171.60 422.88,171.60"/>
     </edge>
     <edge id=":i1_fs_7" function="internal">
-        <lane id=":i1_fs_7_0" index="0" speed="3.65" length="4.67" shape="443.68,1.60 442.48,0.80 442.08,0.00 442.48,-0.80 443.68,-1.60"/>
+        <lane id=":i1_fs_7_0" index="0" speed="9.26" length="19.35" shape="443.68,171.60 438.43,170.85 434.68,168.60 432.43,164.85 431.68,159.60"/>
     </edge>
     <edge id=":i1_fs_8" function="internal">
-        <lane id=":i1_fs_8_0" index="0" speed="16.67" length="20.80" shape="422.88,-4.80 443.68,-4.80"/>
-        <lane id=":i1_fs_8_1" index="1" speed="16.67" length="20.80" shape="422.88,-1.60 443.68,-1.60"/>
+        <lane id=":i1_fs_8_0" index="0" speed="3.65" length="4.67" shape="443.68,171.60 442.48,170.80 442.08,170.00 442.48,169.20 443.68,168.40"/>
+    </edge>
+    <edge id=":i1_fs_9" function="internal">
+        <lane id=":i1_fs_9_0" index="0" speed="7.33" length="11.73" shape="434.88,159.60 435.43,162.05 437.08,163.80 439.83,164.85 443.68,165.20"/>
     </edge>
     <edge id=":i1_fs_10" function="internal">
-        <lane id=":i1_fs_10_0" index="0" speed="9.26" length="19.35" shape="422.88,-1.60 428.13,-0.85 431.88,1.40 434.13,5.15 434.88,10.40"/>
+        <lane id=":i1_fs_10_0" index="0" speed="13.89" length="20.80" shape="434.88,159.60 434.88,180.40"/>
     </edge>
     <edge id=":i1_fs_11" function="internal">
-        <lane id=":i1_fs_11_0" index="0" speed="3.65" length="4.67" shape="422.88,-1.60 424.08,-0.80 424.48,0.00 424.08,0.80 422.88,1.60"/>
+        <lane id=":i1_fs_11_0" index="0" speed="9.26" length="19.35" shape="434.88,159.60 434.13,164.85 431.88,168.60 428.13,170.85 422.88,171.60"/>
+    </edge>
+    <edge id=":i1_fs_12" function="internal">
+        <lane id=":i1_fs_12_0" index="0" speed="3.65" length="4.67" shape="434.88,159.60 434.08,160.80 433.28,161.20 432.48,160.80 431.68,159.60"/>
+    </edge>
+    <edge id=":i1_fs_13" function="internal">
+        <lane id=":i1_fs_13_0" index="0" speed="7.33" length="11.73" shape="422.88,165.20 426.73,164.85 429.48,163.80 431.13,162.05 431.68,159.60"/>
+    </edge>
+    <edge id=":i1_fs_14" function="internal">
+        <lane id=":i1_fs_14_0" index="0" speed="16.67" length="20.80" shape="422.88,165.20 443.68,165.20"/>
+        <lane id=":i1_fs_14_1" index="1" speed="16.67" length="20.80" shape="422.88,168.40 443.68,168.40"/>
+    </edge>
+    <edge id=":i1_fs_16" function="internal">
+        <lane id=":i1_fs_16_0" index="0" speed="9.26" length="19.35" shape="422.88,168.40 428.13,169.15 431.88,171.40 434.13,175.15 434.88,180.40"/>
+    </edge>
+    <edge id=":i1_fs_17" function="internal">
+        <lane id=":i1_fs_17_0" index="0" speed="3.65" length="4.67" shape="422.88,168.40 424.08,169.20 424.48,170.00 424.08,170.80 422.88,171.60"/>
     </edge>
     <edge id=":i1_tn_0" function="internal">
-        <lane id=":i1_tn_0_0" index="0" speed="6.67" length="8.52" shape="428.48,410.79 428.15,408.62 427.16,406.96 425.52,405.81 423.22,405.18"/>
+        <lane id=":i1_tn_0_0" index="0" speed="6.67" length="8.52" shape="428.48,580.79 428.15,578.62 427.16,576.96 425.52,575.81 423.22,575.18"/>
     </edge>
     <edge id=":i1_tn_1" function="internal">
-        <lane id=":i1_tn_1_0" index="0" speed="13.89" length="10.17" shape="428.48,410.79 428.48,400.62"/>
-        <lane id=":i1_tn_1_1" index="1" speed="13.89" length="10.17" shape="431.68,410.79 431.68,400.62"/>
+        <lane id=":i1_tn_1_0" index="0" speed="13.89" length="10.17" shape="428.48,580.79 428.48,570.62"/>
+        <lane id=":i1_tn_1_1" index="1" speed="13.89" length="10.17" shape="431.68,580.79 431.68,570.62"/>
     </edge>
     <edge id=":i1_tn_3" function="internal">
-        <lane id=":i1_tn_3_0" index="0" speed="6.67" length="8.52" shape="443.34,405.18 441.04,405.81 439.40,406.96 438.41,408.62 438.08,410.79"/>
+        <lane id=":i1_tn_3_0" index="0" speed="6.67" length="8.52" shape="443.34,575.18 441.04,575.81 439.40,576.96 438.41,578.62 438.08,580.79"/>
     </edge>
     <edge id=":i1_tn_4" function="internal">
-        <lane id=":i1_tn_4_0" index="0" speed="19.44" length="20.16" shape="443.34,405.18 438.80,405.58 433.28,405.71 427.76,405.58 423.22,405.18"/>
+        <lane id=":i1_tn_4_0" index="0" speed="19.44" length="20.16" shape="443.34,575.18 438.80,575.58 433.28,575.71 427.76,575.58 423.22,575.18"/>
     </edge>
     <edge id=":i1_tn_5" function="internal">
-        <lane id=":i1_tn_5_0" index="0" speed="7.65" length="14.26" shape="443.34,405.18 438.24,405.52 434.60,404.87 432.41,403.24 431.68,400.62"/>
+        <lane id=":i1_tn_5_0" index="0" speed="7.65" length="14.26" shape="443.34,575.18 438.24,575.52 434.60,574.87 432.41,573.24 431.68,570.62"/>
     </edge>
     <edge id=":i1_tn_6" function="internal">
-        <lane id=":i1_tn_6_0" index="0" speed="13.89" length="10.17" shape="438.08,400.62 438.08,410.79"/>
-        <lane id=":i1_tn_6_1" index="1" speed="13.89" length="10.17" shape="434.88,400.62 434.88,410.79"/>
+        <lane id=":i1_tn_6_0" index="0" speed="13.89" length="10.17" shape="438.08,570.62 438.08,580.79"/>
+        <lane id=":i1_tn_6_1" index="1" speed="13.89" length="10.17" shape="434.88,570.62 434.88,580.79"/>
     </edge>
     <edge id=":i1_tn_8" function="internal">
-        <lane id=":i1_tn_8_0" index="0" speed="7.65" length="2.52" shape="434.88,400.62 434.20,403.05"/>
+        <lane id=":i1_tn_8_0" index="0" speed="7.65" length="2.52" shape="434.88,570.62 434.20,573.05"/>
     </edge>
     <edge id=":i1_tn_9" function="internal">
-        <lane id=":i1_tn_9_0" index="0" speed="7.65" length="11.74" shape="434.20,403.05 434.15,403.24 431.96,404.87 428.32,405.52 423.22,405.18"/>
+        <lane id=":i1_tn_9_0" index="0" speed="7.65" length="11.74" shape="434.20,573.05 434.15,573.24 431.96,574.87 428.32,575.52 423.22,575.18"/>
     </edge>
     <edge id=":i1_ts_0" function="internal">
-        <lane id=":i1_ts_0_0" index="0" speed="13.89" length="10.14" shape="428.48,119.40 428.48,109.25"/>
-        <lane id=":i1_ts_0_1" index="1" speed="13.89" length="10.14" shape="431.68,119.40 431.68,109.25"/>
+        <lane id=":i1_ts_0_0" index="0" speed="13.89" length="10.14" shape="428.48,289.40 428.48,279.25"/>
+        <lane id=":i1_ts_0_1" index="1" speed="13.89" length="10.14" shape="431.68,289.40 431.68,279.25"/>
     </edge>
     <edge id=":i1_ts_2" function="internal">
-        <lane id=":i1_ts_2_0" index="0" speed="7.63" length="2.53" shape="431.68,119.40 432.35,116.96"/>
+        <lane id=":i1_ts_2_0" index="0" speed="7.63" length="2.53" shape="431.68,289.40 432.35,286.96"/>
     </edge>
     <edge id=":i1_ts_9" function="internal">
-        <lane id=":i1_ts_9_0" index="0" speed="7.63" length="11.73" shape="432.35,116.96 432.41,116.77 434.59,115.14 438.23,114.50 443.33,114.86"/>
+        <lane id=":i1_ts_9_0" index="0" speed="7.63" length="11.73" shape="432.35,286.96 432.41,286.77 434.59,285.14 438.23,284.50 443.33,284.86"/>
     </edge>
     <edge id=":i1_ts_3" function="internal">
-        <lane id=":i1_ts_3_0" index="0" speed="6.68" length="8.50" shape="438.08,109.25 438.41,111.42 439.39,113.07 441.03,114.22 443.33,114.86"/>
+        <lane id=":i1_ts_3_0" index="0" speed="6.68" length="8.50" shape="438.08,279.25 438.41,281.42 439.39,283.07 441.03,284.22 443.33,284.86"/>
     </edge>
     <edge id=":i1_ts_4" function="internal">
-        <lane id=":i1_ts_4_0" index="0" speed="13.89" length="10.14" shape="438.08,109.25 438.08,119.40"/>
-        <lane id=":i1_ts_4_1" index="1" speed="13.89" length="10.14" shape="434.88,109.25 434.88,119.40"/>
+        <lane id=":i1_ts_4_0" index="0" speed="13.89" length="10.14" shape="438.08,279.25 438.08,289.40"/>
+        <lane id=":i1_ts_4_1" index="1" speed="13.89" length="10.14" shape="434.88,279.25 434.88,289.40"/>
     </edge>
     <edge id=":i1_ts_6" function="internal">
-        <lane id=":i1_ts_6_0" index="0" speed="6.68" length="8.50" shape="423.23,114.86 425.53,114.22 427.17,113.07 428.15,111.42 428.48,109.25"/>
+        <lane id=":i1_ts_6_0" index="0" speed="6.68" length="8.50" shape="423.23,284.86 425.53,284.22 427.17,283.07 428.15,281.42 428.48,279.25"/>
     </edge>
     <edge id=":i1_ts_7" function="internal">
-        <lane id=":i1_ts_7_0" index="0" speed="19.44" length="20.14" shape="423.23,114.86 427.76,114.45 433.28,114.32 438.80,114.45 443.33,114.86"/>
+        <lane id=":i1_ts_7_0" index="0" speed="19.44" length="20.14" shape="423.23,284.86 427.76,284.45 433.28,284.32 438.80,284.45 443.33,284.86"/>
     </edge>
     <edge id=":i1_ts_8" function="internal">
-        <lane id=":i1_ts_8_0" index="0" speed="7.63" length="14.26" shape="423.23,114.86 428.33,114.50 431.97,115.14 434.15,116.77 434.88,119.40"/>
+        <lane id=":i1_ts_8_0" index="0" speed="7.63" length="14.26" shape="423.23,284.86 428.33,284.50 431.97,285.14 434.15,286.77 434.88,289.40"/>
     </edge>
     <edge id=":i1_w_acc_0" function="internal">
-        <lane id=":i1_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="167.28,289.40 159.28,289.40"/>
-        <lane id=":i1_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="167.28,286.20 159.28,286.20"/>
-        <lane id=":i1_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="167.28,283.00 159.28,283.00"/>
-        <lane id=":i1_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="167.28,279.80 159.28,279.80"/>
-        <lane id=":i1_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="167.28,276.60 159.28,276.60"/>
+        <lane id=":i1_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="167.28,459.40 159.28,459.40"/>
+        <lane id=":i1_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="167.28,456.20 159.28,456.20"/>
+        <lane id=":i1_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="167.28,453.00 159.28,453.00"/>
+        <lane id=":i1_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="167.28,449.80 159.28,449.80"/>
+        <lane id=":i1_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="167.28,446.60 159.28,446.60"/>
     </edge>
     <edge id=":i1_w_dec_0" function="internal">
-        <lane id=":i1_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="707.28,289.40 699.28,289.40"/>
-        <lane id=":i1_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="707.28,286.20 699.28,286.20"/>
-        <lane id=":i1_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="707.28,283.00 699.28,283.00"/>
-        <lane id=":i1_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="707.28,279.80 699.28,279.80"/>
-        <lane id=":i1_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="707.28,276.60 699.28,276.60"/>
+        <lane id=":i1_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="707.28,459.40 699.28,459.40"/>
+        <lane id=":i1_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="707.28,456.20 699.28,456.20"/>
+        <lane id=":i1_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="707.28,453.00 699.28,453.00"/>
+        <lane id=":i1_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="707.28,449.80 699.28,449.80"/>
+        <lane id=":i1_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="707.28,446.60 699.28,446.60"/>
     </edge>
     <edge id=":i1_w_div_0" function="internal">
-        <lane id=":i1_w_div_0_0" index="0" speed="26.38" length="3.20" shape="584.98,292.60 584.03,292.60 583.38,292.63 582.74,292.69 581.79,292.80"/>
+        <lane id=":i1_w_div_0_0" index="0" speed="26.38" length="3.20" shape="584.98,462.60 584.03,462.60 583.38,462.63 582.74,462.69 581.79,462.80"/>
     </edge>
     <edge id=":i1_w_div_1" function="internal">
-        <lane id=":i1_w_div_1_0" index="0" speed="33.33" length="3.20" shape="584.98,289.40 581.78,289.40"/>
-        <lane id=":i1_w_div_1_1" index="1" speed="33.33" length="3.20" shape="584.98,286.20 581.78,286.20"/>
-        <lane id=":i1_w_div_1_2" index="2" speed="33.33" length="3.20" shape="584.98,283.00 581.78,283.00"/>
-        <lane id=":i1_w_div_1_3" index="3" speed="33.33" length="3.20" shape="584.98,279.80 581.78,279.80"/>
-        <lane id=":i1_w_div_1_4" index="4" speed="33.33" length="3.20" shape="584.98,276.60 581.78,276.60"/>
+        <lane id=":i1_w_div_1_0" index="0" speed="33.33" length="3.20" shape="584.98,459.40 581.78,459.40"/>
+        <lane id=":i1_w_div_1_1" index="1" speed="33.33" length="3.20" shape="584.98,456.20 581.78,456.20"/>
+        <lane id=":i1_w_div_1_2" index="2" speed="33.33" length="3.20" shape="584.98,453.00 581.78,453.00"/>
+        <lane id=":i1_w_div_1_3" index="3" speed="33.33" length="3.20" shape="584.98,449.80 581.78,449.80"/>
+        <lane id=":i1_w_div_1_4" index="4" speed="33.33" length="3.20" shape="584.98,446.60 581.78,446.60"/>
     </edge>
     <edge id=":i1_w_mrg_0" function="internal">
-        <lane id=":i1_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="284.77,292.80 283.82,292.69 283.18,292.63 282.53,292.60 281.58,292.60"/>
+        <lane id=":i1_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="284.77,462.80 283.82,462.69 283.18,462.63 282.53,462.60 281.58,462.60"/>
     </edge>
     <edge id=":i1_w_mrg_1" function="internal">
-        <lane id=":i1_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="284.78,289.40 281.58,289.40"/>
-        <lane id=":i1_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="284.78,286.20 281.58,286.20"/>
-        <lane id=":i1_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="284.78,283.00 281.58,283.00"/>
-        <lane id=":i1_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="284.78,279.80 281.58,279.80"/>
-        <lane id=":i1_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="284.78,276.60 281.58,276.60"/>
+        <lane id=":i1_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="284.78,459.40 281.58,459.40"/>
+        <lane id=":i1_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="284.78,456.20 281.58,456.20"/>
+        <lane id=":i1_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="284.78,453.00 281.58,453.00"/>
+        <lane id=":i1_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="284.78,449.80 281.58,449.80"/>
+        <lane id=":i1_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="284.78,446.60 281.58,446.60"/>
     </edge>
     <edge id=":i2_e_acc_0" function="internal">
-        <lane id=":i2_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="1349.28,233.80 1357.28,233.80"/>
-        <lane id=":i2_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="1349.28,237.00 1357.28,237.00"/>
-        <lane id=":i2_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="1349.28,240.20 1357.28,240.20"/>
-        <lane id=":i2_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="1349.28,243.40 1357.28,243.40"/>
+        <lane id=":i2_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="1349.28,403.80 1357.28,403.80"/>
+        <lane id=":i2_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="1349.28,407.00 1357.28,407.00"/>
+        <lane id=":i2_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="1349.28,410.20 1357.28,410.20"/>
+        <lane id=":i2_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="1349.28,413.40 1357.28,413.40"/>
     </edge>
     <edge id=":i2_e_dec_0" function="internal">
-        <lane id=":i2_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="809.28,233.80 817.28,233.80"/>
-        <lane id=":i2_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="809.28,237.00 817.28,237.00"/>
-        <lane id=":i2_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="809.28,240.20 817.28,240.20"/>
-        <lane id=":i2_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="809.28,243.40 817.28,243.40"/>
+        <lane id=":i2_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="809.28,403.80 817.28,403.80"/>
+        <lane id=":i2_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="809.28,407.00 817.28,407.00"/>
+        <lane id=":i2_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="809.28,410.20 817.28,410.20"/>
+        <lane id=":i2_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="809.28,413.40 817.28,413.40"/>
     </edge>
     <edge id=":i2_e_div_0" function="internal">
-        <lane id=":i2_e_div_0_0" index="0" speed="26.38" length="3.21" shape="931.57,230.60 932.52,230.60 933.17,230.57 933.82,230.51 934.77,230.39"/>
+        <lane id=":i2_e_div_0_0" index="0" speed="26.38" length="3.21" shape="931.57,400.60 932.52,400.60 933.17,400.57 933.82,400.51 934.77,400.39"/>
     </edge>
     <edge id=":i2_e_div_1" function="internal">
-        <lane id=":i2_e_div_1_0" index="0" speed="33.33" length="3.21" shape="931.57,233.80 934.78,233.80"/>
-        <lane id=":i2_e_div_1_1" index="1" speed="33.33" length="3.21" shape="931.57,237.00 934.78,237.00"/>
-        <lane id=":i2_e_div_1_2" index="2" speed="33.33" length="3.21" shape="931.57,240.20 934.78,240.20"/>
-        <lane id=":i2_e_div_1_3" index="3" speed="33.33" length="3.21" shape="931.57,243.40 934.78,243.40"/>
+        <lane id=":i2_e_div_1_0" index="0" speed="33.33" length="3.21" shape="931.57,403.80 934.78,403.80"/>
+        <lane id=":i2_e_div_1_1" index="1" speed="33.33" length="3.21" shape="931.57,407.00 934.78,407.00"/>
+        <lane id=":i2_e_div_1_2" index="2" speed="33.33" length="3.21" shape="931.57,410.20 934.78,410.20"/>
+        <lane id=":i2_e_div_1_3" index="3" speed="33.33" length="3.21" shape="931.57,413.40 934.78,413.40"/>
     </edge>
     <edge id=":i2_e_mrg_0" function="internal">
-        <lane id=":i2_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="1231.79,230.39 1232.74,230.51 1233.39,230.57 1234.04,230.60 1234.99,230.60"/>
+        <lane id=":i2_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="1231.79,400.39 1232.74,400.51 1233.39,400.57 1234.04,400.60 1234.99,400.60"/>
     </edge>
     <edge id=":i2_e_mrg_1" function="internal">
-        <lane id=":i2_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="1231.78,233.80 1234.99,233.80"/>
-        <lane id=":i2_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="1231.78,237.00 1234.99,237.00"/>
-        <lane id=":i2_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="1231.78,240.20 1234.99,240.20"/>
-        <lane id=":i2_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="1231.78,243.40 1234.99,243.40"/>
+        <lane id=":i2_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="1231.78,403.80 1234.99,403.80"/>
+        <lane id=":i2_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="1231.78,407.00 1234.99,407.00"/>
+        <lane id=":i2_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="1231.78,410.20 1234.99,410.20"/>
+        <lane id=":i2_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="1231.78,413.40 1234.99,413.40"/>
     </edge>
     <edge id=":i2_fn_0" function="internal">
-        <lane id=":i2_fn_0_0" index="0" speed="16.67" length="20.80" shape="1093.68,524.80 1072.88,524.80"/>
-        <lane id=":i2_fn_0_1" index="1" speed="16.67" length="20.80" shape="1093.68,521.60 1072.88,521.60"/>
+        <lane id=":i2_fn_0_0" index="0" speed="7.33" length="11.73" shape="1081.68,700.40 1081.13,697.95 1079.48,696.20 1076.73,695.15 1072.88,694.80"/>
+    </edge>
+    <edge id=":i2_fn_1" function="internal">
+        <lane id=":i2_fn_1_0" index="0" speed="13.89" length="20.80" shape="1081.68,700.40 1081.68,679.60"/>
     </edge>
     <edge id=":i2_fn_2" function="internal">
-        <lane id=":i2_fn_2_0" index="0" speed="9.26" length="19.35" shape="1093.68,521.60 1088.43,520.85 1084.68,518.60 1082.43,514.85 1081.68,509.60"/>
+        <lane id=":i2_fn_2_0" index="0" speed="9.26" length="19.35" shape="1081.68,700.40 1082.43,695.15 1084.68,691.40 1088.43,689.15 1093.68,688.40"/>
     </edge>
     <edge id=":i2_fn_3" function="internal">
-        <lane id=":i2_fn_3_0" index="0" speed="3.65" length="4.67" shape="1093.68,521.60 1092.48,520.80 1092.08,520.00 1092.48,519.20 1093.68,518.40"/>
+        <lane id=":i2_fn_3_0" index="0" speed="3.65" length="4.67" shape="1081.68,700.40 1082.48,699.20 1083.28,698.80 1084.08,699.20 1084.88,700.40"/>
     </edge>
     <edge id=":i2_fn_4" function="internal">
-        <lane id=":i2_fn_4_0" index="0" speed="6.51" length="9.03" shape="1088.08,509.60 1088.43,512.05 1089.48,513.80 1091.23,514.85 1093.68,515.20"/>
-        <lane id=":i2_fn_4_1" index="1" speed="8.00" length="14.19" shape="1084.88,509.60 1085.43,513.45 1087.08,516.20 1089.83,517.85 1093.68,518.40"/>
+        <lane id=":i2_fn_4_0" index="0" speed="7.33" length="11.73" shape="1093.68,694.80 1089.83,695.15 1087.08,696.20 1085.43,697.95 1084.88,700.40"/>
     </edge>
-    <edge id=":i2_fn_6" function="internal">
-        <lane id=":i2_fn_6_0" index="0" speed="9.26" length="19.35" shape="1084.88,509.60 1084.13,514.85 1081.88,518.60 1078.13,520.85 1072.88,521.60"/>
+    <edge id=":i2_fn_5" function="internal">
+        <lane id=":i2_fn_5_0" index="0" speed="16.67" length="20.80" shape="1093.68,694.80 1072.88,694.80"/>
+        <lane id=":i2_fn_5_1" index="1" speed="16.67" length="20.80" shape="1093.68,691.60 1072.88,691.60"/>
     </edge>
     <edge id=":i2_fn_7" function="internal">
-        <lane id=":i2_fn_7_0" index="0" speed="3.65" length="4.67" shape="1084.88,509.60 1084.08,510.80 1083.28,511.20 1082.48,510.80 1081.68,509.60"/>
+        <lane id=":i2_fn_7_0" index="0" speed="9.26" length="19.35" shape="1093.68,691.60 1088.43,690.85 1084.68,688.60 1082.43,684.85 1081.68,679.60"/>
     </edge>
     <edge id=":i2_fn_8" function="internal">
-        <lane id=":i2_fn_8_0" index="0" speed="6.51" length="9.03" shape="1072.88,515.20 1075.33,514.85 1077.08,513.80 1078.13,512.05 1078.48,509.60"/>
-        <lane id=":i2_fn_8_1" index="1" speed="8.00" length="14.19" shape="1072.88,518.40 1076.73,517.85 1079.48,516.20 1081.13,513.45 1081.68,509.60"/>
+        <lane id=":i2_fn_8_0" index="0" speed="3.65" length="4.67" shape="1093.68,691.60 1092.48,690.80 1092.08,690.00 1092.48,689.20 1093.68,688.40"/>
+    </edge>
+    <edge id=":i2_fn_9" function="internal">
+        <lane id=":i2_fn_9_0" index="0" speed="6.51" length="9.03" shape="1088.08,679.60 1088.43,682.05 1089.48,683.80 1091.23,684.85 1093.68,685.20"/>
     </edge>
     <edge id=":i2_fn_10" function="internal">
-        <lane id=":i2_fn_10_0" index="0" speed="16.67" length="20.80" shape="1072.88,518.40 1093.68,518.40"/>
+        <lane id=":i2_fn_10_0" index="0" speed="13.89" length="21.09" shape="1088.08,679.60 1087.58,686.37 1086.48,691.88 1085.38,696.45 1084.88,700.40"/>
     </edge>
     <edge id=":i2_fn_11" function="internal">
-        <lane id=":i2_fn_11_0" index="0" speed="3.65" length="4.67" shape="1072.88,518.40 1074.08,519.20 1074.48,520.00 1074.08,520.80 1072.88,521.60"/>
+        <lane id=":i2_fn_11_0" index="0" speed="9.26" length="19.35" shape="1084.88,679.60 1084.13,684.85 1081.88,688.60 1078.13,690.85 1072.88,691.60"/>
+    </edge>
+    <edge id=":i2_fn_12" function="internal">
+        <lane id=":i2_fn_12_0" index="0" speed="3.65" length="4.67" shape="1084.88,679.60 1084.08,680.80 1083.28,681.20 1082.48,680.80 1081.68,679.60"/>
+    </edge>
+    <edge id=":i2_fn_13" function="internal">
+        <lane id=":i2_fn_13_0" index="0" speed="6.51" length="9.03" shape="1072.88,685.20 1075.33,684.85 1077.08,683.80 1078.13,682.05 1078.48,679.60"/>
+    </edge>
+    <edge id=":i2_fn_14" function="internal">
+        <lane id=":i2_fn_14_0" index="0" speed="16.67" length="20.80" shape="1072.88,685.20 1093.68,685.20"/>
+        <lane id=":i2_fn_14_1" index="1" speed="16.67" length="20.80" shape="1072.88,688.40 1093.68,688.40"/>
+    </edge>
+    <edge id=":i2_fn_16" function="internal">
+        <lane id=":i2_fn_16_0" index="0" speed="9.26" length="19.35" shape="1072.88,688.40 1078.13,689.15 1081.88,691.40 1084.13,695.15 1084.88,700.40"/>
+    </edge>
+    <edge id=":i2_fn_17" function="internal">
+        <lane id=":i2_fn_17_0" index="0" speed="3.65" length="4.67" shape="1072.88,688.40 1074.08,689.20 1074.48,690.00 1074.08,690.80 1072.88,691.60"/>
     </edge>
     <edge id=":i2_fs_0" function="internal">
-        <lane id=":i2_fs_0_0" index="0" speed="6.51" length="9.03" shape="1078.48,10.40 1078.13,7.95 1077.08,6.20 1075.33,5.15 1072.88,4.80"/>
-        <lane id=":i2_fs_0_1" index="1" speed="8.00" length="14.19" shape="1081.68,10.40 1081.13,6.55 1079.48,3.80 1076.73,2.15 1072.88,1.60"/>
+        <lane id=":i2_fs_0_0" index="0" speed="6.51" length="9.03" shape="1078.48,180.40 1078.13,177.95 1077.08,176.20 1075.33,175.15 1072.88,174.80"/>
+    </edge>
+    <edge id=":i2_fs_1" function="internal">
+        <lane id=":i2_fs_1_0" index="0" speed="13.89" length="21.09" shape="1078.48,180.40 1078.98,173.63 1080.08,168.12 1081.18,163.55 1081.68,159.60"/>
     </edge>
     <edge id=":i2_fs_2" function="internal">
-        <lane id=":i2_fs_2_0" index="0" speed="9.26" length="19.35" shape="1081.68,10.40 1082.43,5.15 1084.68,1.40 1088.43,-0.85 1093.68,-1.60"/>
+        <lane id=":i2_fs_2_0" index="0" speed="9.26" length="19.35" shape="1081.68,180.40 1082.43,175.15 1084.68,171.40 1088.43,169.15 1093.68,168.40"/>
     </edge>
     <edge id=":i2_fs_3" function="internal">
-        <lane id=":i2_fs_3_0" index="0" speed="3.65" length="4.67" shape="1081.68,10.40 1082.48,9.20 1083.28,8.80 1084.08,9.20 1084.88,10.40"/>
+        <lane id=":i2_fs_3_0" index="0" speed="3.65" length="4.67" shape="1081.68,180.40 1082.48,179.20 1083.28,178.80 1084.08,179.20 1084.88,180.40"/>
     </edge>
     <edge id=":i2_fs_4" function="internal">
-        <lane id=":i2_fs_4_0" index="0" speed="6.51" length="9.03" shape="1093.68,4.80 1091.23,5.15 1089.48,6.20 1088.43,7.95 1088.08,10.40"/>
-        <lane id=":i2_fs_4_1" index="1" speed="8.00" length="14.19" shape="1093.68,1.60 1089.83,2.15 1087.08,3.80 1085.43,6.55 1084.88,10.40"/>
+        <lane id=":i2_fs_4_0" index="0" speed="6.51" length="9.03" shape="1093.68,174.80 1091.23,175.15 1089.48,176.20 1088.43,177.95 1088.08,180.40"/>
     </edge>
-    <edge id=":i2_fs_6" function="internal">
-        <lane id=":i2_fs_6_0" index="0" speed="16.67" length="20.80" shape="1093.68,1.60 1072.88,1.60"/>
+    <edge id=":i2_fs_5" function="internal">
+        <lane id=":i2_fs_5_0" index="0" speed="16.67" length="20.80" shape="1093.68,174.80 1072.88,174.80"/>
+        <lane id=":i2_fs_5_1" index="1" speed="16.67" length="20.80" shape="1093.68,171.60 1072.88,171.60"/>
     </edge>
     <edge id=":i2_fs_7" function="internal">
-        <lane id=":i2_fs_7_0" index="0" speed="3.65" length="4.67" shape="1093.68,1.60 1092.48,0.80 1092.08,0.00 1092.48,-0.80 1093.68,-1.60"/>
+        <lane id=":i2_fs_7_0" index="0" speed="9.26" length="19.35" shape="1093.68,171.60 1088.43,170.85 1084.68,168.60 1082.43,164.85 1081.68,159.60"/>
     </edge>
     <edge id=":i2_fs_8" function="internal">
-        <lane id=":i2_fs_8_0" index="0" speed="16.67" length="20.80" shape="1072.88,-4.80 1093.68,-4.80"/>
-        <lane id=":i2_fs_8_1" index="1" speed="16.67" length="20.80" shape="1072.88,-1.60 1093.68,-1.60"/>
+        <lane id=":i2_fs_8_0" index="0" speed="3.65" length="4.67" shape="1093.68,171.60 1092.48,170.80 1092.08,170.00 1092.48,169.20 1093.68,168.40"/>
+    </edge>
+    <edge id=":i2_fs_9" function="internal">
+        <lane id=":i2_fs_9_0" index="0" speed="7.33" length="11.73" shape="1084.88,159.60 1085.43,162.05 1087.08,163.80 1089.83,164.85 1093.68,165.20"/>
     </edge>
     <edge id=":i2_fs_10" function="internal">
-        <lane id=":i2_fs_10_0" index="0" speed="9.26" length="19.35" shape="1072.88,-1.60 1078.13,-0.85 1081.88,1.40 1084.13,5.15 1084.88,10.40"/>
+        <lane id=":i2_fs_10_0" index="0" speed="13.89" length="20.80" shape="1084.88,159.60 1084.88,180.40"/>
     </edge>
     <edge id=":i2_fs_11" function="internal">
-        <lane id=":i2_fs_11_0" index="0" speed="3.65" length="4.67" shape="1072.88,-1.60 1074.08,-0.80 1074.48,0.00 1074.08,0.80 1072.88,1.60"/>
+        <lane id=":i2_fs_11_0" index="0" speed="9.26" length="19.35" shape="1084.88,159.60 1084.13,164.85 1081.88,168.60 1078.13,170.85 1072.88,171.60"/>
+    </edge>
+    <edge id=":i2_fs_12" function="internal">
+        <lane id=":i2_fs_12_0" index="0" speed="3.65" length="4.67" shape="1084.88,159.60 1084.08,160.80 1083.28,161.20 1082.48,160.80 1081.68,159.60"/>
+    </edge>
+    <edge id=":i2_fs_13" function="internal">
+        <lane id=":i2_fs_13_0" index="0" speed="7.33" length="11.73" shape="1072.88,165.20 1076.73,164.85 1079.48,163.80 1081.13,162.05 1081.68,159.60"/>
+    </edge>
+    <edge id=":i2_fs_14" function="internal">
+        <lane id=":i2_fs_14_0" index="0" speed="16.67" length="20.80" shape="1072.88,165.20 1093.68,165.20"/>
+        <lane id=":i2_fs_14_1" index="1" speed="16.67" length="20.80" shape="1072.88,168.40 1093.68,168.40"/>
+    </edge>
+    <edge id=":i2_fs_16" function="internal">
+        <lane id=":i2_fs_16_0" index="0" speed="9.26" length="19.35" shape="1072.88,168.40 1078.13,169.15 1081.88,171.40 1084.13,175.15 1084.88,180.40"/>
+    </edge>
+    <edge id=":i2_fs_17" function="internal">
+        <lane id=":i2_fs_17_0" index="0" speed="3.65" length="4.67" shape="1072.88,168.40 1074.08,169.20 1074.48,170.00 1074.08,170.80 1072.88,171.60"/>
     </edge>
     <edge id=":i2_tn_0" function="internal">
-        <lane id=":i2_tn_0_0" index="0" speed="6.67" length="8.52" shape="1078.48,410.79 1078.15,408.62 1077.16,406.96 1075.52,405.81 1073.22,405.18"/>
+        <lane id=":i2_tn_0_0" index="0" speed="6.67" length="8.52" shape="1078.48,580.79 1078.15,578.62 1077.16,576.96 1075.52,575.81 1073.22,575.18"/>
     </edge>
     <edge id=":i2_tn_1" function="internal">
-        <lane id=":i2_tn_1_0" index="0" speed="13.89" length="10.17" shape="1078.48,410.79 1078.48,400.62"/>
-        <lane id=":i2_tn_1_1" index="1" speed="13.89" length="10.17" shape="1081.68,410.79 1081.68,400.62"/>
+        <lane id=":i2_tn_1_0" index="0" speed="13.89" length="10.17" shape="1078.48,580.79 1078.48,570.62"/>
+        <lane id=":i2_tn_1_1" index="1" speed="13.89" length="10.17" shape="1081.68,580.79 1081.68,570.62"/>
     </edge>
     <edge id=":i2_tn_3" function="internal">
-        <lane id=":i2_tn_3_0" index="0" speed="6.67" length="8.52" shape="1093.34,405.18 1091.04,405.81 1089.40,406.96 1088.41,408.62 1088.08,410.79"/>
+        <lane id=":i2_tn_3_0" index="0" speed="6.67" length="8.52" shape="1093.34,575.18 1091.04,575.81 1089.40,576.96 1088.41,578.62 1088.08,580.79"/>
     </edge>
     <edge id=":i2_tn_4" function="internal">
-        <lane id=":i2_tn_4_0" index="0" speed="19.44" length="20.16" shape="1093.34,405.18 1088.80,405.58 1083.28,405.71 1077.76,405.58 1073.22,405.18"/>
+        <lane id=":i2_tn_4_0" index="0" speed="19.44" length="20.16" shape="1093.34,575.18 1088.80,575.58 1083.28,575.71 1077.76,575.58 1073.22,575.18"/>
     </edge>
     <edge id=":i2_tn_5" function="internal">
-        <lane id=":i2_tn_5_0" index="0" speed="7.65" length="14.26" shape="1093.34,405.18 1088.24,405.52 1084.60,404.87 1082.41,403.24 1081.68,400.62"/>
+        <lane id=":i2_tn_5_0" index="0" speed="7.65" length="14.26" shape="1093.34,575.18 1088.24,575.52 1084.60,574.87 1082.41,573.24 1081.68,570.62"/>
     </edge>
     <edge id=":i2_tn_6" function="internal">
-        <lane id=":i2_tn_6_0" index="0" speed="13.89" length="10.17" shape="1088.08,400.62 1088.08,410.79"/>
-        <lane id=":i2_tn_6_1" index="1" speed="13.89" length="10.17" shape="1084.88,400.62 1084.88,410.79"/>
+        <lane id=":i2_tn_6_0" index="0" speed="13.89" length="10.17" shape="1088.08,570.62 1088.08,580.79"/>
+        <lane id=":i2_tn_6_1" index="1" speed="13.89" length="10.17" shape="1084.88,570.62 1084.88,580.79"/>
     </edge>
     <edge id=":i2_tn_8" function="internal">
-        <lane id=":i2_tn_8_0" index="0" speed="7.65" length="2.52" shape="1084.88,400.62 1084.20,403.05"/>
+        <lane id=":i2_tn_8_0" index="0" speed="7.65" length="2.52" shape="1084.88,570.62 1084.20,573.05"/>
     </edge>
     <edge id=":i2_tn_9" function="internal">
-        <lane id=":i2_tn_9_0" index="0" speed="7.65" length="11.74" shape="1084.20,403.05 1084.15,403.24 1081.96,404.87 1078.32,405.52 1073.22,405.18"/>
+        <lane id=":i2_tn_9_0" index="0" speed="7.65" length="11.74" shape="1084.20,573.05 1084.15,573.24 1081.96,574.87 1078.32,575.52 1073.22,575.18"/>
     </edge>
     <edge id=":i2_ts_0" function="internal">
-        <lane id=":i2_ts_0_0" index="0" speed="13.89" length="10.14" shape="1078.48,119.40 1078.48,109.25"/>
-        <lane id=":i2_ts_0_1" index="1" speed="13.89" length="10.14" shape="1081.68,119.40 1081.68,109.25"/>
+        <lane id=":i2_ts_0_0" index="0" speed="13.89" length="10.14" shape="1078.48,289.40 1078.48,279.25"/>
+        <lane id=":i2_ts_0_1" index="1" speed="13.89" length="10.14" shape="1081.68,289.40 1081.68,279.25"/>
     </edge>
     <edge id=":i2_ts_2" function="internal">
-        <lane id=":i2_ts_2_0" index="0" speed="7.63" length="2.53" shape="1081.68,119.40 1082.35,116.96"/>
+        <lane id=":i2_ts_2_0" index="0" speed="7.63" length="2.53" shape="1081.68,289.40 1082.35,286.96"/>
     </edge>
     <edge id=":i2_ts_9" function="internal">
-        <lane id=":i2_ts_9_0" index="0" speed="7.63" length="11.73" shape="1082.35,116.96 1082.41,116.77 1084.59,115.14 1088.23,114.50 1093.33,114.86"/>
+        <lane id=":i2_ts_9_0" index="0" speed="7.63" length="11.73" shape="1082.35,286.96 1082.41,286.77 1084.59,285.14 1088.23,284.50 1093.33,284.86"/>
     </edge>
     <edge id=":i2_ts_3" function="internal">
-        <lane id=":i2_ts_3_0" index="0" speed="6.68" length="8.50" shape="1088.08,109.25 1088.41,111.42 1089.39,113.07 1091.03,114.22 1093.33,114.86"/>
+        <lane id=":i2_ts_3_0" index="0" speed="6.68" length="8.50" shape="1088.08,279.25 1088.41,281.42 1089.39,283.07 1091.03,284.22 1093.33,284.86"/>
     </edge>
     <edge id=":i2_ts_4" function="internal">
-        <lane id=":i2_ts_4_0" index="0" speed="13.89" length="10.14" shape="1088.08,109.25 1088.08,119.40"/>
-        <lane id=":i2_ts_4_1" index="1" speed="13.89" length="10.14" shape="1084.88,109.25 1084.88,119.40"/>
+        <lane id=":i2_ts_4_0" index="0" speed="13.89" length="10.14" shape="1088.08,279.25 1088.08,289.40"/>
+        <lane id=":i2_ts_4_1" index="1" speed="13.89" length="10.14" shape="1084.88,279.25 1084.88,289.40"/>
     </edge>
     <edge id=":i2_ts_6" function="internal">
-        <lane id=":i2_ts_6_0" index="0" speed="6.68" length="8.50" shape="1073.23,114.86 1075.53,114.22 1077.17,113.07 1078.15,111.42 1078.48,109.25"/>
+        <lane id=":i2_ts_6_0" index="0" speed="6.68" length="8.50" shape="1073.23,284.86 1075.53,284.22 1077.17,283.07 1078.15,281.42 1078.48,279.25"/>
     </edge>
     <edge id=":i2_ts_7" function="internal">
-        <lane id=":i2_ts_7_0" index="0" speed="19.44" length="20.14" shape="1073.23,114.86 1077.76,114.45 1083.28,114.32 1088.80,114.45 1093.33,114.86"/>
+        <lane id=":i2_ts_7_0" index="0" speed="19.44" length="20.14" shape="1073.23,284.86 1077.76,284.45 1083.28,284.32 1088.80,284.45 1093.33,284.86"/>
     </edge>
     <edge id=":i2_ts_8" function="internal">
-        <lane id=":i2_ts_8_0" index="0" speed="7.63" length="14.26" shape="1073.23,114.86 1078.33,114.50 1081.97,115.14 1084.15,116.77 1084.88,119.40"/>
+        <lane id=":i2_ts_8_0" index="0" speed="7.63" length="14.26" shape="1073.23,284.86 1078.33,284.50 1081.97,285.14 1084.15,286.77 1084.88,289.40"/>
     </edge>
     <edge id=":i2_w_acc_0" function="internal">
-        <lane id=":i2_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="817.28,289.40 809.28,289.40"/>
-        <lane id=":i2_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="817.28,286.20 809.28,286.20"/>
-        <lane id=":i2_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="817.28,283.00 809.28,283.00"/>
-        <lane id=":i2_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="817.28,279.80 809.28,279.80"/>
-        <lane id=":i2_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="817.28,276.60 809.28,276.60"/>
+        <lane id=":i2_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="817.28,459.40 809.28,459.40"/>
+        <lane id=":i2_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="817.28,456.20 809.28,456.20"/>
+        <lane id=":i2_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="817.28,453.00 809.28,453.00"/>
+        <lane id=":i2_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="817.28,449.80 809.28,449.80"/>
+        <lane id=":i2_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="817.28,446.60 809.28,446.60"/>
     </edge>
     <edge id=":i2_w_dec_0" function="internal">
-        <lane id=":i2_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="1357.28,289.40 1349.28,289.40"/>
-        <lane id=":i2_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="1357.28,286.20 1349.28,286.20"/>
-        <lane id=":i2_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="1357.28,283.00 1349.28,283.00"/>
-        <lane id=":i2_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="1357.28,279.80 1349.28,279.80"/>
-        <lane id=":i2_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="1357.28,276.60 1349.28,276.60"/>
+        <lane id=":i2_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="1357.28,459.40 1349.28,459.40"/>
+        <lane id=":i2_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="1357.28,456.20 1349.28,456.20"/>
+        <lane id=":i2_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="1357.28,453.00 1349.28,453.00"/>
+        <lane id=":i2_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="1357.28,449.80 1349.28,449.80"/>
+        <lane id=":i2_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="1357.28,446.60 1349.28,446.60"/>
     </edge>
     <edge id=":i2_w_div_0" function="internal">
-        <lane id=":i2_w_div_0_0" index="0" speed="26.38" length="3.20" shape="1234.98,292.60 1234.03,292.60 1233.38,292.63 1232.74,292.69 1231.79,292.80"/>
+        <lane id=":i2_w_div_0_0" index="0" speed="26.38" length="3.20" shape="1234.98,462.60 1234.03,462.60 1233.38,462.63 1232.74,462.69 1231.79,462.80"/>
     </edge>
     <edge id=":i2_w_div_1" function="internal">
-        <lane id=":i2_w_div_1_0" index="0" speed="33.33" length="3.20" shape="1234.98,289.40 1231.78,289.40"/>
-        <lane id=":i2_w_div_1_1" index="1" speed="33.33" length="3.20" shape="1234.98,286.20 1231.78,286.20"/>
-        <lane id=":i2_w_div_1_2" index="2" speed="33.33" length="3.20" shape="1234.98,283.00 1231.78,283.00"/>
-        <lane id=":i2_w_div_1_3" index="3" speed="33.33" length="3.20" shape="1234.98,279.80 1231.78,279.80"/>
-        <lane id=":i2_w_div_1_4" index="4" speed="33.33" length="3.20" shape="1234.98,276.60 1231.78,276.60"/>
+        <lane id=":i2_w_div_1_0" index="0" speed="33.33" length="3.20" shape="1234.98,459.40 1231.78,459.40"/>
+        <lane id=":i2_w_div_1_1" index="1" speed="33.33" length="3.20" shape="1234.98,456.20 1231.78,456.20"/>
+        <lane id=":i2_w_div_1_2" index="2" speed="33.33" length="3.20" shape="1234.98,453.00 1231.78,453.00"/>
+        <lane id=":i2_w_div_1_3" index="3" speed="33.33" length="3.20" shape="1234.98,449.80 1231.78,449.80"/>
+        <lane id=":i2_w_div_1_4" index="4" speed="33.33" length="3.20" shape="1234.98,446.60 1231.78,446.60"/>
     </edge>
     <edge id=":i2_w_mrg_0" function="internal">
-        <lane id=":i2_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="934.77,292.80 933.82,292.69 933.18,292.63 932.53,292.60 931.58,292.60"/>
+        <lane id=":i2_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="934.77,462.80 933.82,462.69 933.18,462.63 932.53,462.60 931.58,462.60"/>
     </edge>
     <edge id=":i2_w_mrg_1" function="internal">
-        <lane id=":i2_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="934.78,289.40 931.58,289.40"/>
-        <lane id=":i2_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="934.78,286.20 931.58,286.20"/>
-        <lane id=":i2_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="934.78,283.00 931.58,283.00"/>
-        <lane id=":i2_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="934.78,279.80 931.58,279.80"/>
-        <lane id=":i2_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="934.78,276.60 931.58,276.60"/>
+        <lane id=":i2_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="934.78,459.40 931.58,459.40"/>
+        <lane id=":i2_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="934.78,456.20 931.58,456.20"/>
+        <lane id=":i2_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="934.78,453.00 931.58,453.00"/>
+        <lane id=":i2_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="934.78,449.80 931.58,449.80"/>
+        <lane id=":i2_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="934.78,446.60 931.58,446.60"/>
     </edge>
     <edge id=":i3_e_acc_0" function="internal">
-        <lane id=":i3_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="1999.28,233.80 2007.28,233.80"/>
-        <lane id=":i3_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="1999.28,237.00 2007.28,237.00"/>
-        <lane id=":i3_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="1999.28,240.20 2007.28,240.20"/>
-        <lane id=":i3_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="1999.28,243.40 2007.28,243.40"/>
+        <lane id=":i3_e_acc_0_0" index="0" speed="33.33" length="8.00" shape="1999.28,403.80 2007.28,403.80"/>
+        <lane id=":i3_e_acc_0_1" index="1" speed="33.33" length="8.00" shape="1999.28,407.00 2007.28,407.00"/>
+        <lane id=":i3_e_acc_0_2" index="2" speed="33.33" length="8.00" shape="1999.28,410.20 2007.28,410.20"/>
+        <lane id=":i3_e_acc_0_3" index="3" speed="33.33" length="8.00" shape="1999.28,413.40 2007.28,413.40"/>
     </edge>
     <edge id=":i3_e_dec_0" function="internal">
-        <lane id=":i3_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="1459.28,233.80 1467.28,233.80"/>
-        <lane id=":i3_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="1459.28,237.00 1467.28,237.00"/>
-        <lane id=":i3_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="1459.28,240.20 1467.28,240.20"/>
-        <lane id=":i3_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="1459.28,243.40 1467.28,243.40"/>
+        <lane id=":i3_e_dec_0_0" index="0" speed="33.33" length="8.00" shape="1459.28,403.80 1467.28,403.80"/>
+        <lane id=":i3_e_dec_0_1" index="1" speed="33.33" length="8.00" shape="1459.28,407.00 1467.28,407.00"/>
+        <lane id=":i3_e_dec_0_2" index="2" speed="33.33" length="8.00" shape="1459.28,410.20 1467.28,410.20"/>
+        <lane id=":i3_e_dec_0_3" index="3" speed="33.33" length="8.00" shape="1459.28,413.40 1467.28,413.40"/>
     </edge>
     <edge id=":i3_e_div_0" function="internal">
-        <lane id=":i3_e_div_0_0" index="0" speed="26.38" length="3.21" shape="1581.57,230.60 1582.52,230.60 1583.17,230.57 1583.82,230.51 1584.77,230.39"/>
+        <lane id=":i3_e_div_0_0" index="0" speed="26.38" length="3.21" shape="1581.57,400.60 1582.52,400.60 1583.17,400.57 1583.82,400.51 1584.77,400.39"/>
     </edge>
     <edge id=":i3_e_div_1" function="internal">
-        <lane id=":i3_e_div_1_0" index="0" speed="33.33" length="3.21" shape="1581.57,233.80 1584.78,233.80"/>
-        <lane id=":i3_e_div_1_1" index="1" speed="33.33" length="3.21" shape="1581.57,237.00 1584.78,237.00"/>
-        <lane id=":i3_e_div_1_2" index="2" speed="33.33" length="3.21" shape="1581.57,240.20 1584.78,240.20"/>
-        <lane id=":i3_e_div_1_3" index="3" speed="33.33" length="3.21" shape="1581.57,243.40 1584.78,243.40"/>
+        <lane id=":i3_e_div_1_0" index="0" speed="33.33" length="3.21" shape="1581.57,403.80 1584.78,403.80"/>
+        <lane id=":i3_e_div_1_1" index="1" speed="33.33" length="3.21" shape="1581.57,407.00 1584.78,407.00"/>
+        <lane id=":i3_e_div_1_2" index="2" speed="33.33" length="3.21" shape="1581.57,410.20 1584.78,410.20"/>
+        <lane id=":i3_e_div_1_3" index="3" speed="33.33" length="3.21" shape="1581.57,413.40 1584.78,413.40"/>
     </edge>
     <edge id=":i3_e_mrg_0" function="internal">
-        <lane id=":i3_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="1881.79,230.39 1882.74,230.51 1883.39,230.57 1884.04,230.60 1884.99,230.60"/>
+        <lane id=":i3_e_mrg_0_0" index="0" speed="26.38" length="3.21" shape="1881.79,400.39 1882.74,400.51 1883.39,400.57 1884.04,400.60 1884.99,400.60"/>
     </edge>
     <edge id=":i3_e_mrg_1" function="internal">
-        <lane id=":i3_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="1881.78,233.80 1884.99,233.80"/>
-        <lane id=":i3_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="1881.78,237.00 1884.99,237.00"/>
-        <lane id=":i3_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="1881.78,240.20 1884.99,240.20"/>
-        <lane id=":i3_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="1881.78,243.40 1884.99,243.40"/>
+        <lane id=":i3_e_mrg_1_0" index="0" speed="33.33" length="3.21" shape="1881.78,403.80 1884.99,403.80"/>
+        <lane id=":i3_e_mrg_1_1" index="1" speed="33.33" length="3.21" shape="1881.78,407.00 1884.99,407.00"/>
+        <lane id=":i3_e_mrg_1_2" index="2" speed="33.33" length="3.21" shape="1881.78,410.20 1884.99,410.20"/>
+        <lane id=":i3_e_mrg_1_3" index="3" speed="33.33" length="3.21" shape="1881.78,413.40 1884.99,413.40"/>
     </edge>
     <edge id=":i3_fn_0" function="internal">
-        <lane id=":i3_fn_0_0" index="0" speed="16.67" length="20.80" shape="1743.68,524.80 1722.88,524.80"/>
-        <lane id=":i3_fn_0_1" index="1" speed="16.67" length="20.80" shape="1743.68,521.60 1722.88,521.60"/>
+        <lane id=":i3_fn_0_0" index="0" speed="7.33" length="11.73" shape="1731.68,700.40 1731.13,697.95 1729.48,696.20 1726.73,695.15 1722.88,694.80"/>
+    </edge>
+    <edge id=":i3_fn_1" function="internal">
+        <lane id=":i3_fn_1_0" index="0" speed="13.89" length="20.80" shape="1731.68,700.40 1731.68,679.60"/>
     </edge>
     <edge id=":i3_fn_2" function="internal">
-        <lane id=":i3_fn_2_0" index="0" speed="9.26" length="19.35" shape="1743.68,521.60 1738.43,520.85 1734.68,518.60 1732.43,514.85 1731.68,509.60"/>
+        <lane id=":i3_fn_2_0" index="0" speed="9.26" length="19.35" shape="1731.68,700.40 1732.43,695.15 1734.68,691.40 1738.43,689.15 1743.68,688.40"/>
     </edge>
     <edge id=":i3_fn_3" function="internal">
-        <lane id=":i3_fn_3_0" index="0" speed="3.65" length="4.67" shape="1743.68,521.60 1742.48,520.80 1742.08,520.00 1742.48,519.20 1743.68,518.40"/>
+        <lane id=":i3_fn_3_0" index="0" speed="3.65" length="4.67" shape="1731.68,700.40 1732.48,699.20 1733.28,698.80 1734.08,699.20 1734.88,700.40"/>
     </edge>
     <edge id=":i3_fn_4" function="internal">
-        <lane id=":i3_fn_4_0" index="0" speed="6.51" length="9.03" shape="1738.08,509.60 1738.43,512.05 1739.48,513.80 1741.23,514.85 1743.68,515.20"/>
-        <lane id=":i3_fn_4_1" index="1" speed="8.00" length="14.19" shape="1734.88,509.60 1735.43,513.45 1737.08,516.20 1739.83,517.85 1743.68,518.40"/>
+        <lane id=":i3_fn_4_0" index="0" speed="7.33" length="11.73" shape="1743.68,694.80 1739.83,695.15 1737.08,696.20 1735.43,697.95 1734.88,700.40"/>
     </edge>
-    <edge id=":i3_fn_6" function="internal">
-        <lane id=":i3_fn_6_0" index="0" speed="9.26" length="19.35" shape="1734.88,509.60 1734.13,514.85 1731.88,518.60 1728.13,520.85 1722.88,521.60"/>
+    <edge id=":i3_fn_5" function="internal">
+        <lane id=":i3_fn_5_0" index="0" speed="16.67" length="20.80" shape="1743.68,694.80 1722.88,694.80"/>
+        <lane id=":i3_fn_5_1" index="1" speed="16.67" length="20.80" shape="1743.68,691.60 1722.88,691.60"/>
     </edge>
     <edge id=":i3_fn_7" function="internal">
-        <lane id=":i3_fn_7_0" index="0" speed="3.65" length="4.67" shape="1734.88,509.60 1734.08,510.80 1733.28,511.20 1732.48,510.80 1731.68,509.60"/>
+        <lane id=":i3_fn_7_0" index="0" speed="9.26" length="19.35" shape="1743.68,691.60 1738.43,690.85 1734.68,688.60 1732.43,684.85 1731.68,679.60"/>
     </edge>
     <edge id=":i3_fn_8" function="internal">
-        <lane id=":i3_fn_8_0" index="0" speed="6.51" length="9.03" shape="1722.88,515.20 1725.33,514.85 1727.08,513.80 1728.13,512.05 1728.48,509.60"/>
-        <lane id=":i3_fn_8_1" index="1" speed="8.00" length="14.19" shape="1722.88,518.40 1726.73,517.85 1729.48,516.20 1731.13,513.45 1731.68,509.60"/>
+        <lane id=":i3_fn_8_0" index="0" speed="3.65" length="4.67" shape="1743.68,691.60 1742.48,690.80 1742.08,690.00 1742.48,689.20 1743.68,688.40"/>
+    </edge>
+    <edge id=":i3_fn_9" function="internal">
+        <lane id=":i3_fn_9_0" index="0" speed="6.51" length="9.03" shape="1738.08,679.60 1738.43,682.05 1739.48,683.80 1741.23,684.85 1743.68,685.20"/>
     </edge>
     <edge id=":i3_fn_10" function="internal">
-        <lane id=":i3_fn_10_0" index="0" speed="16.67" length="20.80" shape="1722.88,518.40 1743.68,518.40"/>
+        <lane id=":i3_fn_10_0" index="0" speed="13.89" length="21.09" shape="1738.08,679.60 1737.58,686.37 1736.48,691.88 1735.38,696.45 1734.88,700.40"/>
     </edge>
     <edge id=":i3_fn_11" function="internal">
-        <lane id=":i3_fn_11_0" index="0" speed="3.65" length="4.67" shape="1722.88,518.40 1724.08,519.20 1724.48,520.00 1724.08,520.80 1722.88,521.60"/>
+        <lane id=":i3_fn_11_0" index="0" speed="9.26" length="19.35" shape="1734.88,679.60 1734.13,684.85 1731.88,688.60 1728.13,690.85 1722.88,691.60"/>
+    </edge>
+    <edge id=":i3_fn_12" function="internal">
+        <lane id=":i3_fn_12_0" index="0" speed="3.65" length="4.67" shape="1734.88,679.60 1734.08,680.80 1733.28,681.20 1732.48,680.80 1731.68,679.60"/>
+    </edge>
+    <edge id=":i3_fn_13" function="internal">
+        <lane id=":i3_fn_13_0" index="0" speed="6.51" length="9.03" shape="1722.88,685.20 1725.33,684.85 1727.08,683.80 1728.13,682.05 1728.48,679.60"/>
+    </edge>
+    <edge id=":i3_fn_14" function="internal">
+        <lane id=":i3_fn_14_0" index="0" speed="16.67" length="20.80" shape="1722.88,685.20 1743.68,685.20"/>
+        <lane id=":i3_fn_14_1" index="1" speed="16.67" length="20.80" shape="1722.88,688.40 1743.68,688.40"/>
+    </edge>
+    <edge id=":i3_fn_16" function="internal">
+        <lane id=":i3_fn_16_0" index="0" speed="9.26" length="19.35" shape="1722.88,688.40 1728.13,689.15 1731.88,691.40 1734.13,695.15 1734.88,700.40"/>
+    </edge>
+    <edge id=":i3_fn_17" function="internal">
+        <lane id=":i3_fn_17_0" index="0" speed="3.65" length="4.67" shape="1722.88,688.40 1724.08,689.20 1724.48,690.00 1724.08,690.80 1722.88,691.60"/>
     </edge>
     <edge id=":i3_fs_0" function="internal">
-        <lane id=":i3_fs_0_0" index="0" speed="6.51" length="9.03" shape="1728.48,10.40 1728.13,7.95 1727.08,6.20 1725.33,5.15 1722.88,4.80"/>
-        <lane id=":i3_fs_0_1" index="1" speed="8.00" length="14.19" shape="1731.68,10.40 1731.13,6.55 1729.48,3.80 1726.73,2.15 1722.88,1.60"/>
+        <lane id=":i3_fs_0_0" index="0" speed="6.51" length="9.03" shape="1728.48,180.40 1728.13,177.95 1727.08,176.20 1725.33,175.15 1722.88,174.80"/>
+    </edge>
+    <edge id=":i3_fs_1" function="internal">
+        <lane id=":i3_fs_1_0" index="0" speed="13.89" length="21.09" shape="1728.48,180.40 1728.98,173.63 1730.08,168.12 1731.18,163.55 1731.68,159.60"/>
     </edge>
     <edge id=":i3_fs_2" function="internal">
-        <lane id=":i3_fs_2_0" index="0" speed="9.26" length="19.35" shape="1731.68,10.40 1732.43,5.15 1734.68,1.40 1738.43,-0.85 1743.68,-1.60"/>
+        <lane id=":i3_fs_2_0" index="0" speed="9.26" length="19.35" shape="1731.68,180.40 1732.43,175.15 1734.68,171.40 1738.43,169.15 1743.68,168.40"/>
     </edge>
     <edge id=":i3_fs_3" function="internal">
-        <lane id=":i3_fs_3_0" index="0" speed="3.65" length="4.67" shape="1731.68,10.40 1732.48,9.20 1733.28,8.80 1734.08,9.20 1734.88,10.40"/>
+        <lane id=":i3_fs_3_0" index="0" speed="3.65" length="4.67" shape="1731.68,180.40 1732.48,179.20 1733.28,178.80 1734.08,179.20 1734.88,180.40"/>
     </edge>
     <edge id=":i3_fs_4" function="internal">
-        <lane id=":i3_fs_4_0" index="0" speed="6.51" length="9.03" shape="1743.68,4.80 1741.23,5.15 1739.48,6.20 1738.43,7.95 1738.08,10.40"/>
-        <lane id=":i3_fs_4_1" index="1" speed="8.00" length="14.19" shape="1743.68,1.60 1739.83,2.15 1737.08,3.80 1735.43,6.55 1734.88,10.40"/>
+        <lane id=":i3_fs_4_0" index="0" speed="6.51" length="9.03" shape="1743.68,174.80 1741.23,175.15 1739.48,176.20 1738.43,177.95 1738.08,180.40"/>
     </edge>
-    <edge id=":i3_fs_6" function="internal">
-        <lane id=":i3_fs_6_0" index="0" speed="16.67" length="20.80" shape="1743.68,1.60 1722.88,1.60"/>
+    <edge id=":i3_fs_5" function="internal">
+        <lane id=":i3_fs_5_0" index="0" speed="16.67" length="20.80" shape="1743.68,174.80 1722.88,174.80"/>
+        <lane id=":i3_fs_5_1" index="1" speed="16.67" length="20.80" shape="1743.68,171.60 1722.88,171.60"/>
     </edge>
     <edge id=":i3_fs_7" function="internal">
-        <lane id=":i3_fs_7_0" index="0" speed="3.65" length="4.67" shape="1743.68,1.60 1742.48,0.80 1742.08,0.00 1742.48,-0.80 1743.68,-1.60"/>
+        <lane id=":i3_fs_7_0" index="0" speed="9.26" length="19.35" shape="1743.68,171.60 1738.43,170.85 1734.68,168.60 1732.43,164.85 1731.68,159.60"/>
     </edge>
     <edge id=":i3_fs_8" function="internal">
-        <lane id=":i3_fs_8_0" index="0" speed="16.67" length="20.80" shape="1722.88,-4.80 1743.68,-4.80"/>
-        <lane id=":i3_fs_8_1" index="1" speed="16.67" length="20.80" shape="1722.88,-1.60 1743.68,-1.60"/>
+        <lane id=":i3_fs_8_0" index="0" speed="3.65" length="4.67" shape="1743.68,171.60 1742.48,170.80 1742.08,170.00 1742.48,169.20 1743.68,168.40"/>
+    </edge>
+    <edge id=":i3_fs_9" function="internal">
+        <lane id=":i3_fs_9_0" index="0" speed="7.33" length="11.73" shape="1734.88,159.60 1735.43,162.05 1737.08,163.80 1739.83,164.85 1743.68,165.20"/>
     </edge>
     <edge id=":i3_fs_10" function="internal">
-        <lane id=":i3_fs_10_0" index="0" speed="9.26" length="19.35" shape="1722.88,-1.60 1728.13,-0.85 1731.88,1.40 1734.13,5.15 1734.88,10.40"/>
+        <lane id=":i3_fs_10_0" index="0" speed="13.89" length="20.80" shape="1734.88,159.60 1734.88,180.40"/>
     </edge>
     <edge id=":i3_fs_11" function="internal">
-        <lane id=":i3_fs_11_0" index="0" speed="3.65" length="4.67" shape="1722.88,-1.60 1724.08,-0.80 1724.48,0.00 1724.08,0.80 1722.88,1.60"/>
+        <lane id=":i3_fs_11_0" index="0" speed="9.26" length="19.35" shape="1734.88,159.60 1734.13,164.85 1731.88,168.60 1728.13,170.85 1722.88,171.60"/>
+    </edge>
+    <edge id=":i3_fs_12" function="internal">
+        <lane id=":i3_fs_12_0" index="0" speed="3.65" length="4.67" shape="1734.88,159.60 1734.08,160.80 1733.28,161.20 1732.48,160.80 1731.68,159.60"/>
+    </edge>
+    <edge id=":i3_fs_13" function="internal">
+        <lane id=":i3_fs_13_0" index="0" speed="7.33" length="11.73" shape="1722.88,165.20 1726.73,164.85 1729.48,163.80 1731.13,162.05 1731.68,159.60"/>
+    </edge>
+    <edge id=":i3_fs_14" function="internal">
+        <lane id=":i3_fs_14_0" index="0" speed="16.67" length="20.80" shape="1722.88,165.20 1743.68,165.20"/>
+        <lane id=":i3_fs_14_1" index="1" speed="16.67" length="20.80" shape="1722.88,168.40 1743.68,168.40"/>
+    </edge>
+    <edge id=":i3_fs_16" function="internal">
+        <lane id=":i3_fs_16_0" index="0" speed="9.26" length="19.35" shape="1722.88,168.40 1728.13,169.15 1731.88,171.40 1734.13,175.15 1734.88,180.40"/>
+    </edge>
+    <edge id=":i3_fs_17" function="internal">
+        <lane id=":i3_fs_17_0" index="0" speed="3.65" length="4.67" shape="1722.88,168.40 1724.08,169.20 1724.48,170.00 1724.08,170.80 1722.88,171.60"/>
     </edge>
     <edge id=":i3_tn_0" function="internal">
-        <lane id=":i3_tn_0_0" index="0" speed="6.67" length="8.52" shape="1728.48,410.79 1728.15,408.62 1727.16,406.96 1725.52,405.81 1723.22,405.18"/>
+        <lane id=":i3_tn_0_0" index="0" speed="6.67" length="8.52" shape="1728.48,580.79 1728.15,578.62 1727.16,576.96 1725.52,575.81 1723.22,575.18"/>
     </edge>
     <edge id=":i3_tn_1" function="internal">
-        <lane id=":i3_tn_1_0" index="0" speed="13.89" length="10.17" shape="1728.48,410.79 1728.48,400.62"/>
-        <lane id=":i3_tn_1_1" index="1" speed="13.89" length="10.17" shape="1731.68,410.79 1731.68,400.62"/>
+        <lane id=":i3_tn_1_0" index="0" speed="13.89" length="10.17" shape="1728.48,580.79 1728.48,570.62"/>
+        <lane id=":i3_tn_1_1" index="1" speed="13.89" length="10.17" shape="1731.68,580.79 1731.68,570.62"/>
     </edge>
     <edge id=":i3_tn_3" function="internal">
-        <lane id=":i3_tn_3_0" index="0" speed="6.67" length="8.52" shape="1743.34,405.18 1741.04,405.81 1739.40,406.96 1738.41,408.62 1738.08,410.79"/>
+        <lane id=":i3_tn_3_0" index="0" speed="6.67" length="8.52" shape="1743.34,575.18 1741.04,575.81 1739.40,576.96 1738.41,578.62 1738.08,580.79"/>
     </edge>
     <edge id=":i3_tn_4" function="internal">
-        <lane id=":i3_tn_4_0" index="0" speed="19.44" length="20.16" shape="1743.34,405.18 1738.80,405.58 1733.28,405.71 1727.76,405.58 1723.22,405.18"/>
+        <lane id=":i3_tn_4_0" index="0" speed="19.44" length="20.16" shape="1743.34,575.18 1738.80,575.58 1733.28,575.71 1727.76,575.58 1723.22,575.18"/>
     </edge>
     <edge id=":i3_tn_5" function="internal">
-        <lane id=":i3_tn_5_0" index="0" speed="7.65" length="14.26" shape="1743.34,405.18 1738.24,405.52 1734.60,404.87 1732.41,403.24 1731.68,400.62"/>
+        <lane id=":i3_tn_5_0" index="0" speed="7.65" length="14.26" shape="1743.34,575.18 1738.24,575.52 1734.60,574.87 1732.41,573.24 1731.68,570.62"/>
     </edge>
     <edge id=":i3_tn_6" function="internal">
-        <lane id=":i3_tn_6_0" index="0" speed="13.89" length="10.17" shape="1738.08,400.62 1738.08,410.79"/>
-        <lane id=":i3_tn_6_1" index="1" speed="13.89" length="10.17" shape="1734.88,400.62 1734.88,410.79"/>
+        <lane id=":i3_tn_6_0" index="0" speed="13.89" length="10.17" shape="1738.08,570.62 1738.08,580.79"/>
+        <lane id=":i3_tn_6_1" index="1" speed="13.89" length="10.17" shape="1734.88,570.62 1734.88,580.79"/>
     </edge>
     <edge id=":i3_tn_8" function="internal">
-        <lane id=":i3_tn_8_0" index="0" speed="7.65" length="2.52" shape="1734.88,400.62 1734.20,403.05"/>
+        <lane id=":i3_tn_8_0" index="0" speed="7.65" length="2.52" shape="1734.88,570.62 1734.20,573.05"/>
     </edge>
     <edge id=":i3_tn_9" function="internal">
-        <lane id=":i3_tn_9_0" index="0" speed="7.65" length="11.74" shape="1734.20,403.05 1734.15,403.24 1731.96,404.87 1728.32,405.52 1723.22,405.18"/>
+        <lane id=":i3_tn_9_0" index="0" speed="7.65" length="11.74" shape="1734.20,573.05 1734.15,573.24 1731.96,574.87 1728.32,575.52 1723.22,575.18"/>
     </edge>
     <edge id=":i3_ts_0" function="internal">
-        <lane id=":i3_ts_0_0" index="0" speed="13.89" length="10.14" shape="1728.48,119.40 1728.48,109.25"/>
-        <lane id=":i3_ts_0_1" index="1" speed="13.89" length="10.14" shape="1731.68,119.40 1731.68,109.25"/>
+        <lane id=":i3_ts_0_0" index="0" speed="13.89" length="10.14" shape="1728.48,289.40 1728.48,279.25"/>
+        <lane id=":i3_ts_0_1" index="1" speed="13.89" length="10.14" shape="1731.68,289.40 1731.68,279.25"/>
     </edge>
     <edge id=":i3_ts_2" function="internal">
-        <lane id=":i3_ts_2_0" index="0" speed="7.63" length="2.53" shape="1731.68,119.40 1732.35,116.96"/>
+        <lane id=":i3_ts_2_0" index="0" speed="7.63" length="2.53" shape="1731.68,289.40 1732.35,286.96"/>
     </edge>
     <edge id=":i3_ts_9" function="internal">
-        <lane id=":i3_ts_9_0" index="0" speed="7.63" length="11.73" shape="1732.35,116.96 1732.41,116.77 1734.59,115.14 1738.23,114.50 1743.33,114.86"/>
+        <lane id=":i3_ts_9_0" index="0" speed="7.63" length="11.73" shape="1732.35,286.96 1732.41,286.77 1734.59,285.14 1738.23,284.50 1743.33,284.86"/>
     </edge>
     <edge id=":i3_ts_3" function="internal">
-        <lane id=":i3_ts_3_0" index="0" speed="6.68" length="8.50" shape="1738.08,109.25 1738.41,111.42 1739.39,113.07 1741.03,114.22 1743.33,114.86"/>
+        <lane id=":i3_ts_3_0" index="0" speed="6.68" length="8.50" shape="1738.08,279.25 1738.41,281.42 1739.39,283.07 1741.03,284.22 1743.33,284.86"/>
     </edge>
     <edge id=":i3_ts_4" function="internal">
-        <lane id=":i3_ts_4_0" index="0" speed="13.89" length="10.14" shape="1738.08,109.25 1738.08,119.40"/>
-        <lane id=":i3_ts_4_1" index="1" speed="13.89" length="10.14" shape="1734.88,109.25 1734.88,119.40"/>
+        <lane id=":i3_ts_4_0" index="0" speed="13.89" length="10.14" shape="1738.08,279.25 1738.08,289.40"/>
+        <lane id=":i3_ts_4_1" index="1" speed="13.89" length="10.14" shape="1734.88,279.25 1734.88,289.40"/>
     </edge>
     <edge id=":i3_ts_6" function="internal">
-        <lane id=":i3_ts_6_0" index="0" speed="6.68" length="8.50" shape="1723.23,114.86 1725.53,114.22 1727.17,113.07 1728.15,111.42 1728.48,109.25"/>
+        <lane id=":i3_ts_6_0" index="0" speed="6.68" length="8.50" shape="1723.23,284.86 1725.53,284.22 1727.17,283.07 1728.15,281.42 1728.48,279.25"/>
     </edge>
     <edge id=":i3_ts_7" function="internal">
-        <lane id=":i3_ts_7_0" index="0" speed="19.44" length="20.14" shape="1723.23,114.86 1727.76,114.45 1733.28,114.32 1738.80,114.45 1743.33,114.86"/>
+        <lane id=":i3_ts_7_0" index="0" speed="19.44" length="20.14" shape="1723.23,284.86 1727.76,284.45 1733.28,284.32 1738.80,284.45 1743.33,284.86"/>
     </edge>
     <edge id=":i3_ts_8" function="internal">
-        <lane id=":i3_ts_8_0" index="0" speed="7.63" length="14.26" shape="1723.23,114.86 1728.33,114.50 1731.97,115.14 1734.15,116.77 1734.88,119.40"/>
+        <lane id=":i3_ts_8_0" index="0" speed="7.63" length="14.26" shape="1723.23,284.86 1728.33,284.50 1731.97,285.14 1734.15,286.77 1734.88,289.40"/>
     </edge>
     <edge id=":i3_w_acc_0" function="internal">
-        <lane id=":i3_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="1467.28,289.40 1459.28,289.40"/>
-        <lane id=":i3_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="1467.28,286.20 1459.28,286.20"/>
-        <lane id=":i3_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="1467.28,283.00 1459.28,283.00"/>
-        <lane id=":i3_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="1467.28,279.80 1459.28,279.80"/>
-        <lane id=":i3_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="1467.28,276.60 1459.28,276.60"/>
+        <lane id=":i3_w_acc_0_0" index="0" speed="33.33" length="8.00" shape="1467.28,459.40 1459.28,459.40"/>
+        <lane id=":i3_w_acc_0_1" index="1" speed="33.33" length="8.00" shape="1467.28,456.20 1459.28,456.20"/>
+        <lane id=":i3_w_acc_0_2" index="2" speed="33.33" length="8.00" shape="1467.28,453.00 1459.28,453.00"/>
+        <lane id=":i3_w_acc_0_3" index="3" speed="33.33" length="8.00" shape="1467.28,449.80 1459.28,449.80"/>
+        <lane id=":i3_w_acc_0_4" index="4" speed="33.33" length="8.00" shape="1467.28,446.60 1459.28,446.60"/>
     </edge>
     <edge id=":i3_w_dec_0" function="internal">
-        <lane id=":i3_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="2007.28,289.40 1999.28,289.40"/>
-        <lane id=":i3_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="2007.28,286.20 1999.28,286.20"/>
-        <lane id=":i3_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="2007.28,283.00 1999.28,283.00"/>
-        <lane id=":i3_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="2007.28,279.80 1999.28,279.80"/>
-        <lane id=":i3_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="2007.28,276.60 1999.28,276.60"/>
+        <lane id=":i3_w_dec_0_0" index="0" speed="33.33" length="8.00" shape="2007.28,459.40 1999.28,459.40"/>
+        <lane id=":i3_w_dec_0_1" index="1" speed="33.33" length="8.00" shape="2007.28,456.20 1999.28,456.20"/>
+        <lane id=":i3_w_dec_0_2" index="2" speed="33.33" length="8.00" shape="2007.28,453.00 1999.28,453.00"/>
+        <lane id=":i3_w_dec_0_3" index="3" speed="33.33" length="8.00" shape="2007.28,449.80 1999.28,449.80"/>
+        <lane id=":i3_w_dec_0_4" index="4" speed="33.33" length="8.00" shape="2007.28,446.60 1999.28,446.60"/>
     </edge>
     <edge id=":i3_w_div_0" function="internal">
-        <lane id=":i3_w_div_0_0" index="0" speed="26.38" length="3.20" shape="1884.98,292.60 1884.03,292.60 1883.38,292.63 1882.74,292.69 1881.79,292.80"/>
+        <lane id=":i3_w_div_0_0" index="0" speed="26.38" length="3.20" shape="1884.98,462.60 1884.03,462.60 1883.38,462.63 1882.74,462.69 1881.79,462.80"/>
     </edge>
     <edge id=":i3_w_div_1" function="internal">
-        <lane id=":i3_w_div_1_0" index="0" speed="33.33" length="3.20" shape="1884.98,289.40 1881.78,289.40"/>
-        <lane id=":i3_w_div_1_1" index="1" speed="33.33" length="3.20" shape="1884.98,286.20 1881.78,286.20"/>
-        <lane id=":i3_w_div_1_2" index="2" speed="33.33" length="3.20" shape="1884.98,283.00 1881.78,283.00"/>
-        <lane id=":i3_w_div_1_3" index="3" speed="33.33" length="3.20" shape="1884.98,279.80 1881.78,279.80"/>
-        <lane id=":i3_w_div_1_4" index="4" speed="33.33" length="3.20" shape="1884.98,276.60 1881.78,276.60"/>
+        <lane id=":i3_w_div_1_0" index="0" speed="33.33" length="3.20" shape="1884.98,459.40 1881.78,459.40"/>
+        <lane id=":i3_w_div_1_1" index="1" speed="33.33" length="3.20" shape="1884.98,456.20 1881.78,456.20"/>
+        <lane id=":i3_w_div_1_2" index="2" speed="33.33" length="3.20" shape="1884.98,453.00 1881.78,453.00"/>
+        <lane id=":i3_w_div_1_3" index="3" speed="33.33" length="3.20" shape="1884.98,449.80 1881.78,449.80"/>
+        <lane id=":i3_w_div_1_4" index="4" speed="33.33" length="3.20" shape="1884.98,446.60 1881.78,446.60"/>
     </edge>
     <edge id=":i3_w_mrg_0" function="internal">
-        <lane id=":i3_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="1584.77,292.80 1583.82,292.69 1583.18,292.63 1582.53,292.60 1581.58,292.60"/>
+        <lane id=":i3_w_mrg_0_0" index="0" speed="26.38" length="3.20" shape="1584.77,462.80 1583.82,462.69 1583.18,462.63 1582.53,462.60 1581.58,462.60"/>
     </edge>
     <edge id=":i3_w_mrg_1" function="internal">
-        <lane id=":i3_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="1584.78,289.40 1581.58,289.40"/>
-        <lane id=":i3_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="1584.78,286.20 1581.58,286.20"/>
-        <lane id=":i3_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="1584.78,283.00 1581.58,283.00"/>
-        <lane id=":i3_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="1584.78,279.80 1581.58,279.80"/>
-        <lane id=":i3_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="1584.78,276.60 1581.58,276.60"/>
+        <lane id=":i3_w_mrg_1_0" index="0" speed="33.33" length="3.20" shape="1584.78,459.40 1581.58,459.40"/>
+        <lane id=":i3_w_mrg_1_1" index="1" speed="33.33" length="3.20" shape="1584.78,456.20 1581.58,456.20"/>
+        <lane id=":i3_w_mrg_1_2" index="2" speed="33.33" length="3.20" shape="1584.78,453.00 1581.58,453.00"/>
+        <lane id=":i3_w_mrg_1_3" index="3" speed="33.33" length="3.20" shape="1584.78,449.80 1581.58,449.80"/>
+        <lane id=":i3_w_mrg_1_4" index="4" speed="33.33" length="3.20" shape="1584.78,446.60 1581.58,446.60"/>
     </edge>
 
-    <edge id="fn_e_hw_e" from="fn_e" to="hw_e" priority="4" shape="1933.28,520.00 1968.32,514.34 2006.00,498.72 2044.16,475.18 2080.64,445.76 2113.28,412.50 2139.92,377.44 2158.40,342.62 2166.56,310.08 2162.24,281.86 2143.28,260.00">
-        <lane id="fn_e_hw_e_0" index="0" speed="13.89" length="363.52" shape="1933.02,515.18 1967.00,509.69 2003.81,494.43 2041.38,471.25 2077.41,442.20 2109.64,409.35 2135.86,374.85 2153.89,340.89 2161.67,309.85 2157.71,283.96 2151.56,276.87"/>
-        <lane id="fn_e_hw_e_1" index="1" speed="13.89" length="363.52" shape="1933.53,518.34 1967.88,512.79 2005.27,497.29 2043.23,473.87 2079.56,444.57 2112.07,411.45 2138.57,376.58 2156.90,342.04 2164.93,310.00 2160.73,282.56 2153.97,274.77"/>
+    <edge id="bn_0_bn_1" from="bn_0" to="bn_1" name="North Back St" priority="2">
+        <lane id="bn_0_bn_1_0" index="0" speed="13.89" length="189.60" shape="236.48,858.40 426.08,858.40"/>
+    </edge>
+    <edge id="bn_0_fn_w" from="bn_0" to="fn_w" priority="2">
+        <lane id="bn_0_fn_w_0" index="0" speed="13.89" length="156.40" shape="231.68,856.80 231.68,700.40"/>
+    </edge>
+    <edge id="bn_1_bn_0" from="bn_1" to="bn_0" name="North Back St" priority="2">
+        <lane id="bn_1_bn_0_0" index="0" speed="13.89" length="189.60" shape="426.08,861.60 236.48,861.60"/>
+    </edge>
+    <edge id="bn_1_bn_2" from="bn_1" to="bn_2" name="North Back St" priority="2">
+        <lane id="bn_1_bn_2_0" index="0" speed="13.89" length="310.60" shape="440.48,858.40 751.08,858.40"/>
+    </edge>
+    <edge id="bn_1_i1_fn" from="bn_1" to="i1_fn" priority="2">
+        <lane id="bn_1_i1_fn_0" index="0" speed="13.89" length="152.40" shape="431.68,852.80 431.68,700.40"/>
+    </edge>
+    <edge id="bn_2_bn_1" from="bn_2" to="bn_1" name="North Back St" priority="2">
+        <lane id="bn_2_bn_1_0" index="0" speed="13.89" length="310.60" shape="751.08,861.60 440.48,861.60"/>
+    </edge>
+    <edge id="bn_2_bn_3" from="bn_2" to="bn_3" name="North Back St" priority="2">
+        <lane id="bn_2_bn_3_0" index="0" speed="13.89" length="310.60" shape="765.48,858.40 1076.08,858.40"/>
+    </edge>
+    <edge id="bn_2_fn_m1" from="bn_2" to="fn_m1" priority="2">
+        <lane id="bn_2_fn_m1_0" index="0" speed="13.89" length="152.40" shape="756.68,852.80 756.68,700.40"/>
+    </edge>
+    <edge id="bn_3_bn_2" from="bn_3" to="bn_2" name="North Back St" priority="2">
+        <lane id="bn_3_bn_2_0" index="0" speed="13.89" length="310.60" shape="1076.08,861.60 765.48,861.60"/>
+    </edge>
+    <edge id="bn_3_bn_4" from="bn_3" to="bn_4" name="North Back St" priority="2">
+        <lane id="bn_3_bn_4_0" index="0" speed="13.89" length="310.60" shape="1090.48,858.40 1401.08,858.40"/>
+    </edge>
+    <edge id="bn_3_i2_fn" from="bn_3" to="i2_fn" priority="2">
+        <lane id="bn_3_i2_fn_0" index="0" speed="13.89" length="152.40" shape="1081.68,852.80 1081.68,700.40"/>
+    </edge>
+    <edge id="bn_4_bn_3" from="bn_4" to="bn_3" name="North Back St" priority="2">
+        <lane id="bn_4_bn_3_0" index="0" speed="13.89" length="310.60" shape="1401.08,861.60 1090.48,861.60"/>
+    </edge>
+    <edge id="bn_4_bn_5" from="bn_4" to="bn_5" name="North Back St" priority="2">
+        <lane id="bn_4_bn_5_0" index="0" speed="13.89" length="310.60" shape="1415.48,858.40 1726.08,858.40"/>
+    </edge>
+    <edge id="bn_4_fn_m2" from="bn_4" to="fn_m2" priority="2">
+        <lane id="bn_4_fn_m2_0" index="0" speed="13.89" length="152.40" shape="1406.68,852.80 1406.68,700.40"/>
+    </edge>
+    <edge id="bn_5_bn_4" from="bn_5" to="bn_4" name="North Back St" priority="2">
+        <lane id="bn_5_bn_4_0" index="0" speed="13.89" length="310.60" shape="1726.08,861.60 1415.48,861.60"/>
+    </edge>
+    <edge id="bn_5_bn_6" from="bn_5" to="bn_6" name="North Back St" priority="2">
+        <lane id="bn_5_bn_6_0" index="0" speed="13.89" length="189.60" shape="1740.48,858.40 1930.08,858.40"/>
+    </edge>
+    <edge id="bn_5_i3_fn" from="bn_5" to="i3_fn" priority="2">
+        <lane id="bn_5_i3_fn_0" index="0" speed="13.89" length="152.40" shape="1731.68,852.80 1731.68,700.40"/>
+    </edge>
+    <edge id="bn_6_bn_5" from="bn_6" to="bn_5" name="North Back St" priority="2">
+        <lane id="bn_6_bn_5_0" index="0" speed="13.89" length="189.60" shape="1930.08,861.60 1740.48,861.60"/>
+    </edge>
+    <edge id="bn_6_fn_e" from="bn_6" to="fn_e" priority="2">
+        <lane id="bn_6_fn_e_0" index="0" speed="13.89" length="156.40" shape="1931.68,856.80 1931.68,700.40"/>
+    </edge>
+    <edge id="bs_0_bs_1" from="bs_0" to="bs_1" name="South Back St" priority="2">
+        <lane id="bs_0_bs_1_0" index="0" speed="13.89" length="189.60" shape="236.48,-1.60 426.08,-1.60"/>
+    </edge>
+    <edge id="bs_0_fs_w" from="bs_0" to="fs_w" priority="2">
+        <lane id="bs_0_fs_w_0" index="0" speed="13.89" length="156.40" shape="234.88,3.20 234.88,159.60"/>
+    </edge>
+    <edge id="bs_1_bs_0" from="bs_1" to="bs_0" name="South Back St" priority="2">
+        <lane id="bs_1_bs_0_0" index="0" speed="13.89" length="189.60" shape="426.08,1.60 236.48,1.60"/>
+    </edge>
+    <edge id="bs_1_bs_2" from="bs_1" to="bs_2" name="South Back St" priority="2">
+        <lane id="bs_1_bs_2_0" index="0" speed="13.89" length="310.60" shape="440.48,-1.60 751.08,-1.60"/>
+    </edge>
+    <edge id="bs_1_i1_fs" from="bs_1" to="i1_fs" priority="2">
+        <lane id="bs_1_i1_fs_0" index="0" speed="13.89" length="152.40" shape="434.88,7.20 434.88,159.60"/>
+    </edge>
+    <edge id="bs_2_bs_1" from="bs_2" to="bs_1" name="South Back St" priority="2">
+        <lane id="bs_2_bs_1_0" index="0" speed="13.89" length="310.60" shape="751.08,1.60 440.48,1.60"/>
+    </edge>
+    <edge id="bs_2_bs_3" from="bs_2" to="bs_3" name="South Back St" priority="2">
+        <lane id="bs_2_bs_3_0" index="0" speed="13.89" length="310.60" shape="765.48,-1.60 1076.08,-1.60"/>
+    </edge>
+    <edge id="bs_2_fs_m1" from="bs_2" to="fs_m1" priority="2">
+        <lane id="bs_2_fs_m1_0" index="0" speed="13.89" length="152.40" shape="759.88,7.20 759.88,159.60"/>
+    </edge>
+    <edge id="bs_3_bs_2" from="bs_3" to="bs_2" name="South Back St" priority="2">
+        <lane id="bs_3_bs_2_0" index="0" speed="13.89" length="310.60" shape="1076.08,1.60 765.48,1.60"/>
+    </edge>
+    <edge id="bs_3_bs_4" from="bs_3" to="bs_4" name="South Back St" priority="2">
+        <lane id="bs_3_bs_4_0" index="0" speed="13.89" length="310.60" shape="1090.48,-1.60 1401.08,-1.60"/>
+    </edge>
+    <edge id="bs_3_i2_fs" from="bs_3" to="i2_fs" priority="2">
+        <lane id="bs_3_i2_fs_0" index="0" speed="13.89" length="152.40" shape="1084.88,7.20 1084.88,159.60"/>
+    </edge>
+    <edge id="bs_4_bs_3" from="bs_4" to="bs_3" name="South Back St" priority="2">
+        <lane id="bs_4_bs_3_0" index="0" speed="13.89" length="310.60" shape="1401.08,1.60 1090.48,1.60"/>
+    </edge>
+    <edge id="bs_4_bs_5" from="bs_4" to="bs_5" name="South Back St" priority="2">
+        <lane id="bs_4_bs_5_0" index="0" speed="13.89" length="310.60" shape="1415.48,-1.60 1726.08,-1.60"/>
+    </edge>
+    <edge id="bs_4_fs_m2" from="bs_4" to="fs_m2" priority="2">
+        <lane id="bs_4_fs_m2_0" index="0" speed="13.89" length="152.40" shape="1409.88,7.20 1409.88,159.60"/>
+    </edge>
+    <edge id="bs_5_bs_4" from="bs_5" to="bs_4" name="South Back St" priority="2">
+        <lane id="bs_5_bs_4_0" index="0" speed="13.89" length="310.60" shape="1726.08,1.60 1415.48,1.60"/>
+    </edge>
+    <edge id="bs_5_bs_6" from="bs_5" to="bs_6" name="South Back St" priority="2">
+        <lane id="bs_5_bs_6_0" index="0" speed="13.89" length="189.60" shape="1740.48,-1.60 1930.08,-1.60"/>
+    </edge>
+    <edge id="bs_5_i3_fs" from="bs_5" to="i3_fs" priority="2">
+        <lane id="bs_5_i3_fs_0" index="0" speed="13.89" length="152.40" shape="1734.88,7.20 1734.88,159.60"/>
+    </edge>
+    <edge id="bs_6_bs_5" from="bs_6" to="bs_5" name="South Back St" priority="2">
+        <lane id="bs_6_bs_5_0" index="0" speed="13.89" length="189.60" shape="1930.08,1.60 1740.48,1.60"/>
+    </edge>
+    <edge id="bs_6_fs_e" from="bs_6" to="fs_e" priority="2">
+        <lane id="bs_6_fs_e_0" index="0" speed="13.89" length="156.40" shape="1934.88,3.20 1934.88,159.60"/>
+    </edge>
+    <edge id="fn_e_bn_6" from="fn_e" to="bn_6" priority="2">
+        <lane id="fn_e_bn_6_0" index="0" speed="13.89" length="156.40" shape="1934.88,700.40 1934.88,856.80"/>
+    </edge>
+    <edge id="fn_e_hw_e" from="fn_e" to="hw_e" priority="4" shape="1933.28,690.00 1968.32,684.34 2006.00,668.72 2044.16,645.18 2080.64,615.76 2113.28,582.50 2139.92,547.44 2158.40,512.62 2166.56,480.08 2162.24,451.86 2143.28,430.00">
+        <lane id="fn_e_hw_e_0" index="0" speed="13.89" length="357.82" shape="1938.64,684.27 1967.00,679.69 2003.81,664.43 2041.38,641.25 2077.41,612.20 2109.64,579.35 2135.86,544.85 2153.89,510.89 2161.67,479.85 2157.71,453.96 2151.56,446.87"/>
+        <lane id="fn_e_hw_e_1" index="1" speed="13.89" length="357.82" shape="1939.15,687.43 1967.88,682.79 2005.27,667.29 2043.23,643.87 2079.56,614.57 2112.07,581.45 2138.57,546.58 2156.90,512.04 2164.93,480.00 2160.73,452.56 2153.97,444.77"/>
     </edge>
     <edge id="fn_e_i3_fn" from="fn_e" to="i3_fn" name="North Frontage Rd" priority="4">
-        <lane id="fn_e_i3_fn_0" index="0" speed="16.67" length="189.09" shape="1932.77,524.80 1743.68,524.80"/>
-        <lane id="fn_e_i3_fn_1" index="1" speed="16.67" length="189.09" shape="1932.77,521.60 1743.68,521.60"/>
+        <lane id="fn_e_i3_fn_0" index="0" speed="16.67" length="182.40" shape="1926.08,694.80 1743.68,694.80"/>
+        <lane id="fn_e_i3_fn_1" index="1" speed="16.67" length="182.40" shape="1926.08,691.60 1743.68,691.60"/>
     </edge>
-    <edge id="fn_w_hw_w" from="fn_w" to="hw_w" priority="4" shape="233.28,520.00 198.24,514.34 160.56,498.72 122.40,475.18 85.92,445.76 53.28,412.50 26.64,377.44 8.16,342.62 0.00,310.08 4.32,281.86 23.28,260.00">
-        <lane id="fn_w_hw_w_0" index="0" speed="13.89" length="377.27" shape="232.01,524.66 196.92,518.99 158.37,503.01 119.62,479.11 82.69,449.32 49.64,415.65 22.58,380.03 3.65,344.35 -4.89,310.31 -0.21,279.76 7.75,270.58"/>
-        <lane id="fn_w_hw_w_1" index="1" speed="13.89" length="377.27" shape="232.52,521.50 197.80,515.89 159.83,500.15 121.47,476.49 84.84,446.95 52.07,413.55 25.29,378.30 6.66,343.20 -1.63,310.16 2.81,281.16 10.17,272.67"/>
+    <edge id="fn_m1_bn_2" from="fn_m1" to="bn_2" priority="2">
+        <lane id="fn_m1_bn_2_0" index="0" speed="13.89" length="152.40" shape="759.88,700.40 759.88,852.80"/>
+    </edge>
+    <edge id="fn_m1_i1_fn" from="fn_m1" to="i1_fn" name="North Frontage Rd" priority="4">
+        <lane id="fn_m1_i1_fn_0" index="0" speed="16.67" length="307.40" shape="751.08,694.80 443.68,694.80"/>
+        <lane id="fn_m1_i1_fn_1" index="1" speed="16.67" length="307.40" shape="751.08,691.60 443.68,691.60"/>
+    </edge>
+    <edge id="fn_m1_i2_fn" from="fn_m1" to="i2_fn" name="North Frontage Rd" priority="4">
+        <lane id="fn_m1_i2_fn_0" index="0" speed="16.67" length="307.40" shape="765.48,685.20 1072.88,685.20"/>
+        <lane id="fn_m1_i2_fn_1" index="1" speed="16.67" length="307.40" shape="765.48,688.40 1072.88,688.40"/>
+    </edge>
+    <edge id="fn_m2_bn_4" from="fn_m2" to="bn_4" priority="2">
+        <lane id="fn_m2_bn_4_0" index="0" speed="13.89" length="152.40" shape="1409.88,700.40 1409.88,852.80"/>
+    </edge>
+    <edge id="fn_m2_i2_fn" from="fn_m2" to="i2_fn" name="North Frontage Rd" priority="4">
+        <lane id="fn_m2_i2_fn_0" index="0" speed="16.67" length="307.40" shape="1401.08,694.80 1093.68,694.80"/>
+        <lane id="fn_m2_i2_fn_1" index="1" speed="16.67" length="307.40" shape="1401.08,691.60 1093.68,691.60"/>
+    </edge>
+    <edge id="fn_m2_i3_fn" from="fn_m2" to="i3_fn" name="North Frontage Rd" priority="4">
+        <lane id="fn_m2_i3_fn_0" index="0" speed="16.67" length="307.40" shape="1415.48,685.20 1722.88,685.20"/>
+        <lane id="fn_m2_i3_fn_1" index="1" speed="16.67" length="307.40" shape="1415.48,688.40 1722.88,688.40"/>
+    </edge>
+    <edge id="fn_w_bn_0" from="fn_w" to="bn_0" priority="2">
+        <lane id="fn_w_bn_0_0" index="0" speed="13.89" length="156.40" shape="234.88,700.40 234.88,856.80"/>
+    </edge>
+    <edge id="fn_w_hw_w" from="fn_w" to="hw_w" priority="4" shape="233.28,690.00 198.24,684.34 160.56,668.72 122.40,645.18 85.92,615.76 53.28,582.50 26.64,547.44 8.16,512.62 0.00,480.08 4.32,451.86 23.28,430.00">
+        <lane id="fn_w_hw_w_0" index="0" speed="13.89" length="371.58" shape="226.39,693.75 196.92,688.99 158.37,673.01 119.62,649.11 82.69,619.32 49.64,585.65 22.58,550.03 3.65,514.35 -4.89,480.31 -0.21,449.76 7.75,440.58"/>
+        <lane id="fn_w_hw_w_1" index="1" speed="13.89" length="371.58" shape="226.90,690.59 197.80,685.89 159.83,670.15 121.47,646.49 84.84,616.95 52.07,583.55 25.29,548.30 6.66,513.20 -1.63,480.16 2.81,451.16 10.17,442.67"/>
     </edge>
     <edge id="fn_w_i1_fn" from="fn_w" to="i1_fn" name="North Frontage Rd" priority="4">
-        <lane id="fn_w_i1_fn_0" index="0" speed="16.67" length="189.09" shape="233.79,515.20 422.88,515.20"/>
-        <lane id="fn_w_i1_fn_1" index="1" speed="16.67" length="189.09" shape="233.79,518.40 422.88,518.40"/>
+        <lane id="fn_w_i1_fn_0" index="0" speed="16.67" length="182.40" shape="240.48,685.20 422.88,685.20"/>
+        <lane id="fn_w_i1_fn_1" index="1" speed="16.67" length="182.40" shape="240.48,688.40 422.88,688.40"/>
     </edge>
-    <edge id="fs_e_hw_e" from="fs_e" to="hw_e" priority="4" shape="1933.28,0.00 1968.32,5.66 2006.00,21.28 2044.16,44.82 2080.64,74.24 2113.28,107.50 2139.92,142.56 2158.40,177.38 2166.56,209.92 2162.24,238.14 2143.28,260.00">
-        <lane id="fs_e_hw_e_0" index="0" speed="13.89" length="380.86" shape="1934.55,-4.66 1969.64,1.01 2008.19,16.99 2046.94,40.89 2083.87,70.68 2116.92,104.35 2143.98,139.97 2162.91,175.65 2171.45,209.69 2166.77,240.24 2156.46,252.13"/>
-        <lane id="fs_e_hw_e_1" index="1" speed="13.89" length="380.86" shape="1934.04,-1.50 1968.76,4.11 2006.73,19.85 2045.09,43.51 2081.72,73.05 2114.49,106.45 2141.27,141.70 2159.90,176.80 2168.19,209.84 2163.75,238.84 2154.04,250.04"/>
+    <edge id="fs_e_bs_6" from="fs_e" to="bs_6" priority="2">
+        <lane id="fs_e_bs_6_0" index="0" speed="13.89" length="156.40" shape="1931.68,159.60 1931.68,3.20"/>
+    </edge>
+    <edge id="fs_e_hw_e" from="fs_e" to="hw_e" priority="4" shape="1933.28,170.00 1968.32,175.66 2006.00,191.28 2044.16,214.82 2080.64,244.24 2113.28,277.50 2139.92,312.56 2158.40,347.38 2166.56,379.92 2162.24,408.14 2143.28,430.00">
+        <lane id="fs_e_hw_e_0" index="0" speed="13.89" length="375.17" shape="1940.17,166.25 1969.64,171.01 2008.19,186.99 2046.94,210.89 2083.87,240.68 2116.92,274.35 2143.98,309.97 2162.91,345.65 2171.45,379.69 2166.77,410.24 2156.46,422.13"/>
+        <lane id="fs_e_hw_e_1" index="1" speed="13.89" length="375.17" shape="1939.66,169.41 1968.76,174.11 2006.73,189.85 2045.09,213.51 2081.72,243.05 2114.49,276.45 2141.27,311.70 2159.90,346.80 2168.19,379.84 2163.75,408.84 2154.04,420.04"/>
     </edge>
     <edge id="fs_e_i3_fs" from="fs_e" to="i3_fs" name="South Frontage Rd" priority="4">
-        <lane id="fs_e_i3_fs_0" index="0" speed="16.67" length="189.09" shape="1932.77,4.80 1743.68,4.80"/>
-        <lane id="fs_e_i3_fs_1" index="1" speed="16.67" length="189.09" shape="1932.77,1.60 1743.68,1.60"/>
+        <lane id="fs_e_i3_fs_0" index="0" speed="16.67" length="182.40" shape="1926.08,174.80 1743.68,174.80"/>
+        <lane id="fs_e_i3_fs_1" index="1" speed="16.67" length="182.40" shape="1926.08,171.60 1743.68,171.60"/>
     </edge>
-    <edge id="fs_w_hw_w" from="fs_w" to="hw_w" priority="4" shape="233.28,0.00 198.24,5.66 160.56,21.28 122.40,44.82 85.92,74.24 53.28,107.50 26.64,142.56 8.16,177.38 0.00,209.92 4.32,238.14 23.28,260.00">
-        <lane id="fs_w_hw_w_0" index="0" speed="13.89" length="367.11" shape="233.54,4.82 199.56,10.31 162.75,25.57 125.18,48.75 89.15,77.80 56.92,110.65 30.70,145.15 12.67,179.11 4.89,210.15 8.85,236.04 17.36,245.84"/>
-        <lane id="fs_w_hw_w_1" index="1" speed="13.89" length="367.11" shape="233.03,1.66 198.68,7.21 161.29,22.71 123.33,46.13 87.00,75.43 54.49,108.55 27.99,143.42 9.66,177.96 1.63,210.00 5.83,237.44 14.94,247.94"/>
+    <edge id="fs_m1_bs_2" from="fs_m1" to="bs_2" priority="2">
+        <lane id="fs_m1_bs_2_0" index="0" speed="13.89" length="152.40" shape="756.68,159.60 756.68,7.20"/>
+    </edge>
+    <edge id="fs_m1_i1_fs" from="fs_m1" to="i1_fs" name="South Frontage Rd" priority="4">
+        <lane id="fs_m1_i1_fs_0" index="0" speed="16.67" length="307.40" shape="751.08,174.80 443.68,174.80"/>
+        <lane id="fs_m1_i1_fs_1" index="1" speed="16.67" length="307.40" shape="751.08,171.60 443.68,171.60"/>
+    </edge>
+    <edge id="fs_m1_i2_fs" from="fs_m1" to="i2_fs" name="South Frontage Rd" priority="4">
+        <lane id="fs_m1_i2_fs_0" index="0" speed="16.67" length="307.40" shape="765.48,165.20 1072.88,165.20"/>
+        <lane id="fs_m1_i2_fs_1" index="1" speed="16.67" length="307.40" shape="765.48,168.40 1072.88,168.40"/>
+    </edge>
+    <edge id="fs_m2_bs_4" from="fs_m2" to="bs_4" priority="2">
+        <lane id="fs_m2_bs_4_0" index="0" speed="13.89" length="152.40" shape="1406.68,159.60 1406.68,7.20"/>
+    </edge>
+    <edge id="fs_m2_i2_fs" from="fs_m2" to="i2_fs" name="South Frontage Rd" priority="4">
+        <lane id="fs_m2_i2_fs_0" index="0" speed="16.67" length="307.40" shape="1401.08,174.80 1093.68,174.80"/>
+        <lane id="fs_m2_i2_fs_1" index="1" speed="16.67" length="307.40" shape="1401.08,171.60 1093.68,171.60"/>
+    </edge>
+    <edge id="fs_m2_i3_fs" from="fs_m2" to="i3_fs" name="South Frontage Rd" priority="4">
+        <lane id="fs_m2_i3_fs_0" index="0" speed="16.67" length="307.40" shape="1415.48,165.20 1722.88,165.20"/>
+        <lane id="fs_m2_i3_fs_1" index="1" speed="16.67" length="307.40" shape="1415.48,168.40 1722.88,168.40"/>
+    </edge>
+    <edge id="fs_w_bs_0" from="fs_w" to="bs_0" priority="2">
+        <lane id="fs_w_bs_0_0" index="0" speed="13.89" length="156.40" shape="231.68,159.60 231.68,3.20"/>
+    </edge>
+    <edge id="fs_w_hw_w" from="fs_w" to="hw_w" priority="4" shape="233.28,170.00 198.24,175.66 160.56,191.28 122.40,214.82 85.92,244.24 53.28,277.50 26.64,312.56 8.16,347.38 0.00,379.92 4.32,408.14 23.28,430.00">
+        <lane id="fs_w_hw_w_0" index="0" speed="13.89" length="361.41" shape="227.92,175.73 199.56,180.31 162.75,195.57 125.18,218.75 89.15,247.80 56.92,280.65 30.70,315.15 12.67,349.11 4.89,380.15 8.85,406.04 17.36,415.84"/>
+        <lane id="fs_w_hw_w_1" index="1" speed="13.89" length="361.41" shape="227.41,172.57 198.68,177.21 161.29,192.71 123.33,216.13 87.00,245.43 54.49,278.55 27.99,313.42 9.66,347.96 1.63,380.00 5.83,407.44 14.94,417.94"/>
     </edge>
     <edge id="fs_w_i1_fs" from="fs_w" to="i1_fs" name="South Frontage Rd" priority="4">
-        <lane id="fs_w_i1_fs_0" index="0" speed="16.67" length="189.09" shape="233.79,-4.80 422.88,-4.80"/>
-        <lane id="fs_w_i1_fs_1" index="1" speed="16.67" length="189.09" shape="233.79,-1.60 422.88,-1.60"/>
+        <lane id="fs_w_i1_fs_0" index="0" speed="16.67" length="182.40" shape="240.48,165.20 422.88,165.20"/>
+        <lane id="fs_w_i1_fs_1" index="1" speed="16.67" length="182.40" shape="240.48,168.40 422.88,168.40"/>
     </edge>
-    <edge id="hw_e_fn_e" from="hw_e" to="fn_e" priority="4" shape="2143.28,260.00 2162.24,281.86 2166.56,310.08 2158.40,342.62 2139.92,377.44 2113.28,412.50 2080.64,445.76 2044.16,475.18 2006.00,498.72 1968.32,514.34 1933.28,520.00">
-        <lane id="hw_e_fn_e_0" index="0" speed="13.89" length="377.27" shape="2158.81,270.58 2166.77,279.76 2171.45,310.31 2162.91,344.35 2143.98,380.03 2116.92,415.65 2083.87,449.32 2046.94,479.11 2008.19,503.01 1969.64,518.99 1934.55,524.66"/>
-        <lane id="hw_e_fn_e_1" index="1" speed="13.89" length="377.27" shape="2156.39,272.67 2163.75,281.16 2168.19,310.16 2159.90,343.20 2141.27,378.30 2114.49,413.55 2081.72,446.95 2045.09,476.49 2006.73,500.15 1968.76,515.89 1934.04,521.50"/>
+    <edge id="hw_e_fn_e" from="hw_e" to="fn_e" priority="4" shape="2143.28,430.00 2162.24,451.86 2166.56,480.08 2158.40,512.62 2139.92,547.44 2113.28,582.50 2080.64,615.76 2044.16,645.18 2006.00,668.72 1968.32,684.34 1933.28,690.00">
+        <lane id="hw_e_fn_e_0" index="0" speed="13.89" length="371.58" shape="2158.81,440.58 2166.77,449.76 2171.45,480.31 2162.91,514.35 2143.98,550.03 2116.92,585.65 2083.87,619.32 2046.94,649.11 2008.19,673.01 1969.64,688.99 1940.17,693.75"/>
+        <lane id="hw_e_fn_e_1" index="1" speed="13.89" length="371.58" shape="2156.39,442.67 2163.75,451.16 2168.19,480.16 2159.90,513.20 2141.27,548.30 2114.49,583.55 2081.72,616.95 2045.09,646.49 2006.73,670.15 1968.76,685.89 1939.66,690.59"/>
     </edge>
-    <edge id="hw_e_fs_e" from="hw_e" to="fs_e" priority="4" shape="2143.28,260.00 2162.24,238.14 2166.56,209.92 2158.40,177.38 2139.92,142.56 2113.28,107.50 2080.64,74.24 2044.16,44.82 2006.00,21.28 1968.32,5.66 1933.28,0.00">
-        <lane id="hw_e_fs_e_0" index="0" speed="13.89" length="367.11" shape="2149.20,245.84 2157.71,236.04 2161.67,210.15 2153.89,179.11 2135.86,145.15 2109.64,110.65 2077.41,77.80 2041.38,48.75 2003.81,25.57 1967.00,10.31 1933.02,4.82"/>
-        <lane id="hw_e_fs_e_1" index="1" speed="13.89" length="367.11" shape="2151.62,247.94 2160.73,237.44 2164.93,210.00 2156.90,177.96 2138.57,143.42 2112.07,108.55 2079.56,75.43 2043.23,46.13 2005.27,22.71 1967.88,7.21 1933.53,1.66"/>
+    <edge id="hw_e_fs_e" from="hw_e" to="fs_e" priority="4" shape="2143.28,430.00 2162.24,408.14 2166.56,379.92 2158.40,347.38 2139.92,312.56 2113.28,277.50 2080.64,244.24 2044.16,214.82 2006.00,191.28 1968.32,175.66 1933.28,170.00">
+        <lane id="hw_e_fs_e_0" index="0" speed="13.89" length="361.41" shape="2149.20,415.84 2157.71,406.04 2161.67,380.15 2153.89,349.11 2135.86,315.15 2109.64,280.65 2077.41,247.80 2041.38,218.75 2003.81,195.57 1967.00,180.31 1938.64,175.73"/>
+        <lane id="hw_e_fs_e_1" index="1" speed="13.89" length="361.41" shape="2151.62,417.94 2160.73,407.44 2164.93,380.00 2156.90,347.96 2138.57,313.42 2112.07,278.55 2079.56,245.43 2043.23,216.13 2005.27,192.71 1967.88,177.21 1939.15,172.57"/>
     </edge>
-    <edge id="hw_e_i3_w_dec" from="hw_e" to="i3_w_dec" priority="10" shape="2143.28,260.00 2083.28,275.00 2003.28,275.00">
-        <lane id="hw_e_i3_w_dec_0" index="0" speed="33.33" length="136.35" shape="2143.41,274.81 2085.05,289.40 2007.28,289.40"/>
-        <lane id="hw_e_i3_w_dec_1" index="1" speed="33.33" length="136.35" shape="2142.63,271.71 2084.66,286.20 2007.28,286.20"/>
-        <lane id="hw_e_i3_w_dec_2" index="2" speed="33.33" length="136.35" shape="2141.85,268.60 2084.26,283.00 2007.28,283.00"/>
-        <lane id="hw_e_i3_w_dec_3" index="3" speed="33.33" length="136.35" shape="2141.08,265.50 2083.87,279.80 2007.28,279.80"/>
-        <lane id="hw_e_i3_w_dec_4" index="4" speed="33.33" length="136.35" shape="2140.30,262.39 2083.48,276.60 2007.28,276.60"/>
+    <edge id="hw_e_i3_w_dec" from="hw_e" to="i3_w_dec" priority="10" shape="2143.28,430.00 2083.28,445.00 2003.28,445.00">
+        <lane id="hw_e_i3_w_dec_0" index="0" speed="33.33" length="136.35" shape="2143.41,444.81 2085.05,459.40 2007.28,459.40"/>
+        <lane id="hw_e_i3_w_dec_1" index="1" speed="33.33" length="136.35" shape="2142.63,441.71 2084.66,456.20 2007.28,456.20"/>
+        <lane id="hw_e_i3_w_dec_2" index="2" speed="33.33" length="136.35" shape="2141.85,438.60 2084.26,453.00 2007.28,453.00"/>
+        <lane id="hw_e_i3_w_dec_3" index="3" speed="33.33" length="136.35" shape="2141.08,435.50 2083.87,449.80 2007.28,449.80"/>
+        <lane id="hw_e_i3_w_dec_4" index="4" speed="33.33" length="136.35" shape="2140.30,432.39 2083.48,446.60 2007.28,446.60"/>
     </edge>
-    <edge id="hw_w_fn_w" from="hw_w" to="fn_w" priority="4" shape="23.28,260.00 4.32,281.86 0.00,310.08 8.16,342.62 26.64,377.44 53.28,412.50 85.92,445.76 122.40,475.18 160.56,498.72 198.24,514.34 233.28,520.00">
-        <lane id="hw_w_fn_w_0" index="0" speed="13.89" length="363.52" shape="15.00,276.87 8.85,283.96 4.89,309.85 12.67,340.89 30.70,374.85 56.92,409.35 89.15,442.20 125.18,471.25 162.75,494.43 199.56,509.69 233.54,515.18"/>
-        <lane id="hw_w_fn_w_1" index="1" speed="13.89" length="363.52" shape="12.59,274.77 5.83,282.56 1.63,310.00 9.66,342.04 27.99,376.58 54.49,411.45 87.00,444.57 123.33,473.87 161.29,497.29 198.68,512.79 233.03,518.34"/>
+    <edge id="hw_w_fn_w" from="hw_w" to="fn_w" priority="4" shape="23.28,430.00 4.32,451.86 0.00,480.08 8.16,512.62 26.64,547.44 53.28,582.50 85.92,615.76 122.40,645.18 160.56,668.72 198.24,684.34 233.28,690.00">
+        <lane id="hw_w_fn_w_0" index="0" speed="13.89" length="357.82" shape="15.00,446.87 8.85,453.96 4.89,479.85 12.67,510.89 30.70,544.85 56.92,579.35 89.15,612.20 125.18,641.25 162.75,664.43 199.56,679.69 227.92,684.27"/>
+        <lane id="hw_w_fn_w_1" index="1" speed="13.89" length="357.82" shape="12.59,444.77 5.83,452.56 1.63,480.00 9.66,512.04 27.99,546.58 54.49,581.45 87.00,614.57 123.33,643.87 161.29,667.29 198.68,682.79 227.41,687.43"/>
     </edge>
-    <edge id="hw_w_fs_w" from="hw_w" to="fs_w" priority="4" shape="23.28,260.00 4.32,238.14 0.00,209.92 8.16,177.38 26.64,142.56 53.28,107.50 85.92,74.24 122.40,44.82 160.56,21.28 198.24,5.66 233.28,0.00">
-        <lane id="hw_w_fs_w_0" index="0" speed="13.89" length="380.86" shape="10.10,252.13 -0.21,240.24 -4.89,209.69 3.65,175.65 22.58,139.97 49.64,104.35 82.69,70.68 119.62,40.89 158.37,16.99 196.92,1.01 232.01,-4.66"/>
-        <lane id="hw_w_fs_w_1" index="1" speed="13.89" length="380.86" shape="12.52,250.04 2.81,238.84 -1.63,209.84 6.66,176.80 25.29,141.70 52.07,106.45 84.84,73.05 121.47,43.51 159.83,19.85 197.80,4.11 232.52,-1.50"/>
+    <edge id="hw_w_fs_w" from="hw_w" to="fs_w" priority="4" shape="23.28,430.00 4.32,408.14 0.00,379.92 8.16,347.38 26.64,312.56 53.28,277.50 85.92,244.24 122.40,214.82 160.56,191.28 198.24,175.66 233.28,170.00">
+        <lane id="hw_w_fs_w_0" index="0" speed="13.89" length="375.17" shape="10.10,422.13 -0.21,410.24 -4.89,379.69 3.65,345.65 22.58,309.97 49.64,274.35 82.69,240.68 119.62,210.89 158.37,186.99 196.92,171.01 226.39,166.25"/>
+        <lane id="hw_w_fs_w_1" index="1" speed="13.89" length="375.17" shape="12.52,420.04 2.81,408.84 -1.63,379.84 6.66,346.80 25.29,311.70 52.07,276.45 84.84,243.05 121.47,213.51 159.83,189.85 197.80,174.11 226.90,169.41"/>
     </edge>
-    <edge id="hw_w_i1_e_dec" from="hw_w" to="i1_e_dec" priority="10" shape="23.28,260.00 83.28,245.00 163.28,245.00">
-        <lane id="hw_w_i1_e_dec_0" index="0" speed="33.33" length="135.27" shape="24.59,248.13 81.90,233.80 159.28,233.80"/>
-        <lane id="hw_w_i1_e_dec_1" index="1" speed="33.33" length="135.27" shape="25.37,251.23 82.30,237.00 159.28,237.00"/>
-        <lane id="hw_w_i1_e_dec_2" index="2" speed="33.33" length="135.27" shape="26.14,254.34 82.69,240.20 159.28,240.20"/>
-        <lane id="hw_w_i1_e_dec_3" index="3" speed="33.33" length="135.27" shape="26.92,257.44 83.08,243.40 159.28,243.40"/>
+    <edge id="hw_w_i1_e_dec" from="hw_w" to="i1_e_dec" priority="10" shape="23.28,430.00 83.28,415.00 163.28,415.00">
+        <lane id="hw_w_i1_e_dec_0" index="0" speed="33.33" length="135.27" shape="24.59,418.13 81.90,403.80 159.28,403.80"/>
+        <lane id="hw_w_i1_e_dec_1" index="1" speed="33.33" length="135.27" shape="25.37,421.23 82.30,407.00 159.28,407.00"/>
+        <lane id="hw_w_i1_e_dec_2" index="2" speed="33.33" length="135.27" shape="26.14,424.34 82.69,410.20 159.28,410.20"/>
+        <lane id="hw_w_i1_e_dec_3" index="3" speed="33.33" length="135.27" shape="26.92,427.44 83.08,413.40 159.28,413.40"/>
     </edge>
     <edge id="i1_e_acc_i2_e_dec" from="i1_e_acc" to="i2_e_dec" priority="10">
-        <lane id="i1_e_acc_i2_e_dec_0" index="0" speed="33.33" length="102.00" shape="707.28,233.80 809.28,233.80"/>
-        <lane id="i1_e_acc_i2_e_dec_1" index="1" speed="33.33" length="102.00" shape="707.28,237.00 809.28,237.00"/>
-        <lane id="i1_e_acc_i2_e_dec_2" index="2" speed="33.33" length="102.00" shape="707.28,240.20 809.28,240.20"/>
-        <lane id="i1_e_acc_i2_e_dec_3" index="3" speed="33.33" length="102.00" shape="707.28,243.40 809.28,243.40"/>
+        <lane id="i1_e_acc_i2_e_dec_0" index="0" speed="33.33" length="102.00" shape="707.28,403.80 809.28,403.80"/>
+        <lane id="i1_e_acc_i2_e_dec_1" index="1" speed="33.33" length="102.00" shape="707.28,407.00 809.28,407.00"/>
+        <lane id="i1_e_acc_i2_e_dec_2" index="2" speed="33.33" length="102.00" shape="707.28,410.20 809.28,410.20"/>
+        <lane id="i1_e_acc_i2_e_dec_3" index="3" speed="33.33" length="102.00" shape="707.28,413.40 809.28,413.40"/>
     </edge>
     <edge id="i1_e_dec_i1_e_div" from="i1_e_dec" to="i1_e_div" priority="10">
-        <lane id="i1_e_dec_i1_e_div_0" index="0" speed="33.33" length="114.29" shape="167.28,230.60 281.57,230.60"/>
-        <lane id="i1_e_dec_i1_e_div_1" index="1" speed="33.33" length="114.29" shape="167.28,233.80 281.57,233.80"/>
-        <lane id="i1_e_dec_i1_e_div_2" index="2" speed="33.33" length="114.29" shape="167.28,237.00 281.57,237.00"/>
-        <lane id="i1_e_dec_i1_e_div_3" index="3" speed="33.33" length="114.29" shape="167.28,240.20 281.57,240.20"/>
-        <lane id="i1_e_dec_i1_e_div_4" index="4" speed="33.33" length="114.29" shape="167.28,243.40 281.57,243.40"/>
+        <lane id="i1_e_dec_i1_e_div_0" index="0" speed="33.33" length="114.29" shape="167.28,400.60 281.57,400.60"/>
+        <lane id="i1_e_dec_i1_e_div_1" index="1" speed="33.33" length="114.29" shape="167.28,403.80 281.57,403.80"/>
+        <lane id="i1_e_dec_i1_e_div_2" index="2" speed="33.33" length="114.29" shape="167.28,407.00 281.57,407.00"/>
+        <lane id="i1_e_dec_i1_e_div_3" index="3" speed="33.33" length="114.29" shape="167.28,410.20 281.57,410.20"/>
+        <lane id="i1_e_dec_i1_e_div_4" index="4" speed="33.33" length="114.29" shape="167.28,413.40 281.57,413.40"/>
     </edge>
     <edge id="i1_e_div_i1_e_mrg" from="i1_e_div" to="i1_e_mrg" priority="10">
-        <lane id="i1_e_div_i1_e_mrg_0" index="0" speed="33.33" length="297.00" shape="284.78,233.80 581.78,233.80"/>
-        <lane id="i1_e_div_i1_e_mrg_1" index="1" speed="33.33" length="297.00" shape="284.78,237.00 581.78,237.00"/>
-        <lane id="i1_e_div_i1_e_mrg_2" index="2" speed="33.33" length="297.00" shape="284.78,240.20 581.78,240.20"/>
-        <lane id="i1_e_div_i1_e_mrg_3" index="3" speed="33.33" length="297.00" shape="284.78,243.40 581.78,243.40"/>
+        <lane id="i1_e_div_i1_e_mrg_0" index="0" speed="33.33" length="297.00" shape="284.78,403.80 581.78,403.80"/>
+        <lane id="i1_e_div_i1_e_mrg_1" index="1" speed="33.33" length="297.00" shape="284.78,407.00 581.78,407.00"/>
+        <lane id="i1_e_div_i1_e_mrg_2" index="2" speed="33.33" length="297.00" shape="284.78,410.20 581.78,410.20"/>
+        <lane id="i1_e_div_i1_e_mrg_3" index="3" speed="33.33" length="297.00" shape="284.78,413.40 581.78,413.40"/>
     </edge>
     <edge id="i1_e_mrg_i1_e_acc" from="i1_e_mrg" to="i1_e_acc" priority="10">
-        <lane id="i1_e_mrg_i1_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="584.99,230.60 699.28,230.60"/>
-        <lane id="i1_e_mrg_i1_e_acc_1" index="1" speed="33.33" length="114.29" shape="584.99,233.80 699.28,233.80"/>
-        <lane id="i1_e_mrg_i1_e_acc_2" index="2" speed="33.33" length="114.29" shape="584.99,237.00 699.28,237.00"/>
-        <lane id="i1_e_mrg_i1_e_acc_3" index="3" speed="33.33" length="114.29" shape="584.99,240.20 699.28,240.20"/>
-        <lane id="i1_e_mrg_i1_e_acc_4" index="4" speed="33.33" length="114.29" shape="584.99,243.40 699.28,243.40"/>
+        <lane id="i1_e_mrg_i1_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="584.99,400.60 699.28,400.60"/>
+        <lane id="i1_e_mrg_i1_e_acc_1" index="1" speed="33.33" length="114.29" shape="584.99,403.80 699.28,403.80"/>
+        <lane id="i1_e_mrg_i1_e_acc_2" index="2" speed="33.33" length="114.29" shape="584.99,407.00 699.28,407.00"/>
+        <lane id="i1_e_mrg_i1_e_acc_3" index="3" speed="33.33" length="114.29" shape="584.99,410.20 699.28,410.20"/>
+        <lane id="i1_e_mrg_i1_e_acc_4" index="4" speed="33.33" length="114.29" shape="584.99,413.40 699.28,413.40"/>
     </edge>
-    <edge id="i1_e_off" from="i1_e_div" to="i1_ts" priority="6" shape="283.28,232.20 300.70,229.89 315.75,223.52 328.87,213.89 340.50,201.81 351.10,188.11 361.09,173.60 370.93,159.09 381.06,145.39 391.91,133.31 403.94,123.68 417.58,117.31 433.28,115.00">
-        <lane id="i1_e_off_0" index="0" speed="19.44" length="187.38" shape="284.77,230.39 300.28,228.33 314.95,222.12 327.81,212.68 339.29,200.76 349.81,187.17 359.77,172.70 369.62,158.16 379.82,144.38 390.81,132.14 403.09,122.31 417.12,115.76 423.23,114.86"/>
+    <edge id="i1_e_off" from="i1_e_div" to="i1_ts" priority="6" shape="283.28,402.20 300.70,399.89 315.75,393.52 328.87,383.89 340.50,371.81 351.10,358.11 361.09,343.60 370.93,329.09 381.06,315.39 391.91,303.31 403.94,293.68 417.58,287.31 433.28,285.00">
+        <lane id="i1_e_off_0" index="0" speed="19.44" length="187.38" shape="284.77,400.39 300.28,398.33 314.95,392.12 327.81,382.68 339.29,370.76 349.81,357.17 359.77,342.70 369.62,328.16 379.82,314.38 390.81,302.14 403.09,292.31 417.12,285.76 423.23,284.86"/>
     </edge>
-    <edge id="i1_e_on" from="i1_ts" to="i1_e_mrg" priority="6" shape="433.28,115.00 448.98,117.31 462.62,123.68 474.65,133.31 485.50,145.39 495.63,159.09 505.47,173.60 515.46,188.11 526.06,201.81 537.69,213.89 550.81,223.52 565.86,229.89 583.28,232.20">
-        <lane id="i1_e_on_0" index="0" speed="19.44" length="187.38" shape="443.33,114.86 449.44,115.76 463.47,122.31 475.75,132.14 486.74,144.38 496.94,158.16 506.79,172.70 516.75,187.17 527.27,200.76 538.75,212.68 551.61,222.12 566.28,228.33 581.79,230.39"/>
+    <edge id="i1_e_on" from="i1_ts" to="i1_e_mrg" priority="6" shape="433.28,285.00 448.98,287.31 462.62,293.68 474.65,303.31 485.50,315.39 495.63,329.09 505.47,343.60 515.46,358.11 526.06,371.81 537.69,383.89 550.81,393.52 565.86,399.89 583.28,402.20">
+        <lane id="i1_e_on_0" index="0" speed="19.44" length="187.38" shape="443.33,284.86 449.44,285.76 463.47,292.31 475.75,302.14 486.74,314.38 496.94,328.16 506.79,342.70 516.75,357.17 527.27,370.76 538.75,382.68 551.61,392.12 566.28,398.33 581.79,400.39"/>
+    </edge>
+    <edge id="i1_fn_bn_1" from="i1_fn" to="bn_1" priority="2">
+        <lane id="i1_fn_bn_1_0" index="0" speed="13.89" length="152.40" shape="434.88,700.40 434.88,852.80"/>
+    </edge>
+    <edge id="i1_fn_fn_m1" from="i1_fn" to="fn_m1" name="North Frontage Rd" priority="4">
+        <lane id="i1_fn_fn_m1_0" index="0" speed="16.67" length="307.40" shape="443.68,685.20 751.08,685.20"/>
+        <lane id="i1_fn_fn_m1_1" index="1" speed="16.67" length="307.40" shape="443.68,688.40 751.08,688.40"/>
     </edge>
     <edge id="i1_fn_fn_w" from="i1_fn" to="fn_w" name="North Frontage Rd" priority="4">
-        <lane id="i1_fn_fn_w_0" index="0" speed="16.67" length="189.09" shape="422.88,524.80 233.79,524.80"/>
-        <lane id="i1_fn_fn_w_1" index="1" speed="16.67" length="189.09" shape="422.88,521.60 233.79,521.60"/>
+        <lane id="i1_fn_fn_w_0" index="0" speed="16.67" length="182.40" shape="422.88,694.80 240.48,694.80"/>
+        <lane id="i1_fn_fn_w_1" index="1" speed="16.67" length="182.40" shape="422.88,691.60 240.48,691.60"/>
     </edge>
     <edge id="i1_fn_i1_tn" from="i1_fn" to="i1_tn" priority="5">
-        <lane id="i1_fn_i1_tn_0" index="0" speed="13.89" length="98.81" shape="428.48,509.60 428.48,410.79"/>
-        <lane id="i1_fn_i1_tn_1" index="1" speed="13.89" length="98.81" shape="431.68,509.60 431.68,410.79"/>
+        <lane id="i1_fn_i1_tn_0" index="0" speed="13.89" length="98.81" shape="428.48,679.60 428.48,580.79"/>
+        <lane id="i1_fn_i1_tn_1" index="1" speed="13.89" length="98.81" shape="431.68,679.60 431.68,580.79"/>
     </edge>
-    <edge id="i1_fn_i2_fn" from="i1_fn" to="i2_fn" name="North Frontage Rd" priority="4">
-        <lane id="i1_fn_i2_fn_0" index="0" speed="16.67" length="629.20" shape="443.68,515.20 1072.88,515.20"/>
-        <lane id="i1_fn_i2_fn_1" index="1" speed="16.67" length="629.20" shape="443.68,518.40 1072.88,518.40"/>
+    <edge id="i1_fs_bs_1" from="i1_fs" to="bs_1" priority="2">
+        <lane id="i1_fs_bs_1_0" index="0" speed="13.89" length="152.40" shape="431.68,159.60 431.68,7.20"/>
+    </edge>
+    <edge id="i1_fs_fs_m1" from="i1_fs" to="fs_m1" name="South Frontage Rd" priority="4">
+        <lane id="i1_fs_fs_m1_0" index="0" speed="16.67" length="307.40" shape="443.68,165.20 751.08,165.20"/>
+        <lane id="i1_fs_fs_m1_1" index="1" speed="16.67" length="307.40" shape="443.68,168.40 751.08,168.40"/>
     </edge>
     <edge id="i1_fs_fs_w" from="i1_fs" to="fs_w" name="South Frontage Rd" priority="4">
-        <lane id="i1_fs_fs_w_0" index="0" speed="16.67" length="189.09" shape="422.88,4.80 233.79,4.80"/>
-        <lane id="i1_fs_fs_w_1" index="1" speed="16.67" length="189.09" shape="422.88,1.60 233.79,1.60"/>
+        <lane id="i1_fs_fs_w_0" index="0" speed="16.67" length="182.40" shape="422.88,174.80 240.48,174.80"/>
+        <lane id="i1_fs_fs_w_1" index="1" speed="16.67" length="182.40" shape="422.88,171.60 240.48,171.60"/>
     </edge>
     <edge id="i1_fs_i1_ts" from="i1_fs" to="i1_ts" priority="5">
-        <lane id="i1_fs_i1_ts_0" index="0" speed="13.89" length="98.85" shape="438.08,10.40 438.08,109.25"/>
-        <lane id="i1_fs_i1_ts_1" index="1" speed="13.89" length="98.85" shape="434.88,10.40 434.88,109.25"/>
-    </edge>
-    <edge id="i1_fs_i2_fs" from="i1_fs" to="i2_fs" name="South Frontage Rd" priority="4">
-        <lane id="i1_fs_i2_fs_0" index="0" speed="16.67" length="629.20" shape="443.68,-4.80 1072.88,-4.80"/>
-        <lane id="i1_fs_i2_fs_1" index="1" speed="16.67" length="629.20" shape="443.68,-1.60 1072.88,-1.60"/>
+        <lane id="i1_fs_i1_ts_0" index="0" speed="13.89" length="98.85" shape="438.08,180.40 438.08,279.25"/>
+        <lane id="i1_fs_i1_ts_1" index="1" speed="13.89" length="98.85" shape="434.88,180.40 434.88,279.25"/>
     </edge>
     <edge id="i1_tn_i1_fn" from="i1_tn" to="i1_fn" priority="5">
-        <lane id="i1_tn_i1_fn_0" index="0" speed="13.89" length="98.81" shape="438.08,410.79 438.08,509.60"/>
-        <lane id="i1_tn_i1_fn_1" index="1" speed="13.89" length="98.81" shape="434.88,410.79 434.88,509.60"/>
+        <lane id="i1_tn_i1_fn_0" index="0" speed="13.89" length="98.81" shape="438.08,580.79 438.08,679.60"/>
+        <lane id="i1_tn_i1_fn_1" index="1" speed="13.89" length="98.81" shape="434.88,580.79 434.88,679.60"/>
     </edge>
-    <edge id="i1_tn_i1_ts" from="i1_tn" to="i1_ts" name="Bridge 1" priority="5" shape="433.28,405.00 433.28,303.00,8.00 433.28,217.00,8.00 433.28,115.00">
-        <lane id="i1_tn_i1_ts_0" index="0" speed="13.89" length="281.88" shape="428.48,400.62 428.48,303.00,8.00 428.48,217.00,8.00 428.48,119.40"/>
-        <lane id="i1_tn_i1_ts_1" index="1" speed="13.89" length="281.88" shape="431.68,400.62 431.68,303.00,8.00 431.68,217.00,8.00 431.68,119.40"/>
+    <edge id="i1_tn_i1_ts" from="i1_tn" to="i1_ts" name="Bridge 1" priority="5" shape="433.28,575.00 433.28,473.00,8.00 433.28,387.00,8.00 433.28,285.00">
+        <lane id="i1_tn_i1_ts_0" index="0" speed="13.89" length="281.88" shape="428.48,570.62 428.48,473.00,8.00 428.48,387.00,8.00 428.48,289.40"/>
+        <lane id="i1_tn_i1_ts_1" index="1" speed="13.89" length="281.88" shape="431.68,570.62 431.68,473.00,8.00 431.68,387.00,8.00 431.68,289.40"/>
     </edge>
     <edge id="i1_ts_i1_fs" from="i1_ts" to="i1_fs" priority="5">
-        <lane id="i1_ts_i1_fs_0" index="0" speed="13.89" length="98.85" shape="428.48,109.25 428.48,10.40"/>
-        <lane id="i1_ts_i1_fs_1" index="1" speed="13.89" length="98.85" shape="431.68,109.25 431.68,10.40"/>
+        <lane id="i1_ts_i1_fs_0" index="0" speed="13.89" length="98.85" shape="428.48,279.25 428.48,180.40"/>
+        <lane id="i1_ts_i1_fs_1" index="1" speed="13.89" length="98.85" shape="431.68,279.25 431.68,180.40"/>
     </edge>
-    <edge id="i1_ts_i1_tn" from="i1_ts" to="i1_tn" name="Bridge 1" priority="5" shape="433.28,115.00 433.28,217.00,8.00 433.28,303.00,8.00 433.28,405.00">
-        <lane id="i1_ts_i1_tn_0" index="0" speed="13.89" length="281.88" shape="438.08,119.40 438.08,217.00,8.00 438.08,303.00,8.00 438.08,400.62"/>
-        <lane id="i1_ts_i1_tn_1" index="1" speed="13.89" length="281.88" shape="434.88,119.40 434.88,217.00,8.00 434.88,303.00,8.00 434.88,400.62"/>
+    <edge id="i1_ts_i1_tn" from="i1_ts" to="i1_tn" name="Bridge 1" priority="5" shape="433.28,285.00 433.28,387.00,8.00 433.28,473.00,8.00 433.28,575.00">
+        <lane id="i1_ts_i1_tn_0" index="0" speed="13.89" length="281.88" shape="438.08,289.40 438.08,387.00,8.00 438.08,473.00,8.00 438.08,570.62"/>
+        <lane id="i1_ts_i1_tn_1" index="1" speed="13.89" length="281.88" shape="434.88,289.40 434.88,387.00,8.00 434.88,473.00,8.00 434.88,570.62"/>
     </edge>
-    <edge id="i1_w_acc_hw_w" from="i1_w_acc" to="hw_w" priority="10" shape="163.28,275.00 83.28,275.00 23.28,260.00">
-        <lane id="i1_w_acc_hw_w_0" index="0" speed="33.33" length="136.35" shape="159.28,289.40 81.51,289.40 23.15,274.81"/>
-        <lane id="i1_w_acc_hw_w_1" index="1" speed="33.33" length="136.35" shape="159.28,286.20 81.90,286.20 23.93,271.71"/>
-        <lane id="i1_w_acc_hw_w_2" index="2" speed="33.33" length="136.35" shape="159.28,283.00 82.30,283.00 24.71,268.60"/>
-        <lane id="i1_w_acc_hw_w_3" index="3" speed="33.33" length="136.35" shape="159.28,279.80 82.69,279.80 25.48,265.50"/>
-        <lane id="i1_w_acc_hw_w_4" index="4" speed="33.33" length="136.35" shape="159.28,276.60 83.08,276.60 26.26,262.39"/>
+    <edge id="i1_w_acc_hw_w" from="i1_w_acc" to="hw_w" priority="10" shape="163.28,445.00 83.28,445.00 23.28,430.00">
+        <lane id="i1_w_acc_hw_w_0" index="0" speed="33.33" length="136.35" shape="159.28,459.40 81.51,459.40 23.15,444.81"/>
+        <lane id="i1_w_acc_hw_w_1" index="1" speed="33.33" length="136.35" shape="159.28,456.20 81.90,456.20 23.93,441.71"/>
+        <lane id="i1_w_acc_hw_w_2" index="2" speed="33.33" length="136.35" shape="159.28,453.00 82.30,453.00 24.71,438.60"/>
+        <lane id="i1_w_acc_hw_w_3" index="3" speed="33.33" length="136.35" shape="159.28,449.80 82.69,449.80 25.48,435.50"/>
+        <lane id="i1_w_acc_hw_w_4" index="4" speed="33.33" length="136.35" shape="159.28,446.60 83.08,446.60 26.26,432.39"/>
     </edge>
     <edge id="i1_w_dec_i1_w_div" from="i1_w_dec" to="i1_w_div" priority="10">
-        <lane id="i1_w_dec_i1_w_div_0" index="0" speed="33.33" length="114.30" shape="699.28,292.60 584.98,292.60"/>
-        <lane id="i1_w_dec_i1_w_div_1" index="1" speed="33.33" length="114.30" shape="699.28,289.40 584.98,289.40"/>
-        <lane id="i1_w_dec_i1_w_div_2" index="2" speed="33.33" length="114.30" shape="699.28,286.20 584.98,286.20"/>
-        <lane id="i1_w_dec_i1_w_div_3" index="3" speed="33.33" length="114.30" shape="699.28,283.00 584.98,283.00"/>
-        <lane id="i1_w_dec_i1_w_div_4" index="4" speed="33.33" length="114.30" shape="699.28,279.80 584.98,279.80"/>
-        <lane id="i1_w_dec_i1_w_div_5" index="5" speed="33.33" length="114.30" shape="699.28,276.60 584.98,276.60"/>
+        <lane id="i1_w_dec_i1_w_div_0" index="0" speed="33.33" length="114.30" shape="699.28,462.60 584.98,462.60"/>
+        <lane id="i1_w_dec_i1_w_div_1" index="1" speed="33.33" length="114.30" shape="699.28,459.40 584.98,459.40"/>
+        <lane id="i1_w_dec_i1_w_div_2" index="2" speed="33.33" length="114.30" shape="699.28,456.20 584.98,456.20"/>
+        <lane id="i1_w_dec_i1_w_div_3" index="3" speed="33.33" length="114.30" shape="699.28,453.00 584.98,453.00"/>
+        <lane id="i1_w_dec_i1_w_div_4" index="4" speed="33.33" length="114.30" shape="699.28,449.80 584.98,449.80"/>
+        <lane id="i1_w_dec_i1_w_div_5" index="5" speed="33.33" length="114.30" shape="699.28,446.60 584.98,446.60"/>
     </edge>
     <edge id="i1_w_div_i1_w_mrg" from="i1_w_div" to="i1_w_mrg" priority="10">
-        <lane id="i1_w_div_i1_w_mrg_0" index="0" speed="33.33" length="297.00" shape="581.78,289.40 284.78,289.40"/>
-        <lane id="i1_w_div_i1_w_mrg_1" index="1" speed="33.33" length="297.00" shape="581.78,286.20 284.78,286.20"/>
-        <lane id="i1_w_div_i1_w_mrg_2" index="2" speed="33.33" length="297.00" shape="581.78,283.00 284.78,283.00"/>
-        <lane id="i1_w_div_i1_w_mrg_3" index="3" speed="33.33" length="297.00" shape="581.78,279.80 284.78,279.80"/>
-        <lane id="i1_w_div_i1_w_mrg_4" index="4" speed="33.33" length="297.00" shape="581.78,276.60 284.78,276.60"/>
+        <lane id="i1_w_div_i1_w_mrg_0" index="0" speed="33.33" length="297.00" shape="581.78,459.40 284.78,459.40"/>
+        <lane id="i1_w_div_i1_w_mrg_1" index="1" speed="33.33" length="297.00" shape="581.78,456.20 284.78,456.20"/>
+        <lane id="i1_w_div_i1_w_mrg_2" index="2" speed="33.33" length="297.00" shape="581.78,453.00 284.78,453.00"/>
+        <lane id="i1_w_div_i1_w_mrg_3" index="3" speed="33.33" length="297.00" shape="581.78,449.80 284.78,449.80"/>
+        <lane id="i1_w_div_i1_w_mrg_4" index="4" speed="33.33" length="297.00" shape="581.78,446.60 284.78,446.60"/>
     </edge>
     <edge id="i1_w_mrg_i1_w_acc" from="i1_w_mrg" to="i1_w_acc" priority="10">
-        <lane id="i1_w_mrg_i1_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="281.58,292.60 167.28,292.60"/>
-        <lane id="i1_w_mrg_i1_w_acc_1" index="1" speed="33.33" length="114.30" shape="281.58,289.40 167.28,289.40"/>
-        <lane id="i1_w_mrg_i1_w_acc_2" index="2" speed="33.33" length="114.30" shape="281.58,286.20 167.28,286.20"/>
-        <lane id="i1_w_mrg_i1_w_acc_3" index="3" speed="33.33" length="114.30" shape="281.58,283.00 167.28,283.00"/>
-        <lane id="i1_w_mrg_i1_w_acc_4" index="4" speed="33.33" length="114.30" shape="281.58,279.80 167.28,279.80"/>
-        <lane id="i1_w_mrg_i1_w_acc_5" index="5" speed="33.33" length="114.30" shape="281.58,276.60 167.28,276.60"/>
+        <lane id="i1_w_mrg_i1_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="281.58,462.60 167.28,462.60"/>
+        <lane id="i1_w_mrg_i1_w_acc_1" index="1" speed="33.33" length="114.30" shape="281.58,459.40 167.28,459.40"/>
+        <lane id="i1_w_mrg_i1_w_acc_2" index="2" speed="33.33" length="114.30" shape="281.58,456.20 167.28,456.20"/>
+        <lane id="i1_w_mrg_i1_w_acc_3" index="3" speed="33.33" length="114.30" shape="281.58,453.00 167.28,453.00"/>
+        <lane id="i1_w_mrg_i1_w_acc_4" index="4" speed="33.33" length="114.30" shape="281.58,449.80 167.28,449.80"/>
+        <lane id="i1_w_mrg_i1_w_acc_5" index="5" speed="33.33" length="114.30" shape="281.58,446.60 167.28,446.60"/>
     </edge>
-    <edge id="i1_w_off" from="i1_w_div" to="i1_tn" priority="6" shape="583.28,291.00 565.86,293.24 550.81,299.44 537.69,308.81 526.06,320.56 515.46,333.88 505.47,348.00 495.63,362.12 485.50,375.44 474.65,387.19 462.62,396.56 448.98,402.76 433.28,405.00">
-        <lane id="i1_w_off_0" index="0" speed="19.44" length="185.18" shape="581.79,292.80 566.27,294.80 551.59,300.85 538.73,310.03 527.26,321.62 516.74,334.84 506.78,348.92 496.92,363.06 486.73,376.47 475.74,388.37 463.45,397.94 449.43,404.31 443.34,405.18"/>
+    <edge id="i1_w_off" from="i1_w_div" to="i1_tn" priority="6" shape="583.28,461.00 565.86,463.24 550.81,469.44 537.69,478.81 526.06,490.56 515.46,503.88 505.47,518.00 495.63,532.12 485.50,545.44 474.65,557.19 462.62,566.56 448.98,572.76 433.28,575.00">
+        <lane id="i1_w_off_0" index="0" speed="19.44" length="185.18" shape="581.79,462.80 566.27,464.80 551.59,470.85 538.73,480.03 527.26,491.62 516.74,504.84 506.78,518.92 496.92,533.06 486.73,546.47 475.74,558.37 463.45,567.94 449.43,574.31 443.34,575.18"/>
     </edge>
-    <edge id="i1_w_on" from="i1_tn" to="i1_w_mrg" priority="6" shape="433.28,405.00 417.58,402.76 403.94,396.56 391.91,387.19 381.06,375.44 370.93,362.12 361.09,348.00 351.10,333.88 340.50,320.56 328.87,308.81 315.75,299.44 300.70,293.24 283.28,291.00">
-        <lane id="i1_w_on_0" index="0" speed="19.44" length="185.18" shape="423.22,405.18 417.13,404.31 403.11,397.94 390.82,388.37 379.83,376.47 369.64,363.06 359.78,348.92 349.82,334.84 339.30,321.62 327.83,310.03 314.97,300.85 300.29,294.80 284.77,292.80"/>
+    <edge id="i1_w_on" from="i1_tn" to="i1_w_mrg" priority="6" shape="433.28,575.00 417.58,572.76 403.94,566.56 391.91,557.19 381.06,545.44 370.93,532.12 361.09,518.00 351.10,503.88 340.50,490.56 328.87,478.81 315.75,469.44 300.70,463.24 283.28,461.00">
+        <lane id="i1_w_on_0" index="0" speed="19.44" length="185.18" shape="423.22,575.18 417.13,574.31 403.11,567.94 390.82,558.37 379.83,546.47 369.64,533.06 359.78,518.92 349.82,504.84 339.30,491.62 327.83,480.03 314.97,470.85 300.29,464.80 284.77,462.80"/>
     </edge>
     <edge id="i2_e_acc_i3_e_dec" from="i2_e_acc" to="i3_e_dec" priority="10">
-        <lane id="i2_e_acc_i3_e_dec_0" index="0" speed="33.33" length="102.00" shape="1357.28,233.80 1459.28,233.80"/>
-        <lane id="i2_e_acc_i3_e_dec_1" index="1" speed="33.33" length="102.00" shape="1357.28,237.00 1459.28,237.00"/>
-        <lane id="i2_e_acc_i3_e_dec_2" index="2" speed="33.33" length="102.00" shape="1357.28,240.20 1459.28,240.20"/>
-        <lane id="i2_e_acc_i3_e_dec_3" index="3" speed="33.33" length="102.00" shape="1357.28,243.40 1459.28,243.40"/>
+        <lane id="i2_e_acc_i3_e_dec_0" index="0" speed="33.33" length="102.00" shape="1357.28,403.80 1459.28,403.80"/>
+        <lane id="i2_e_acc_i3_e_dec_1" index="1" speed="33.33" length="102.00" shape="1357.28,407.00 1459.28,407.00"/>
+        <lane id="i2_e_acc_i3_e_dec_2" index="2" speed="33.33" length="102.00" shape="1357.28,410.20 1459.28,410.20"/>
+        <lane id="i2_e_acc_i3_e_dec_3" index="3" speed="33.33" length="102.00" shape="1357.28,413.40 1459.28,413.40"/>
     </edge>
     <edge id="i2_e_dec_i2_e_div" from="i2_e_dec" to="i2_e_div" priority="10">
-        <lane id="i2_e_dec_i2_e_div_0" index="0" speed="33.33" length="114.29" shape="817.28,230.60 931.57,230.60"/>
-        <lane id="i2_e_dec_i2_e_div_1" index="1" speed="33.33" length="114.29" shape="817.28,233.80 931.57,233.80"/>
-        <lane id="i2_e_dec_i2_e_div_2" index="2" speed="33.33" length="114.29" shape="817.28,237.00 931.57,237.00"/>
-        <lane id="i2_e_dec_i2_e_div_3" index="3" speed="33.33" length="114.29" shape="817.28,240.20 931.57,240.20"/>
-        <lane id="i2_e_dec_i2_e_div_4" index="4" speed="33.33" length="114.29" shape="817.28,243.40 931.57,243.40"/>
+        <lane id="i2_e_dec_i2_e_div_0" index="0" speed="33.33" length="114.29" shape="817.28,400.60 931.57,400.60"/>
+        <lane id="i2_e_dec_i2_e_div_1" index="1" speed="33.33" length="114.29" shape="817.28,403.80 931.57,403.80"/>
+        <lane id="i2_e_dec_i2_e_div_2" index="2" speed="33.33" length="114.29" shape="817.28,407.00 931.57,407.00"/>
+        <lane id="i2_e_dec_i2_e_div_3" index="3" speed="33.33" length="114.29" shape="817.28,410.20 931.57,410.20"/>
+        <lane id="i2_e_dec_i2_e_div_4" index="4" speed="33.33" length="114.29" shape="817.28,413.40 931.57,413.40"/>
     </edge>
     <edge id="i2_e_div_i2_e_mrg" from="i2_e_div" to="i2_e_mrg" priority="10">
-        <lane id="i2_e_div_i2_e_mrg_0" index="0" speed="33.33" length="297.00" shape="934.78,233.80 1231.78,233.80"/>
-        <lane id="i2_e_div_i2_e_mrg_1" index="1" speed="33.33" length="297.00" shape="934.78,237.00 1231.78,237.00"/>
-        <lane id="i2_e_div_i2_e_mrg_2" index="2" speed="33.33" length="297.00" shape="934.78,240.20 1231.78,240.20"/>
-        <lane id="i2_e_div_i2_e_mrg_3" index="3" speed="33.33" length="297.00" shape="934.78,243.40 1231.78,243.40"/>
+        <lane id="i2_e_div_i2_e_mrg_0" index="0" speed="33.33" length="297.00" shape="934.78,403.80 1231.78,403.80"/>
+        <lane id="i2_e_div_i2_e_mrg_1" index="1" speed="33.33" length="297.00" shape="934.78,407.00 1231.78,407.00"/>
+        <lane id="i2_e_div_i2_e_mrg_2" index="2" speed="33.33" length="297.00" shape="934.78,410.20 1231.78,410.20"/>
+        <lane id="i2_e_div_i2_e_mrg_3" index="3" speed="33.33" length="297.00" shape="934.78,413.40 1231.78,413.40"/>
     </edge>
     <edge id="i2_e_mrg_i2_e_acc" from="i2_e_mrg" to="i2_e_acc" priority="10">
-        <lane id="i2_e_mrg_i2_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="1234.99,230.60 1349.28,230.60"/>
-        <lane id="i2_e_mrg_i2_e_acc_1" index="1" speed="33.33" length="114.29" shape="1234.99,233.80 1349.28,233.80"/>
-        <lane id="i2_e_mrg_i2_e_acc_2" index="2" speed="33.33" length="114.29" shape="1234.99,237.00 1349.28,237.00"/>
-        <lane id="i2_e_mrg_i2_e_acc_3" index="3" speed="33.33" length="114.29" shape="1234.99,240.20 1349.28,240.20"/>
-        <lane id="i2_e_mrg_i2_e_acc_4" index="4" speed="33.33" length="114.29" shape="1234.99,243.40 1349.28,243.40"/>
+        <lane id="i2_e_mrg_i2_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="1234.99,400.60 1349.28,400.60"/>
+        <lane id="i2_e_mrg_i2_e_acc_1" index="1" speed="33.33" length="114.29" shape="1234.99,403.80 1349.28,403.80"/>
+        <lane id="i2_e_mrg_i2_e_acc_2" index="2" speed="33.33" length="114.29" shape="1234.99,407.00 1349.28,407.00"/>
+        <lane id="i2_e_mrg_i2_e_acc_3" index="3" speed="33.33" length="114.29" shape="1234.99,410.20 1349.28,410.20"/>
+        <lane id="i2_e_mrg_i2_e_acc_4" index="4" speed="33.33" length="114.29" shape="1234.99,413.40 1349.28,413.40"/>
     </edge>
-    <edge id="i2_e_off" from="i2_e_div" to="i2_ts" priority="6" shape="933.28,232.20 950.70,229.89 965.75,223.52 978.87,213.89 990.50,201.81 1001.10,188.11 1011.09,173.60 1020.93,159.09 1031.06,145.39 1041.91,133.31 1053.94,123.68 1067.58,117.31 1083.28,115.00">
-        <lane id="i2_e_off_0" index="0" speed="19.44" length="187.38" shape="934.77,230.39 950.28,228.33 964.95,222.12 977.81,212.68 989.29,200.76 999.81,187.17 1009.77,172.70 1019.62,158.16 1029.82,144.38 1040.81,132.14 1053.09,122.31 1067.12,115.76 1073.23,114.86"/>
+    <edge id="i2_e_off" from="i2_e_div" to="i2_ts" priority="6" shape="933.28,402.20 950.70,399.89 965.75,393.52 978.87,383.89 990.50,371.81 1001.10,358.11 1011.09,343.60 1020.93,329.09 1031.06,315.39 1041.91,303.31 1053.94,293.68 1067.58,287.31 1083.28,285.00">
+        <lane id="i2_e_off_0" index="0" speed="19.44" length="187.38" shape="934.77,400.39 950.28,398.33 964.95,392.12 977.81,382.68 989.29,370.76 999.81,357.17 1009.77,342.70 1019.62,328.16 1029.82,314.38 1040.81,302.14 1053.09,292.31 1067.12,285.76 1073.23,284.86"/>
     </edge>
-    <edge id="i2_e_on" from="i2_ts" to="i2_e_mrg" priority="6" shape="1083.28,115.00 1098.98,117.31 1112.62,123.68 1124.65,133.31 1135.50,145.39 1145.63,159.09 1155.47,173.60 1165.46,188.11 1176.06,201.81 1187.69,213.89 1200.81,223.52 1215.86,229.89 1233.28,232.20">
-        <lane id="i2_e_on_0" index="0" speed="19.44" length="187.38" shape="1093.33,114.86 1099.44,115.76 1113.47,122.31 1125.75,132.14 1136.74,144.38 1146.94,158.16 1156.79,172.70 1166.75,187.17 1177.27,200.76 1188.75,212.68 1201.61,222.12 1216.28,228.33 1231.79,230.39"/>
+    <edge id="i2_e_on" from="i2_ts" to="i2_e_mrg" priority="6" shape="1083.28,285.00 1098.98,287.31 1112.62,293.68 1124.65,303.31 1135.50,315.39 1145.63,329.09 1155.47,343.60 1165.46,358.11 1176.06,371.81 1187.69,383.89 1200.81,393.52 1215.86,399.89 1233.28,402.20">
+        <lane id="i2_e_on_0" index="0" speed="19.44" length="187.38" shape="1093.33,284.86 1099.44,285.76 1113.47,292.31 1125.75,302.14 1136.74,314.38 1146.94,328.16 1156.79,342.70 1166.75,357.17 1177.27,370.76 1188.75,382.68 1201.61,392.12 1216.28,398.33 1231.79,400.39"/>
     </edge>
-    <edge id="i2_fn_i1_fn" from="i2_fn" to="i1_fn" name="North Frontage Rd" priority="4">
-        <lane id="i2_fn_i1_fn_0" index="0" speed="16.67" length="629.20" shape="1072.88,524.80 443.68,524.80"/>
-        <lane id="i2_fn_i1_fn_1" index="1" speed="16.67" length="629.20" shape="1072.88,521.60 443.68,521.60"/>
+    <edge id="i2_fn_bn_3" from="i2_fn" to="bn_3" priority="2">
+        <lane id="i2_fn_bn_3_0" index="0" speed="13.89" length="152.40" shape="1084.88,700.40 1084.88,852.80"/>
+    </edge>
+    <edge id="i2_fn_fn_m1" from="i2_fn" to="fn_m1" name="North Frontage Rd" priority="4">
+        <lane id="i2_fn_fn_m1_0" index="0" speed="16.67" length="307.40" shape="1072.88,694.80 765.48,694.80"/>
+        <lane id="i2_fn_fn_m1_1" index="1" speed="16.67" length="307.40" shape="1072.88,691.60 765.48,691.60"/>
+    </edge>
+    <edge id="i2_fn_fn_m2" from="i2_fn" to="fn_m2" name="North Frontage Rd" priority="4">
+        <lane id="i2_fn_fn_m2_0" index="0" speed="16.67" length="307.40" shape="1093.68,685.20 1401.08,685.20"/>
+        <lane id="i2_fn_fn_m2_1" index="1" speed="16.67" length="307.40" shape="1093.68,688.40 1401.08,688.40"/>
     </edge>
     <edge id="i2_fn_i2_tn" from="i2_fn" to="i2_tn" priority="5">
-        <lane id="i2_fn_i2_tn_0" index="0" speed="13.89" length="98.81" shape="1078.48,509.60 1078.48,410.79"/>
-        <lane id="i2_fn_i2_tn_1" index="1" speed="13.89" length="98.81" shape="1081.68,509.60 1081.68,410.79"/>
+        <lane id="i2_fn_i2_tn_0" index="0" speed="13.89" length="98.81" shape="1078.48,679.60 1078.48,580.79"/>
+        <lane id="i2_fn_i2_tn_1" index="1" speed="13.89" length="98.81" shape="1081.68,679.60 1081.68,580.79"/>
     </edge>
-    <edge id="i2_fn_i3_fn" from="i2_fn" to="i3_fn" name="North Frontage Rd" priority="4">
-        <lane id="i2_fn_i3_fn_0" index="0" speed="16.67" length="629.20" shape="1093.68,515.20 1722.88,515.20"/>
-        <lane id="i2_fn_i3_fn_1" index="1" speed="16.67" length="629.20" shape="1093.68,518.40 1722.88,518.40"/>
+    <edge id="i2_fs_bs_3" from="i2_fs" to="bs_3" priority="2">
+        <lane id="i2_fs_bs_3_0" index="0" speed="13.89" length="152.40" shape="1081.68,159.60 1081.68,7.20"/>
     </edge>
-    <edge id="i2_fs_i1_fs" from="i2_fs" to="i1_fs" name="South Frontage Rd" priority="4">
-        <lane id="i2_fs_i1_fs_0" index="0" speed="16.67" length="629.20" shape="1072.88,4.80 443.68,4.80"/>
-        <lane id="i2_fs_i1_fs_1" index="1" speed="16.67" length="629.20" shape="1072.88,1.60 443.68,1.60"/>
+    <edge id="i2_fs_fs_m1" from="i2_fs" to="fs_m1" name="South Frontage Rd" priority="4">
+        <lane id="i2_fs_fs_m1_0" index="0" speed="16.67" length="307.40" shape="1072.88,174.80 765.48,174.80"/>
+        <lane id="i2_fs_fs_m1_1" index="1" speed="16.67" length="307.40" shape="1072.88,171.60 765.48,171.60"/>
+    </edge>
+    <edge id="i2_fs_fs_m2" from="i2_fs" to="fs_m2" name="South Frontage Rd" priority="4">
+        <lane id="i2_fs_fs_m2_0" index="0" speed="16.67" length="307.40" shape="1093.68,165.20 1401.08,165.20"/>
+        <lane id="i2_fs_fs_m2_1" index="1" speed="16.67" length="307.40" shape="1093.68,168.40 1401.08,168.40"/>
     </edge>
     <edge id="i2_fs_i2_ts" from="i2_fs" to="i2_ts" priority="5">
-        <lane id="i2_fs_i2_ts_0" index="0" speed="13.89" length="98.85" shape="1088.08,10.40 1088.08,109.25"/>
-        <lane id="i2_fs_i2_ts_1" index="1" speed="13.89" length="98.85" shape="1084.88,10.40 1084.88,109.25"/>
-    </edge>
-    <edge id="i2_fs_i3_fs" from="i2_fs" to="i3_fs" name="South Frontage Rd" priority="4">
-        <lane id="i2_fs_i3_fs_0" index="0" speed="16.67" length="629.20" shape="1093.68,-4.80 1722.88,-4.80"/>
-        <lane id="i2_fs_i3_fs_1" index="1" speed="16.67" length="629.20" shape="1093.68,-1.60 1722.88,-1.60"/>
+        <lane id="i2_fs_i2_ts_0" index="0" speed="13.89" length="98.85" shape="1088.08,180.40 1088.08,279.25"/>
+        <lane id="i2_fs_i2_ts_1" index="1" speed="13.89" length="98.85" shape="1084.88,180.40 1084.88,279.25"/>
     </edge>
     <edge id="i2_tn_i2_fn" from="i2_tn" to="i2_fn" priority="5">
-        <lane id="i2_tn_i2_fn_0" index="0" speed="13.89" length="98.81" shape="1088.08,410.79 1088.08,509.60"/>
-        <lane id="i2_tn_i2_fn_1" index="1" speed="13.89" length="98.81" shape="1084.88,410.79 1084.88,509.60"/>
+        <lane id="i2_tn_i2_fn_0" index="0" speed="13.89" length="98.81" shape="1088.08,580.79 1088.08,679.60"/>
+        <lane id="i2_tn_i2_fn_1" index="1" speed="13.89" length="98.81" shape="1084.88,580.79 1084.88,679.60"/>
     </edge>
-    <edge id="i2_tn_i2_ts" from="i2_tn" to="i2_ts" name="Bridge 2" priority="5" shape="1083.28,405.00 1083.28,303.00,8.00 1083.28,217.00,8.00 1083.28,115.00">
-        <lane id="i2_tn_i2_ts_0" index="0" speed="13.89" length="281.88" shape="1078.48,400.62 1078.48,303.00,8.00 1078.48,217.00,8.00 1078.48,119.40"/>
-        <lane id="i2_tn_i2_ts_1" index="1" speed="13.89" length="281.88" shape="1081.68,400.62 1081.68,303.00,8.00 1081.68,217.00,8.00 1081.68,119.40"/>
+    <edge id="i2_tn_i2_ts" from="i2_tn" to="i2_ts" name="Bridge 2" priority="5" shape="1083.28,575.00 1083.28,473.00,8.00 1083.28,387.00,8.00 1083.28,285.00">
+        <lane id="i2_tn_i2_ts_0" index="0" speed="13.89" length="281.88" shape="1078.48,570.62 1078.48,473.00,8.00 1078.48,387.00,8.00 1078.48,289.40"/>
+        <lane id="i2_tn_i2_ts_1" index="1" speed="13.89" length="281.88" shape="1081.68,570.62 1081.68,473.00,8.00 1081.68,387.00,8.00 1081.68,289.40"/>
     </edge>
     <edge id="i2_ts_i2_fs" from="i2_ts" to="i2_fs" priority="5">
-        <lane id="i2_ts_i2_fs_0" index="0" speed="13.89" length="98.85" shape="1078.48,109.25 1078.48,10.40"/>
-        <lane id="i2_ts_i2_fs_1" index="1" speed="13.89" length="98.85" shape="1081.68,109.25 1081.68,10.40"/>
+        <lane id="i2_ts_i2_fs_0" index="0" speed="13.89" length="98.85" shape="1078.48,279.25 1078.48,180.40"/>
+        <lane id="i2_ts_i2_fs_1" index="1" speed="13.89" length="98.85" shape="1081.68,279.25 1081.68,180.40"/>
     </edge>
-    <edge id="i2_ts_i2_tn" from="i2_ts" to="i2_tn" name="Bridge 2" priority="5" shape="1083.28,115.00 1083.28,217.00,8.00 1083.28,303.00,8.00 1083.28,405.00">
-        <lane id="i2_ts_i2_tn_0" index="0" speed="13.89" length="281.88" shape="1088.08,119.40 1088.08,217.00,8.00 1088.08,303.00,8.00 1088.08,400.62"/>
-        <lane id="i2_ts_i2_tn_1" index="1" speed="13.89" length="281.88" shape="1084.88,119.40 1084.88,217.00,8.00 1084.88,303.00,8.00 1084.88,400.62"/>
+    <edge id="i2_ts_i2_tn" from="i2_ts" to="i2_tn" name="Bridge 2" priority="5" shape="1083.28,285.00 1083.28,387.00,8.00 1083.28,473.00,8.00 1083.28,575.00">
+        <lane id="i2_ts_i2_tn_0" index="0" speed="13.89" length="281.88" shape="1088.08,289.40 1088.08,387.00,8.00 1088.08,473.00,8.00 1088.08,570.62"/>
+        <lane id="i2_ts_i2_tn_1" index="1" speed="13.89" length="281.88" shape="1084.88,289.40 1084.88,387.00,8.00 1084.88,473.00,8.00 1084.88,570.62"/>
     </edge>
     <edge id="i2_w_acc_i1_w_dec" from="i2_w_acc" to="i1_w_dec" priority="10">
-        <lane id="i2_w_acc_i1_w_dec_0" index="0" speed="33.33" length="102.00" shape="809.28,289.40 707.28,289.40"/>
-        <lane id="i2_w_acc_i1_w_dec_1" index="1" speed="33.33" length="102.00" shape="809.28,286.20 707.28,286.20"/>
-        <lane id="i2_w_acc_i1_w_dec_2" index="2" speed="33.33" length="102.00" shape="809.28,283.00 707.28,283.00"/>
-        <lane id="i2_w_acc_i1_w_dec_3" index="3" speed="33.33" length="102.00" shape="809.28,279.80 707.28,279.80"/>
-        <lane id="i2_w_acc_i1_w_dec_4" index="4" speed="33.33" length="102.00" shape="809.28,276.60 707.28,276.60"/>
+        <lane id="i2_w_acc_i1_w_dec_0" index="0" speed="33.33" length="102.00" shape="809.28,459.40 707.28,459.40"/>
+        <lane id="i2_w_acc_i1_w_dec_1" index="1" speed="33.33" length="102.00" shape="809.28,456.20 707.28,456.20"/>
+        <lane id="i2_w_acc_i1_w_dec_2" index="2" speed="33.33" length="102.00" shape="809.28,453.00 707.28,453.00"/>
+        <lane id="i2_w_acc_i1_w_dec_3" index="3" speed="33.33" length="102.00" shape="809.28,449.80 707.28,449.80"/>
+        <lane id="i2_w_acc_i1_w_dec_4" index="4" speed="33.33" length="102.00" shape="809.28,446.60 707.28,446.60"/>
     </edge>
     <edge id="i2_w_dec_i2_w_div" from="i2_w_dec" to="i2_w_div" priority="10">
-        <lane id="i2_w_dec_i2_w_div_0" index="0" speed="33.33" length="114.30" shape="1349.28,292.60 1234.98,292.60"/>
-        <lane id="i2_w_dec_i2_w_div_1" index="1" speed="33.33" length="114.30" shape="1349.28,289.40 1234.98,289.40"/>
-        <lane id="i2_w_dec_i2_w_div_2" index="2" speed="33.33" length="114.30" shape="1349.28,286.20 1234.98,286.20"/>
-        <lane id="i2_w_dec_i2_w_div_3" index="3" speed="33.33" length="114.30" shape="1349.28,283.00 1234.98,283.00"/>
-        <lane id="i2_w_dec_i2_w_div_4" index="4" speed="33.33" length="114.30" shape="1349.28,279.80 1234.98,279.80"/>
-        <lane id="i2_w_dec_i2_w_div_5" index="5" speed="33.33" length="114.30" shape="1349.28,276.60 1234.98,276.60"/>
+        <lane id="i2_w_dec_i2_w_div_0" index="0" speed="33.33" length="114.30" shape="1349.28,462.60 1234.98,462.60"/>
+        <lane id="i2_w_dec_i2_w_div_1" index="1" speed="33.33" length="114.30" shape="1349.28,459.40 1234.98,459.40"/>
+        <lane id="i2_w_dec_i2_w_div_2" index="2" speed="33.33" length="114.30" shape="1349.28,456.20 1234.98,456.20"/>
+        <lane id="i2_w_dec_i2_w_div_3" index="3" speed="33.33" length="114.30" shape="1349.28,453.00 1234.98,453.00"/>
+        <lane id="i2_w_dec_i2_w_div_4" index="4" speed="33.33" length="114.30" shape="1349.28,449.80 1234.98,449.80"/>
+        <lane id="i2_w_dec_i2_w_div_5" index="5" speed="33.33" length="114.30" shape="1349.28,446.60 1234.98,446.60"/>
     </edge>
     <edge id="i2_w_div_i2_w_mrg" from="i2_w_div" to="i2_w_mrg" priority="10">
-        <lane id="i2_w_div_i2_w_mrg_0" index="0" speed="33.33" length="297.00" shape="1231.78,289.40 934.78,289.40"/>
-        <lane id="i2_w_div_i2_w_mrg_1" index="1" speed="33.33" length="297.00" shape="1231.78,286.20 934.78,286.20"/>
-        <lane id="i2_w_div_i2_w_mrg_2" index="2" speed="33.33" length="297.00" shape="1231.78,283.00 934.78,283.00"/>
-        <lane id="i2_w_div_i2_w_mrg_3" index="3" speed="33.33" length="297.00" shape="1231.78,279.80 934.78,279.80"/>
-        <lane id="i2_w_div_i2_w_mrg_4" index="4" speed="33.33" length="297.00" shape="1231.78,276.60 934.78,276.60"/>
+        <lane id="i2_w_div_i2_w_mrg_0" index="0" speed="33.33" length="297.00" shape="1231.78,459.40 934.78,459.40"/>
+        <lane id="i2_w_div_i2_w_mrg_1" index="1" speed="33.33" length="297.00" shape="1231.78,456.20 934.78,456.20"/>
+        <lane id="i2_w_div_i2_w_mrg_2" index="2" speed="33.33" length="297.00" shape="1231.78,453.00 934.78,453.00"/>
+        <lane id="i2_w_div_i2_w_mrg_3" index="3" speed="33.33" length="297.00" shape="1231.78,449.80 934.78,449.80"/>
+        <lane id="i2_w_div_i2_w_mrg_4" index="4" speed="33.33" length="297.00" shape="1231.78,446.60 934.78,446.60"/>
     </edge>
     <edge id="i2_w_mrg_i2_w_acc" from="i2_w_mrg" to="i2_w_acc" priority="10">
-        <lane id="i2_w_mrg_i2_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="931.58,292.60 817.28,292.60"/>
-        <lane id="i2_w_mrg_i2_w_acc_1" index="1" speed="33.33" length="114.30" shape="931.58,289.40 817.28,289.40"/>
-        <lane id="i2_w_mrg_i2_w_acc_2" index="2" speed="33.33" length="114.30" shape="931.58,286.20 817.28,286.20"/>
-        <lane id="i2_w_mrg_i2_w_acc_3" index="3" speed="33.33" length="114.30" shape="931.58,283.00 817.28,283.00"/>
-        <lane id="i2_w_mrg_i2_w_acc_4" index="4" speed="33.33" length="114.30" shape="931.58,279.80 817.28,279.80"/>
-        <lane id="i2_w_mrg_i2_w_acc_5" index="5" speed="33.33" length="114.30" shape="931.58,276.60 817.28,276.60"/>
+        <lane id="i2_w_mrg_i2_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="931.58,462.60 817.28,462.60"/>
+        <lane id="i2_w_mrg_i2_w_acc_1" index="1" speed="33.33" length="114.30" shape="931.58,459.40 817.28,459.40"/>
+        <lane id="i2_w_mrg_i2_w_acc_2" index="2" speed="33.33" length="114.30" shape="931.58,456.20 817.28,456.20"/>
+        <lane id="i2_w_mrg_i2_w_acc_3" index="3" speed="33.33" length="114.30" shape="931.58,453.00 817.28,453.00"/>
+        <lane id="i2_w_mrg_i2_w_acc_4" index="4" speed="33.33" length="114.30" shape="931.58,449.80 817.28,449.80"/>
+        <lane id="i2_w_mrg_i2_w_acc_5" index="5" speed="33.33" length="114.30" shape="931.58,446.60 817.28,446.60"/>
     </edge>
-    <edge id="i2_w_off" from="i2_w_div" to="i2_tn" priority="6" shape="1233.28,291.00 1215.86,293.24 1200.81,299.44 1187.69,308.81 1176.06,320.56 1165.46,333.88 1155.47,348.00 1145.63,362.12 1135.50,375.44 1124.65,387.19 1112.62,396.56 1098.98,402.76 1083.28,405.00">
-        <lane id="i2_w_off_0" index="0" speed="19.44" length="185.18" shape="1231.79,292.80 1216.27,294.80 1201.59,300.85 1188.73,310.03 1177.26,321.62 1166.74,334.84 1156.78,348.92 1146.92,363.06 1136.73,376.47 1125.74,388.37 1113.45,397.94 1099.43,404.31 1093.34,405.18"/>
+    <edge id="i2_w_off" from="i2_w_div" to="i2_tn" priority="6" shape="1233.28,461.00 1215.86,463.24 1200.81,469.44 1187.69,478.81 1176.06,490.56 1165.46,503.88 1155.47,518.00 1145.63,532.12 1135.50,545.44 1124.65,557.19 1112.62,566.56 1098.98,572.76 1083.28,575.00">
+        <lane id="i2_w_off_0" index="0" speed="19.44" length="185.18" shape="1231.79,462.80 1216.27,464.80 1201.59,470.85 1188.73,480.03 1177.26,491.62 1166.74,504.84 1156.78,518.92 1146.92,533.06 1136.73,546.47 1125.74,558.37 1113.45,567.94 1099.43,574.31 1093.34,575.18"/>
     </edge>
-    <edge id="i2_w_on" from="i2_tn" to="i2_w_mrg" priority="6" shape="1083.28,405.00 1067.58,402.76 1053.94,396.56 1041.91,387.19 1031.06,375.44 1020.93,362.12 1011.09,348.00 1001.10,333.88 990.50,320.56 978.87,308.81 965.75,299.44 950.70,293.24 933.28,291.00">
-        <lane id="i2_w_on_0" index="0" speed="19.44" length="185.18" shape="1073.22,405.18 1067.13,404.31 1053.11,397.94 1040.82,388.37 1029.83,376.47 1019.64,363.06 1009.78,348.92 999.82,334.84 989.30,321.62 977.83,310.03 964.97,300.85 950.29,294.80 934.77,292.80"/>
+    <edge id="i2_w_on" from="i2_tn" to="i2_w_mrg" priority="6" shape="1083.28,575.00 1067.58,572.76 1053.94,566.56 1041.91,557.19 1031.06,545.44 1020.93,532.12 1011.09,518.00 1001.10,503.88 990.50,490.56 978.87,478.81 965.75,469.44 950.70,463.24 933.28,461.00">
+        <lane id="i2_w_on_0" index="0" speed="19.44" length="185.18" shape="1073.22,575.18 1067.13,574.31 1053.11,567.94 1040.82,558.37 1029.83,546.47 1019.64,533.06 1009.78,518.92 999.82,504.84 989.30,491.62 977.83,480.03 964.97,470.85 950.29,464.80 934.77,462.80"/>
     </edge>
-    <edge id="i3_e_acc_hw_e" from="i3_e_acc" to="hw_e" priority="10" shape="2003.28,245.00 2083.28,245.00 2143.28,260.00">
-        <lane id="i3_e_acc_hw_e_0" index="0" speed="33.33" length="135.27" shape="2007.28,233.80 2084.66,233.80 2141.97,248.13"/>
-        <lane id="i3_e_acc_hw_e_1" index="1" speed="33.33" length="135.27" shape="2007.28,237.00 2084.26,237.00 2141.19,251.23"/>
-        <lane id="i3_e_acc_hw_e_2" index="2" speed="33.33" length="135.27" shape="2007.28,240.20 2083.87,240.20 2140.42,254.34"/>
-        <lane id="i3_e_acc_hw_e_3" index="3" speed="33.33" length="135.27" shape="2007.28,243.40 2083.48,243.40 2139.64,257.44"/>
+    <edge id="i3_e_acc_hw_e" from="i3_e_acc" to="hw_e" priority="10" shape="2003.28,415.00 2083.28,415.00 2143.28,430.00">
+        <lane id="i3_e_acc_hw_e_0" index="0" speed="33.33" length="135.27" shape="2007.28,403.80 2084.66,403.80 2141.97,418.13"/>
+        <lane id="i3_e_acc_hw_e_1" index="1" speed="33.33" length="135.27" shape="2007.28,407.00 2084.26,407.00 2141.19,421.23"/>
+        <lane id="i3_e_acc_hw_e_2" index="2" speed="33.33" length="135.27" shape="2007.28,410.20 2083.87,410.20 2140.42,424.34"/>
+        <lane id="i3_e_acc_hw_e_3" index="3" speed="33.33" length="135.27" shape="2007.28,413.40 2083.48,413.40 2139.64,427.44"/>
     </edge>
     <edge id="i3_e_dec_i3_e_div" from="i3_e_dec" to="i3_e_div" priority="10">
-        <lane id="i3_e_dec_i3_e_div_0" index="0" speed="33.33" length="114.29" shape="1467.28,230.60 1581.57,230.60"/>
-        <lane id="i3_e_dec_i3_e_div_1" index="1" speed="33.33" length="114.29" shape="1467.28,233.80 1581.57,233.80"/>
-        <lane id="i3_e_dec_i3_e_div_2" index="2" speed="33.33" length="114.29" shape="1467.28,237.00 1581.57,237.00"/>
-        <lane id="i3_e_dec_i3_e_div_3" index="3" speed="33.33" length="114.29" shape="1467.28,240.20 1581.57,240.20"/>
-        <lane id="i3_e_dec_i3_e_div_4" index="4" speed="33.33" length="114.29" shape="1467.28,243.40 1581.57,243.40"/>
+        <lane id="i3_e_dec_i3_e_div_0" index="0" speed="33.33" length="114.29" shape="1467.28,400.60 1581.57,400.60"/>
+        <lane id="i3_e_dec_i3_e_div_1" index="1" speed="33.33" length="114.29" shape="1467.28,403.80 1581.57,403.80"/>
+        <lane id="i3_e_dec_i3_e_div_2" index="2" speed="33.33" length="114.29" shape="1467.28,407.00 1581.57,407.00"/>
+        <lane id="i3_e_dec_i3_e_div_3" index="3" speed="33.33" length="114.29" shape="1467.28,410.20 1581.57,410.20"/>
+        <lane id="i3_e_dec_i3_e_div_4" index="4" speed="33.33" length="114.29" shape="1467.28,413.40 1581.57,413.40"/>
     </edge>
     <edge id="i3_e_div_i3_e_mrg" from="i3_e_div" to="i3_e_mrg" priority="10">
-        <lane id="i3_e_div_i3_e_mrg_0" index="0" speed="33.33" length="297.00" shape="1584.78,233.80 1881.78,233.80"/>
-        <lane id="i3_e_div_i3_e_mrg_1" index="1" speed="33.33" length="297.00" shape="1584.78,237.00 1881.78,237.00"/>
-        <lane id="i3_e_div_i3_e_mrg_2" index="2" speed="33.33" length="297.00" shape="1584.78,240.20 1881.78,240.20"/>
-        <lane id="i3_e_div_i3_e_mrg_3" index="3" speed="33.33" length="297.00" shape="1584.78,243.40 1881.78,243.40"/>
+        <lane id="i3_e_div_i3_e_mrg_0" index="0" speed="33.33" length="297.00" shape="1584.78,403.80 1881.78,403.80"/>
+        <lane id="i3_e_div_i3_e_mrg_1" index="1" speed="33.33" length="297.00" shape="1584.78,407.00 1881.78,407.00"/>
+        <lane id="i3_e_div_i3_e_mrg_2" index="2" speed="33.33" length="297.00" shape="1584.78,410.20 1881.78,410.20"/>
+        <lane id="i3_e_div_i3_e_mrg_3" index="3" speed="33.33" length="297.00" shape="1584.78,413.40 1881.78,413.40"/>
     </edge>
     <edge id="i3_e_mrg_i3_e_acc" from="i3_e_mrg" to="i3_e_acc" priority="10">
-        <lane id="i3_e_mrg_i3_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="1884.99,230.60 1999.28,230.60"/>
-        <lane id="i3_e_mrg_i3_e_acc_1" index="1" speed="33.33" length="114.29" shape="1884.99,233.80 1999.28,233.80"/>
-        <lane id="i3_e_mrg_i3_e_acc_2" index="2" speed="33.33" length="114.29" shape="1884.99,237.00 1999.28,237.00"/>
-        <lane id="i3_e_mrg_i3_e_acc_3" index="3" speed="33.33" length="114.29" shape="1884.99,240.20 1999.28,240.20"/>
-        <lane id="i3_e_mrg_i3_e_acc_4" index="4" speed="33.33" length="114.29" shape="1884.99,243.40 1999.28,243.40"/>
+        <lane id="i3_e_mrg_i3_e_acc_0" index="0" speed="33.33" length="114.29" acceleration="1" shape="1884.99,400.60 1999.28,400.60"/>
+        <lane id="i3_e_mrg_i3_e_acc_1" index="1" speed="33.33" length="114.29" shape="1884.99,403.80 1999.28,403.80"/>
+        <lane id="i3_e_mrg_i3_e_acc_2" index="2" speed="33.33" length="114.29" shape="1884.99,407.00 1999.28,407.00"/>
+        <lane id="i3_e_mrg_i3_e_acc_3" index="3" speed="33.33" length="114.29" shape="1884.99,410.20 1999.28,410.20"/>
+        <lane id="i3_e_mrg_i3_e_acc_4" index="4" speed="33.33" length="114.29" shape="1884.99,413.40 1999.28,413.40"/>
     </edge>
-    <edge id="i3_e_off" from="i3_e_div" to="i3_ts" priority="6" shape="1583.28,232.20 1600.70,229.89 1615.75,223.52 1628.87,213.89 1640.50,201.81 1651.10,188.11 1661.09,173.60 1670.93,159.09 1681.06,145.39 1691.91,133.31 1703.94,123.68 1717.58,117.31 1733.28,115.00">
-        <lane id="i3_e_off_0" index="0" speed="19.44" length="187.38" shape="1584.77,230.39 1600.28,228.33 1614.95,222.12 1627.81,212.68 1639.29,200.76 1649.81,187.17 1659.77,172.70 1669.62,158.16 1679.82,144.38 1690.81,132.14 1703.09,122.31 1717.12,115.76 1723.23,114.86"/>
+    <edge id="i3_e_off" from="i3_e_div" to="i3_ts" priority="6" shape="1583.28,402.20 1600.70,399.89 1615.75,393.52 1628.87,383.89 1640.50,371.81 1651.10,358.11 1661.09,343.60 1670.93,329.09 1681.06,315.39 1691.91,303.31 1703.94,293.68 1717.58,287.31 1733.28,285.00">
+        <lane id="i3_e_off_0" index="0" speed="19.44" length="187.38" shape="1584.77,400.39 1600.28,398.33 1614.95,392.12 1627.81,382.68 1639.29,370.76 1649.81,357.17 1659.77,342.70 1669.62,328.16 1679.82,314.38 1690.81,302.14 1703.09,292.31 1717.12,285.76 1723.23,284.86"/>
     </edge>
-    <edge id="i3_e_on" from="i3_ts" to="i3_e_mrg" priority="6" shape="1733.28,115.00 1748.98,117.31 1762.62,123.68 1774.65,133.31 1785.50,145.39 1795.63,159.09 1805.47,173.60 1815.46,188.11 1826.06,201.81 1837.69,213.89 1850.81,223.52 1865.86,229.89 1883.28,232.20">
-        <lane id="i3_e_on_0" index="0" speed="19.44" length="187.38" shape="1743.33,114.86 1749.44,115.76 1763.47,122.31 1775.75,132.14 1786.74,144.38 1796.94,158.16 1806.79,172.70 1816.75,187.17 1827.27,200.76 1838.75,212.68 1851.61,222.12 1866.28,228.33 1881.79,230.39"/>
+    <edge id="i3_e_on" from="i3_ts" to="i3_e_mrg" priority="6" shape="1733.28,285.00 1748.98,287.31 1762.62,293.68 1774.65,303.31 1785.50,315.39 1795.63,329.09 1805.47,343.60 1815.46,358.11 1826.06,371.81 1837.69,383.89 1850.81,393.52 1865.86,399.89 1883.28,402.20">
+        <lane id="i3_e_on_0" index="0" speed="19.44" length="187.38" shape="1743.33,284.86 1749.44,285.76 1763.47,292.31 1775.75,302.14 1786.74,314.38 1796.94,328.16 1806.79,342.70 1816.75,357.17 1827.27,370.76 1838.75,382.68 1851.61,392.12 1866.28,398.33 1881.79,400.39"/>
+    </edge>
+    <edge id="i3_fn_bn_5" from="i3_fn" to="bn_5" priority="2">
+        <lane id="i3_fn_bn_5_0" index="0" speed="13.89" length="152.40" shape="1734.88,700.40 1734.88,852.80"/>
     </edge>
     <edge id="i3_fn_fn_e" from="i3_fn" to="fn_e" name="North Frontage Rd" priority="4">
-        <lane id="i3_fn_fn_e_0" index="0" speed="16.67" length="189.09" shape="1743.68,515.20 1932.77,515.20"/>
-        <lane id="i3_fn_fn_e_1" index="1" speed="16.67" length="189.09" shape="1743.68,518.40 1932.77,518.40"/>
+        <lane id="i3_fn_fn_e_0" index="0" speed="16.67" length="182.40" shape="1743.68,685.20 1926.08,685.20"/>
+        <lane id="i3_fn_fn_e_1" index="1" speed="16.67" length="182.40" shape="1743.68,688.40 1926.08,688.40"/>
     </edge>
-    <edge id="i3_fn_i2_fn" from="i3_fn" to="i2_fn" name="North Frontage Rd" priority="4">
-        <lane id="i3_fn_i2_fn_0" index="0" speed="16.67" length="629.20" shape="1722.88,524.80 1093.68,524.80"/>
-        <lane id="i3_fn_i2_fn_1" index="1" speed="16.67" length="629.20" shape="1722.88,521.60 1093.68,521.60"/>
+    <edge id="i3_fn_fn_m2" from="i3_fn" to="fn_m2" name="North Frontage Rd" priority="4">
+        <lane id="i3_fn_fn_m2_0" index="0" speed="16.67" length="307.40" shape="1722.88,694.80 1415.48,694.80"/>
+        <lane id="i3_fn_fn_m2_1" index="1" speed="16.67" length="307.40" shape="1722.88,691.60 1415.48,691.60"/>
     </edge>
     <edge id="i3_fn_i3_tn" from="i3_fn" to="i3_tn" priority="5">
-        <lane id="i3_fn_i3_tn_0" index="0" speed="13.89" length="98.81" shape="1728.48,509.60 1728.48,410.79"/>
-        <lane id="i3_fn_i3_tn_1" index="1" speed="13.89" length="98.81" shape="1731.68,509.60 1731.68,410.79"/>
+        <lane id="i3_fn_i3_tn_0" index="0" speed="13.89" length="98.81" shape="1728.48,679.60 1728.48,580.79"/>
+        <lane id="i3_fn_i3_tn_1" index="1" speed="13.89" length="98.81" shape="1731.68,679.60 1731.68,580.79"/>
+    </edge>
+    <edge id="i3_fs_bs_5" from="i3_fs" to="bs_5" priority="2">
+        <lane id="i3_fs_bs_5_0" index="0" speed="13.89" length="152.40" shape="1731.68,159.60 1731.68,7.20"/>
     </edge>
     <edge id="i3_fs_fs_e" from="i3_fs" to="fs_e" name="South Frontage Rd" priority="4">
-        <lane id="i3_fs_fs_e_0" index="0" speed="16.67" length="189.09" shape="1743.68,-4.80 1932.77,-4.80"/>
-        <lane id="i3_fs_fs_e_1" index="1" speed="16.67" length="189.09" shape="1743.68,-1.60 1932.77,-1.60"/>
+        <lane id="i3_fs_fs_e_0" index="0" speed="16.67" length="182.40" shape="1743.68,165.20 1926.08,165.20"/>
+        <lane id="i3_fs_fs_e_1" index="1" speed="16.67" length="182.40" shape="1743.68,168.40 1926.08,168.40"/>
     </edge>
-    <edge id="i3_fs_i2_fs" from="i3_fs" to="i2_fs" name="South Frontage Rd" priority="4">
-        <lane id="i3_fs_i2_fs_0" index="0" speed="16.67" length="629.20" shape="1722.88,4.80 1093.68,4.80"/>
-        <lane id="i3_fs_i2_fs_1" index="1" speed="16.67" length="629.20" shape="1722.88,1.60 1093.68,1.60"/>
+    <edge id="i3_fs_fs_m2" from="i3_fs" to="fs_m2" name="South Frontage Rd" priority="4">
+        <lane id="i3_fs_fs_m2_0" index="0" speed="16.67" length="307.40" shape="1722.88,174.80 1415.48,174.80"/>
+        <lane id="i3_fs_fs_m2_1" index="1" speed="16.67" length="307.40" shape="1722.88,171.60 1415.48,171.60"/>
     </edge>
     <edge id="i3_fs_i3_ts" from="i3_fs" to="i3_ts" priority="5">
-        <lane id="i3_fs_i3_ts_0" index="0" speed="13.89" length="98.85" shape="1738.08,10.40 1738.08,109.25"/>
-        <lane id="i3_fs_i3_ts_1" index="1" speed="13.89" length="98.85" shape="1734.88,10.40 1734.88,109.25"/>
+        <lane id="i3_fs_i3_ts_0" index="0" speed="13.89" length="98.85" shape="1738.08,180.40 1738.08,279.25"/>
+        <lane id="i3_fs_i3_ts_1" index="1" speed="13.89" length="98.85" shape="1734.88,180.40 1734.88,279.25"/>
     </edge>
     <edge id="i3_tn_i3_fn" from="i3_tn" to="i3_fn" priority="5">
-        <lane id="i3_tn_i3_fn_0" index="0" speed="13.89" length="98.81" shape="1738.08,410.79 1738.08,509.60"/>
-        <lane id="i3_tn_i3_fn_1" index="1" speed="13.89" length="98.81" shape="1734.88,410.79 1734.88,509.60"/>
+        <lane id="i3_tn_i3_fn_0" index="0" speed="13.89" length="98.81" shape="1738.08,580.79 1738.08,679.60"/>
+        <lane id="i3_tn_i3_fn_1" index="1" speed="13.89" length="98.81" shape="1734.88,580.79 1734.88,679.60"/>
     </edge>
-    <edge id="i3_tn_i3_ts" from="i3_tn" to="i3_ts" name="Bridge 3" priority="5" shape="1733.28,405.00 1733.28,303.00,8.00 1733.28,217.00,8.00 1733.28,115.00">
-        <lane id="i3_tn_i3_ts_0" index="0" speed="13.89" length="281.88" shape="1728.48,400.62 1728.48,303.00,8.00 1728.48,217.00,8.00 1728.48,119.40"/>
-        <lane id="i3_tn_i3_ts_1" index="1" speed="13.89" length="281.88" shape="1731.68,400.62 1731.68,303.00,8.00 1731.68,217.00,8.00 1731.68,119.40"/>
+    <edge id="i3_tn_i3_ts" from="i3_tn" to="i3_ts" name="Bridge 3" priority="5" shape="1733.28,575.00 1733.28,473.00,8.00 1733.28,387.00,8.00 1733.28,285.00">
+        <lane id="i3_tn_i3_ts_0" index="0" speed="13.89" length="281.88" shape="1728.48,570.62 1728.48,473.00,8.00 1728.48,387.00,8.00 1728.48,289.40"/>
+        <lane id="i3_tn_i3_ts_1" index="1" speed="13.89" length="281.88" shape="1731.68,570.62 1731.68,473.00,8.00 1731.68,387.00,8.00 1731.68,289.40"/>
     </edge>
     <edge id="i3_ts_i3_fs" from="i3_ts" to="i3_fs" priority="5">
-        <lane id="i3_ts_i3_fs_0" index="0" speed="13.89" length="98.85" shape="1728.48,109.25 1728.48,10.40"/>
-        <lane id="i3_ts_i3_fs_1" index="1" speed="13.89" length="98.85" shape="1731.68,109.25 1731.68,10.40"/>
+        <lane id="i3_ts_i3_fs_0" index="0" speed="13.89" length="98.85" shape="1728.48,279.25 1728.48,180.40"/>
+        <lane id="i3_ts_i3_fs_1" index="1" speed="13.89" length="98.85" shape="1731.68,279.25 1731.68,180.40"/>
     </edge>
-    <edge id="i3_ts_i3_tn" from="i3_ts" to="i3_tn" name="Bridge 3" priority="5" shape="1733.28,115.00 1733.28,217.00,8.00 1733.28,303.00,8.00 1733.28,405.00">
-        <lane id="i3_ts_i3_tn_0" index="0" speed="13.89" length="281.88" shape="1738.08,119.40 1738.08,217.00,8.00 1738.08,303.00,8.00 1738.08,400.62"/>
-        <lane id="i3_ts_i3_tn_1" index="1" speed="13.89" length="281.88" shape="1734.88,119.40 1734.88,217.00,8.00 1734.88,303.00,8.00 1734.88,400.62"/>
+    <edge id="i3_ts_i3_tn" from="i3_ts" to="i3_tn" name="Bridge 3" priority="5" shape="1733.28,285.00 1733.28,387.00,8.00 1733.28,473.00,8.00 1733.28,575.00">
+        <lane id="i3_ts_i3_tn_0" index="0" speed="13.89" length="281.88" shape="1738.08,289.40 1738.08,387.00,8.00 1738.08,473.00,8.00 1738.08,570.62"/>
+        <lane id="i3_ts_i3_tn_1" index="1" speed="13.89" length="281.88" shape="1734.88,289.40 1734.88,387.00,8.00 1734.88,473.00,8.00 1734.88,570.62"/>
     </edge>
     <edge id="i3_w_acc_i2_w_dec" from="i3_w_acc" to="i2_w_dec" priority="10">
-        <lane id="i3_w_acc_i2_w_dec_0" index="0" speed="33.33" length="102.00" shape="1459.28,289.40 1357.28,289.40"/>
-        <lane id="i3_w_acc_i2_w_dec_1" index="1" speed="33.33" length="102.00" shape="1459.28,286.20 1357.28,286.20"/>
-        <lane id="i3_w_acc_i2_w_dec_2" index="2" speed="33.33" length="102.00" shape="1459.28,283.00 1357.28,283.00"/>
-        <lane id="i3_w_acc_i2_w_dec_3" index="3" speed="33.33" length="102.00" shape="1459.28,279.80 1357.28,279.80"/>
-        <lane id="i3_w_acc_i2_w_dec_4" index="4" speed="33.33" length="102.00" shape="1459.28,276.60 1357.28,276.60"/>
+        <lane id="i3_w_acc_i2_w_dec_0" index="0" speed="33.33" length="102.00" shape="1459.28,459.40 1357.28,459.40"/>
+        <lane id="i3_w_acc_i2_w_dec_1" index="1" speed="33.33" length="102.00" shape="1459.28,456.20 1357.28,456.20"/>
+        <lane id="i3_w_acc_i2_w_dec_2" index="2" speed="33.33" length="102.00" shape="1459.28,453.00 1357.28,453.00"/>
+        <lane id="i3_w_acc_i2_w_dec_3" index="3" speed="33.33" length="102.00" shape="1459.28,449.80 1357.28,449.80"/>
+        <lane id="i3_w_acc_i2_w_dec_4" index="4" speed="33.33" length="102.00" shape="1459.28,446.60 1357.28,446.60"/>
     </edge>
     <edge id="i3_w_dec_i3_w_div" from="i3_w_dec" to="i3_w_div" priority="10">
-        <lane id="i3_w_dec_i3_w_div_0" index="0" speed="33.33" length="114.30" shape="1999.28,292.60 1884.98,292.60"/>
-        <lane id="i3_w_dec_i3_w_div_1" index="1" speed="33.33" length="114.30" shape="1999.28,289.40 1884.98,289.40"/>
-        <lane id="i3_w_dec_i3_w_div_2" index="2" speed="33.33" length="114.30" shape="1999.28,286.20 1884.98,286.20"/>
-        <lane id="i3_w_dec_i3_w_div_3" index="3" speed="33.33" length="114.30" shape="1999.28,283.00 1884.98,283.00"/>
-        <lane id="i3_w_dec_i3_w_div_4" index="4" speed="33.33" length="114.30" shape="1999.28,279.80 1884.98,279.80"/>
-        <lane id="i3_w_dec_i3_w_div_5" index="5" speed="33.33" length="114.30" shape="1999.28,276.60 1884.98,276.60"/>
+        <lane id="i3_w_dec_i3_w_div_0" index="0" speed="33.33" length="114.30" shape="1999.28,462.60 1884.98,462.60"/>
+        <lane id="i3_w_dec_i3_w_div_1" index="1" speed="33.33" length="114.30" shape="1999.28,459.40 1884.98,459.40"/>
+        <lane id="i3_w_dec_i3_w_div_2" index="2" speed="33.33" length="114.30" shape="1999.28,456.20 1884.98,456.20"/>
+        <lane id="i3_w_dec_i3_w_div_3" index="3" speed="33.33" length="114.30" shape="1999.28,453.00 1884.98,453.00"/>
+        <lane id="i3_w_dec_i3_w_div_4" index="4" speed="33.33" length="114.30" shape="1999.28,449.80 1884.98,449.80"/>
+        <lane id="i3_w_dec_i3_w_div_5" index="5" speed="33.33" length="114.30" shape="1999.28,446.60 1884.98,446.60"/>
     </edge>
     <edge id="i3_w_div_i3_w_mrg" from="i3_w_div" to="i3_w_mrg" priority="10">
-        <lane id="i3_w_div_i3_w_mrg_0" index="0" speed="33.33" length="297.00" shape="1881.78,289.40 1584.78,289.40"/>
-        <lane id="i3_w_div_i3_w_mrg_1" index="1" speed="33.33" length="297.00" shape="1881.78,286.20 1584.78,286.20"/>
-        <lane id="i3_w_div_i3_w_mrg_2" index="2" speed="33.33" length="297.00" shape="1881.78,283.00 1584.78,283.00"/>
-        <lane id="i3_w_div_i3_w_mrg_3" index="3" speed="33.33" length="297.00" shape="1881.78,279.80 1584.78,279.80"/>
-        <lane id="i3_w_div_i3_w_mrg_4" index="4" speed="33.33" length="297.00" shape="1881.78,276.60 1584.78,276.60"/>
+        <lane id="i3_w_div_i3_w_mrg_0" index="0" speed="33.33" length="297.00" shape="1881.78,459.40 1584.78,459.40"/>
+        <lane id="i3_w_div_i3_w_mrg_1" index="1" speed="33.33" length="297.00" shape="1881.78,456.20 1584.78,456.20"/>
+        <lane id="i3_w_div_i3_w_mrg_2" index="2" speed="33.33" length="297.00" shape="1881.78,453.00 1584.78,453.00"/>
+        <lane id="i3_w_div_i3_w_mrg_3" index="3" speed="33.33" length="297.00" shape="1881.78,449.80 1584.78,449.80"/>
+        <lane id="i3_w_div_i3_w_mrg_4" index="4" speed="33.33" length="297.00" shape="1881.78,446.60 1584.78,446.60"/>
     </edge>
     <edge id="i3_w_mrg_i3_w_acc" from="i3_w_mrg" to="i3_w_acc" priority="10">
-        <lane id="i3_w_mrg_i3_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="1581.58,292.60 1467.28,292.60"/>
-        <lane id="i3_w_mrg_i3_w_acc_1" index="1" speed="33.33" length="114.30" shape="1581.58,289.40 1467.28,289.40"/>
-        <lane id="i3_w_mrg_i3_w_acc_2" index="2" speed="33.33" length="114.30" shape="1581.58,286.20 1467.28,286.20"/>
-        <lane id="i3_w_mrg_i3_w_acc_3" index="3" speed="33.33" length="114.30" shape="1581.58,283.00 1467.28,283.00"/>
-        <lane id="i3_w_mrg_i3_w_acc_4" index="4" speed="33.33" length="114.30" shape="1581.58,279.80 1467.28,279.80"/>
-        <lane id="i3_w_mrg_i3_w_acc_5" index="5" speed="33.33" length="114.30" shape="1581.58,276.60 1467.28,276.60"/>
+        <lane id="i3_w_mrg_i3_w_acc_0" index="0" speed="33.33" length="114.30" acceleration="1" shape="1581.58,462.60 1467.28,462.60"/>
+        <lane id="i3_w_mrg_i3_w_acc_1" index="1" speed="33.33" length="114.30" shape="1581.58,459.40 1467.28,459.40"/>
+        <lane id="i3_w_mrg_i3_w_acc_2" index="2" speed="33.33" length="114.30" shape="1581.58,456.20 1467.28,456.20"/>
+        <lane id="i3_w_mrg_i3_w_acc_3" index="3" speed="33.33" length="114.30" shape="1581.58,453.00 1467.28,453.00"/>
+        <lane id="i3_w_mrg_i3_w_acc_4" index="4" speed="33.33" length="114.30" shape="1581.58,449.80 1467.28,449.80"/>
+        <lane id="i3_w_mrg_i3_w_acc_5" index="5" speed="33.33" length="114.30" shape="1581.58,446.60 1467.28,446.60"/>
     </edge>
-    <edge id="i3_w_off" from="i3_w_div" to="i3_tn" priority="6" shape="1883.28,291.00 1865.86,293.24 1850.81,299.44 1837.69,308.81 1826.06,320.56 1815.46,333.88 1805.47,348.00 1795.63,362.12 1785.50,375.44 1774.65,387.19 1762.62,396.56 1748.98,402.76 1733.28,405.00">
-        <lane id="i3_w_off_0" index="0" speed="19.44" length="185.18" shape="1881.79,292.80 1866.27,294.80 1851.59,300.85 1838.73,310.03 1827.26,321.62 1816.74,334.84 1806.78,348.92 1796.92,363.06 1786.73,376.47 1775.74,388.37 1763.45,397.94 1749.43,404.31 1743.34,405.18"/>
+    <edge id="i3_w_off" from="i3_w_div" to="i3_tn" priority="6" shape="1883.28,461.00 1865.86,463.24 1850.81,469.44 1837.69,478.81 1826.06,490.56 1815.46,503.88 1805.47,518.00 1795.63,532.12 1785.50,545.44 1774.65,557.19 1762.62,566.56 1748.98,572.76 1733.28,575.00">
+        <lane id="i3_w_off_0" index="0" speed="19.44" length="185.18" shape="1881.79,462.80 1866.27,464.80 1851.59,470.85 1838.73,480.03 1827.26,491.62 1816.74,504.84 1806.78,518.92 1796.92,533.06 1786.73,546.47 1775.74,558.37 1763.45,567.94 1749.43,574.31 1743.34,575.18"/>
     </edge>
-    <edge id="i3_w_on" from="i3_tn" to="i3_w_mrg" priority="6" shape="1733.28,405.00 1717.58,402.76 1703.94,396.56 1691.91,387.19 1681.06,375.44 1670.93,362.12 1661.09,348.00 1651.10,333.88 1640.50,320.56 1628.87,308.81 1615.75,299.44 1600.70,293.24 1583.28,291.00">
-        <lane id="i3_w_on_0" index="0" speed="19.44" length="185.18" shape="1723.22,405.18 1717.13,404.31 1703.11,397.94 1690.82,388.37 1679.83,376.47 1669.64,363.06 1659.78,348.92 1649.82,334.84 1639.30,321.62 1627.83,310.03 1614.97,300.85 1600.29,294.80 1584.77,292.80"/>
+    <edge id="i3_w_on" from="i3_tn" to="i3_w_mrg" priority="6" shape="1733.28,575.00 1717.58,572.76 1703.94,566.56 1691.91,557.19 1681.06,545.44 1670.93,532.12 1661.09,518.00 1651.10,503.88 1640.50,490.56 1628.87,478.81 1615.75,469.44 1600.70,463.24 1583.28,461.00">
+        <lane id="i3_w_on_0" index="0" speed="19.44" length="185.18" shape="1723.22,575.18 1717.13,574.31 1703.11,567.94 1690.82,558.37 1679.83,546.47 1669.64,533.06 1659.78,518.92 1649.82,504.84 1639.30,491.62 1627.83,480.03 1614.97,470.85 1600.29,464.80 1584.77,462.80"/>
     </edge>
 
     <tlLogic id="hw_e" type="static" programID="0" offset="0">
@@ -1089,31 +2053,237 @@
         <phase duration="3"  state="rrrrrryyy"/>
     </tlLogic>
 
-    <junction id="fn_e" type="priority" x="1933.28" y="520.00" incLanes="hw_e_fn_e_0 hw_e_fn_e_1 i3_fn_fn_e_0 i3_fn_fn_e_1" intLanes=":fn_e_0_0 :fn_e_0_1 :fn_e_2_0 :fn_e_2_1" shape="1934.81,526.24 1932.77,513.60 1932.77,526.40 1933.53,526.39 1933.79,526.38 1934.06,526.35 1934.38,526.31">
-        <request index="0" response="0000" foes="0000" cont="0"/>
-        <request index="1" response="0000" foes="0000" cont="0"/>
-        <request index="2" response="0000" foes="0000" cont="0"/>
-        <request index="3" response="0000" foes="0000" cont="0"/>
+    <junction id="bn_0" type="priority" x="233.28" y="860.00" incLanes="bn_1_bn_0_0 fn_w_bn_0_0" intLanes=":bn_0_0_0 :bn_0_1_0" shape="236.48,863.20 236.48,856.80 230.08,856.80 230.79,860.36 231.68,861.60 232.92,862.49 234.52,863.02">
+        <request index="0" response="00" foes="00" cont="0"/>
+        <request index="1" response="00" foes="00" cont="0"/>
     </junction>
-    <junction id="fn_w" type="priority" x="233.28" y="520.00" incLanes="i1_fn_fn_w_0 i1_fn_fn_w_1 hw_w_fn_w_0 hw_w_fn_w_1" intLanes=":fn_w_0_0 :fn_w_0_1 :fn_w_2_0 :fn_w_2_1" shape="233.79,526.40 233.79,513.60 231.75,526.24 232.50,526.35 232.77,526.38 233.03,526.39 233.36,526.40">
-        <request index="0" response="0000" foes="0000" cont="0"/>
-        <request index="1" response="0000" foes="0000" cont="0"/>
-        <request index="2" response="0000" foes="0000" cont="0"/>
-        <request index="3" response="0000" foes="0000" cont="0"/>
+    <junction id="bn_1" type="priority" x="433.28" y="860.00" incLanes="bn_2_bn_1_0 i1_fn_bn_1_0 bn_0_bn_1_0" intLanes=":bn_1_0_0 :bn_1_9_0 :bn_1_10_0 :bn_1_3_0 :bn_1_4_0 :bn_1_5_0 :bn_1_6_0 :bn_1_7_0 :bn_1_11_0" shape="440.48,863.20 440.48,856.80 438.26,856.36 437.48,855.80 436.92,855.02 436.59,854.02 436.48,852.80 430.08,852.80 429.64,855.02 429.08,855.80 428.30,856.36 427.30,856.69 426.08,856.80 426.08,863.20">
+        <request index="0" response="000000000" foes="100010000" cont="0"/>
+        <request index="1" response="011000000" foes="011110000" cont="1"/>
+        <request index="2" response="010001000" foes="010001000" cont="1"/>
+        <request index="3" response="010000000" foes="010000100" cont="0"/>
+        <request index="4" response="010000011" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="0"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000000000" foes="000011110" cont="0"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
     </junction>
-    <junction id="fs_e" type="priority" x="1933.28" y="0.00" incLanes="hw_e_fs_e_0 hw_e_fs_e_1 i3_fs_fs_e_0 i3_fs_fs_e_1" intLanes=":fs_e_0_0 :fs_e_0_1 :fs_e_2_0 :fs_e_2_1" shape="1932.77,6.40 1934.81,-6.24 1934.06,-6.35 1933.79,-6.38 1933.53,-6.39 1933.20,-6.40 1932.77,-6.40">
-        <request index="0" response="0000" foes="0000" cont="0"/>
-        <request index="1" response="0000" foes="0000" cont="0"/>
-        <request index="2" response="0000" foes="0000" cont="0"/>
-        <request index="3" response="0000" foes="0000" cont="0"/>
+    <junction id="bn_2" type="priority" x="758.28" y="860.00" incLanes="bn_3_bn_2_0 fn_m1_bn_2_0 bn_1_bn_2_0" intLanes=":bn_2_0_0 :bn_2_9_0 :bn_2_10_0 :bn_2_3_0 :bn_2_4_0 :bn_2_5_0 :bn_2_6_0 :bn_2_7_0 :bn_2_11_0" shape="765.48,863.20 765.48,856.80 763.26,856.36 762.48,855.80 761.92,855.02 761.59,854.02 761.48,852.80 755.08,852.80 754.64,855.02 754.08,855.80 753.30,856.36 752.30,856.69 751.08,856.80 751.08,863.20">
+        <request index="0" response="000000000" foes="100010000" cont="0"/>
+        <request index="1" response="011000000" foes="011110000" cont="1"/>
+        <request index="2" response="010001000" foes="010001000" cont="1"/>
+        <request index="3" response="010000000" foes="010000100" cont="0"/>
+        <request index="4" response="010000011" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="0"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000000000" foes="000011110" cont="0"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
     </junction>
-    <junction id="fs_w" type="priority" x="233.28" y="0.00" incLanes="i1_fs_fs_w_0 i1_fs_fs_w_1 hw_w_fs_w_0 hw_w_fs_w_1" intLanes=":fs_w_0_0 :fs_w_0_1 :fs_w_2_0 :fs_w_2_1" shape="233.79,6.40 233.79,-6.40 233.03,-6.39 232.77,-6.38 232.50,-6.35 232.18,-6.31 231.75,-6.24">
-        <request index="0" response="0000" foes="0000" cont="0"/>
-        <request index="1" response="0000" foes="0000" cont="0"/>
-        <request index="2" response="0000" foes="0000" cont="0"/>
-        <request index="3" response="0000" foes="0000" cont="0"/>
+    <junction id="bn_3" type="priority" x="1083.28" y="860.00" incLanes="bn_4_bn_3_0 i2_fn_bn_3_0 bn_2_bn_3_0" intLanes=":bn_3_0_0 :bn_3_9_0 :bn_3_10_0 :bn_3_3_0 :bn_3_4_0 :bn_3_5_0 :bn_3_6_0 :bn_3_7_0 :bn_3_11_0" shape="1090.48,863.20 1090.48,856.80 1088.26,856.36 1087.48,855.80 1086.92,855.02 1086.59,854.02 1086.48,852.80 1080.08,852.80 1079.64,855.02 1079.08,855.80 1078.30,856.36 1077.30,856.69 1076.08,856.80 1076.08,863.20">
+        <request index="0" response="000000000" foes="100010000" cont="0"/>
+        <request index="1" response="011000000" foes="011110000" cont="1"/>
+        <request index="2" response="010001000" foes="010001000" cont="1"/>
+        <request index="3" response="010000000" foes="010000100" cont="0"/>
+        <request index="4" response="010000011" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="0"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000000000" foes="000011110" cont="0"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
     </junction>
-    <junction id="hw_e" type="traffic_light" x="2143.28" y="260.00" incLanes="fn_e_hw_e_0 fn_e_hw_e_1 fs_e_hw_e_0 fs_e_hw_e_1 i3_e_acc_hw_e_0 i3_e_acc_hw_e_1 i3_e_acc_hw_e_2 i3_e_acc_hw_e_3" intLanes=":hw_e_0_0 :hw_e_0_1 :hw_e_0_2 :hw_e_11_0 :hw_e_4_0 :hw_e_5_0 :hw_e_5_1 :hw_e_5_2 :hw_e_8_0 :hw_e_9_0 :hw_e_9_1" shape="2150.35,277.91 2160.02,269.53 2157.66,266.43 2156.08,263.48 2155.30,260.68 2155.30,258.03 2156.09,255.53 2157.66,253.18 2148.00,244.80 2146.36,246.16 2145.45,246.55 2144.48,246.75 2143.45,246.76 2142.36,246.58 2139.25,258.99 2139.91,260.84 2143.79,276.36 2146.42,276.06 2147.57,276.22 2148.61,276.58 2149.53,277.14">
+    <junction id="bn_4" type="priority" x="1408.28" y="860.00" incLanes="bn_5_bn_4_0 fn_m2_bn_4_0 bn_3_bn_4_0" intLanes=":bn_4_0_0 :bn_4_9_0 :bn_4_10_0 :bn_4_3_0 :bn_4_4_0 :bn_4_5_0 :bn_4_6_0 :bn_4_7_0 :bn_4_11_0" shape="1415.48,863.20 1415.48,856.80 1413.26,856.36 1412.48,855.80 1411.92,855.02 1411.59,854.02 1411.48,852.80 1405.08,852.80 1404.64,855.02 1404.08,855.80 1403.30,856.36 1402.30,856.69 1401.08,856.80 1401.08,863.20">
+        <request index="0" response="000000000" foes="100010000" cont="0"/>
+        <request index="1" response="011000000" foes="011110000" cont="1"/>
+        <request index="2" response="010001000" foes="010001000" cont="1"/>
+        <request index="3" response="010000000" foes="010000100" cont="0"/>
+        <request index="4" response="010000011" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="0"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000000000" foes="000011110" cont="0"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bn_5" type="priority" x="1733.28" y="860.00" incLanes="bn_6_bn_5_0 i3_fn_bn_5_0 bn_4_bn_5_0" intLanes=":bn_5_0_0 :bn_5_9_0 :bn_5_10_0 :bn_5_3_0 :bn_5_4_0 :bn_5_5_0 :bn_5_6_0 :bn_5_7_0 :bn_5_11_0" shape="1740.48,863.20 1740.48,856.80 1738.26,856.36 1737.48,855.80 1736.92,855.02 1736.59,854.02 1736.48,852.80 1730.08,852.80 1729.64,855.02 1729.08,855.80 1728.30,856.36 1727.30,856.69 1726.08,856.80 1726.08,863.20">
+        <request index="0" response="000000000" foes="100010000" cont="0"/>
+        <request index="1" response="011000000" foes="011110000" cont="1"/>
+        <request index="2" response="010001000" foes="010001000" cont="1"/>
+        <request index="3" response="010000000" foes="010000100" cont="0"/>
+        <request index="4" response="010000011" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="0"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000000000" foes="000011110" cont="0"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bn_6" type="priority" x="1933.28" y="860.00" incLanes="fn_e_bn_6_0 bn_5_bn_6_0" intLanes=":bn_6_0_0 :bn_6_1_0" shape="1936.48,856.80 1930.08,856.80 1930.08,863.20 1933.64,862.49 1934.88,861.60 1935.77,860.36 1936.30,858.76">
+        <request index="0" response="00" foes="00" cont="0"/>
+        <request index="1" response="00" foes="00" cont="0"/>
+    </junction>
+    <junction id="bs_0" type="priority" x="233.28" y="0.00" incLanes="fs_w_bs_0_0 bs_1_bs_0_0" intLanes=":bs_0_0_0 :bs_0_1_0" shape="230.08,3.20 236.48,3.20 236.48,-3.20 232.92,-2.49 231.68,-1.60 230.79,-0.36 230.26,1.24">
+        <request index="0" response="00" foes="00" cont="0"/>
+        <request index="1" response="00" foes="00" cont="0"/>
+    </junction>
+    <junction id="bs_1" type="priority" x="433.28" y="0.00" incLanes="i1_fs_bs_1_0 bs_2_bs_1_0 bs_0_bs_1_0" intLanes=":bs_1_0_0 :bs_1_1_0 :bs_1_2_0 :bs_1_3_0 :bs_1_4_0 :bs_1_9_0 :bs_1_6_0 :bs_1_10_0 :bs_1_11_0" shape="430.08,7.20 436.48,7.20 436.92,4.98 437.48,4.20 438.26,3.64 439.26,3.31 440.48,3.20 440.48,-3.20 426.08,-3.20 426.08,3.20 428.30,3.64 429.08,4.20 429.64,4.98 429.97,5.98">
+        <request index="0" response="000010000" foes="100010000" cont="0"/>
+        <request index="1" response="011010000" foes="011110000" cont="0"/>
+        <request index="2" response="010001000" foes="010001000" cont="0"/>
+        <request index="3" response="000000000" foes="010000100" cont="0"/>
+        <request index="4" response="000000000" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="1"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000011000" foes="000011110" cont="1"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bs_2" type="priority" x="758.28" y="0.00" incLanes="fs_m1_bs_2_0 bs_3_bs_2_0 bs_1_bs_2_0" intLanes=":bs_2_0_0 :bs_2_1_0 :bs_2_2_0 :bs_2_3_0 :bs_2_4_0 :bs_2_9_0 :bs_2_6_0 :bs_2_10_0 :bs_2_11_0" shape="755.08,7.20 761.48,7.20 761.92,4.98 762.48,4.20 763.26,3.64 764.26,3.31 765.48,3.20 765.48,-3.20 751.08,-3.20 751.08,3.20 753.30,3.64 754.08,4.20 754.64,4.98 754.97,5.98">
+        <request index="0" response="000010000" foes="100010000" cont="0"/>
+        <request index="1" response="011010000" foes="011110000" cont="0"/>
+        <request index="2" response="010001000" foes="010001000" cont="0"/>
+        <request index="3" response="000000000" foes="010000100" cont="0"/>
+        <request index="4" response="000000000" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="1"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000011000" foes="000011110" cont="1"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bs_3" type="priority" x="1083.28" y="0.00" incLanes="i2_fs_bs_3_0 bs_4_bs_3_0 bs_2_bs_3_0" intLanes=":bs_3_0_0 :bs_3_1_0 :bs_3_2_0 :bs_3_3_0 :bs_3_4_0 :bs_3_9_0 :bs_3_6_0 :bs_3_10_0 :bs_3_11_0" shape="1080.08,7.20 1086.48,7.20 1086.92,4.98 1087.48,4.20 1088.26,3.64 1089.26,3.31 1090.48,3.20 1090.48,-3.20 1076.08,-3.20 1076.08,3.20 1078.30,3.64 1079.08,4.20 1079.64,4.98 1079.97,5.98">
+        <request index="0" response="000010000" foes="100010000" cont="0"/>
+        <request index="1" response="011010000" foes="011110000" cont="0"/>
+        <request index="2" response="010001000" foes="010001000" cont="0"/>
+        <request index="3" response="000000000" foes="010000100" cont="0"/>
+        <request index="4" response="000000000" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="1"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000011000" foes="000011110" cont="1"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bs_4" type="priority" x="1408.28" y="0.00" incLanes="fs_m2_bs_4_0 bs_5_bs_4_0 bs_3_bs_4_0" intLanes=":bs_4_0_0 :bs_4_1_0 :bs_4_2_0 :bs_4_3_0 :bs_4_4_0 :bs_4_9_0 :bs_4_6_0 :bs_4_10_0 :bs_4_11_0" shape="1405.08,7.20 1411.48,7.20 1411.92,4.98 1412.48,4.20 1413.26,3.64 1414.26,3.31 1415.48,3.20 1415.48,-3.20 1401.08,-3.20 1401.08,3.20 1403.30,3.64 1404.08,4.20 1404.64,4.98 1404.97,5.98">
+        <request index="0" response="000010000" foes="100010000" cont="0"/>
+        <request index="1" response="011010000" foes="011110000" cont="0"/>
+        <request index="2" response="010001000" foes="010001000" cont="0"/>
+        <request index="3" response="000000000" foes="010000100" cont="0"/>
+        <request index="4" response="000000000" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="1"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000011000" foes="000011110" cont="1"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bs_5" type="priority" x="1733.28" y="0.00" incLanes="i3_fs_bs_5_0 bs_6_bs_5_0 bs_4_bs_5_0" intLanes=":bs_5_0_0 :bs_5_1_0 :bs_5_2_0 :bs_5_3_0 :bs_5_4_0 :bs_5_9_0 :bs_5_6_0 :bs_5_10_0 :bs_5_11_0" shape="1730.08,7.20 1736.48,7.20 1736.92,4.98 1737.48,4.20 1738.26,3.64 1739.26,3.31 1740.48,3.20 1740.48,-3.20 1726.08,-3.20 1726.08,3.20 1728.30,3.64 1729.08,4.20 1729.64,4.98 1729.97,5.98">
+        <request index="0" response="000010000" foes="100010000" cont="0"/>
+        <request index="1" response="011010000" foes="011110000" cont="0"/>
+        <request index="2" response="010001000" foes="010001000" cont="0"/>
+        <request index="3" response="000000000" foes="010000100" cont="0"/>
+        <request index="4" response="000000000" foes="110000011" cont="0"/>
+        <request index="5" response="001000010" foes="001000010" cont="1"/>
+        <request index="6" response="000000000" foes="000100010" cont="0"/>
+        <request index="7" response="000011000" foes="000011110" cont="1"/>
+        <request index="8" response="000010001" foes="000010001" cont="1"/>
+    </junction>
+    <junction id="bs_6" type="priority" x="1933.28" y="0.00" incLanes="fs_e_bs_6_0 bs_5_bs_6_0" intLanes=":bs_6_0_0 :bs_6_1_0" shape="1930.08,3.20 1936.48,3.20 1935.77,-0.36 1934.88,-1.60 1933.64,-2.49 1932.04,-3.02 1930.08,-3.20">
+        <request index="0" response="00" foes="00" cont="0"/>
+        <request index="1" response="00" foes="00" cont="0"/>
+    </junction>
+    <junction id="fn_e" type="priority" x="1933.28" y="690.00" incLanes="bn_6_fn_e_0 hw_e_fn_e_0 hw_e_fn_e_1 i3_fn_fn_e_0 i3_fn_fn_e_1" intLanes=":fn_e_0_0 :fn_e_1_0 :fn_e_2_0 :fn_e_3_0 :fn_e_4_0 :fn_e_4_1 :fn_e_11_0 :fn_e_7_0 :fn_e_7_1 :fn_e_12_0 :fn_e_13_0" shape="1930.08,700.40 1936.48,700.40 1936.92,697.87 1937.47,696.92 1938.24,696.18 1939.22,695.65 1940.43,695.33 1938.39,682.69 1935.79,683.10 1933.86,683.36 1932.26,683.51 1930.66,683.58 1928.71,683.60 1926.08,683.60 1926.08,696.40 1928.30,696.84 1929.08,697.40 1929.64,698.18 1929.97,699.18">
+        <request index="0"  response="00000110000" foes="00000110000" cont="0"/>
+        <request index="1"  response="01110110000" foes="01111110000" cont="0"/>
+        <request index="2"  response="01000001000" foes="01000001000" cont="0"/>
+        <request index="3"  response="00000000000" foes="01000000100" cont="0"/>
+        <request index="4"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="5"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="6"  response="00110000010" foes="00110000010" cont="1"/>
+        <request index="7"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="8"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="9"  response="00000111000" foes="00000111110" cont="1"/>
+        <request index="10" response="00000110000" foes="00000110000" cont="1"/>
+    </junction>
+    <junction id="fn_m1" type="priority" x="758.28" y="690.00" incLanes="bn_2_fn_m1_0 i2_fn_fn_m1_0 i2_fn_fn_m1_1 i1_fn_fn_m1_0 i1_fn_fn_m1_1" intLanes=":fn_m1_0_0 :fn_m1_1_0 :fn_m1_2_0 :fn_m1_3_0 :fn_m1_4_0 :fn_m1_4_1 :fn_m1_11_0 :fn_m1_7_0 :fn_m1_7_1 :fn_m1_12_0 :fn_m1_13_0" shape="755.08,700.40 761.48,700.40 761.92,698.18 762.48,697.40 763.26,696.84 764.26,696.51 765.48,696.40 765.48,683.60 751.08,683.60 751.08,696.40 753.30,696.84 754.08,697.40 754.64,698.18 754.97,699.18">
+        <request index="0"  response="00000110000" foes="00000110000" cont="0"/>
+        <request index="1"  response="01110110000" foes="01111110000" cont="0"/>
+        <request index="2"  response="01000001000" foes="01000001000" cont="0"/>
+        <request index="3"  response="00000000000" foes="01000000100" cont="0"/>
+        <request index="4"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="5"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="6"  response="00110000010" foes="00110000010" cont="1"/>
+        <request index="7"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="8"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="9"  response="00000111000" foes="00000111110" cont="1"/>
+        <request index="10" response="00000110000" foes="00000110000" cont="1"/>
+    </junction>
+    <junction id="fn_m2" type="priority" x="1408.28" y="690.00" incLanes="bn_4_fn_m2_0 i3_fn_fn_m2_0 i3_fn_fn_m2_1 i2_fn_fn_m2_0 i2_fn_fn_m2_1" intLanes=":fn_m2_0_0 :fn_m2_1_0 :fn_m2_2_0 :fn_m2_3_0 :fn_m2_4_0 :fn_m2_4_1 :fn_m2_11_0 :fn_m2_7_0 :fn_m2_7_1 :fn_m2_12_0 :fn_m2_13_0" shape="1405.08,700.40 1411.48,700.40 1411.92,698.18 1412.48,697.40 1413.26,696.84 1414.26,696.51 1415.48,696.40 1415.48,683.60 1401.08,683.60 1401.08,696.40 1403.30,696.84 1404.08,697.40 1404.64,698.18 1404.97,699.18">
+        <request index="0"  response="00000110000" foes="00000110000" cont="0"/>
+        <request index="1"  response="01110110000" foes="01111110000" cont="0"/>
+        <request index="2"  response="01000001000" foes="01000001000" cont="0"/>
+        <request index="3"  response="00000000000" foes="01000000100" cont="0"/>
+        <request index="4"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="5"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="6"  response="00110000010" foes="00110000010" cont="1"/>
+        <request index="7"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="8"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="9"  response="00000111000" foes="00000111110" cont="1"/>
+        <request index="10" response="00000110000" foes="00000110000" cont="1"/>
+    </junction>
+    <junction id="fn_w" type="priority" x="233.28" y="690.00" incLanes="bn_0_fn_w_0 i1_fn_fn_w_0 i1_fn_fn_w_1 hw_w_fn_w_0 hw_w_fn_w_1" intLanes=":fn_w_0_0 :fn_w_1_0 :fn_w_2_0 :fn_w_3_0 :fn_w_4_0 :fn_w_4_1 :fn_w_11_0 :fn_w_7_0 :fn_w_7_1 :fn_w_12_0 :fn_w_13_0" shape="230.08,700.40 236.48,700.40 236.92,698.18 237.48,697.40 238.26,696.84 239.26,696.51 240.48,696.40 240.48,683.60 237.85,683.60 235.90,683.58 234.30,683.51 232.70,683.36 230.77,683.10 228.17,682.69 226.13,695.33 228.32,696.18 229.09,696.92 229.64,697.87 229.97,699.03">
+        <request index="0"  response="00000110000" foes="00000110000" cont="0"/>
+        <request index="1"  response="01110110000" foes="01111110000" cont="0"/>
+        <request index="2"  response="01000001000" foes="01000001000" cont="0"/>
+        <request index="3"  response="00000000000" foes="01000000100" cont="0"/>
+        <request index="4"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="5"  response="00000000000" foes="11000000011" cont="0"/>
+        <request index="6"  response="00110000010" foes="00110000010" cont="1"/>
+        <request index="7"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="8"  response="00000000000" foes="00001000010" cont="0"/>
+        <request index="9"  response="00000111000" foes="00000111110" cont="1"/>
+        <request index="10" response="00000110000" foes="00000110000" cont="1"/>
+    </junction>
+    <junction id="fs_e" type="priority" x="1933.28" y="170.00" incLanes="hw_e_fs_e_0 hw_e_fs_e_1 bs_6_fs_e_0 i3_fs_fs_e_0 i3_fs_fs_e_1" intLanes=":fs_e_0_0 :fs_e_0_1 :fs_e_11_0 :fs_e_12_0 :fs_e_4_0 :fs_e_5_0 :fs_e_6_0 :fs_e_7_0 :fs_e_8_0 :fs_e_8_1 :fs_e_13_0" shape="1938.39,177.31 1940.43,164.67 1938.24,163.82 1937.47,163.08 1936.92,162.13 1936.59,160.97 1936.48,159.60 1930.08,159.60 1929.64,161.82 1929.08,162.60 1928.30,163.16 1927.30,163.49 1926.08,163.60 1926.08,176.40 1928.71,176.40 1930.66,176.42 1932.26,176.49 1933.86,176.64 1935.79,176.90">
+        <request index="0"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="1"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="2"  response="01110000000" foes="01111100000" cont="1"/>
+        <request index="3"  response="01100000000" foes="01100000000" cont="1"/>
+        <request index="4"  response="01100000000" foes="01100000000" cont="0"/>
+        <request index="5"  response="01100000111" foes="11100000111" cont="0"/>
+        <request index="6"  response="00010000100" foes="00010000100" cont="0"/>
+        <request index="7"  response="00000000000" foes="00001000100" cont="0"/>
+        <request index="8"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="9"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="10" response="00000100011" foes="00000100011" cont="1"/>
+    </junction>
+    <junction id="fs_m1" type="priority" x="758.28" y="170.00" incLanes="i2_fs_fs_m1_0 i2_fs_fs_m1_1 bs_2_fs_m1_0 i1_fs_fs_m1_0 i1_fs_fs_m1_1" intLanes=":fs_m1_0_0 :fs_m1_0_1 :fs_m1_11_0 :fs_m1_12_0 :fs_m1_4_0 :fs_m1_5_0 :fs_m1_6_0 :fs_m1_7_0 :fs_m1_8_0 :fs_m1_8_1 :fs_m1_13_0" shape="765.48,176.40 765.48,163.60 763.26,163.16 762.48,162.60 761.92,161.82 761.59,160.82 761.48,159.60 755.08,159.60 754.64,161.82 754.08,162.60 753.30,163.16 752.30,163.49 751.08,163.60 751.08,176.40">
+        <request index="0"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="1"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="2"  response="01110000000" foes="01111100000" cont="1"/>
+        <request index="3"  response="01100000000" foes="01100000000" cont="1"/>
+        <request index="4"  response="01100000000" foes="01100000000" cont="0"/>
+        <request index="5"  response="01100000111" foes="11100000111" cont="0"/>
+        <request index="6"  response="00010000100" foes="00010000100" cont="0"/>
+        <request index="7"  response="00000000000" foes="00001000100" cont="0"/>
+        <request index="8"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="9"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="10" response="00000100011" foes="00000100011" cont="1"/>
+    </junction>
+    <junction id="fs_m2" type="priority" x="1408.28" y="170.00" incLanes="i3_fs_fs_m2_0 i3_fs_fs_m2_1 bs_4_fs_m2_0 i2_fs_fs_m2_0 i2_fs_fs_m2_1" intLanes=":fs_m2_0_0 :fs_m2_0_1 :fs_m2_11_0 :fs_m2_12_0 :fs_m2_4_0 :fs_m2_5_0 :fs_m2_6_0 :fs_m2_7_0 :fs_m2_8_0 :fs_m2_8_1 :fs_m2_13_0" shape="1415.48,176.40 1415.48,163.60 1413.26,163.16 1412.48,162.60 1411.92,161.82 1411.59,160.82 1411.48,159.60 1405.08,159.60 1404.64,161.82 1404.08,162.60 1403.30,163.16 1402.30,163.49 1401.08,163.60 1401.08,176.40">
+        <request index="0"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="1"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="2"  response="01110000000" foes="01111100000" cont="1"/>
+        <request index="3"  response="01100000000" foes="01100000000" cont="1"/>
+        <request index="4"  response="01100000000" foes="01100000000" cont="0"/>
+        <request index="5"  response="01100000111" foes="11100000111" cont="0"/>
+        <request index="6"  response="00010000100" foes="00010000100" cont="0"/>
+        <request index="7"  response="00000000000" foes="00001000100" cont="0"/>
+        <request index="8"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="9"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="10" response="00000100011" foes="00000100011" cont="1"/>
+    </junction>
+    <junction id="fs_w" type="priority" x="233.28" y="170.00" incLanes="i1_fs_fs_w_0 i1_fs_fs_w_1 bs_0_fs_w_0 hw_w_fs_w_0 hw_w_fs_w_1" intLanes=":fs_w_0_0 :fs_w_0_1 :fs_w_11_0 :fs_w_12_0 :fs_w_4_0 :fs_w_5_0 :fs_w_6_0 :fs_w_7_0 :fs_w_8_0 :fs_w_8_1 :fs_w_13_0" shape="240.48,176.40 240.48,163.60 238.26,163.16 237.48,162.60 236.92,161.82 236.59,160.82 236.48,159.60 230.08,159.60 229.64,162.13 229.09,163.08 228.32,163.82 227.34,164.35 226.13,164.67 228.17,177.31 230.77,176.90 232.70,176.64 234.30,176.49 235.90,176.42 237.85,176.40">
+        <request index="0"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="1"  response="00000000000" foes="10000100000" cont="0"/>
+        <request index="2"  response="01110000000" foes="01111100000" cont="1"/>
+        <request index="3"  response="01100000000" foes="01100000000" cont="1"/>
+        <request index="4"  response="01100000000" foes="01100000000" cont="0"/>
+        <request index="5"  response="01100000111" foes="11100000111" cont="0"/>
+        <request index="6"  response="00010000100" foes="00010000100" cont="0"/>
+        <request index="7"  response="00000000000" foes="00001000100" cont="0"/>
+        <request index="8"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="9"  response="00000000000" foes="00000111100" cont="0"/>
+        <request index="10" response="00000100011" foes="00000100011" cont="1"/>
+    </junction>
+    <junction id="hw_e" type="traffic_light" x="2143.28" y="430.00" incLanes="fn_e_hw_e_0 fn_e_hw_e_1 fs_e_hw_e_0 fs_e_hw_e_1 i3_e_acc_hw_e_0 i3_e_acc_hw_e_1 i3_e_acc_hw_e_2 i3_e_acc_hw_e_3" intLanes=":hw_e_0_0 :hw_e_0_1 :hw_e_0_2 :hw_e_11_0 :hw_e_4_0 :hw_e_5_0 :hw_e_5_1 :hw_e_5_2 :hw_e_8_0 :hw_e_9_0 :hw_e_9_1" shape="2150.35,447.91 2160.02,439.53 2157.66,436.43 2156.08,433.48 2155.30,430.68 2155.30,428.03 2156.09,425.53 2157.66,423.18 2148.00,414.80 2146.36,416.16 2145.45,416.55 2144.48,416.75 2143.45,416.76 2142.36,416.58 2139.25,428.99 2139.91,430.84 2143.79,446.36 2146.42,446.06 2147.57,446.22 2148.61,446.58 2149.53,447.14">
         <request index="0"  response="00000000000" foes="00011100000" cont="0"/>
         <request index="1"  response="00000000000" foes="00011100000" cont="0"/>
         <request index="2"  response="00000000000" foes="00011100000" cont="0"/>
@@ -1126,7 +2296,7 @@
         <request index="9"  response="00000000000" foes="00011111000" cont="0"/>
         <request index="10" response="00000000000" foes="00011111000" cont="0"/>
     </junction>
-    <junction id="hw_w" type="traffic_light" x="23.28" y="260.00" incLanes="i1_w_acc_hw_w_0 i1_w_acc_hw_w_1 i1_w_acc_hw_w_2 i1_w_acc_hw_w_3 i1_w_acc_hw_w_4 fs_w_hw_w_0 fs_w_hw_w_1 fn_w_hw_w_0 fn_w_hw_w_1" intLanes=":hw_w_0_0 :hw_w_1_0 :hw_w_1_1 :hw_w_3_0 :hw_w_3_1 :hw_w_3_2 :hw_w_10_0 :hw_w_7_0 :hw_w_8_0 :hw_w_8_1" shape="22.77,276.36 26.65,260.84 27.31,258.99 24.20,246.58 22.08,246.75 21.11,246.55 20.20,246.16 19.35,245.57 18.56,244.80 8.90,253.18 10.47,255.53 11.26,258.03 11.26,260.68 10.48,263.48 8.90,266.43 6.54,269.53 16.21,277.91 17.95,276.58 18.99,276.22 20.14,276.06 21.39,276.11">
+    <junction id="hw_w" type="traffic_light" x="23.28" y="430.00" incLanes="i1_w_acc_hw_w_0 i1_w_acc_hw_w_1 i1_w_acc_hw_w_2 i1_w_acc_hw_w_3 i1_w_acc_hw_w_4 fs_w_hw_w_0 fs_w_hw_w_1 fn_w_hw_w_0 fn_w_hw_w_1" intLanes=":hw_w_0_0 :hw_w_1_0 :hw_w_1_1 :hw_w_3_0 :hw_w_3_1 :hw_w_3_2 :hw_w_10_0 :hw_w_7_0 :hw_w_8_0 :hw_w_8_1" shape="22.77,446.36 26.65,430.84 27.31,428.99 24.20,416.58 22.08,416.75 21.11,416.55 20.20,416.16 19.35,415.57 18.56,414.80 8.90,423.18 10.47,425.53 11.26,428.03 11.26,430.68 10.48,433.48 8.90,436.43 6.54,439.53 16.21,447.91 17.95,446.58 18.99,446.22 20.14,446.06 21.39,446.11">
         <request index="0" response="0000000000" foes="0000000000" cont="0"/>
         <request index="1" response="0000000000" foes="1111000000" cont="0"/>
         <request index="2" response="0000000000" foes="1111000000" cont="0"/>
@@ -1138,61 +2308,73 @@
         <request index="8" response="0001111110" foes="0001111110" cont="0"/>
         <request index="9" response="0001111110" foes="0001111110" cont="0"/>
     </junction>
-    <junction id="i1_e_acc" type="priority" x="703.28" y="245.00" incLanes="i1_e_mrg_i1_e_acc_0 i1_e_mrg_i1_e_acc_1 i1_e_mrg_i1_e_acc_2 i1_e_mrg_i1_e_acc_3 i1_e_mrg_i1_e_acc_4" intLanes=":i1_e_acc_0_0 :i1_e_acc_0_1 :i1_e_acc_0_2 :i1_e_acc_0_3" shape="707.28,245.00 707.28,232.20 704.25,231.37 702.31,229.83 701.07,229.24 699.28,229.00 699.28,245.00">
+    <junction id="i1_e_acc" type="priority" x="703.28" y="415.00" incLanes="i1_e_mrg_i1_e_acc_0 i1_e_mrg_i1_e_acc_1 i1_e_mrg_i1_e_acc_2 i1_e_mrg_i1_e_acc_3 i1_e_mrg_i1_e_acc_4" intLanes=":i1_e_acc_0_0 :i1_e_acc_0_1 :i1_e_acc_0_2 :i1_e_acc_0_3" shape="707.28,415.00 707.28,402.20 704.25,401.37 702.31,399.83 701.07,399.24 699.28,399.00 699.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i1_e_dec" type="priority" x="163.28" y="245.00" incLanes="hw_w_i1_e_dec_0 hw_w_i1_e_dec_1 hw_w_i1_e_dec_2 hw_w_i1_e_dec_3" intLanes=":i1_e_dec_0_0 :i1_e_dec_0_1 :i1_e_dec_0_2 :i1_e_dec_0_3" shape="167.28,245.00 167.28,229.00 164.25,229.83 162.31,231.37 161.07,231.96 159.28,232.20 159.28,245.00">
+    <junction id="i1_e_dec" type="priority" x="163.28" y="415.00" incLanes="hw_w_i1_e_dec_0 hw_w_i1_e_dec_1 hw_w_i1_e_dec_2 hw_w_i1_e_dec_3" intLanes=":i1_e_dec_0_0 :i1_e_dec_0_1 :i1_e_dec_0_2 :i1_e_dec_0_3" shape="167.28,415.00 167.28,399.00 164.25,399.83 162.31,401.37 161.07,401.96 159.28,402.20 159.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i1_e_div" type="priority" x="283.28" y="245.00" incLanes="i1_e_dec_i1_e_div_0 i1_e_dec_i1_e_div_1 i1_e_dec_i1_e_div_2 i1_e_dec_i1_e_div_3 i1_e_dec_i1_e_div_4" intLanes=":i1_e_div_0_0 :i1_e_div_1_0 :i1_e_div_1_1 :i1_e_div_1_2 :i1_e_div_1_3" shape="284.78,245.00 284.78,232.20 284.98,231.98 284.56,228.80 283.45,228.94 283.07,228.98 282.68,228.99 282.21,229.00 281.57,229.00 281.57,245.00">
+    <junction id="i1_e_div" type="priority" x="283.28" y="415.00" incLanes="i1_e_dec_i1_e_div_0 i1_e_dec_i1_e_div_1 i1_e_dec_i1_e_div_2 i1_e_dec_i1_e_div_3 i1_e_dec_i1_e_div_4" intLanes=":i1_e_div_0_0 :i1_e_div_1_0 :i1_e_div_1_1 :i1_e_div_1_2 :i1_e_div_1_3" shape="284.78,415.00 284.78,402.20 284.98,401.98 284.56,398.80 283.45,398.94 283.07,398.98 282.68,398.99 282.21,399.00 281.57,399.00 281.57,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i1_e_mrg" type="priority" x="583.28" y="245.00" incLanes="i1_e_on_0 i1_e_div_i1_e_mrg_0 i1_e_div_i1_e_mrg_1 i1_e_div_i1_e_mrg_2 i1_e_div_i1_e_mrg_3" intLanes=":i1_e_mrg_0_0 :i1_e_mrg_1_0 :i1_e_mrg_1_1 :i1_e_mrg_1_2 :i1_e_mrg_1_3" shape="584.99,245.00 584.99,229.00 583.88,228.99 583.49,228.98 583.11,228.94 582.64,228.89 582.00,228.80 581.58,231.98 581.78,232.20 581.78,245.00">
+    <junction id="i1_e_mrg" type="priority" x="583.28" y="415.00" incLanes="i1_e_on_0 i1_e_div_i1_e_mrg_0 i1_e_div_i1_e_mrg_1 i1_e_div_i1_e_mrg_2 i1_e_div_i1_e_mrg_3" intLanes=":i1_e_mrg_0_0 :i1_e_mrg_1_0 :i1_e_mrg_1_1 :i1_e_mrg_1_2 :i1_e_mrg_1_3" shape="584.99,415.00 584.99,399.00 583.88,398.99 583.49,398.98 583.11,398.94 582.64,398.89 582.00,398.80 581.58,401.98 581.78,402.20 581.78,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i1_fn" type="priority" x="433.28" y="520.00" incLanes="i2_fn_i1_fn_0 i2_fn_i1_fn_1 i1_tn_i1_fn_0 i1_tn_i1_fn_1 fn_w_i1_fn_0 fn_w_i1_fn_1" intLanes=":i1_fn_0_0 :i1_fn_0_1 :i1_fn_2_0 :i1_fn_3_0 :i1_fn_4_0 :i1_fn_4_1 :i1_fn_6_0 :i1_fn_7_0 :i1_fn_8_0 :i1_fn_8_1 :i1_fn_10_0 :i1_fn_11_0" shape="443.68,526.40 443.68,513.60 441.46,513.16 440.68,512.60 440.12,511.82 439.79,510.82 439.68,509.60 426.88,509.60 426.44,511.82 425.88,512.60 425.10,513.16 424.10,513.49 422.88,513.60 422.88,526.40">
-        <request index="0"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="011101000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000000" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110000" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i1_fn" type="priority" x="433.28" y="690.00" incLanes="bn_1_i1_fn_0 fn_m1_i1_fn_0 fn_m1_i1_fn_1 i1_tn_i1_fn_0 i1_tn_i1_fn_1 fn_w_i1_fn_0 fn_w_i1_fn_1" intLanes=":i1_fn_0_0 :i1_fn_1_0 :i1_fn_2_0 :i1_fn_3_0 :i1_fn_4_0 :i1_fn_5_0 :i1_fn_5_1 :i1_fn_7_0 :i1_fn_8_0 :i1_fn_9_0 :i1_fn_10_0 :i1_fn_11_0 :i1_fn_12_0 :i1_fn_13_0 :i1_fn_14_0 :i1_fn_14_1 :i1_fn_16_0 :i1_fn_17_0" shape="430.08,700.40 436.48,700.40 437.28,698.18 438.28,697.40 439.68,696.84 441.48,696.51 443.68,696.40 443.68,683.60 441.46,683.16 440.68,682.60 440.12,681.82 439.79,680.82 439.68,679.60 426.88,679.60 426.44,681.82 425.88,682.60 425.10,683.16 424.10,683.49 422.88,683.60 422.88,696.40 425.08,696.51 426.88,696.84 428.28,697.40 429.28,698.18 429.88,699.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="011100100000000000" foes="011101100011100000" cont="0"/>
+        <request index="2"  response="011100010000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000010000" foes="010000010000010000" cont="0"/>
+        <request index="4"  response="000000010000000000" foes="010000010000001000" cont="0"/>
+        <request index="5"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001100110000000110" foes="001101110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000000000000" foes="011100000011111100" cont="0"/>
+        <request index="11" response="000000000000000000" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000000000010000010" foes="000000000010000010" cont="0"/>
+        <request index="13" response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="14" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001110000" foes="000000110001111110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i1_fs" type="priority" x="433.28" y="0.00" incLanes="i1_ts_i1_fs_0 i1_ts_i1_fs_1 i2_fs_i1_fs_0 i2_fs_i1_fs_1 fs_w_i1_fs_0 fs_w_i1_fs_1" intLanes=":i1_fs_0_0 :i1_fs_0_1 :i1_fs_2_0 :i1_fs_3_0 :i1_fs_4_0 :i1_fs_4_1 :i1_fs_6_0 :i1_fs_7_0 :i1_fs_8_0 :i1_fs_8_1 :i1_fs_10_0 :i1_fs_11_0" shape="426.88,10.40 439.68,10.40 440.12,8.18 440.68,7.40 441.46,6.84 442.46,6.51 443.68,6.40 443.68,-6.40 422.88,-6.40 422.88,6.40 425.10,6.84 425.88,7.40 426.44,8.18 426.77,9.18">
-        <request index="0"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="000000000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000111" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110100" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i1_fs" type="priority" x="433.28" y="170.00" incLanes="i1_ts_i1_fs_0 i1_ts_i1_fs_1 fs_m1_i1_fs_0 fs_m1_i1_fs_1 bs_1_i1_fs_0 fs_w_i1_fs_0 fs_w_i1_fs_1" intLanes=":i1_fs_0_0 :i1_fs_1_0 :i1_fs_2_0 :i1_fs_3_0 :i1_fs_4_0 :i1_fs_5_0 :i1_fs_5_1 :i1_fs_7_0 :i1_fs_8_0 :i1_fs_9_0 :i1_fs_10_0 :i1_fs_11_0 :i1_fs_12_0 :i1_fs_13_0 :i1_fs_14_0 :i1_fs_14_1 :i1_fs_16_0 :i1_fs_17_0" shape="426.88,180.40 439.68,180.40 440.12,178.18 440.68,177.40 441.46,176.84 442.46,176.51 443.68,176.40 443.68,163.60 441.48,163.49 439.68,163.16 438.28,162.60 437.28,161.82 436.68,160.82 436.48,159.60 430.08,159.60 429.28,161.82 428.28,162.60 426.88,163.16 425.08,163.49 422.88,163.60 422.88,176.40 425.10,176.84 425.88,177.40 426.44,178.18 426.77,179.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="000000000000000000" foes="011111100011100000" cont="0"/>
+        <request index="2"  response="000000000000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000000000" foes="010000010000000000" cont="0"/>
+        <request index="4"  response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="5"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001110000000000110" foes="001111110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000011100100" foes="011100000011101100" cont="0"/>
+        <request index="11" response="000000000011100010" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000010000010000010" foes="000010000010000010" cont="0"/>
+        <request index="13" response="000000000000000010" foes="000001000010000010" cont="0"/>
+        <request index="14" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001100110" foes="000000110001101110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i1_tn" type="traffic_light" x="433.28" y="405.00" incLanes="i1_fn_i1_tn_0 i1_fn_i1_tn_1 i1_w_off_0 i1_ts_i1_tn_0 i1_ts_i1_tn_1" intLanes=":i1_tn_0_0 :i1_tn_1_0 :i1_tn_1_1 :i1_tn_3_0 :i1_tn_4_0 :i1_tn_5_0 :i1_tn_6_0 :i1_tn_6_1 :i1_tn_9_0" shape="426.88,410.79 439.68,410.79 440.11,408.80 440.65,408.05 441.41,407.46 442.38,407.03 443.57,406.76 443.12,403.60 441.21,403.48 440.54,403.10 440.06,402.49 439.78,401.66 439.68,400.62 426.88,400.62 426.50,402.49 426.02,403.10 425.35,403.48 424.49,403.65 423.44,403.60 422.99,406.76 425.15,407.46 425.91,408.05 426.45,408.80 426.77,409.71">
+    <junction id="i1_tn" type="traffic_light" x="433.28" y="575.00" incLanes="i1_fn_i1_tn_0 i1_fn_i1_tn_1 i1_w_off_0 i1_ts_i1_tn_0 i1_ts_i1_tn_1" intLanes=":i1_tn_0_0 :i1_tn_1_0 :i1_tn_1_1 :i1_tn_3_0 :i1_tn_4_0 :i1_tn_5_0 :i1_tn_6_0 :i1_tn_6_1 :i1_tn_9_0" shape="426.88,580.79 439.68,580.79 440.11,578.80 440.65,578.05 441.41,577.46 442.38,577.03 443.57,576.76 443.12,573.60 441.21,573.48 440.54,573.10 440.06,572.49 439.78,571.66 439.68,570.62 426.88,570.62 426.50,572.49 426.02,573.10 425.35,573.48 424.49,573.65 423.44,573.60 422.99,576.76 425.15,577.46 425.91,578.05 426.45,578.80 426.77,579.71">
         <request index="0" response="000010000" foes="100010000" cont="0"/>
         <request index="1" response="000110000" foes="100110000" cont="0"/>
         <request index="2" response="000110000" foes="100110000" cont="0"/>
@@ -1203,7 +2385,7 @@
         <request index="7" response="000111000" foes="000111000" cont="0"/>
         <request index="8" response="000110111" foes="000110111" cont="1"/>
     </junction>
-    <junction id="i1_ts" type="traffic_light" x="433.28" y="115.00" incLanes="i1_tn_i1_ts_0 i1_tn_i1_ts_1 i1_fs_i1_ts_0 i1_fs_i1_ts_1 i1_e_off_0" intLanes=":i1_ts_0_0 :i1_ts_0_1 :i1_ts_9_0 :i1_ts_3_0 :i1_ts_4_0 :i1_ts_4_1 :i1_ts_6_0 :i1_ts_7_0 :i1_ts_8_0" shape="426.88,119.40 439.68,119.40 440.06,117.53 440.53,116.93 441.20,116.55 442.05,116.39 443.10,116.44 443.56,113.28 441.41,112.58 440.65,111.99 440.11,111.24 439.79,110.32 439.68,109.25 426.88,109.25 426.45,111.24 425.91,111.99 425.15,112.58 424.18,113.01 423.00,113.28 423.46,116.44 425.36,116.55 426.03,116.93 426.50,117.53 426.79,118.35">
+    <junction id="i1_ts" type="traffic_light" x="433.28" y="285.00" incLanes="i1_tn_i1_ts_0 i1_tn_i1_ts_1 i1_fs_i1_ts_0 i1_fs_i1_ts_1 i1_e_off_0" intLanes=":i1_ts_0_0 :i1_ts_0_1 :i1_ts_9_0 :i1_ts_3_0 :i1_ts_4_0 :i1_ts_4_1 :i1_ts_6_0 :i1_ts_7_0 :i1_ts_8_0" shape="426.88,289.40 439.68,289.40 440.06,287.53 440.53,286.93 441.20,286.55 442.05,286.39 443.10,286.44 443.56,283.28 441.41,282.58 440.65,281.99 440.11,281.24 439.79,280.32 439.68,279.25 426.88,279.25 426.45,281.24 425.91,281.99 425.15,282.58 424.18,283.01 423.00,283.28 423.46,286.44 425.36,286.55 426.03,286.93 426.50,287.53 426.79,288.35">
         <request index="0" response="111000000" foes="111000000" cont="0"/>
         <request index="1" response="111000000" foes="111000000" cont="0"/>
         <request index="2" response="110111000" foes="110111000" cont="1"/>
@@ -1214,21 +2396,21 @@
         <request index="7" response="000000100" foes="000111111" cont="0"/>
         <request index="8" response="000000100" foes="000110111" cont="0"/>
     </junction>
-    <junction id="i1_w_acc" type="priority" x="163.28" y="275.00" incLanes="i1_w_mrg_i1_w_acc_0 i1_w_mrg_i1_w_acc_1 i1_w_mrg_i1_w_acc_2 i1_w_mrg_i1_w_acc_3 i1_w_mrg_i1_w_acc_4 i1_w_mrg_i1_w_acc_5" intLanes=":i1_w_acc_0_0 :i1_w_acc_0_1 :i1_w_acc_0_2 :i1_w_acc_0_3 :i1_w_acc_0_4" shape="167.28,294.20 167.28,275.00 159.28,275.00 159.28,291.00 162.31,291.83 164.25,293.37 165.49,293.96">
+    <junction id="i1_w_acc" type="priority" x="163.28" y="445.00" incLanes="i1_w_mrg_i1_w_acc_0 i1_w_mrg_i1_w_acc_1 i1_w_mrg_i1_w_acc_2 i1_w_mrg_i1_w_acc_3 i1_w_mrg_i1_w_acc_4 i1_w_mrg_i1_w_acc_5" intLanes=":i1_w_acc_0_0 :i1_w_acc_0_1 :i1_w_acc_0_2 :i1_w_acc_0_3 :i1_w_acc_0_4" shape="167.28,464.20 167.28,445.00 159.28,445.00 159.28,461.00 162.31,461.83 164.25,463.37 165.49,463.96">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i1_w_dec" type="priority" x="703.28" y="275.00" incLanes="i2_w_acc_i1_w_dec_0 i2_w_acc_i1_w_dec_1 i2_w_acc_i1_w_dec_2 i2_w_acc_i1_w_dec_3 i2_w_acc_i1_w_dec_4" intLanes=":i1_w_dec_0_0 :i1_w_dec_0_1 :i1_w_dec_0_2 :i1_w_dec_0_3 :i1_w_dec_0_4" shape="707.28,291.00 707.28,275.00 699.28,275.00 699.28,294.20 702.31,293.37 704.25,291.83 705.49,291.24">
+    <junction id="i1_w_dec" type="priority" x="703.28" y="445.00" incLanes="i2_w_acc_i1_w_dec_0 i2_w_acc_i1_w_dec_1 i2_w_acc_i1_w_dec_2 i2_w_acc_i1_w_dec_3 i2_w_acc_i1_w_dec_4" intLanes=":i1_w_dec_0_0 :i1_w_dec_0_1 :i1_w_dec_0_2 :i1_w_dec_0_3 :i1_w_dec_0_4" shape="707.28,461.00 707.28,445.00 699.28,445.00 699.28,464.20 702.31,463.37 704.25,461.83 705.49,461.24">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i1_w_div" type="priority" x="583.28" y="275.00" incLanes="i1_w_dec_i1_w_div_0 i1_w_dec_i1_w_div_1 i1_w_dec_i1_w_div_2 i1_w_dec_i1_w_div_3 i1_w_dec_i1_w_div_4 i1_w_dec_i1_w_div_5" intLanes=":i1_w_div_0_0 :i1_w_div_1_0 :i1_w_div_1_1 :i1_w_div_1_2 :i1_w_div_1_3 :i1_w_div_1_4" shape="584.98,294.20 584.98,275.00 581.78,275.00 581.78,291.00 581.59,291.22 582.00,294.39 583.10,294.26 583.49,294.22 583.87,294.21 584.35,294.20">
+    <junction id="i1_w_div" type="priority" x="583.28" y="445.00" incLanes="i1_w_dec_i1_w_div_0 i1_w_dec_i1_w_div_1 i1_w_dec_i1_w_div_2 i1_w_dec_i1_w_div_3 i1_w_dec_i1_w_div_4 i1_w_dec_i1_w_div_5" intLanes=":i1_w_div_0_0 :i1_w_div_1_0 :i1_w_div_1_1 :i1_w_div_1_2 :i1_w_div_1_3 :i1_w_div_1_4" shape="584.98,464.20 584.98,445.00 581.78,445.00 581.78,461.00 581.59,461.22 582.00,464.39 583.10,464.26 583.49,464.22 583.87,464.21 584.35,464.20">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1236,7 +2418,7 @@
         <request index="4" response="000000" foes="000000" cont="0"/>
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
-    <junction id="i1_w_mrg" type="priority" x="283.28" y="275.00" incLanes="i1_w_on_0 i1_w_div_i1_w_mrg_0 i1_w_div_i1_w_mrg_1 i1_w_div_i1_w_mrg_2 i1_w_div_i1_w_mrg_3 i1_w_div_i1_w_mrg_4" intLanes=":i1_w_mrg_0_0 :i1_w_mrg_1_0 :i1_w_mrg_1_1 :i1_w_mrg_1_2 :i1_w_mrg_1_3 :i1_w_mrg_1_4" shape="284.56,294.39 284.97,291.22 284.78,291.00 284.78,275.00 281.58,275.00 281.58,294.20 282.69,294.21 283.07,294.22 283.46,294.26 283.93,294.31">
+    <junction id="i1_w_mrg" type="priority" x="283.28" y="445.00" incLanes="i1_w_on_0 i1_w_div_i1_w_mrg_0 i1_w_div_i1_w_mrg_1 i1_w_div_i1_w_mrg_2 i1_w_div_i1_w_mrg_3 i1_w_div_i1_w_mrg_4" intLanes=":i1_w_mrg_0_0 :i1_w_mrg_1_0 :i1_w_mrg_1_1 :i1_w_mrg_1_2 :i1_w_mrg_1_3 :i1_w_mrg_1_4" shape="284.56,464.39 284.97,461.22 284.78,461.00 284.78,445.00 281.58,445.00 281.58,464.20 282.69,464.21 283.07,464.22 283.46,464.26 283.93,464.31">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1244,61 +2426,73 @@
         <request index="4" response="000000" foes="000000" cont="0"/>
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
-    <junction id="i2_e_acc" type="priority" x="1353.28" y="245.00" incLanes="i2_e_mrg_i2_e_acc_0 i2_e_mrg_i2_e_acc_1 i2_e_mrg_i2_e_acc_2 i2_e_mrg_i2_e_acc_3 i2_e_mrg_i2_e_acc_4" intLanes=":i2_e_acc_0_0 :i2_e_acc_0_1 :i2_e_acc_0_2 :i2_e_acc_0_3" shape="1357.28,245.00 1357.28,232.20 1354.25,231.37 1352.31,229.83 1351.07,229.24 1349.28,229.00 1349.28,245.00">
+    <junction id="i2_e_acc" type="priority" x="1353.28" y="415.00" incLanes="i2_e_mrg_i2_e_acc_0 i2_e_mrg_i2_e_acc_1 i2_e_mrg_i2_e_acc_2 i2_e_mrg_i2_e_acc_3 i2_e_mrg_i2_e_acc_4" intLanes=":i2_e_acc_0_0 :i2_e_acc_0_1 :i2_e_acc_0_2 :i2_e_acc_0_3" shape="1357.28,415.00 1357.28,402.20 1354.25,401.37 1352.31,399.83 1351.07,399.24 1349.28,399.00 1349.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i2_e_dec" type="priority" x="813.28" y="245.00" incLanes="i1_e_acc_i2_e_dec_0 i1_e_acc_i2_e_dec_1 i1_e_acc_i2_e_dec_2 i1_e_acc_i2_e_dec_3" intLanes=":i2_e_dec_0_0 :i2_e_dec_0_1 :i2_e_dec_0_2 :i2_e_dec_0_3" shape="817.28,245.00 817.28,229.00 814.25,229.83 812.31,231.37 811.07,231.96 809.28,232.20 809.28,245.00">
+    <junction id="i2_e_dec" type="priority" x="813.28" y="415.00" incLanes="i1_e_acc_i2_e_dec_0 i1_e_acc_i2_e_dec_1 i1_e_acc_i2_e_dec_2 i1_e_acc_i2_e_dec_3" intLanes=":i2_e_dec_0_0 :i2_e_dec_0_1 :i2_e_dec_0_2 :i2_e_dec_0_3" shape="817.28,415.00 817.28,399.00 814.25,399.83 812.31,401.37 811.07,401.96 809.28,402.20 809.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i2_e_div" type="priority" x="933.28" y="245.00" incLanes="i2_e_dec_i2_e_div_0 i2_e_dec_i2_e_div_1 i2_e_dec_i2_e_div_2 i2_e_dec_i2_e_div_3 i2_e_dec_i2_e_div_4" intLanes=":i2_e_div_0_0 :i2_e_div_1_0 :i2_e_div_1_1 :i2_e_div_1_2 :i2_e_div_1_3" shape="934.78,245.00 934.78,232.20 934.98,231.98 934.56,228.80 933.45,228.94 933.07,228.98 932.68,228.99 932.21,229.00 931.57,229.00 931.57,245.00">
+    <junction id="i2_e_div" type="priority" x="933.28" y="415.00" incLanes="i2_e_dec_i2_e_div_0 i2_e_dec_i2_e_div_1 i2_e_dec_i2_e_div_2 i2_e_dec_i2_e_div_3 i2_e_dec_i2_e_div_4" intLanes=":i2_e_div_0_0 :i2_e_div_1_0 :i2_e_div_1_1 :i2_e_div_1_2 :i2_e_div_1_3" shape="934.78,415.00 934.78,402.20 934.98,401.98 934.56,398.80 933.45,398.94 933.07,398.98 932.68,398.99 932.21,399.00 931.57,399.00 931.57,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i2_e_mrg" type="priority" x="1233.28" y="245.00" incLanes="i2_e_on_0 i2_e_div_i2_e_mrg_0 i2_e_div_i2_e_mrg_1 i2_e_div_i2_e_mrg_2 i2_e_div_i2_e_mrg_3" intLanes=":i2_e_mrg_0_0 :i2_e_mrg_1_0 :i2_e_mrg_1_1 :i2_e_mrg_1_2 :i2_e_mrg_1_3" shape="1234.99,245.00 1234.99,229.00 1233.88,228.99 1233.49,228.98 1233.11,228.94 1232.64,228.89 1232.00,228.80 1231.58,231.98 1231.78,232.20 1231.78,245.00">
+    <junction id="i2_e_mrg" type="priority" x="1233.28" y="415.00" incLanes="i2_e_on_0 i2_e_div_i2_e_mrg_0 i2_e_div_i2_e_mrg_1 i2_e_div_i2_e_mrg_2 i2_e_div_i2_e_mrg_3" intLanes=":i2_e_mrg_0_0 :i2_e_mrg_1_0 :i2_e_mrg_1_1 :i2_e_mrg_1_2 :i2_e_mrg_1_3" shape="1234.99,415.00 1234.99,399.00 1233.88,398.99 1233.49,398.98 1233.11,398.94 1232.64,398.89 1232.00,398.80 1231.58,401.98 1231.78,402.20 1231.78,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i2_fn" type="priority" x="1083.28" y="520.00" incLanes="i3_fn_i2_fn_0 i3_fn_i2_fn_1 i2_tn_i2_fn_0 i2_tn_i2_fn_1 i1_fn_i2_fn_0 i1_fn_i2_fn_1" intLanes=":i2_fn_0_0 :i2_fn_0_1 :i2_fn_2_0 :i2_fn_3_0 :i2_fn_4_0 :i2_fn_4_1 :i2_fn_6_0 :i2_fn_7_0 :i2_fn_8_0 :i2_fn_8_1 :i2_fn_10_0 :i2_fn_11_0" shape="1093.68,526.40 1093.68,513.60 1091.46,513.16 1090.68,512.60 1090.12,511.82 1089.79,510.82 1089.68,509.60 1076.88,509.60 1076.44,511.82 1075.88,512.60 1075.10,513.16 1074.10,513.49 1072.88,513.60 1072.88,526.40">
-        <request index="0"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="011101000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000000" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110000" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i2_fn" type="priority" x="1083.28" y="690.00" incLanes="bn_3_i2_fn_0 fn_m2_i2_fn_0 fn_m2_i2_fn_1 i2_tn_i2_fn_0 i2_tn_i2_fn_1 fn_m1_i2_fn_0 fn_m1_i2_fn_1" intLanes=":i2_fn_0_0 :i2_fn_1_0 :i2_fn_2_0 :i2_fn_3_0 :i2_fn_4_0 :i2_fn_5_0 :i2_fn_5_1 :i2_fn_7_0 :i2_fn_8_0 :i2_fn_9_0 :i2_fn_10_0 :i2_fn_11_0 :i2_fn_12_0 :i2_fn_13_0 :i2_fn_14_0 :i2_fn_14_1 :i2_fn_16_0 :i2_fn_17_0" shape="1080.08,700.40 1086.48,700.40 1087.28,698.18 1088.28,697.40 1089.68,696.84 1091.48,696.51 1093.68,696.40 1093.68,683.60 1091.46,683.16 1090.68,682.60 1090.12,681.82 1089.79,680.82 1089.68,679.60 1076.88,679.60 1076.44,681.82 1075.88,682.60 1075.10,683.16 1074.10,683.49 1072.88,683.60 1072.88,696.40 1075.08,696.51 1076.88,696.84 1078.28,697.40 1079.28,698.18 1079.88,699.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="011100100000000000" foes="011101100011100000" cont="0"/>
+        <request index="2"  response="011100010000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000010000" foes="010000010000010000" cont="0"/>
+        <request index="4"  response="000000010000000000" foes="010000010000001000" cont="0"/>
+        <request index="5"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001100110000000110" foes="001101110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000000000000" foes="011100000011111100" cont="0"/>
+        <request index="11" response="000000000000000000" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000000000010000010" foes="000000000010000010" cont="0"/>
+        <request index="13" response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="14" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001110000" foes="000000110001111110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i2_fs" type="priority" x="1083.28" y="0.00" incLanes="i2_ts_i2_fs_0 i2_ts_i2_fs_1 i3_fs_i2_fs_0 i3_fs_i2_fs_1 i1_fs_i2_fs_0 i1_fs_i2_fs_1" intLanes=":i2_fs_0_0 :i2_fs_0_1 :i2_fs_2_0 :i2_fs_3_0 :i2_fs_4_0 :i2_fs_4_1 :i2_fs_6_0 :i2_fs_7_0 :i2_fs_8_0 :i2_fs_8_1 :i2_fs_10_0 :i2_fs_11_0" shape="1076.88,10.40 1089.68,10.40 1090.12,8.18 1090.68,7.40 1091.46,6.84 1092.46,6.51 1093.68,6.40 1093.68,-6.40 1072.88,-6.40 1072.88,6.40 1075.10,6.84 1075.88,7.40 1076.44,8.18 1076.77,9.18">
-        <request index="0"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="000000000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000111" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110100" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i2_fs" type="priority" x="1083.28" y="170.00" incLanes="i2_ts_i2_fs_0 i2_ts_i2_fs_1 fs_m2_i2_fs_0 fs_m2_i2_fs_1 bs_3_i2_fs_0 fs_m1_i2_fs_0 fs_m1_i2_fs_1" intLanes=":i2_fs_0_0 :i2_fs_1_0 :i2_fs_2_0 :i2_fs_3_0 :i2_fs_4_0 :i2_fs_5_0 :i2_fs_5_1 :i2_fs_7_0 :i2_fs_8_0 :i2_fs_9_0 :i2_fs_10_0 :i2_fs_11_0 :i2_fs_12_0 :i2_fs_13_0 :i2_fs_14_0 :i2_fs_14_1 :i2_fs_16_0 :i2_fs_17_0" shape="1076.88,180.40 1089.68,180.40 1090.12,178.18 1090.68,177.40 1091.46,176.84 1092.46,176.51 1093.68,176.40 1093.68,163.60 1091.48,163.49 1089.68,163.16 1088.28,162.60 1087.28,161.82 1086.68,160.82 1086.48,159.60 1080.08,159.60 1079.28,161.82 1078.28,162.60 1076.88,163.16 1075.08,163.49 1072.88,163.60 1072.88,176.40 1075.10,176.84 1075.88,177.40 1076.44,178.18 1076.77,179.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="000000000000000000" foes="011111100011100000" cont="0"/>
+        <request index="2"  response="000000000000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000000000" foes="010000010000000000" cont="0"/>
+        <request index="4"  response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="5"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001110000000000110" foes="001111110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000011100100" foes="011100000011101100" cont="0"/>
+        <request index="11" response="000000000011100010" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000010000010000010" foes="000010000010000010" cont="0"/>
+        <request index="13" response="000000000000000010" foes="000001000010000010" cont="0"/>
+        <request index="14" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001100110" foes="000000110001101110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i2_tn" type="traffic_light" x="1083.28" y="405.00" incLanes="i2_fn_i2_tn_0 i2_fn_i2_tn_1 i2_w_off_0 i2_ts_i2_tn_0 i2_ts_i2_tn_1" intLanes=":i2_tn_0_0 :i2_tn_1_0 :i2_tn_1_1 :i2_tn_3_0 :i2_tn_4_0 :i2_tn_5_0 :i2_tn_6_0 :i2_tn_6_1 :i2_tn_9_0" shape="1076.88,410.79 1089.68,410.79 1090.11,408.80 1090.65,408.05 1091.41,407.46 1092.38,407.03 1093.57,406.76 1093.12,403.60 1091.21,403.48 1090.54,403.10 1090.06,402.49 1089.78,401.66 1089.68,400.62 1076.88,400.62 1076.50,402.49 1076.02,403.10 1075.35,403.48 1074.49,403.65 1073.44,403.60 1072.99,406.76 1075.15,407.46 1075.91,408.05 1076.45,408.80 1076.77,409.71">
+    <junction id="i2_tn" type="traffic_light" x="1083.28" y="575.00" incLanes="i2_fn_i2_tn_0 i2_fn_i2_tn_1 i2_w_off_0 i2_ts_i2_tn_0 i2_ts_i2_tn_1" intLanes=":i2_tn_0_0 :i2_tn_1_0 :i2_tn_1_1 :i2_tn_3_0 :i2_tn_4_0 :i2_tn_5_0 :i2_tn_6_0 :i2_tn_6_1 :i2_tn_9_0" shape="1076.88,580.79 1089.68,580.79 1090.11,578.80 1090.65,578.05 1091.41,577.46 1092.38,577.03 1093.57,576.76 1093.12,573.60 1091.21,573.48 1090.54,573.10 1090.06,572.49 1089.78,571.66 1089.68,570.62 1076.88,570.62 1076.50,572.49 1076.02,573.10 1075.35,573.48 1074.49,573.65 1073.44,573.60 1072.99,576.76 1075.15,577.46 1075.91,578.05 1076.45,578.80 1076.77,579.71">
         <request index="0" response="000010000" foes="100010000" cont="0"/>
         <request index="1" response="000110000" foes="100110000" cont="0"/>
         <request index="2" response="000110000" foes="100110000" cont="0"/>
@@ -1309,7 +2503,7 @@
         <request index="7" response="000111000" foes="000111000" cont="0"/>
         <request index="8" response="000110111" foes="000110111" cont="1"/>
     </junction>
-    <junction id="i2_ts" type="traffic_light" x="1083.28" y="115.00" incLanes="i2_tn_i2_ts_0 i2_tn_i2_ts_1 i2_fs_i2_ts_0 i2_fs_i2_ts_1 i2_e_off_0" intLanes=":i2_ts_0_0 :i2_ts_0_1 :i2_ts_9_0 :i2_ts_3_0 :i2_ts_4_0 :i2_ts_4_1 :i2_ts_6_0 :i2_ts_7_0 :i2_ts_8_0" shape="1076.88,119.40 1089.68,119.40 1090.06,117.53 1090.53,116.93 1091.20,116.55 1092.05,116.39 1093.10,116.44 1093.56,113.28 1091.41,112.58 1090.65,111.99 1090.11,111.24 1089.79,110.32 1089.68,109.25 1076.88,109.25 1076.45,111.24 1075.91,111.99 1075.15,112.58 1074.18,113.01 1073.00,113.28 1073.46,116.44 1075.36,116.55 1076.03,116.93 1076.50,117.53 1076.79,118.35">
+    <junction id="i2_ts" type="traffic_light" x="1083.28" y="285.00" incLanes="i2_tn_i2_ts_0 i2_tn_i2_ts_1 i2_fs_i2_ts_0 i2_fs_i2_ts_1 i2_e_off_0" intLanes=":i2_ts_0_0 :i2_ts_0_1 :i2_ts_9_0 :i2_ts_3_0 :i2_ts_4_0 :i2_ts_4_1 :i2_ts_6_0 :i2_ts_7_0 :i2_ts_8_0" shape="1076.88,289.40 1089.68,289.40 1090.06,287.53 1090.53,286.93 1091.20,286.55 1092.05,286.39 1093.10,286.44 1093.56,283.28 1091.41,282.58 1090.65,281.99 1090.11,281.24 1089.79,280.32 1089.68,279.25 1076.88,279.25 1076.45,281.24 1075.91,281.99 1075.15,282.58 1074.18,283.01 1073.00,283.28 1073.46,286.44 1075.36,286.55 1076.03,286.93 1076.50,287.53 1076.79,288.35">
         <request index="0" response="111000000" foes="111000000" cont="0"/>
         <request index="1" response="111000000" foes="111000000" cont="0"/>
         <request index="2" response="110111000" foes="110111000" cont="1"/>
@@ -1320,21 +2514,21 @@
         <request index="7" response="000000100" foes="000111111" cont="0"/>
         <request index="8" response="000000100" foes="000110111" cont="0"/>
     </junction>
-    <junction id="i2_w_acc" type="priority" x="813.28" y="275.00" incLanes="i2_w_mrg_i2_w_acc_0 i2_w_mrg_i2_w_acc_1 i2_w_mrg_i2_w_acc_2 i2_w_mrg_i2_w_acc_3 i2_w_mrg_i2_w_acc_4 i2_w_mrg_i2_w_acc_5" intLanes=":i2_w_acc_0_0 :i2_w_acc_0_1 :i2_w_acc_0_2 :i2_w_acc_0_3 :i2_w_acc_0_4" shape="817.28,294.20 817.28,275.00 809.28,275.00 809.28,291.00 812.31,291.83 814.25,293.37 815.49,293.96">
+    <junction id="i2_w_acc" type="priority" x="813.28" y="445.00" incLanes="i2_w_mrg_i2_w_acc_0 i2_w_mrg_i2_w_acc_1 i2_w_mrg_i2_w_acc_2 i2_w_mrg_i2_w_acc_3 i2_w_mrg_i2_w_acc_4 i2_w_mrg_i2_w_acc_5" intLanes=":i2_w_acc_0_0 :i2_w_acc_0_1 :i2_w_acc_0_2 :i2_w_acc_0_3 :i2_w_acc_0_4" shape="817.28,464.20 817.28,445.00 809.28,445.00 809.28,461.00 812.31,461.83 814.25,463.37 815.49,463.96">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i2_w_dec" type="priority" x="1353.28" y="275.00" incLanes="i3_w_acc_i2_w_dec_0 i3_w_acc_i2_w_dec_1 i3_w_acc_i2_w_dec_2 i3_w_acc_i2_w_dec_3 i3_w_acc_i2_w_dec_4" intLanes=":i2_w_dec_0_0 :i2_w_dec_0_1 :i2_w_dec_0_2 :i2_w_dec_0_3 :i2_w_dec_0_4" shape="1357.28,291.00 1357.28,275.00 1349.28,275.00 1349.28,294.20 1352.31,293.37 1354.25,291.83 1355.49,291.24">
+    <junction id="i2_w_dec" type="priority" x="1353.28" y="445.00" incLanes="i3_w_acc_i2_w_dec_0 i3_w_acc_i2_w_dec_1 i3_w_acc_i2_w_dec_2 i3_w_acc_i2_w_dec_3 i3_w_acc_i2_w_dec_4" intLanes=":i2_w_dec_0_0 :i2_w_dec_0_1 :i2_w_dec_0_2 :i2_w_dec_0_3 :i2_w_dec_0_4" shape="1357.28,461.00 1357.28,445.00 1349.28,445.00 1349.28,464.20 1352.31,463.37 1354.25,461.83 1355.49,461.24">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i2_w_div" type="priority" x="1233.28" y="275.00" incLanes="i2_w_dec_i2_w_div_0 i2_w_dec_i2_w_div_1 i2_w_dec_i2_w_div_2 i2_w_dec_i2_w_div_3 i2_w_dec_i2_w_div_4 i2_w_dec_i2_w_div_5" intLanes=":i2_w_div_0_0 :i2_w_div_1_0 :i2_w_div_1_1 :i2_w_div_1_2 :i2_w_div_1_3 :i2_w_div_1_4" shape="1234.98,294.20 1234.98,275.00 1231.78,275.00 1231.78,291.00 1231.59,291.22 1232.00,294.39 1233.10,294.26 1233.49,294.22 1233.87,294.21 1234.35,294.20">
+    <junction id="i2_w_div" type="priority" x="1233.28" y="445.00" incLanes="i2_w_dec_i2_w_div_0 i2_w_dec_i2_w_div_1 i2_w_dec_i2_w_div_2 i2_w_dec_i2_w_div_3 i2_w_dec_i2_w_div_4 i2_w_dec_i2_w_div_5" intLanes=":i2_w_div_0_0 :i2_w_div_1_0 :i2_w_div_1_1 :i2_w_div_1_2 :i2_w_div_1_3 :i2_w_div_1_4" shape="1234.98,464.20 1234.98,445.00 1231.78,445.00 1231.78,461.00 1231.59,461.22 1232.00,464.39 1233.10,464.26 1233.49,464.22 1233.87,464.21 1234.35,464.20">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1342,7 +2536,7 @@
         <request index="4" response="000000" foes="000000" cont="0"/>
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
-    <junction id="i2_w_mrg" type="priority" x="933.28" y="275.00" incLanes="i2_w_on_0 i2_w_div_i2_w_mrg_0 i2_w_div_i2_w_mrg_1 i2_w_div_i2_w_mrg_2 i2_w_div_i2_w_mrg_3 i2_w_div_i2_w_mrg_4" intLanes=":i2_w_mrg_0_0 :i2_w_mrg_1_0 :i2_w_mrg_1_1 :i2_w_mrg_1_2 :i2_w_mrg_1_3 :i2_w_mrg_1_4" shape="934.56,294.39 934.97,291.22 934.78,291.00 934.78,275.00 931.58,275.00 931.58,294.20 932.69,294.21 933.07,294.22 933.46,294.26 933.93,294.31">
+    <junction id="i2_w_mrg" type="priority" x="933.28" y="445.00" incLanes="i2_w_on_0 i2_w_div_i2_w_mrg_0 i2_w_div_i2_w_mrg_1 i2_w_div_i2_w_mrg_2 i2_w_div_i2_w_mrg_3 i2_w_div_i2_w_mrg_4" intLanes=":i2_w_mrg_0_0 :i2_w_mrg_1_0 :i2_w_mrg_1_1 :i2_w_mrg_1_2 :i2_w_mrg_1_3 :i2_w_mrg_1_4" shape="934.56,464.39 934.97,461.22 934.78,461.00 934.78,445.00 931.58,445.00 931.58,464.20 932.69,464.21 933.07,464.22 933.46,464.26 933.93,464.31">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1350,61 +2544,73 @@
         <request index="4" response="000000" foes="000000" cont="0"/>
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
-    <junction id="i3_e_acc" type="priority" x="2003.28" y="245.00" incLanes="i3_e_mrg_i3_e_acc_0 i3_e_mrg_i3_e_acc_1 i3_e_mrg_i3_e_acc_2 i3_e_mrg_i3_e_acc_3 i3_e_mrg_i3_e_acc_4" intLanes=":i3_e_acc_0_0 :i3_e_acc_0_1 :i3_e_acc_0_2 :i3_e_acc_0_3" shape="2007.28,245.00 2007.28,232.20 2004.25,231.37 2002.31,229.83 2001.07,229.24 1999.28,229.00 1999.28,245.00">
+    <junction id="i3_e_acc" type="priority" x="2003.28" y="415.00" incLanes="i3_e_mrg_i3_e_acc_0 i3_e_mrg_i3_e_acc_1 i3_e_mrg_i3_e_acc_2 i3_e_mrg_i3_e_acc_3 i3_e_mrg_i3_e_acc_4" intLanes=":i3_e_acc_0_0 :i3_e_acc_0_1 :i3_e_acc_0_2 :i3_e_acc_0_3" shape="2007.28,415.00 2007.28,402.20 2004.25,401.37 2002.31,399.83 2001.07,399.24 1999.28,399.00 1999.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i3_e_dec" type="priority" x="1463.28" y="245.00" incLanes="i2_e_acc_i3_e_dec_0 i2_e_acc_i3_e_dec_1 i2_e_acc_i3_e_dec_2 i2_e_acc_i3_e_dec_3" intLanes=":i3_e_dec_0_0 :i3_e_dec_0_1 :i3_e_dec_0_2 :i3_e_dec_0_3" shape="1467.28,245.00 1467.28,229.00 1464.25,229.83 1462.31,231.37 1461.07,231.96 1459.28,232.20 1459.28,245.00">
+    <junction id="i3_e_dec" type="priority" x="1463.28" y="415.00" incLanes="i2_e_acc_i3_e_dec_0 i2_e_acc_i3_e_dec_1 i2_e_acc_i3_e_dec_2 i2_e_acc_i3_e_dec_3" intLanes=":i3_e_dec_0_0 :i3_e_dec_0_1 :i3_e_dec_0_2 :i3_e_dec_0_3" shape="1467.28,415.00 1467.28,399.00 1464.25,399.83 1462.31,401.37 1461.07,401.96 1459.28,402.20 1459.28,415.00">
         <request index="0" response="0000" foes="0000" cont="0"/>
         <request index="1" response="0000" foes="0000" cont="0"/>
         <request index="2" response="0000" foes="0000" cont="0"/>
         <request index="3" response="0000" foes="0000" cont="0"/>
     </junction>
-    <junction id="i3_e_div" type="priority" x="1583.28" y="245.00" incLanes="i3_e_dec_i3_e_div_0 i3_e_dec_i3_e_div_1 i3_e_dec_i3_e_div_2 i3_e_dec_i3_e_div_3 i3_e_dec_i3_e_div_4" intLanes=":i3_e_div_0_0 :i3_e_div_1_0 :i3_e_div_1_1 :i3_e_div_1_2 :i3_e_div_1_3" shape="1584.78,245.00 1584.78,232.20 1584.98,231.98 1584.56,228.80 1583.45,228.94 1583.07,228.98 1582.68,228.99 1582.21,229.00 1581.57,229.00 1581.57,245.00">
+    <junction id="i3_e_div" type="priority" x="1583.28" y="415.00" incLanes="i3_e_dec_i3_e_div_0 i3_e_dec_i3_e_div_1 i3_e_dec_i3_e_div_2 i3_e_dec_i3_e_div_3 i3_e_dec_i3_e_div_4" intLanes=":i3_e_div_0_0 :i3_e_div_1_0 :i3_e_div_1_1 :i3_e_div_1_2 :i3_e_div_1_3" shape="1584.78,415.00 1584.78,402.20 1584.98,401.98 1584.56,398.80 1583.45,398.94 1583.07,398.98 1582.68,398.99 1582.21,399.00 1581.57,399.00 1581.57,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i3_e_mrg" type="priority" x="1883.28" y="245.00" incLanes="i3_e_on_0 i3_e_div_i3_e_mrg_0 i3_e_div_i3_e_mrg_1 i3_e_div_i3_e_mrg_2 i3_e_div_i3_e_mrg_3" intLanes=":i3_e_mrg_0_0 :i3_e_mrg_1_0 :i3_e_mrg_1_1 :i3_e_mrg_1_2 :i3_e_mrg_1_3" shape="1884.99,245.00 1884.99,229.00 1883.88,228.99 1883.49,228.98 1883.11,228.94 1882.64,228.89 1882.00,228.80 1881.58,231.98 1881.78,232.20 1881.78,245.00">
+    <junction id="i3_e_mrg" type="priority" x="1883.28" y="415.00" incLanes="i3_e_on_0 i3_e_div_i3_e_mrg_0 i3_e_div_i3_e_mrg_1 i3_e_div_i3_e_mrg_2 i3_e_div_i3_e_mrg_3" intLanes=":i3_e_mrg_0_0 :i3_e_mrg_1_0 :i3_e_mrg_1_1 :i3_e_mrg_1_2 :i3_e_mrg_1_3" shape="1884.99,415.00 1884.99,399.00 1883.88,398.99 1883.49,398.98 1883.11,398.94 1882.64,398.89 1882.00,398.80 1881.58,401.98 1881.78,402.20 1881.78,415.00">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i3_fn" type="priority" x="1733.28" y="520.00" incLanes="fn_e_i3_fn_0 fn_e_i3_fn_1 i3_tn_i3_fn_0 i3_tn_i3_fn_1 i2_fn_i3_fn_0 i2_fn_i3_fn_1" intLanes=":i3_fn_0_0 :i3_fn_0_1 :i3_fn_2_0 :i3_fn_3_0 :i3_fn_4_0 :i3_fn_4_1 :i3_fn_6_0 :i3_fn_7_0 :i3_fn_8_0 :i3_fn_8_1 :i3_fn_10_0 :i3_fn_11_0" shape="1743.68,526.40 1743.68,513.60 1741.46,513.16 1740.68,512.60 1740.12,511.82 1739.79,510.82 1739.68,509.60 1726.88,509.60 1726.44,511.82 1725.88,512.60 1725.10,513.16 1724.10,513.49 1722.88,513.60 1722.88,526.40">
-        <request index="0"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000001000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="011101000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000000" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000000" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110000" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i3_fn" type="priority" x="1733.28" y="690.00" incLanes="bn_5_i3_fn_0 fn_e_i3_fn_0 fn_e_i3_fn_1 i3_tn_i3_fn_0 i3_tn_i3_fn_1 fn_m2_i3_fn_0 fn_m2_i3_fn_1" intLanes=":i3_fn_0_0 :i3_fn_1_0 :i3_fn_2_0 :i3_fn_3_0 :i3_fn_4_0 :i3_fn_5_0 :i3_fn_5_1 :i3_fn_7_0 :i3_fn_8_0 :i3_fn_9_0 :i3_fn_10_0 :i3_fn_11_0 :i3_fn_12_0 :i3_fn_13_0 :i3_fn_14_0 :i3_fn_14_1 :i3_fn_16_0 :i3_fn_17_0" shape="1730.08,700.40 1736.48,700.40 1737.28,698.18 1738.28,697.40 1739.68,696.84 1741.48,696.51 1743.68,696.40 1743.68,683.60 1741.46,683.16 1740.68,682.60 1740.12,681.82 1739.79,680.82 1739.68,679.60 1726.88,679.60 1726.44,681.82 1725.88,682.60 1725.10,683.16 1724.10,683.49 1722.88,683.60 1722.88,696.40 1725.08,696.51 1726.88,696.84 1728.28,697.40 1729.28,698.18 1729.88,699.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="011100100000000000" foes="011101100011100000" cont="0"/>
+        <request index="2"  response="011100010000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000010000" foes="010000010000010000" cont="0"/>
+        <request index="4"  response="000000010000000000" foes="010000010000001000" cont="0"/>
+        <request index="5"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000110000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001100110000000110" foes="001101110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000000000000" foes="011100000011111100" cont="0"/>
+        <request index="11" response="000000000000000000" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000000000010000010" foes="000000000010000010" cont="0"/>
+        <request index="13" response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="14" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000000" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001110000" foes="000000110001111110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i3_fs" type="priority" x="1733.28" y="0.00" incLanes="i3_ts_i3_fs_0 i3_ts_i3_fs_1 fs_e_i3_fs_0 fs_e_i3_fs_1 i2_fs_i3_fs_0 i2_fs_i3_fs_1" intLanes=":i3_fs_0_0 :i3_fs_0_1 :i3_fs_2_0 :i3_fs_3_0 :i3_fs_4_0 :i3_fs_4_1 :i3_fs_6_0 :i3_fs_7_0 :i3_fs_8_0 :i3_fs_8_1 :i3_fs_10_0 :i3_fs_11_0" shape="1726.88,10.40 1739.68,10.40 1740.12,8.18 1740.68,7.40 1741.46,6.84 1742.46,6.51 1743.68,6.40 1743.68,-6.40 1722.88,-6.40 1722.88,6.40 1725.10,6.84 1725.88,7.40 1726.44,8.18 1726.77,9.18">
-        <request index="0"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="1"  response="000000000000" foes="100001000000" cont="0"/>
-        <request index="2"  response="000000000000" foes="011111000000" cont="0"/>
-        <request index="3"  response="010000110000" foes="010000110000" cont="0"/>
-        <request index="4"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="5"  response="000000000000" foes="010000001000" cont="0"/>
-        <request index="6"  response="000000000111" foes="110000000111" cont="0"/>
-        <request index="7"  response="001100000100" foes="001100000100" cont="0"/>
-        <request index="8"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="9"  response="000000000100" foes="000010000100" cont="0"/>
-        <request index="10" response="000001110100" foes="000001111100" cont="0"/>
-        <request index="11" response="000001000011" foes="000001000011" cont="0"/>
+    <junction id="i3_fs" type="priority" x="1733.28" y="170.00" incLanes="i3_ts_i3_fs_0 i3_ts_i3_fs_1 fs_e_i3_fs_0 fs_e_i3_fs_1 bs_5_i3_fs_0 fs_m2_i3_fs_0 fs_m2_i3_fs_1" intLanes=":i3_fs_0_0 :i3_fs_1_0 :i3_fs_2_0 :i3_fs_3_0 :i3_fs_4_0 :i3_fs_5_0 :i3_fs_5_1 :i3_fs_7_0 :i3_fs_8_0 :i3_fs_9_0 :i3_fs_10_0 :i3_fs_11_0 :i3_fs_12_0 :i3_fs_13_0 :i3_fs_14_0 :i3_fs_14_1 :i3_fs_16_0 :i3_fs_17_0" shape="1726.88,180.40 1739.68,180.40 1740.12,178.18 1740.68,177.40 1741.46,176.84 1742.46,176.51 1743.68,176.40 1743.68,163.60 1741.48,163.49 1739.68,163.16 1738.28,162.60 1737.28,161.82 1736.68,160.82 1736.48,159.60 1730.08,159.60 1729.28,161.82 1728.28,162.60 1726.88,163.16 1725.08,163.49 1722.88,163.60 1722.88,176.40 1725.10,176.84 1725.88,177.40 1726.44,178.18 1726.77,179.18">
+        <request index="0"  response="000000000000000000" foes="000000000001100000" cont="0"/>
+        <request index="1"  response="000000000000000000" foes="011111100011100000" cont="0"/>
+        <request index="2"  response="000000000000000000" foes="011100010111100000" cont="0"/>
+        <request index="3"  response="010000010000000000" foes="010000010000000000" cont="0"/>
+        <request index="4"  response="000000000000000000" foes="000000000000000000" cont="0"/>
+        <request index="5"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="6"  response="000000000000000111" foes="110000110000000111" cont="0"/>
+        <request index="7"  response="001110000000000110" foes="001111110000000110" cont="0"/>
+        <request index="8"  response="001100000000000100" foes="001100000000000100" cont="0"/>
+        <request index="9"  response="000000000000000000" foes="001100000000000000" cont="0"/>
+        <request index="10" response="000000000011100100" foes="011100000011101100" cont="0"/>
+        <request index="11" response="000000000011100010" foes="111100000011100010" cont="0"/>
+        <request index="12" response="000010000010000010" foes="000010000010000010" cont="0"/>
+        <request index="13" response="000000000000000010" foes="000001000010000010" cont="0"/>
+        <request index="14" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="15" response="000000111000000110" foes="000000111110000110" cont="0"/>
+        <request index="16" response="000000110001100110" foes="000000110001101110" cont="0"/>
+        <request index="17" response="000000100001100000" foes="000000100001100000" cont="0"/>
     </junction>
-    <junction id="i3_tn" type="traffic_light" x="1733.28" y="405.00" incLanes="i3_fn_i3_tn_0 i3_fn_i3_tn_1 i3_w_off_0 i3_ts_i3_tn_0 i3_ts_i3_tn_1" intLanes=":i3_tn_0_0 :i3_tn_1_0 :i3_tn_1_1 :i3_tn_3_0 :i3_tn_4_0 :i3_tn_5_0 :i3_tn_6_0 :i3_tn_6_1 :i3_tn_9_0" shape="1726.88,410.79 1739.68,410.79 1740.11,408.80 1740.65,408.05 1741.41,407.46 1742.38,407.03 1743.57,406.76 1743.12,403.60 1741.21,403.48 1740.54,403.10 1740.06,402.49 1739.78,401.66 1739.68,400.62 1726.88,400.62 1726.50,402.49 1726.02,403.10 1725.35,403.48 1724.49,403.65 1723.44,403.60 1722.99,406.76 1725.15,407.46 1725.91,408.05 1726.45,408.80 1726.77,409.71">
+    <junction id="i3_tn" type="traffic_light" x="1733.28" y="575.00" incLanes="i3_fn_i3_tn_0 i3_fn_i3_tn_1 i3_w_off_0 i3_ts_i3_tn_0 i3_ts_i3_tn_1" intLanes=":i3_tn_0_0 :i3_tn_1_0 :i3_tn_1_1 :i3_tn_3_0 :i3_tn_4_0 :i3_tn_5_0 :i3_tn_6_0 :i3_tn_6_1 :i3_tn_9_0" shape="1726.88,580.79 1739.68,580.79 1740.11,578.80 1740.65,578.05 1741.41,577.46 1742.38,577.03 1743.57,576.76 1743.12,573.60 1741.21,573.48 1740.54,573.10 1740.06,572.49 1739.78,571.66 1739.68,570.62 1726.88,570.62 1726.50,572.49 1726.02,573.10 1725.35,573.48 1724.49,573.65 1723.44,573.60 1722.99,576.76 1725.15,577.46 1725.91,578.05 1726.45,578.80 1726.77,579.71">
         <request index="0" response="000010000" foes="100010000" cont="0"/>
         <request index="1" response="000110000" foes="100110000" cont="0"/>
         <request index="2" response="000110000" foes="100110000" cont="0"/>
@@ -1415,7 +2621,7 @@
         <request index="7" response="000111000" foes="000111000" cont="0"/>
         <request index="8" response="000110111" foes="000110111" cont="1"/>
     </junction>
-    <junction id="i3_ts" type="traffic_light" x="1733.28" y="115.00" incLanes="i3_tn_i3_ts_0 i3_tn_i3_ts_1 i3_fs_i3_ts_0 i3_fs_i3_ts_1 i3_e_off_0" intLanes=":i3_ts_0_0 :i3_ts_0_1 :i3_ts_9_0 :i3_ts_3_0 :i3_ts_4_0 :i3_ts_4_1 :i3_ts_6_0 :i3_ts_7_0 :i3_ts_8_0" shape="1726.88,119.40 1739.68,119.40 1740.06,117.53 1740.53,116.93 1741.20,116.55 1742.05,116.39 1743.10,116.44 1743.56,113.28 1741.41,112.58 1740.65,111.99 1740.11,111.24 1739.79,110.32 1739.68,109.25 1726.88,109.25 1726.45,111.24 1725.91,111.99 1725.15,112.58 1724.18,113.01 1723.00,113.28 1723.46,116.44 1725.36,116.55 1726.03,116.93 1726.50,117.53 1726.79,118.35">
+    <junction id="i3_ts" type="traffic_light" x="1733.28" y="285.00" incLanes="i3_tn_i3_ts_0 i3_tn_i3_ts_1 i3_fs_i3_ts_0 i3_fs_i3_ts_1 i3_e_off_0" intLanes=":i3_ts_0_0 :i3_ts_0_1 :i3_ts_9_0 :i3_ts_3_0 :i3_ts_4_0 :i3_ts_4_1 :i3_ts_6_0 :i3_ts_7_0 :i3_ts_8_0" shape="1726.88,289.40 1739.68,289.40 1740.06,287.53 1740.53,286.93 1741.20,286.55 1742.05,286.39 1743.10,286.44 1743.56,283.28 1741.41,282.58 1740.65,281.99 1740.11,281.24 1739.79,280.32 1739.68,279.25 1726.88,279.25 1726.45,281.24 1725.91,281.99 1725.15,282.58 1724.18,283.01 1723.00,283.28 1723.46,286.44 1725.36,286.55 1726.03,286.93 1726.50,287.53 1726.79,288.35">
         <request index="0" response="111000000" foes="111000000" cont="0"/>
         <request index="1" response="111000000" foes="111000000" cont="0"/>
         <request index="2" response="110111000" foes="110111000" cont="1"/>
@@ -1426,21 +2632,21 @@
         <request index="7" response="000000100" foes="000111111" cont="0"/>
         <request index="8" response="000000100" foes="000110111" cont="0"/>
     </junction>
-    <junction id="i3_w_acc" type="priority" x="1463.28" y="275.00" incLanes="i3_w_mrg_i3_w_acc_0 i3_w_mrg_i3_w_acc_1 i3_w_mrg_i3_w_acc_2 i3_w_mrg_i3_w_acc_3 i3_w_mrg_i3_w_acc_4 i3_w_mrg_i3_w_acc_5" intLanes=":i3_w_acc_0_0 :i3_w_acc_0_1 :i3_w_acc_0_2 :i3_w_acc_0_3 :i3_w_acc_0_4" shape="1467.28,294.20 1467.28,275.00 1459.28,275.00 1459.28,291.00 1462.31,291.83 1464.25,293.37 1465.49,293.96">
+    <junction id="i3_w_acc" type="priority" x="1463.28" y="445.00" incLanes="i3_w_mrg_i3_w_acc_0 i3_w_mrg_i3_w_acc_1 i3_w_mrg_i3_w_acc_2 i3_w_mrg_i3_w_acc_3 i3_w_mrg_i3_w_acc_4 i3_w_mrg_i3_w_acc_5" intLanes=":i3_w_acc_0_0 :i3_w_acc_0_1 :i3_w_acc_0_2 :i3_w_acc_0_3 :i3_w_acc_0_4" shape="1467.28,464.20 1467.28,445.00 1459.28,445.00 1459.28,461.00 1462.31,461.83 1464.25,463.37 1465.49,463.96">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i3_w_dec" type="priority" x="2003.28" y="275.00" incLanes="hw_e_i3_w_dec_0 hw_e_i3_w_dec_1 hw_e_i3_w_dec_2 hw_e_i3_w_dec_3 hw_e_i3_w_dec_4" intLanes=":i3_w_dec_0_0 :i3_w_dec_0_1 :i3_w_dec_0_2 :i3_w_dec_0_3 :i3_w_dec_0_4" shape="2007.28,291.00 2007.28,275.00 1999.28,275.00 1999.28,294.20 2002.31,293.37 2004.25,291.83 2005.49,291.24">
+    <junction id="i3_w_dec" type="priority" x="2003.28" y="445.00" incLanes="hw_e_i3_w_dec_0 hw_e_i3_w_dec_1 hw_e_i3_w_dec_2 hw_e_i3_w_dec_3 hw_e_i3_w_dec_4" intLanes=":i3_w_dec_0_0 :i3_w_dec_0_1 :i3_w_dec_0_2 :i3_w_dec_0_3 :i3_w_dec_0_4" shape="2007.28,461.00 2007.28,445.00 1999.28,445.00 1999.28,464.20 2002.31,463.37 2004.25,461.83 2005.49,461.24">
         <request index="0" response="00000" foes="00000" cont="0"/>
         <request index="1" response="00000" foes="00000" cont="0"/>
         <request index="2" response="00000" foes="00000" cont="0"/>
         <request index="3" response="00000" foes="00000" cont="0"/>
         <request index="4" response="00000" foes="00000" cont="0"/>
     </junction>
-    <junction id="i3_w_div" type="priority" x="1883.28" y="275.00" incLanes="i3_w_dec_i3_w_div_0 i3_w_dec_i3_w_div_1 i3_w_dec_i3_w_div_2 i3_w_dec_i3_w_div_3 i3_w_dec_i3_w_div_4 i3_w_dec_i3_w_div_5" intLanes=":i3_w_div_0_0 :i3_w_div_1_0 :i3_w_div_1_1 :i3_w_div_1_2 :i3_w_div_1_3 :i3_w_div_1_4" shape="1884.98,294.20 1884.98,275.00 1881.78,275.00 1881.78,291.00 1881.59,291.22 1882.00,294.39 1883.10,294.26 1883.49,294.22 1883.87,294.21 1884.35,294.20">
+    <junction id="i3_w_div" type="priority" x="1883.28" y="445.00" incLanes="i3_w_dec_i3_w_div_0 i3_w_dec_i3_w_div_1 i3_w_dec_i3_w_div_2 i3_w_dec_i3_w_div_3 i3_w_dec_i3_w_div_4 i3_w_dec_i3_w_div_5" intLanes=":i3_w_div_0_0 :i3_w_div_1_0 :i3_w_div_1_1 :i3_w_div_1_2 :i3_w_div_1_3 :i3_w_div_1_4" shape="1884.98,464.20 1884.98,445.00 1881.78,445.00 1881.78,461.00 1881.59,461.22 1882.00,464.39 1883.10,464.26 1883.49,464.22 1883.87,464.21 1884.35,464.20">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1448,7 +2654,7 @@
         <request index="4" response="000000" foes="000000" cont="0"/>
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
-    <junction id="i3_w_mrg" type="priority" x="1583.28" y="275.00" incLanes="i3_w_on_0 i3_w_div_i3_w_mrg_0 i3_w_div_i3_w_mrg_1 i3_w_div_i3_w_mrg_2 i3_w_div_i3_w_mrg_3 i3_w_div_i3_w_mrg_4" intLanes=":i3_w_mrg_0_0 :i3_w_mrg_1_0 :i3_w_mrg_1_1 :i3_w_mrg_1_2 :i3_w_mrg_1_3 :i3_w_mrg_1_4" shape="1584.56,294.39 1584.97,291.22 1584.78,291.00 1584.78,275.00 1581.58,275.00 1581.58,294.20 1582.69,294.21 1583.07,294.22 1583.46,294.26 1583.93,294.31">
+    <junction id="i3_w_mrg" type="priority" x="1583.28" y="445.00" incLanes="i3_w_on_0 i3_w_div_i3_w_mrg_0 i3_w_div_i3_w_mrg_1 i3_w_div_i3_w_mrg_2 i3_w_div_i3_w_mrg_3 i3_w_div_i3_w_mrg_4" intLanes=":i3_w_mrg_0_0 :i3_w_mrg_1_0 :i3_w_mrg_1_1 :i3_w_mrg_1_2 :i3_w_mrg_1_3 :i3_w_mrg_1_4" shape="1584.56,464.39 1584.97,461.22 1584.78,461.00 1584.78,445.00 1581.58,445.00 1581.58,464.20 1582.69,464.21 1583.07,464.22 1583.46,464.26 1583.93,464.31">
         <request index="0" response="000000" foes="000000" cont="0"/>
         <request index="1" response="000000" foes="000000" cont="0"/>
         <request index="2" response="000000" foes="000000" cont="0"/>
@@ -1457,59 +2663,293 @@
         <request index="5" response="000000" foes="000000" cont="0"/>
     </junction>
 
-    <junction id=":hw_e_11_0" type="internal" x="2147.40" y="262.09" incLanes=":hw_e_3_0 i3_e_acc_hw_e_1 i3_e_acc_hw_e_2" intLanes=":hw_e_5_0 :hw_e_5_1 :hw_e_5_2 :hw_e_9_0 :hw_e_9_1"/>
-    <junction id=":hw_w_10_0" type="internal" x="19.53" y="260.27" incLanes=":hw_w_6_0 i1_w_acc_hw_w_1 i1_w_acc_hw_w_2" intLanes=":hw_w_1_0 :hw_w_1_1 :hw_w_8_0 :hw_w_8_1"/>
-    <junction id=":i1_tn_9_0" type="internal" x="434.20" y="403.05" incLanes=":i1_tn_8_0 i1_fn_i1_tn_0 i1_fn_i1_tn_1" intLanes=":i1_tn_0_0 :i1_tn_1_0 :i1_tn_1_1 :i1_tn_4_0 :i1_tn_5_0"/>
-    <junction id=":i1_ts_9_0" type="internal" x="432.35" y="116.96" incLanes=":i1_ts_2_0 i1_fs_i1_ts_0 i1_fs_i1_ts_1" intLanes=":i1_ts_3_0 :i1_ts_4_0 :i1_ts_4_1 :i1_ts_7_0 :i1_ts_8_0"/>
-    <junction id=":i2_tn_9_0" type="internal" x="1084.20" y="403.05" incLanes=":i2_tn_8_0 i2_fn_i2_tn_0 i2_fn_i2_tn_1" intLanes=":i2_tn_0_0 :i2_tn_1_0 :i2_tn_1_1 :i2_tn_4_0 :i2_tn_5_0"/>
-    <junction id=":i2_ts_9_0" type="internal" x="1082.35" y="116.96" incLanes=":i2_ts_2_0 i2_fs_i2_ts_0 i2_fs_i2_ts_1" intLanes=":i2_ts_3_0 :i2_ts_4_0 :i2_ts_4_1 :i2_ts_7_0 :i2_ts_8_0"/>
-    <junction id=":i3_tn_9_0" type="internal" x="1734.20" y="403.05" incLanes=":i3_tn_8_0 i3_fn_i3_tn_0 i3_fn_i3_tn_1" intLanes=":i3_tn_0_0 :i3_tn_1_0 :i3_tn_1_1 :i3_tn_4_0 :i3_tn_5_0"/>
-    <junction id=":i3_ts_9_0" type="internal" x="1732.35" y="116.96" incLanes=":i3_ts_2_0 i3_fs_i3_ts_0 i3_fs_i3_ts_1" intLanes=":i3_ts_3_0 :i3_ts_4_0 :i3_ts_4_1 :i3_ts_7_0 :i3_ts_8_0"/>
+    <junction id=":bn_1_9_0" type="internal" x="436.48" y="860.96" incLanes=":bn_1_1_0 bn_0_bn_1_0" intLanes=":bn_1_4_0 :bn_1_5_0 :bn_1_6_0 :bn_1_7_0"/>
+    <junction id=":bn_1_10_0" type="internal" x="439.28" y="860.80" incLanes=":bn_1_2_0 bn_0_bn_1_0 i1_fn_bn_1_0" intLanes=":bn_1_3_0 :bn_1_7_0"/>
+    <junction id=":bn_1_11_0" type="internal" x="427.28" y="859.20" incLanes=":bn_1_8_0 bn_2_bn_1_0 i1_fn_bn_1_0" intLanes=":bn_1_0_0 :bn_1_4_0"/>
+    <junction id=":bn_2_9_0" type="internal" x="761.48" y="860.96" incLanes=":bn_2_1_0 bn_1_bn_2_0" intLanes=":bn_2_4_0 :bn_2_5_0 :bn_2_6_0 :bn_2_7_0"/>
+    <junction id=":bn_2_10_0" type="internal" x="764.28" y="860.80" incLanes=":bn_2_2_0 bn_1_bn_2_0 fn_m1_bn_2_0" intLanes=":bn_2_3_0 :bn_2_7_0"/>
+    <junction id=":bn_2_11_0" type="internal" x="752.28" y="859.20" incLanes=":bn_2_8_0 bn_3_bn_2_0 fn_m1_bn_2_0" intLanes=":bn_2_0_0 :bn_2_4_0"/>
+    <junction id=":bn_3_9_0" type="internal" x="1086.48" y="860.96" incLanes=":bn_3_1_0 bn_2_bn_3_0" intLanes=":bn_3_4_0 :bn_3_5_0 :bn_3_6_0 :bn_3_7_0"/>
+    <junction id=":bn_3_10_0" type="internal" x="1089.28" y="860.80" incLanes=":bn_3_2_0 bn_2_bn_3_0 i2_fn_bn_3_0" intLanes=":bn_3_3_0 :bn_3_7_0"/>
+    <junction id=":bn_3_11_0" type="internal" x="1077.28" y="859.20" incLanes=":bn_3_8_0 bn_4_bn_3_0 i2_fn_bn_3_0" intLanes=":bn_3_0_0 :bn_3_4_0"/>
+    <junction id=":bn_4_9_0" type="internal" x="1411.48" y="860.96" incLanes=":bn_4_1_0 bn_3_bn_4_0" intLanes=":bn_4_4_0 :bn_4_5_0 :bn_4_6_0 :bn_4_7_0"/>
+    <junction id=":bn_4_10_0" type="internal" x="1414.28" y="860.80" incLanes=":bn_4_2_0 bn_3_bn_4_0 fn_m2_bn_4_0" intLanes=":bn_4_3_0 :bn_4_7_0"/>
+    <junction id=":bn_4_11_0" type="internal" x="1402.28" y="859.20" incLanes=":bn_4_8_0 bn_5_bn_4_0 fn_m2_bn_4_0" intLanes=":bn_4_0_0 :bn_4_4_0"/>
+    <junction id=":bn_5_9_0" type="internal" x="1736.48" y="860.96" incLanes=":bn_5_1_0 bn_4_bn_5_0" intLanes=":bn_5_4_0 :bn_5_5_0 :bn_5_6_0 :bn_5_7_0"/>
+    <junction id=":bn_5_10_0" type="internal" x="1739.28" y="860.80" incLanes=":bn_5_2_0 bn_4_bn_5_0 i3_fn_bn_5_0" intLanes=":bn_5_3_0 :bn_5_7_0"/>
+    <junction id=":bn_5_11_0" type="internal" x="1727.28" y="859.20" incLanes=":bn_5_8_0 bn_6_bn_5_0 i3_fn_bn_5_0" intLanes=":bn_5_0_0 :bn_5_4_0"/>
+    <junction id=":bs_1_9_0" type="internal" x="439.28" y="0.80" incLanes=":bs_1_5_0 bs_0_bs_1_0 i1_fs_bs_1_0" intLanes=":bs_1_1_0 :bs_1_6_0"/>
+    <junction id=":bs_1_10_0" type="internal" x="430.08" y="-0.96" incLanes=":bs_1_7_0 bs_2_bs_1_0" intLanes=":bs_1_1_0 :bs_1_2_0 :bs_1_3_0 :bs_1_4_0"/>
+    <junction id=":bs_1_11_0" type="internal" x="427.28" y="-0.80" incLanes=":bs_1_8_0 bs_2_bs_1_0 i1_fs_bs_1_0" intLanes=":bs_1_0_0 :bs_1_4_0"/>
+    <junction id=":bs_2_9_0" type="internal" x="764.28" y="0.80" incLanes=":bs_2_5_0 bs_1_bs_2_0 fs_m1_bs_2_0" intLanes=":bs_2_1_0 :bs_2_6_0"/>
+    <junction id=":bs_2_10_0" type="internal" x="755.08" y="-0.96" incLanes=":bs_2_7_0 bs_3_bs_2_0" intLanes=":bs_2_1_0 :bs_2_2_0 :bs_2_3_0 :bs_2_4_0"/>
+    <junction id=":bs_2_11_0" type="internal" x="752.28" y="-0.80" incLanes=":bs_2_8_0 bs_3_bs_2_0 fs_m1_bs_2_0" intLanes=":bs_2_0_0 :bs_2_4_0"/>
+    <junction id=":bs_3_9_0" type="internal" x="1089.28" y="0.80" incLanes=":bs_3_5_0 bs_2_bs_3_0 i2_fs_bs_3_0" intLanes=":bs_3_1_0 :bs_3_6_0"/>
+    <junction id=":bs_3_10_0" type="internal" x="1080.08" y="-0.96" incLanes=":bs_3_7_0 bs_4_bs_3_0" intLanes=":bs_3_1_0 :bs_3_2_0 :bs_3_3_0 :bs_3_4_0"/>
+    <junction id=":bs_3_11_0" type="internal" x="1077.28" y="-0.80" incLanes=":bs_3_8_0 bs_4_bs_3_0 i2_fs_bs_3_0" intLanes=":bs_3_0_0 :bs_3_4_0"/>
+    <junction id=":bs_4_9_0" type="internal" x="1414.28" y="0.80" incLanes=":bs_4_5_0 bs_3_bs_4_0 fs_m2_bs_4_0" intLanes=":bs_4_1_0 :bs_4_6_0"/>
+    <junction id=":bs_4_10_0" type="internal" x="1405.08" y="-0.96" incLanes=":bs_4_7_0 bs_5_bs_4_0" intLanes=":bs_4_1_0 :bs_4_2_0 :bs_4_3_0 :bs_4_4_0"/>
+    <junction id=":bs_4_11_0" type="internal" x="1402.28" y="-0.80" incLanes=":bs_4_8_0 bs_5_bs_4_0 fs_m2_bs_4_0" intLanes=":bs_4_0_0 :bs_4_4_0"/>
+    <junction id=":bs_5_9_0" type="internal" x="1739.28" y="0.80" incLanes=":bs_5_5_0 bs_4_bs_5_0 i3_fs_bs_5_0" intLanes=":bs_5_1_0 :bs_5_6_0"/>
+    <junction id=":bs_5_10_0" type="internal" x="1730.08" y="-0.96" incLanes=":bs_5_7_0 bs_6_bs_5_0" intLanes=":bs_5_1_0 :bs_5_2_0 :bs_5_3_0 :bs_5_4_0"/>
+    <junction id=":bs_5_11_0" type="internal" x="1727.28" y="-0.80" incLanes=":bs_5_8_0 bs_6_bs_5_0 i3_fs_bs_5_0" intLanes=":bs_5_0_0 :bs_5_4_0"/>
+    <junction id=":fn_e_11_0" type="internal" x="1938.35" y="689.99" incLanes=":fn_e_6_0 bn_6_fn_e_0 i3_fn_fn_e_0 i3_fn_fn_e_1" intLanes=":fn_e_1_0 :fn_e_7_0 :fn_e_7_1"/>
+    <junction id=":fn_e_12_0" type="internal" x="1929.72" y="689.11" incLanes=":fn_e_9_0 hw_e_fn_e_0 hw_e_fn_e_1" intLanes=":fn_e_1_0 :fn_e_2_0 :fn_e_3_0 :fn_e_4_0 :fn_e_4_1"/>
+    <junction id=":fn_e_13_0" type="internal" x="1927.28" y="689.20" incLanes=":fn_e_10_0 bn_6_fn_e_0 hw_e_fn_e_0 hw_e_fn_e_1" intLanes=":fn_e_0_0 :fn_e_4_0 :fn_e_4_1"/>
+    <junction id=":fn_m1_11_0" type="internal" x="764.28" y="690.80" incLanes=":fn_m1_6_0 bn_2_fn_m1_0 i1_fn_fn_m1_0 i1_fn_fn_m1_1" intLanes=":fn_m1_1_0 :fn_m1_7_0 :fn_m1_7_1"/>
+    <junction id=":fn_m1_12_0" type="internal" x="754.72" y="689.11" incLanes=":fn_m1_9_0 i2_fn_fn_m1_0 i2_fn_fn_m1_1" intLanes=":fn_m1_1_0 :fn_m1_2_0 :fn_m1_3_0 :fn_m1_4_0 :fn_m1_4_1"/>
+    <junction id=":fn_m1_13_0" type="internal" x="752.28" y="689.20" incLanes=":fn_m1_10_0 bn_2_fn_m1_0 i2_fn_fn_m1_0 i2_fn_fn_m1_1" intLanes=":fn_m1_0_0 :fn_m1_4_0 :fn_m1_4_1"/>
+    <junction id=":fn_m2_11_0" type="internal" x="1414.28" y="690.80" incLanes=":fn_m2_6_0 bn_4_fn_m2_0 i2_fn_fn_m2_0 i2_fn_fn_m2_1" intLanes=":fn_m2_1_0 :fn_m2_7_0 :fn_m2_7_1"/>
+    <junction id=":fn_m2_12_0" type="internal" x="1404.72" y="689.11" incLanes=":fn_m2_9_0 i3_fn_fn_m2_0 i3_fn_fn_m2_1" intLanes=":fn_m2_1_0 :fn_m2_2_0 :fn_m2_3_0 :fn_m2_4_0 :fn_m2_4_1"/>
+    <junction id=":fn_m2_13_0" type="internal" x="1402.28" y="689.20" incLanes=":fn_m2_10_0 bn_4_fn_m2_0 i3_fn_fn_m2_0 i3_fn_fn_m2_1" intLanes=":fn_m2_0_0 :fn_m2_4_0 :fn_m2_4_1"/>
+    <junction id=":fn_w_11_0" type="internal" x="239.28" y="690.80" incLanes=":fn_w_6_0 bn_0_fn_w_0 hw_w_fn_w_0 hw_w_fn_w_1" intLanes=":fn_w_1_0 :fn_w_7_0 :fn_w_7_1"/>
+    <junction id=":fn_w_12_0" type="internal" x="230.50" y="688.63" incLanes=":fn_w_9_0 i1_fn_fn_w_0 i1_fn_fn_w_1" intLanes=":fn_w_1_0 :fn_w_2_0 :fn_w_3_0 :fn_w_4_0 :fn_w_4_1"/>
+    <junction id=":fn_w_13_0" type="internal" x="228.46" y="688.41" incLanes=":fn_w_10_0 bn_0_fn_w_0 i1_fn_fn_w_0 i1_fn_fn_w_1" intLanes=":fn_w_0_0 :fn_w_4_0 :fn_w_4_1"/>
+    <junction id=":fs_e_11_0" type="internal" x="1936.06" y="171.37" incLanes=":fs_e_2_0 i3_fs_fs_e_0 i3_fs_fs_e_1" intLanes=":fs_e_5_0 :fs_e_6_0 :fs_e_7_0 :fs_e_8_0 :fs_e_8_1"/>
+    <junction id=":fs_e_12_0" type="internal" x="1938.10" y="171.59" incLanes=":fs_e_3_0 bs_6_fs_e_0 i3_fs_fs_e_0 i3_fs_fs_e_1" intLanes=":fs_e_4_0 :fs_e_8_0 :fs_e_8_1"/>
+    <junction id=":fs_e_13_0" type="internal" x="1927.28" y="169.20" incLanes=":fs_e_10_0 bs_6_fs_e_0 hw_e_fs_e_0 hw_e_fs_e_1" intLanes=":fs_e_0_0 :fs_e_0_1 :fs_e_5_0"/>
+    <junction id=":fs_m1_11_0" type="internal" x="761.84" y="170.89" incLanes=":fs_m1_2_0 i1_fs_fs_m1_0 i1_fs_fs_m1_1" intLanes=":fs_m1_5_0 :fs_m1_6_0 :fs_m1_7_0 :fs_m1_8_0 :fs_m1_8_1"/>
+    <junction id=":fs_m1_12_0" type="internal" x="764.28" y="170.80" incLanes=":fs_m1_3_0 bs_2_fs_m1_0 i1_fs_fs_m1_0 i1_fs_fs_m1_1" intLanes=":fs_m1_4_0 :fs_m1_8_0 :fs_m1_8_1"/>
+    <junction id=":fs_m1_13_0" type="internal" x="752.28" y="169.20" incLanes=":fs_m1_10_0 bs_2_fs_m1_0 i2_fs_fs_m1_0 i2_fs_fs_m1_1" intLanes=":fs_m1_0_0 :fs_m1_0_1 :fs_m1_5_0"/>
+    <junction id=":fs_m2_11_0" type="internal" x="1411.84" y="170.89" incLanes=":fs_m2_2_0 i2_fs_fs_m2_0 i2_fs_fs_m2_1" intLanes=":fs_m2_5_0 :fs_m2_6_0 :fs_m2_7_0 :fs_m2_8_0 :fs_m2_8_1"/>
+    <junction id=":fs_m2_12_0" type="internal" x="1414.28" y="170.80" incLanes=":fs_m2_3_0 bs_4_fs_m2_0 i2_fs_fs_m2_0 i2_fs_fs_m2_1" intLanes=":fs_m2_4_0 :fs_m2_8_0 :fs_m2_8_1"/>
+    <junction id=":fs_m2_13_0" type="internal" x="1402.28" y="169.20" incLanes=":fs_m2_10_0 bs_4_fs_m2_0 i3_fs_fs_m2_0 i3_fs_fs_m2_1" intLanes=":fs_m2_0_0 :fs_m2_0_1 :fs_m2_5_0"/>
+    <junction id=":fs_w_11_0" type="internal" x="236.84" y="170.89" incLanes=":fs_w_2_0 hw_w_fs_w_0 hw_w_fs_w_1" intLanes=":fs_w_5_0 :fs_w_6_0 :fs_w_7_0 :fs_w_8_0 :fs_w_8_1"/>
+    <junction id=":fs_w_12_0" type="internal" x="239.28" y="170.80" incLanes=":fs_w_3_0 bs_0_fs_w_0 hw_w_fs_w_0 hw_w_fs_w_1" intLanes=":fs_w_4_0 :fs_w_8_0 :fs_w_8_1"/>
+    <junction id=":fs_w_13_0" type="internal" x="228.21" y="170.01" incLanes=":fs_w_10_0 bs_0_fs_w_0 i1_fs_fs_w_0 i1_fs_fs_w_1" intLanes=":fs_w_0_0 :fs_w_0_1 :fs_w_5_0"/>
+    <junction id=":hw_e_11_0" type="internal" x="2147.40" y="432.09" incLanes=":hw_e_3_0 i3_e_acc_hw_e_1 i3_e_acc_hw_e_2" intLanes=":hw_e_5_0 :hw_e_5_1 :hw_e_5_2 :hw_e_9_0 :hw_e_9_1"/>
+    <junction id=":hw_w_10_0" type="internal" x="19.53" y="430.27" incLanes=":hw_w_6_0 i1_w_acc_hw_w_1 i1_w_acc_hw_w_2" intLanes=":hw_w_1_0 :hw_w_1_1 :hw_w_8_0 :hw_w_8_1"/>
+    <junction id=":i1_tn_9_0" type="internal" x="434.20" y="573.05" incLanes=":i1_tn_8_0 i1_fn_i1_tn_0 i1_fn_i1_tn_1" intLanes=":i1_tn_0_0 :i1_tn_1_0 :i1_tn_1_1 :i1_tn_4_0 :i1_tn_5_0"/>
+    <junction id=":i1_ts_9_0" type="internal" x="432.35" y="286.96" incLanes=":i1_ts_2_0 i1_fs_i1_ts_0 i1_fs_i1_ts_1" intLanes=":i1_ts_3_0 :i1_ts_4_0 :i1_ts_4_1 :i1_ts_7_0 :i1_ts_8_0"/>
+    <junction id=":i2_tn_9_0" type="internal" x="1084.20" y="573.05" incLanes=":i2_tn_8_0 i2_fn_i2_tn_0 i2_fn_i2_tn_1" intLanes=":i2_tn_0_0 :i2_tn_1_0 :i2_tn_1_1 :i2_tn_4_0 :i2_tn_5_0"/>
+    <junction id=":i2_ts_9_0" type="internal" x="1082.35" y="286.96" incLanes=":i2_ts_2_0 i2_fs_i2_ts_0 i2_fs_i2_ts_1" intLanes=":i2_ts_3_0 :i2_ts_4_0 :i2_ts_4_1 :i2_ts_7_0 :i2_ts_8_0"/>
+    <junction id=":i3_tn_9_0" type="internal" x="1734.20" y="573.05" incLanes=":i3_tn_8_0 i3_fn_i3_tn_0 i3_fn_i3_tn_1" intLanes=":i3_tn_0_0 :i3_tn_1_0 :i3_tn_1_1 :i3_tn_4_0 :i3_tn_5_0"/>
+    <junction id=":i3_ts_9_0" type="internal" x="1732.35" y="286.96" incLanes=":i3_ts_2_0 i3_fs_i3_ts_0 i3_fs_i3_ts_1" intLanes=":i3_ts_3_0 :i3_ts_4_0 :i3_ts_4_1 :i3_ts_7_0 :i3_ts_8_0"/>
 
+    <connection from="bn_0_bn_1" to="bn_1_i1_fn" fromLane="0" toLane="0" via=":bn_1_6_0" dir="r" state="M"/>
+    <connection from="bn_0_bn_1" to="bn_1_bn_2" fromLane="0" toLane="0" via=":bn_1_7_0" dir="s" state="M"/>
+    <connection from="bn_0_bn_1" to="bn_1_bn_0" fromLane="0" toLane="0" via=":bn_1_8_0" dir="t" state="m"/>
+    <connection from="bn_0_fn_w" to="fn_w_hw_w" fromLane="0" toLane="0" via=":fn_w_0_0" dir="r" state="m"/>
+    <connection from="bn_0_fn_w" to="fn_w_i1_fn" fromLane="0" toLane="1" via=":fn_w_1_0" dir="l" state="m"/>
+    <connection from="bn_0_fn_w" to="fn_w_bn_0" fromLane="0" toLane="0" via=":fn_w_2_0" dir="t" state="m"/>
+    <connection from="bn_1_bn_0" to="bn_0_fn_w" fromLane="0" toLane="0" via=":bn_0_0_0" dir="l" state="M"/>
+    <connection from="bn_1_bn_2" to="bn_2_fn_m1" fromLane="0" toLane="0" via=":bn_2_6_0" dir="r" state="M"/>
+    <connection from="bn_1_bn_2" to="bn_2_bn_3" fromLane="0" toLane="0" via=":bn_2_7_0" dir="s" state="M"/>
+    <connection from="bn_1_bn_2" to="bn_2_bn_1" fromLane="0" toLane="0" via=":bn_2_8_0" dir="t" state="m"/>
+    <connection from="bn_1_i1_fn" to="i1_fn_fn_w" fromLane="0" toLane="0" via=":i1_fn_0_0" dir="r" state="M"/>
+    <connection from="bn_1_i1_fn" to="i1_fn_i1_tn" fromLane="0" toLane="1" via=":i1_fn_1_0" dir="s" state="m"/>
+    <connection from="bn_1_i1_fn" to="i1_fn_fn_m1" fromLane="0" toLane="1" via=":i1_fn_2_0" dir="l" state="m"/>
+    <connection from="bn_1_i1_fn" to="i1_fn_bn_1" fromLane="0" toLane="0" via=":i1_fn_3_0" dir="t" state="m"/>
+    <connection from="bn_2_bn_1" to="bn_1_bn_0" fromLane="0" toLane="0" via=":bn_1_0_0" dir="s" state="M"/>
+    <connection from="bn_2_bn_1" to="bn_1_i1_fn" fromLane="0" toLane="0" via=":bn_1_1_0" dir="l" state="m"/>
+    <connection from="bn_2_bn_1" to="bn_1_bn_2" fromLane="0" toLane="0" via=":bn_1_2_0" dir="t" state="m"/>
+    <connection from="bn_2_bn_3" to="bn_3_i2_fn" fromLane="0" toLane="0" via=":bn_3_6_0" dir="r" state="M"/>
+    <connection from="bn_2_bn_3" to="bn_3_bn_4" fromLane="0" toLane="0" via=":bn_3_7_0" dir="s" state="M"/>
+    <connection from="bn_2_bn_3" to="bn_3_bn_2" fromLane="0" toLane="0" via=":bn_3_8_0" dir="t" state="m"/>
+    <connection from="bn_2_fn_m1" to="fn_m1_i1_fn" fromLane="0" toLane="0" via=":fn_m1_0_0" dir="r" state="m"/>
+    <connection from="bn_2_fn_m1" to="fn_m1_i2_fn" fromLane="0" toLane="1" via=":fn_m1_1_0" dir="l" state="m"/>
+    <connection from="bn_2_fn_m1" to="fn_m1_bn_2" fromLane="0" toLane="0" via=":fn_m1_2_0" dir="t" state="m"/>
+    <connection from="bn_3_bn_2" to="bn_2_bn_1" fromLane="0" toLane="0" via=":bn_2_0_0" dir="s" state="M"/>
+    <connection from="bn_3_bn_2" to="bn_2_fn_m1" fromLane="0" toLane="0" via=":bn_2_1_0" dir="l" state="m"/>
+    <connection from="bn_3_bn_2" to="bn_2_bn_3" fromLane="0" toLane="0" via=":bn_2_2_0" dir="t" state="m"/>
+    <connection from="bn_3_bn_4" to="bn_4_fn_m2" fromLane="0" toLane="0" via=":bn_4_6_0" dir="r" state="M"/>
+    <connection from="bn_3_bn_4" to="bn_4_bn_5" fromLane="0" toLane="0" via=":bn_4_7_0" dir="s" state="M"/>
+    <connection from="bn_3_bn_4" to="bn_4_bn_3" fromLane="0" toLane="0" via=":bn_4_8_0" dir="t" state="m"/>
+    <connection from="bn_3_i2_fn" to="i2_fn_fn_m1" fromLane="0" toLane="0" via=":i2_fn_0_0" dir="r" state="M"/>
+    <connection from="bn_3_i2_fn" to="i2_fn_i2_tn" fromLane="0" toLane="1" via=":i2_fn_1_0" dir="s" state="m"/>
+    <connection from="bn_3_i2_fn" to="i2_fn_fn_m2" fromLane="0" toLane="1" via=":i2_fn_2_0" dir="l" state="m"/>
+    <connection from="bn_3_i2_fn" to="i2_fn_bn_3" fromLane="0" toLane="0" via=":i2_fn_3_0" dir="t" state="m"/>
+    <connection from="bn_4_bn_3" to="bn_3_bn_2" fromLane="0" toLane="0" via=":bn_3_0_0" dir="s" state="M"/>
+    <connection from="bn_4_bn_3" to="bn_3_i2_fn" fromLane="0" toLane="0" via=":bn_3_1_0" dir="l" state="m"/>
+    <connection from="bn_4_bn_3" to="bn_3_bn_4" fromLane="0" toLane="0" via=":bn_3_2_0" dir="t" state="m"/>
+    <connection from="bn_4_bn_5" to="bn_5_i3_fn" fromLane="0" toLane="0" via=":bn_5_6_0" dir="r" state="M"/>
+    <connection from="bn_4_bn_5" to="bn_5_bn_6" fromLane="0" toLane="0" via=":bn_5_7_0" dir="s" state="M"/>
+    <connection from="bn_4_bn_5" to="bn_5_bn_4" fromLane="0" toLane="0" via=":bn_5_8_0" dir="t" state="m"/>
+    <connection from="bn_4_fn_m2" to="fn_m2_i2_fn" fromLane="0" toLane="0" via=":fn_m2_0_0" dir="r" state="m"/>
+    <connection from="bn_4_fn_m2" to="fn_m2_i3_fn" fromLane="0" toLane="1" via=":fn_m2_1_0" dir="l" state="m"/>
+    <connection from="bn_4_fn_m2" to="fn_m2_bn_4" fromLane="0" toLane="0" via=":fn_m2_2_0" dir="t" state="m"/>
+    <connection from="bn_5_bn_4" to="bn_4_bn_3" fromLane="0" toLane="0" via=":bn_4_0_0" dir="s" state="M"/>
+    <connection from="bn_5_bn_4" to="bn_4_fn_m2" fromLane="0" toLane="0" via=":bn_4_1_0" dir="l" state="m"/>
+    <connection from="bn_5_bn_4" to="bn_4_bn_5" fromLane="0" toLane="0" via=":bn_4_2_0" dir="t" state="m"/>
+    <connection from="bn_5_bn_6" to="bn_6_fn_e" fromLane="0" toLane="0" via=":bn_6_1_0" dir="r" state="M"/>
+    <connection from="bn_5_i3_fn" to="i3_fn_fn_m2" fromLane="0" toLane="0" via=":i3_fn_0_0" dir="r" state="M"/>
+    <connection from="bn_5_i3_fn" to="i3_fn_i3_tn" fromLane="0" toLane="1" via=":i3_fn_1_0" dir="s" state="m"/>
+    <connection from="bn_5_i3_fn" to="i3_fn_fn_e" fromLane="0" toLane="1" via=":i3_fn_2_0" dir="l" state="m"/>
+    <connection from="bn_5_i3_fn" to="i3_fn_bn_5" fromLane="0" toLane="0" via=":i3_fn_3_0" dir="t" state="m"/>
+    <connection from="bn_6_bn_5" to="bn_5_bn_4" fromLane="0" toLane="0" via=":bn_5_0_0" dir="s" state="M"/>
+    <connection from="bn_6_bn_5" to="bn_5_i3_fn" fromLane="0" toLane="0" via=":bn_5_1_0" dir="l" state="m"/>
+    <connection from="bn_6_bn_5" to="bn_5_bn_6" fromLane="0" toLane="0" via=":bn_5_2_0" dir="t" state="m"/>
+    <connection from="bn_6_fn_e" to="fn_e_i3_fn" fromLane="0" toLane="0" via=":fn_e_0_0" dir="r" state="m"/>
+    <connection from="bn_6_fn_e" to="fn_e_hw_e" fromLane="0" toLane="1" via=":fn_e_1_0" dir="l" state="m"/>
+    <connection from="bn_6_fn_e" to="fn_e_bn_6" fromLane="0" toLane="0" via=":fn_e_2_0" dir="t" state="m"/>
+    <connection from="bs_0_bs_1" to="bs_1_bs_2" fromLane="0" toLane="0" via=":bs_1_6_0" dir="s" state="M"/>
+    <connection from="bs_0_bs_1" to="bs_1_i1_fs" fromLane="0" toLane="0" via=":bs_1_7_0" dir="l" state="m"/>
+    <connection from="bs_0_bs_1" to="bs_1_bs_0" fromLane="0" toLane="0" via=":bs_1_8_0" dir="t" state="m"/>
+    <connection from="bs_0_fs_w" to="fs_w_i1_fs" fromLane="0" toLane="0" via=":fs_w_4_0" dir="r" state="m"/>
+    <connection from="bs_0_fs_w" to="fs_w_hw_w" fromLane="0" toLane="1" via=":fs_w_5_0" dir="l" state="m"/>
+    <connection from="bs_0_fs_w" to="fs_w_bs_0" fromLane="0" toLane="0" via=":fs_w_6_0" dir="t" state="m"/>
+    <connection from="bs_1_bs_0" to="bs_0_fs_w" fromLane="0" toLane="0" via=":bs_0_1_0" dir="r" state="M"/>
+    <connection from="bs_1_bs_2" to="bs_2_bs_3" fromLane="0" toLane="0" via=":bs_2_6_0" dir="s" state="M"/>
+    <connection from="bs_1_bs_2" to="bs_2_fs_m1" fromLane="0" toLane="0" via=":bs_2_7_0" dir="l" state="m"/>
+    <connection from="bs_1_bs_2" to="bs_2_bs_1" fromLane="0" toLane="0" via=":bs_2_8_0" dir="t" state="m"/>
+    <connection from="bs_1_i1_fs" to="i1_fs_fs_m1" fromLane="0" toLane="0" via=":i1_fs_9_0" dir="r" state="M"/>
+    <connection from="bs_1_i1_fs" to="i1_fs_i1_ts" fromLane="0" toLane="1" via=":i1_fs_10_0" dir="s" state="m"/>
+    <connection from="bs_1_i1_fs" to="i1_fs_fs_w" fromLane="0" toLane="1" via=":i1_fs_11_0" dir="l" state="m"/>
+    <connection from="bs_1_i1_fs" to="i1_fs_bs_1" fromLane="0" toLane="0" via=":i1_fs_12_0" dir="t" state="m"/>
+    <connection from="bs_2_bs_1" to="bs_1_i1_fs" fromLane="0" toLane="0" via=":bs_1_3_0" dir="r" state="M"/>
+    <connection from="bs_2_bs_1" to="bs_1_bs_0" fromLane="0" toLane="0" via=":bs_1_4_0" dir="s" state="M"/>
+    <connection from="bs_2_bs_1" to="bs_1_bs_2" fromLane="0" toLane="0" via=":bs_1_5_0" dir="t" state="m"/>
+    <connection from="bs_2_bs_3" to="bs_3_bs_4" fromLane="0" toLane="0" via=":bs_3_6_0" dir="s" state="M"/>
+    <connection from="bs_2_bs_3" to="bs_3_i2_fs" fromLane="0" toLane="0" via=":bs_3_7_0" dir="l" state="m"/>
+    <connection from="bs_2_bs_3" to="bs_3_bs_2" fromLane="0" toLane="0" via=":bs_3_8_0" dir="t" state="m"/>
+    <connection from="bs_2_fs_m1" to="fs_m1_i2_fs" fromLane="0" toLane="0" via=":fs_m1_4_0" dir="r" state="m"/>
+    <connection from="bs_2_fs_m1" to="fs_m1_i1_fs" fromLane="0" toLane="1" via=":fs_m1_5_0" dir="l" state="m"/>
+    <connection from="bs_2_fs_m1" to="fs_m1_bs_2" fromLane="0" toLane="0" via=":fs_m1_6_0" dir="t" state="m"/>
+    <connection from="bs_3_bs_2" to="bs_2_fs_m1" fromLane="0" toLane="0" via=":bs_2_3_0" dir="r" state="M"/>
+    <connection from="bs_3_bs_2" to="bs_2_bs_1" fromLane="0" toLane="0" via=":bs_2_4_0" dir="s" state="M"/>
+    <connection from="bs_3_bs_2" to="bs_2_bs_3" fromLane="0" toLane="0" via=":bs_2_5_0" dir="t" state="m"/>
+    <connection from="bs_3_bs_4" to="bs_4_bs_5" fromLane="0" toLane="0" via=":bs_4_6_0" dir="s" state="M"/>
+    <connection from="bs_3_bs_4" to="bs_4_fs_m2" fromLane="0" toLane="0" via=":bs_4_7_0" dir="l" state="m"/>
+    <connection from="bs_3_bs_4" to="bs_4_bs_3" fromLane="0" toLane="0" via=":bs_4_8_0" dir="t" state="m"/>
+    <connection from="bs_3_i2_fs" to="i2_fs_fs_m2" fromLane="0" toLane="0" via=":i2_fs_9_0" dir="r" state="M"/>
+    <connection from="bs_3_i2_fs" to="i2_fs_i2_ts" fromLane="0" toLane="1" via=":i2_fs_10_0" dir="s" state="m"/>
+    <connection from="bs_3_i2_fs" to="i2_fs_fs_m1" fromLane="0" toLane="1" via=":i2_fs_11_0" dir="l" state="m"/>
+    <connection from="bs_3_i2_fs" to="i2_fs_bs_3" fromLane="0" toLane="0" via=":i2_fs_12_0" dir="t" state="m"/>
+    <connection from="bs_4_bs_3" to="bs_3_i2_fs" fromLane="0" toLane="0" via=":bs_3_3_0" dir="r" state="M"/>
+    <connection from="bs_4_bs_3" to="bs_3_bs_2" fromLane="0" toLane="0" via=":bs_3_4_0" dir="s" state="M"/>
+    <connection from="bs_4_bs_3" to="bs_3_bs_4" fromLane="0" toLane="0" via=":bs_3_5_0" dir="t" state="m"/>
+    <connection from="bs_4_bs_5" to="bs_5_bs_6" fromLane="0" toLane="0" via=":bs_5_6_0" dir="s" state="M"/>
+    <connection from="bs_4_bs_5" to="bs_5_i3_fs" fromLane="0" toLane="0" via=":bs_5_7_0" dir="l" state="m"/>
+    <connection from="bs_4_bs_5" to="bs_5_bs_4" fromLane="0" toLane="0" via=":bs_5_8_0" dir="t" state="m"/>
+    <connection from="bs_4_fs_m2" to="fs_m2_i3_fs" fromLane="0" toLane="0" via=":fs_m2_4_0" dir="r" state="m"/>
+    <connection from="bs_4_fs_m2" to="fs_m2_i2_fs" fromLane="0" toLane="1" via=":fs_m2_5_0" dir="l" state="m"/>
+    <connection from="bs_4_fs_m2" to="fs_m2_bs_4" fromLane="0" toLane="0" via=":fs_m2_6_0" dir="t" state="m"/>
+    <connection from="bs_5_bs_4" to="bs_4_fs_m2" fromLane="0" toLane="0" via=":bs_4_3_0" dir="r" state="M"/>
+    <connection from="bs_5_bs_4" to="bs_4_bs_3" fromLane="0" toLane="0" via=":bs_4_4_0" dir="s" state="M"/>
+    <connection from="bs_5_bs_4" to="bs_4_bs_5" fromLane="0" toLane="0" via=":bs_4_5_0" dir="t" state="m"/>
+    <connection from="bs_5_bs_6" to="bs_6_fs_e" fromLane="0" toLane="0" via=":bs_6_1_0" dir="l" state="M"/>
+    <connection from="bs_5_i3_fs" to="i3_fs_fs_e" fromLane="0" toLane="0" via=":i3_fs_9_0" dir="r" state="M"/>
+    <connection from="bs_5_i3_fs" to="i3_fs_i3_ts" fromLane="0" toLane="1" via=":i3_fs_10_0" dir="s" state="m"/>
+    <connection from="bs_5_i3_fs" to="i3_fs_fs_m2" fromLane="0" toLane="1" via=":i3_fs_11_0" dir="l" state="m"/>
+    <connection from="bs_5_i3_fs" to="i3_fs_bs_5" fromLane="0" toLane="0" via=":i3_fs_12_0" dir="t" state="m"/>
+    <connection from="bs_6_bs_5" to="bs_5_i3_fs" fromLane="0" toLane="0" via=":bs_5_3_0" dir="r" state="M"/>
+    <connection from="bs_6_bs_5" to="bs_5_bs_4" fromLane="0" toLane="0" via=":bs_5_4_0" dir="s" state="M"/>
+    <connection from="bs_6_bs_5" to="bs_5_bs_6" fromLane="0" toLane="0" via=":bs_5_5_0" dir="t" state="m"/>
+    <connection from="bs_6_fs_e" to="fs_e_hw_e" fromLane="0" toLane="0" via=":fs_e_4_0" dir="r" state="m"/>
+    <connection from="bs_6_fs_e" to="fs_e_i3_fs" fromLane="0" toLane="1" via=":fs_e_5_0" dir="l" state="m"/>
+    <connection from="bs_6_fs_e" to="fs_e_bs_6" fromLane="0" toLane="0" via=":fs_e_6_0" dir="t" state="m"/>
+    <connection from="fn_e_bn_6" to="bn_6_bn_5" fromLane="0" toLane="0" via=":bn_6_0_0" dir="l" state="M"/>
     <connection from="fn_e_hw_e" to="hw_e_i3_w_dec" fromLane="0" toLane="0" via=":hw_e_0_0" tl="hw_e" linkIndex="0" dir="r" state="O"/>
     <connection from="fn_e_hw_e" to="hw_e_i3_w_dec" fromLane="1" toLane="1" via=":hw_e_0_1" tl="hw_e" linkIndex="1" dir="r" state="O"/>
     <connection from="fn_e_hw_e" to="hw_e_i3_w_dec" fromLane="1" toLane="2" via=":hw_e_0_2" tl="hw_e" linkIndex="2" dir="r" state="O"/>
     <connection from="fn_e_hw_e" to="hw_e_fs_e" fromLane="1" toLane="1" via=":hw_e_3_0" tl="hw_e" linkIndex="3" dir="l" state="o"/>
-    <connection from="fn_e_i3_fn" to="i3_fn_i2_fn" fromLane="0" toLane="0" via=":i3_fn_0_0" dir="s" state="m"/>
-    <connection from="fn_e_i3_fn" to="i3_fn_i2_fn" fromLane="1" toLane="1" via=":i3_fn_0_1" dir="s" state="m"/>
-    <connection from="fn_e_i3_fn" to="i3_fn_i3_tn" fromLane="1" toLane="1" via=":i3_fn_2_0" dir="l" state="m"/>
-    <connection from="fn_e_i3_fn" to="i3_fn_fn_e" fromLane="1" toLane="1" via=":i3_fn_3_0" dir="t" state="m"/>
+    <connection from="fn_e_i3_fn" to="i3_fn_bn_5" fromLane="0" toLane="0" via=":i3_fn_4_0" dir="r" state="m"/>
+    <connection from="fn_e_i3_fn" to="i3_fn_fn_m2" fromLane="0" toLane="0" via=":i3_fn_5_0" dir="s" state="m"/>
+    <connection from="fn_e_i3_fn" to="i3_fn_fn_m2" fromLane="1" toLane="1" via=":i3_fn_5_1" dir="s" state="m"/>
+    <connection from="fn_e_i3_fn" to="i3_fn_i3_tn" fromLane="1" toLane="1" via=":i3_fn_7_0" dir="l" state="m"/>
+    <connection from="fn_e_i3_fn" to="i3_fn_fn_e" fromLane="1" toLane="1" via=":i3_fn_8_0" dir="t" state="m"/>
+    <connection from="fn_m1_bn_2" to="bn_2_bn_3" fromLane="0" toLane="0" via=":bn_2_3_0" dir="r" state="m"/>
+    <connection from="fn_m1_bn_2" to="bn_2_bn_1" fromLane="0" toLane="0" via=":bn_2_4_0" dir="l" state="m"/>
+    <connection from="fn_m1_bn_2" to="bn_2_fn_m1" fromLane="0" toLane="0" via=":bn_2_5_0" dir="t" state="m"/>
+    <connection from="fn_m1_i1_fn" to="i1_fn_bn_1" fromLane="0" toLane="0" via=":i1_fn_4_0" dir="r" state="m"/>
+    <connection from="fn_m1_i1_fn" to="i1_fn_fn_w" fromLane="0" toLane="0" via=":i1_fn_5_0" dir="s" state="m"/>
+    <connection from="fn_m1_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_5_1" dir="s" state="m"/>
+    <connection from="fn_m1_i1_fn" to="i1_fn_i1_tn" fromLane="1" toLane="1" via=":i1_fn_7_0" dir="l" state="m"/>
+    <connection from="fn_m1_i1_fn" to="i1_fn_fn_m1" fromLane="1" toLane="1" via=":i1_fn_8_0" dir="t" state="m"/>
+    <connection from="fn_m1_i2_fn" to="i2_fn_i2_tn" fromLane="0" toLane="0" via=":i2_fn_13_0" dir="r" state="M"/>
+    <connection from="fn_m1_i2_fn" to="i2_fn_fn_m2" fromLane="0" toLane="0" via=":i2_fn_14_0" dir="s" state="m"/>
+    <connection from="fn_m1_i2_fn" to="i2_fn_fn_m2" fromLane="1" toLane="1" via=":i2_fn_14_1" dir="s" state="m"/>
+    <connection from="fn_m1_i2_fn" to="i2_fn_bn_3" fromLane="1" toLane="0" via=":i2_fn_16_0" dir="l" state="m"/>
+    <connection from="fn_m1_i2_fn" to="i2_fn_fn_m1" fromLane="1" toLane="1" via=":i2_fn_17_0" dir="t" state="m"/>
+    <connection from="fn_m2_bn_4" to="bn_4_bn_5" fromLane="0" toLane="0" via=":bn_4_3_0" dir="r" state="m"/>
+    <connection from="fn_m2_bn_4" to="bn_4_bn_3" fromLane="0" toLane="0" via=":bn_4_4_0" dir="l" state="m"/>
+    <connection from="fn_m2_bn_4" to="bn_4_fn_m2" fromLane="0" toLane="0" via=":bn_4_5_0" dir="t" state="m"/>
+    <connection from="fn_m2_i2_fn" to="i2_fn_bn_3" fromLane="0" toLane="0" via=":i2_fn_4_0" dir="r" state="m"/>
+    <connection from="fn_m2_i2_fn" to="i2_fn_fn_m1" fromLane="0" toLane="0" via=":i2_fn_5_0" dir="s" state="m"/>
+    <connection from="fn_m2_i2_fn" to="i2_fn_fn_m1" fromLane="1" toLane="1" via=":i2_fn_5_1" dir="s" state="m"/>
+    <connection from="fn_m2_i2_fn" to="i2_fn_i2_tn" fromLane="1" toLane="1" via=":i2_fn_7_0" dir="l" state="m"/>
+    <connection from="fn_m2_i2_fn" to="i2_fn_fn_m2" fromLane="1" toLane="1" via=":i2_fn_8_0" dir="t" state="m"/>
+    <connection from="fn_m2_i3_fn" to="i3_fn_i3_tn" fromLane="0" toLane="0" via=":i3_fn_13_0" dir="r" state="M"/>
+    <connection from="fn_m2_i3_fn" to="i3_fn_fn_e" fromLane="0" toLane="0" via=":i3_fn_14_0" dir="s" state="m"/>
+    <connection from="fn_m2_i3_fn" to="i3_fn_fn_e" fromLane="1" toLane="1" via=":i3_fn_14_1" dir="s" state="m"/>
+    <connection from="fn_m2_i3_fn" to="i3_fn_bn_5" fromLane="1" toLane="0" via=":i3_fn_16_0" dir="l" state="m"/>
+    <connection from="fn_m2_i3_fn" to="i3_fn_fn_m2" fromLane="1" toLane="1" via=":i3_fn_17_0" dir="t" state="m"/>
+    <connection from="fn_w_bn_0" to="bn_0_bn_1" fromLane="0" toLane="0" via=":bn_0_1_0" dir="r" state="M"/>
     <connection from="fn_w_hw_w" to="hw_w_fs_w" fromLane="0" toLane="0" via=":hw_w_7_0" tl="hw_w" linkIndex="7" dir="r" state="o"/>
     <connection from="fn_w_hw_w" to="hw_w_i1_e_dec" fromLane="0" toLane="2" via=":hw_w_8_0" tl="hw_w" linkIndex="8" dir="s" state="o"/>
     <connection from="fn_w_hw_w" to="hw_w_i1_e_dec" fromLane="1" toLane="3" via=":hw_w_8_1" tl="hw_w" linkIndex="9" dir="s" state="o"/>
-    <connection from="fn_w_i1_fn" to="i1_fn_i1_tn" fromLane="0" toLane="0" via=":i1_fn_8_0" dir="r" state="M"/>
-    <connection from="fn_w_i1_fn" to="i1_fn_i1_tn" fromLane="1" toLane="1" via=":i1_fn_8_1" dir="r" state="M"/>
-    <connection from="fn_w_i1_fn" to="i1_fn_i2_fn" fromLane="1" toLane="1" via=":i1_fn_10_0" dir="s" state="m"/>
-    <connection from="fn_w_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_11_0" dir="t" state="m"/>
+    <connection from="fn_w_i1_fn" to="i1_fn_i1_tn" fromLane="0" toLane="0" via=":i1_fn_13_0" dir="r" state="M"/>
+    <connection from="fn_w_i1_fn" to="i1_fn_fn_m1" fromLane="0" toLane="0" via=":i1_fn_14_0" dir="s" state="m"/>
+    <connection from="fn_w_i1_fn" to="i1_fn_fn_m1" fromLane="1" toLane="1" via=":i1_fn_14_1" dir="s" state="m"/>
+    <connection from="fn_w_i1_fn" to="i1_fn_bn_1" fromLane="1" toLane="0" via=":i1_fn_16_0" dir="l" state="m"/>
+    <connection from="fn_w_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_17_0" dir="t" state="m"/>
+    <connection from="fs_e_bs_6" to="bs_6_bs_5" fromLane="0" toLane="0" via=":bs_6_0_0" dir="r" state="M"/>
     <connection from="fs_e_hw_e" to="hw_e_fn_e" fromLane="0" toLane="0" via=":hw_e_4_0" tl="hw_e" linkIndex="4" dir="r" state="o"/>
     <connection from="fs_e_hw_e" to="hw_e_i3_w_dec" fromLane="0" toLane="2" via=":hw_e_5_0" tl="hw_e" linkIndex="5" dir="s" state="o"/>
     <connection from="fs_e_hw_e" to="hw_e_i3_w_dec" fromLane="1" toLane="3" via=":hw_e_5_1" tl="hw_e" linkIndex="6" dir="s" state="o"/>
     <connection from="fs_e_hw_e" to="hw_e_i3_w_dec" fromLane="1" toLane="4" via=":hw_e_5_2" tl="hw_e" linkIndex="7" dir="s" state="o"/>
     <connection from="fs_e_i3_fs" to="i3_fs_i3_ts" fromLane="0" toLane="0" via=":i3_fs_4_0" dir="r" state="M"/>
-    <connection from="fs_e_i3_fs" to="i3_fs_i3_ts" fromLane="1" toLane="1" via=":i3_fs_4_1" dir="r" state="M"/>
-    <connection from="fs_e_i3_fs" to="i3_fs_i2_fs" fromLane="1" toLane="1" via=":i3_fs_6_0" dir="s" state="m"/>
-    <connection from="fs_e_i3_fs" to="i3_fs_fs_e" fromLane="1" toLane="1" via=":i3_fs_7_0" dir="t" state="m"/>
+    <connection from="fs_e_i3_fs" to="i3_fs_fs_m2" fromLane="0" toLane="0" via=":i3_fs_5_0" dir="s" state="m"/>
+    <connection from="fs_e_i3_fs" to="i3_fs_fs_m2" fromLane="1" toLane="1" via=":i3_fs_5_1" dir="s" state="m"/>
+    <connection from="fs_e_i3_fs" to="i3_fs_bs_5" fromLane="1" toLane="0" via=":i3_fs_7_0" dir="l" state="m"/>
+    <connection from="fs_e_i3_fs" to="i3_fs_fs_e" fromLane="1" toLane="1" via=":i3_fs_8_0" dir="t" state="m"/>
+    <connection from="fs_m1_bs_2" to="bs_2_bs_1" fromLane="0" toLane="0" via=":bs_2_0_0" dir="r" state="m"/>
+    <connection from="fs_m1_bs_2" to="bs_2_bs_3" fromLane="0" toLane="0" via=":bs_2_1_0" dir="l" state="m"/>
+    <connection from="fs_m1_bs_2" to="bs_2_fs_m1" fromLane="0" toLane="0" via=":bs_2_2_0" dir="t" state="m"/>
+    <connection from="fs_m1_i1_fs" to="i1_fs_i1_ts" fromLane="0" toLane="0" via=":i1_fs_4_0" dir="r" state="M"/>
+    <connection from="fs_m1_i1_fs" to="i1_fs_fs_w" fromLane="0" toLane="0" via=":i1_fs_5_0" dir="s" state="m"/>
+    <connection from="fs_m1_i1_fs" to="i1_fs_fs_w" fromLane="1" toLane="1" via=":i1_fs_5_1" dir="s" state="m"/>
+    <connection from="fs_m1_i1_fs" to="i1_fs_bs_1" fromLane="1" toLane="0" via=":i1_fs_7_0" dir="l" state="m"/>
+    <connection from="fs_m1_i1_fs" to="i1_fs_fs_m1" fromLane="1" toLane="1" via=":i1_fs_8_0" dir="t" state="m"/>
+    <connection from="fs_m1_i2_fs" to="i2_fs_bs_3" fromLane="0" toLane="0" via=":i2_fs_13_0" dir="r" state="m"/>
+    <connection from="fs_m1_i2_fs" to="i2_fs_fs_m2" fromLane="0" toLane="0" via=":i2_fs_14_0" dir="s" state="m"/>
+    <connection from="fs_m1_i2_fs" to="i2_fs_fs_m2" fromLane="1" toLane="1" via=":i2_fs_14_1" dir="s" state="m"/>
+    <connection from="fs_m1_i2_fs" to="i2_fs_i2_ts" fromLane="1" toLane="1" via=":i2_fs_16_0" dir="l" state="m"/>
+    <connection from="fs_m1_i2_fs" to="i2_fs_fs_m1" fromLane="1" toLane="1" via=":i2_fs_17_0" dir="t" state="m"/>
+    <connection from="fs_m2_bs_4" to="bs_4_bs_3" fromLane="0" toLane="0" via=":bs_4_0_0" dir="r" state="m"/>
+    <connection from="fs_m2_bs_4" to="bs_4_bs_5" fromLane="0" toLane="0" via=":bs_4_1_0" dir="l" state="m"/>
+    <connection from="fs_m2_bs_4" to="bs_4_fs_m2" fromLane="0" toLane="0" via=":bs_4_2_0" dir="t" state="m"/>
+    <connection from="fs_m2_i2_fs" to="i2_fs_i2_ts" fromLane="0" toLane="0" via=":i2_fs_4_0" dir="r" state="M"/>
+    <connection from="fs_m2_i2_fs" to="i2_fs_fs_m1" fromLane="0" toLane="0" via=":i2_fs_5_0" dir="s" state="m"/>
+    <connection from="fs_m2_i2_fs" to="i2_fs_fs_m1" fromLane="1" toLane="1" via=":i2_fs_5_1" dir="s" state="m"/>
+    <connection from="fs_m2_i2_fs" to="i2_fs_bs_3" fromLane="1" toLane="0" via=":i2_fs_7_0" dir="l" state="m"/>
+    <connection from="fs_m2_i2_fs" to="i2_fs_fs_m2" fromLane="1" toLane="1" via=":i2_fs_8_0" dir="t" state="m"/>
+    <connection from="fs_m2_i3_fs" to="i3_fs_bs_5" fromLane="0" toLane="0" via=":i3_fs_13_0" dir="r" state="m"/>
+    <connection from="fs_m2_i3_fs" to="i3_fs_fs_e" fromLane="0" toLane="0" via=":i3_fs_14_0" dir="s" state="m"/>
+    <connection from="fs_m2_i3_fs" to="i3_fs_fs_e" fromLane="1" toLane="1" via=":i3_fs_14_1" dir="s" state="m"/>
+    <connection from="fs_m2_i3_fs" to="i3_fs_i3_ts" fromLane="1" toLane="1" via=":i3_fs_16_0" dir="l" state="m"/>
+    <connection from="fs_m2_i3_fs" to="i3_fs_fs_m2" fromLane="1" toLane="1" via=":i3_fs_17_0" dir="t" state="m"/>
+    <connection from="fs_w_bs_0" to="bs_0_bs_1" fromLane="0" toLane="0" via=":bs_0_0_0" dir="l" state="M"/>
     <connection from="fs_w_hw_w" to="hw_w_i1_e_dec" fromLane="0" toLane="0" via=":hw_w_3_0" tl="hw_w" linkIndex="3" dir="r" state="O"/>
     <connection from="fs_w_hw_w" to="hw_w_i1_e_dec" fromLane="1" toLane="1" via=":hw_w_3_1" tl="hw_w" linkIndex="4" dir="r" state="O"/>
     <connection from="fs_w_hw_w" to="hw_w_i1_e_dec" fromLane="1" toLane="2" via=":hw_w_3_2" tl="hw_w" linkIndex="5" dir="r" state="O"/>
     <connection from="fs_w_hw_w" to="hw_w_fn_w" fromLane="1" toLane="1" via=":hw_w_6_0" tl="hw_w" linkIndex="6" dir="l" state="o"/>
-    <connection from="fs_w_i1_fs" to="i1_fs_i2_fs" fromLane="0" toLane="0" via=":i1_fs_8_0" dir="s" state="m"/>
-    <connection from="fs_w_i1_fs" to="i1_fs_i2_fs" fromLane="1" toLane="1" via=":i1_fs_8_1" dir="s" state="m"/>
-    <connection from="fs_w_i1_fs" to="i1_fs_i1_ts" fromLane="1" toLane="1" via=":i1_fs_10_0" dir="l" state="m"/>
-    <connection from="fs_w_i1_fs" to="i1_fs_fs_w" fromLane="1" toLane="1" via=":i1_fs_11_0" dir="t" state="m"/>
-    <connection from="hw_e_fn_e" to="fn_e_i3_fn" fromLane="0" toLane="0" via=":fn_e_0_0" dir="s" state="M"/>
-    <connection from="hw_e_fn_e" to="fn_e_i3_fn" fromLane="1" toLane="1" via=":fn_e_0_1" dir="s" state="M"/>
+    <connection from="fs_w_i1_fs" to="i1_fs_bs_1" fromLane="0" toLane="0" via=":i1_fs_13_0" dir="r" state="m"/>
+    <connection from="fs_w_i1_fs" to="i1_fs_fs_m1" fromLane="0" toLane="0" via=":i1_fs_14_0" dir="s" state="m"/>
+    <connection from="fs_w_i1_fs" to="i1_fs_fs_m1" fromLane="1" toLane="1" via=":i1_fs_14_1" dir="s" state="m"/>
+    <connection from="fs_w_i1_fs" to="i1_fs_i1_ts" fromLane="1" toLane="1" via=":i1_fs_16_0" dir="l" state="m"/>
+    <connection from="fs_w_i1_fs" to="i1_fs_fs_w" fromLane="1" toLane="1" via=":i1_fs_17_0" dir="t" state="m"/>
+    <connection from="hw_e_fn_e" to="fn_e_bn_6" fromLane="0" toLane="0" via=":fn_e_3_0" dir="r" state="M"/>
+    <connection from="hw_e_fn_e" to="fn_e_i3_fn" fromLane="0" toLane="0" via=":fn_e_4_0" dir="s" state="M"/>
+    <connection from="hw_e_fn_e" to="fn_e_i3_fn" fromLane="1" toLane="1" via=":fn_e_4_1" dir="s" state="M"/>
+    <connection from="hw_e_fn_e" to="fn_e_hw_e" fromLane="1" toLane="1" via=":fn_e_6_0" dir="t" state="m"/>
     <connection from="hw_e_fs_e" to="fs_e_i3_fs" fromLane="0" toLane="0" via=":fs_e_0_0" dir="s" state="M"/>
     <connection from="hw_e_fs_e" to="fs_e_i3_fs" fromLane="1" toLane="1" via=":fs_e_0_1" dir="s" state="M"/>
+    <connection from="hw_e_fs_e" to="fs_e_bs_6" fromLane="1" toLane="0" via=":fs_e_2_0" dir="l" state="m"/>
+    <connection from="hw_e_fs_e" to="fs_e_hw_e" fromLane="1" toLane="1" via=":fs_e_3_0" dir="t" state="m"/>
     <connection from="hw_e_i3_w_dec" to="i3_w_dec_i3_w_div" fromLane="0" toLane="1" via=":i3_w_dec_0_0" dir="s" state="M"/>
     <connection from="hw_e_i3_w_dec" to="i3_w_dec_i3_w_div" fromLane="1" toLane="2" via=":i3_w_dec_0_1" dir="s" state="M"/>
     <connection from="hw_e_i3_w_dec" to="i3_w_dec_i3_w_div" fromLane="2" toLane="3" via=":i3_w_dec_0_2" dir="s" state="M"/>
     <connection from="hw_e_i3_w_dec" to="i3_w_dec_i3_w_div" fromLane="3" toLane="4" via=":i3_w_dec_0_3" dir="s" state="M"/>
     <connection from="hw_e_i3_w_dec" to="i3_w_dec_i3_w_div" fromLane="4" toLane="5" via=":i3_w_dec_0_4" dir="s" state="M"/>
-    <connection from="hw_w_fn_w" to="fn_w_i1_fn" fromLane="0" toLane="0" via=":fn_w_2_0" dir="s" state="M"/>
-    <connection from="hw_w_fn_w" to="fn_w_i1_fn" fromLane="1" toLane="1" via=":fn_w_2_1" dir="s" state="M"/>
-    <connection from="hw_w_fs_w" to="fs_w_i1_fs" fromLane="0" toLane="0" via=":fs_w_2_0" dir="s" state="M"/>
-    <connection from="hw_w_fs_w" to="fs_w_i1_fs" fromLane="1" toLane="1" via=":fs_w_2_1" dir="s" state="M"/>
+    <connection from="hw_w_fn_w" to="fn_w_i1_fn" fromLane="0" toLane="0" via=":fn_w_7_0" dir="s" state="M"/>
+    <connection from="hw_w_fn_w" to="fn_w_i1_fn" fromLane="1" toLane="1" via=":fn_w_7_1" dir="s" state="M"/>
+    <connection from="hw_w_fn_w" to="fn_w_bn_0" fromLane="1" toLane="0" via=":fn_w_9_0" dir="l" state="m"/>
+    <connection from="hw_w_fn_w" to="fn_w_hw_w" fromLane="1" toLane="1" via=":fn_w_10_0" dir="t" state="m"/>
+    <connection from="hw_w_fs_w" to="fs_w_bs_0" fromLane="0" toLane="0" via=":fs_w_7_0" dir="r" state="M"/>
+    <connection from="hw_w_fs_w" to="fs_w_i1_fs" fromLane="0" toLane="0" via=":fs_w_8_0" dir="s" state="M"/>
+    <connection from="hw_w_fs_w" to="fs_w_i1_fs" fromLane="1" toLane="1" via=":fs_w_8_1" dir="s" state="M"/>
+    <connection from="hw_w_fs_w" to="fs_w_hw_w" fromLane="1" toLane="1" via=":fs_w_10_0" dir="t" state="m"/>
     <connection from="hw_w_i1_e_dec" to="i1_e_dec_i1_e_div" fromLane="0" toLane="1" via=":i1_e_dec_0_0" dir="s" state="M"/>
     <connection from="hw_w_i1_e_dec" to="i1_e_dec_i1_e_div" fromLane="1" toLane="2" via=":i1_e_dec_0_1" dir="s" state="M"/>
     <connection from="hw_w_i1_e_dec" to="i1_e_dec_i1_e_div" fromLane="2" toLane="3" via=":i1_e_dec_0_2" dir="s" state="M"/>
@@ -1535,34 +2975,44 @@
     <connection from="i1_e_off" to="i1_e_on" fromLane="0" toLane="0" via=":i1_ts_7_0" tl="i1_ts" linkIndex="7" dir="s" state="O"/>
     <connection from="i1_e_off" to="i1_ts_i1_tn" fromLane="0" toLane="1" via=":i1_ts_8_0" tl="i1_ts" linkIndex="8" dir="l" state="O"/>
     <connection from="i1_e_on" to="i1_e_mrg_i1_e_acc" fromLane="0" toLane="0" via=":i1_e_mrg_0_0" dir="s" state="M"/>
-    <connection from="i1_fn_fn_w" to="fn_w_hw_w" fromLane="0" toLane="0" via=":fn_w_0_0" dir="s" state="M"/>
-    <connection from="i1_fn_fn_w" to="fn_w_hw_w" fromLane="1" toLane="1" via=":fn_w_0_1" dir="s" state="M"/>
+    <connection from="i1_fn_bn_1" to="bn_1_bn_2" fromLane="0" toLane="0" via=":bn_1_3_0" dir="r" state="m"/>
+    <connection from="i1_fn_bn_1" to="bn_1_bn_0" fromLane="0" toLane="0" via=":bn_1_4_0" dir="l" state="m"/>
+    <connection from="i1_fn_bn_1" to="bn_1_i1_fn" fromLane="0" toLane="0" via=":bn_1_5_0" dir="t" state="m"/>
+    <connection from="i1_fn_fn_m1" to="fn_m1_i2_fn" fromLane="0" toLane="0" via=":fn_m1_7_0" dir="s" state="M"/>
+    <connection from="i1_fn_fn_m1" to="fn_m1_i2_fn" fromLane="1" toLane="1" via=":fn_m1_7_1" dir="s" state="M"/>
+    <connection from="i1_fn_fn_m1" to="fn_m1_bn_2" fromLane="1" toLane="0" via=":fn_m1_9_0" dir="l" state="m"/>
+    <connection from="i1_fn_fn_m1" to="fn_m1_i1_fn" fromLane="1" toLane="1" via=":fn_m1_10_0" dir="t" state="m"/>
+    <connection from="i1_fn_fn_w" to="fn_w_bn_0" fromLane="0" toLane="0" via=":fn_w_3_0" dir="r" state="M"/>
+    <connection from="i1_fn_fn_w" to="fn_w_hw_w" fromLane="0" toLane="0" via=":fn_w_4_0" dir="s" state="M"/>
+    <connection from="i1_fn_fn_w" to="fn_w_hw_w" fromLane="1" toLane="1" via=":fn_w_4_1" dir="s" state="M"/>
+    <connection from="i1_fn_fn_w" to="fn_w_i1_fn" fromLane="1" toLane="1" via=":fn_w_6_0" dir="t" state="m"/>
     <connection from="i1_fn_i1_tn" to="i1_w_on" fromLane="0" toLane="0" via=":i1_tn_0_0" tl="i1_tn" linkIndex="0" dir="r" state="o"/>
     <connection from="i1_fn_i1_tn" to="i1_tn_i1_ts" fromLane="0" toLane="0" via=":i1_tn_1_0" tl="i1_tn" linkIndex="1" dir="s" state="o"/>
     <connection from="i1_fn_i1_tn" to="i1_tn_i1_ts" fromLane="1" toLane="1" via=":i1_tn_1_1" tl="i1_tn" linkIndex="2" dir="s" state="o"/>
-    <connection from="i1_fn_i2_fn" to="i2_fn_i2_tn" fromLane="0" toLane="0" via=":i2_fn_8_0" dir="r" state="M"/>
-    <connection from="i1_fn_i2_fn" to="i2_fn_i2_tn" fromLane="1" toLane="1" via=":i2_fn_8_1" dir="r" state="M"/>
-    <connection from="i1_fn_i2_fn" to="i2_fn_i3_fn" fromLane="1" toLane="1" via=":i2_fn_10_0" dir="s" state="m"/>
-    <connection from="i1_fn_i2_fn" to="i2_fn_i1_fn" fromLane="1" toLane="1" via=":i2_fn_11_0" dir="t" state="m"/>
+    <connection from="i1_fs_bs_1" to="bs_1_bs_0" fromLane="0" toLane="0" via=":bs_1_0_0" dir="r" state="m"/>
+    <connection from="i1_fs_bs_1" to="bs_1_bs_2" fromLane="0" toLane="0" via=":bs_1_1_0" dir="l" state="m"/>
+    <connection from="i1_fs_bs_1" to="bs_1_i1_fs" fromLane="0" toLane="0" via=":bs_1_2_0" dir="t" state="m"/>
+    <connection from="i1_fs_fs_m1" to="fs_m1_bs_2" fromLane="0" toLane="0" via=":fs_m1_7_0" dir="r" state="M"/>
+    <connection from="i1_fs_fs_m1" to="fs_m1_i2_fs" fromLane="0" toLane="0" via=":fs_m1_8_0" dir="s" state="M"/>
+    <connection from="i1_fs_fs_m1" to="fs_m1_i2_fs" fromLane="1" toLane="1" via=":fs_m1_8_1" dir="s" state="M"/>
+    <connection from="i1_fs_fs_m1" to="fs_m1_i1_fs" fromLane="1" toLane="1" via=":fs_m1_10_0" dir="t" state="m"/>
     <connection from="i1_fs_fs_w" to="fs_w_hw_w" fromLane="0" toLane="0" via=":fs_w_0_0" dir="s" state="M"/>
     <connection from="i1_fs_fs_w" to="fs_w_hw_w" fromLane="1" toLane="1" via=":fs_w_0_1" dir="s" state="M"/>
+    <connection from="i1_fs_fs_w" to="fs_w_bs_0" fromLane="1" toLane="0" via=":fs_w_2_0" dir="l" state="m"/>
+    <connection from="i1_fs_fs_w" to="fs_w_i1_fs" fromLane="1" toLane="1" via=":fs_w_3_0" dir="t" state="m"/>
     <connection from="i1_fs_i1_ts" to="i1_e_on" fromLane="0" toLane="0" via=":i1_ts_3_0" tl="i1_ts" linkIndex="3" dir="r" state="o"/>
     <connection from="i1_fs_i1_ts" to="i1_ts_i1_tn" fromLane="0" toLane="0" via=":i1_ts_4_0" tl="i1_ts" linkIndex="4" dir="s" state="o"/>
     <connection from="i1_fs_i1_ts" to="i1_ts_i1_tn" fromLane="1" toLane="1" via=":i1_ts_4_1" tl="i1_ts" linkIndex="5" dir="s" state="o"/>
-    <connection from="i1_fs_i2_fs" to="i2_fs_i3_fs" fromLane="0" toLane="0" via=":i2_fs_8_0" dir="s" state="m"/>
-    <connection from="i1_fs_i2_fs" to="i2_fs_i3_fs" fromLane="1" toLane="1" via=":i2_fs_8_1" dir="s" state="m"/>
-    <connection from="i1_fs_i2_fs" to="i2_fs_i2_ts" fromLane="1" toLane="1" via=":i2_fs_10_0" dir="l" state="m"/>
-    <connection from="i1_fs_i2_fs" to="i2_fs_i1_fs" fromLane="1" toLane="1" via=":i2_fs_11_0" dir="t" state="m"/>
-    <connection from="i1_tn_i1_fn" to="i1_fn_i2_fn" fromLane="0" toLane="0" via=":i1_fn_4_0" dir="r" state="M"/>
-    <connection from="i1_tn_i1_fn" to="i1_fn_i2_fn" fromLane="1" toLane="1" via=":i1_fn_4_1" dir="r" state="M"/>
-    <connection from="i1_tn_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_6_0" dir="l" state="M"/>
-    <connection from="i1_tn_i1_fn" to="i1_fn_i1_tn" fromLane="1" toLane="1" via=":i1_fn_7_0" dir="t" state="m"/>
+    <connection from="i1_tn_i1_fn" to="i1_fn_fn_m1" fromLane="0" toLane="0" via=":i1_fn_9_0" dir="r" state="M"/>
+    <connection from="i1_tn_i1_fn" to="i1_fn_bn_1" fromLane="0" toLane="0" via=":i1_fn_10_0" dir="s" state="M"/>
+    <connection from="i1_tn_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_11_0" dir="l" state="M"/>
+    <connection from="i1_tn_i1_fn" to="i1_fn_i1_tn" fromLane="1" toLane="1" via=":i1_fn_12_0" dir="t" state="m"/>
     <connection from="i1_tn_i1_ts" to="i1_ts_i1_fs" fromLane="0" toLane="0" via=":i1_ts_0_0" tl="i1_ts" linkIndex="0" dir="s" state="o"/>
     <connection from="i1_tn_i1_ts" to="i1_ts_i1_fs" fromLane="1" toLane="1" via=":i1_ts_0_1" tl="i1_ts" linkIndex="1" dir="s" state="o"/>
     <connection from="i1_tn_i1_ts" to="i1_e_on" fromLane="1" toLane="0" via=":i1_ts_2_0" tl="i1_ts" linkIndex="2" dir="l" state="o"/>
     <connection from="i1_ts_i1_fs" to="i1_fs_fs_w" fromLane="0" toLane="0" via=":i1_fs_0_0" dir="r" state="M"/>
-    <connection from="i1_ts_i1_fs" to="i1_fs_fs_w" fromLane="1" toLane="1" via=":i1_fs_0_1" dir="r" state="M"/>
-    <connection from="i1_ts_i1_fs" to="i1_fs_i2_fs" fromLane="1" toLane="1" via=":i1_fs_2_0" dir="l" state="M"/>
+    <connection from="i1_ts_i1_fs" to="i1_fs_bs_1" fromLane="0" toLane="0" via=":i1_fs_1_0" dir="s" state="M"/>
+    <connection from="i1_ts_i1_fs" to="i1_fs_fs_m1" fromLane="1" toLane="1" via=":i1_fs_2_0" dir="l" state="M"/>
     <connection from="i1_ts_i1_fs" to="i1_fs_i1_ts" fromLane="1" toLane="1" via=":i1_fs_3_0" dir="t" state="m"/>
     <connection from="i1_ts_i1_tn" to="i1_tn_i1_fn" fromLane="0" toLane="0" via=":i1_tn_6_0" tl="i1_tn" linkIndex="6" dir="s" state="o"/>
     <connection from="i1_ts_i1_tn" to="i1_tn_i1_fn" fromLane="1" toLane="1" via=":i1_tn_6_1" tl="i1_tn" linkIndex="7" dir="s" state="o"/>
@@ -1611,38 +3061,44 @@
     <connection from="i2_e_off" to="i2_e_on" fromLane="0" toLane="0" via=":i2_ts_7_0" tl="i2_ts" linkIndex="7" dir="s" state="O"/>
     <connection from="i2_e_off" to="i2_ts_i2_tn" fromLane="0" toLane="1" via=":i2_ts_8_0" tl="i2_ts" linkIndex="8" dir="l" state="O"/>
     <connection from="i2_e_on" to="i2_e_mrg_i2_e_acc" fromLane="0" toLane="0" via=":i2_e_mrg_0_0" dir="s" state="M"/>
-    <connection from="i2_fn_i1_fn" to="i1_fn_fn_w" fromLane="0" toLane="0" via=":i1_fn_0_0" dir="s" state="m"/>
-    <connection from="i2_fn_i1_fn" to="i1_fn_fn_w" fromLane="1" toLane="1" via=":i1_fn_0_1" dir="s" state="m"/>
-    <connection from="i2_fn_i1_fn" to="i1_fn_i1_tn" fromLane="1" toLane="1" via=":i1_fn_2_0" dir="l" state="m"/>
-    <connection from="i2_fn_i1_fn" to="i1_fn_i2_fn" fromLane="1" toLane="1" via=":i1_fn_3_0" dir="t" state="m"/>
+    <connection from="i2_fn_bn_3" to="bn_3_bn_4" fromLane="0" toLane="0" via=":bn_3_3_0" dir="r" state="m"/>
+    <connection from="i2_fn_bn_3" to="bn_3_bn_2" fromLane="0" toLane="0" via=":bn_3_4_0" dir="l" state="m"/>
+    <connection from="i2_fn_bn_3" to="bn_3_i2_fn" fromLane="0" toLane="0" via=":bn_3_5_0" dir="t" state="m"/>
+    <connection from="i2_fn_fn_m1" to="fn_m1_bn_2" fromLane="0" toLane="0" via=":fn_m1_3_0" dir="r" state="M"/>
+    <connection from="i2_fn_fn_m1" to="fn_m1_i1_fn" fromLane="0" toLane="0" via=":fn_m1_4_0" dir="s" state="M"/>
+    <connection from="i2_fn_fn_m1" to="fn_m1_i1_fn" fromLane="1" toLane="1" via=":fn_m1_4_1" dir="s" state="M"/>
+    <connection from="i2_fn_fn_m1" to="fn_m1_i2_fn" fromLane="1" toLane="1" via=":fn_m1_6_0" dir="t" state="m"/>
+    <connection from="i2_fn_fn_m2" to="fn_m2_i3_fn" fromLane="0" toLane="0" via=":fn_m2_7_0" dir="s" state="M"/>
+    <connection from="i2_fn_fn_m2" to="fn_m2_i3_fn" fromLane="1" toLane="1" via=":fn_m2_7_1" dir="s" state="M"/>
+    <connection from="i2_fn_fn_m2" to="fn_m2_bn_4" fromLane="1" toLane="0" via=":fn_m2_9_0" dir="l" state="m"/>
+    <connection from="i2_fn_fn_m2" to="fn_m2_i2_fn" fromLane="1" toLane="1" via=":fn_m2_10_0" dir="t" state="m"/>
     <connection from="i2_fn_i2_tn" to="i2_w_on" fromLane="0" toLane="0" via=":i2_tn_0_0" tl="i2_tn" linkIndex="0" dir="r" state="o"/>
     <connection from="i2_fn_i2_tn" to="i2_tn_i2_ts" fromLane="0" toLane="0" via=":i2_tn_1_0" tl="i2_tn" linkIndex="1" dir="s" state="o"/>
     <connection from="i2_fn_i2_tn" to="i2_tn_i2_ts" fromLane="1" toLane="1" via=":i2_tn_1_1" tl="i2_tn" linkIndex="2" dir="s" state="o"/>
-    <connection from="i2_fn_i3_fn" to="i3_fn_i3_tn" fromLane="0" toLane="0" via=":i3_fn_8_0" dir="r" state="M"/>
-    <connection from="i2_fn_i3_fn" to="i3_fn_i3_tn" fromLane="1" toLane="1" via=":i3_fn_8_1" dir="r" state="M"/>
-    <connection from="i2_fn_i3_fn" to="i3_fn_fn_e" fromLane="1" toLane="1" via=":i3_fn_10_0" dir="s" state="m"/>
-    <connection from="i2_fn_i3_fn" to="i3_fn_i2_fn" fromLane="1" toLane="1" via=":i3_fn_11_0" dir="t" state="m"/>
-    <connection from="i2_fs_i1_fs" to="i1_fs_i1_ts" fromLane="0" toLane="0" via=":i1_fs_4_0" dir="r" state="M"/>
-    <connection from="i2_fs_i1_fs" to="i1_fs_i1_ts" fromLane="1" toLane="1" via=":i1_fs_4_1" dir="r" state="M"/>
-    <connection from="i2_fs_i1_fs" to="i1_fs_fs_w" fromLane="1" toLane="1" via=":i1_fs_6_0" dir="s" state="m"/>
-    <connection from="i2_fs_i1_fs" to="i1_fs_i2_fs" fromLane="1" toLane="1" via=":i1_fs_7_0" dir="t" state="m"/>
+    <connection from="i2_fs_bs_3" to="bs_3_bs_2" fromLane="0" toLane="0" via=":bs_3_0_0" dir="r" state="m"/>
+    <connection from="i2_fs_bs_3" to="bs_3_bs_4" fromLane="0" toLane="0" via=":bs_3_1_0" dir="l" state="m"/>
+    <connection from="i2_fs_bs_3" to="bs_3_i2_fs" fromLane="0" toLane="0" via=":bs_3_2_0" dir="t" state="m"/>
+    <connection from="i2_fs_fs_m1" to="fs_m1_i1_fs" fromLane="0" toLane="0" via=":fs_m1_0_0" dir="s" state="M"/>
+    <connection from="i2_fs_fs_m1" to="fs_m1_i1_fs" fromLane="1" toLane="1" via=":fs_m1_0_1" dir="s" state="M"/>
+    <connection from="i2_fs_fs_m1" to="fs_m1_bs_2" fromLane="1" toLane="0" via=":fs_m1_2_0" dir="l" state="m"/>
+    <connection from="i2_fs_fs_m1" to="fs_m1_i2_fs" fromLane="1" toLane="1" via=":fs_m1_3_0" dir="t" state="m"/>
+    <connection from="i2_fs_fs_m2" to="fs_m2_bs_4" fromLane="0" toLane="0" via=":fs_m2_7_0" dir="r" state="M"/>
+    <connection from="i2_fs_fs_m2" to="fs_m2_i3_fs" fromLane="0" toLane="0" via=":fs_m2_8_0" dir="s" state="M"/>
+    <connection from="i2_fs_fs_m2" to="fs_m2_i3_fs" fromLane="1" toLane="1" via=":fs_m2_8_1" dir="s" state="M"/>
+    <connection from="i2_fs_fs_m2" to="fs_m2_i2_fs" fromLane="1" toLane="1" via=":fs_m2_10_0" dir="t" state="m"/>
     <connection from="i2_fs_i2_ts" to="i2_e_on" fromLane="0" toLane="0" via=":i2_ts_3_0" tl="i2_ts" linkIndex="3" dir="r" state="o"/>
     <connection from="i2_fs_i2_ts" to="i2_ts_i2_tn" fromLane="0" toLane="0" via=":i2_ts_4_0" tl="i2_ts" linkIndex="4" dir="s" state="o"/>
     <connection from="i2_fs_i2_ts" to="i2_ts_i2_tn" fromLane="1" toLane="1" via=":i2_ts_4_1" tl="i2_ts" linkIndex="5" dir="s" state="o"/>
-    <connection from="i2_fs_i3_fs" to="i3_fs_fs_e" fromLane="0" toLane="0" via=":i3_fs_8_0" dir="s" state="m"/>
-    <connection from="i2_fs_i3_fs" to="i3_fs_fs_e" fromLane="1" toLane="1" via=":i3_fs_8_1" dir="s" state="m"/>
-    <connection from="i2_fs_i3_fs" to="i3_fs_i3_ts" fromLane="1" toLane="1" via=":i3_fs_10_0" dir="l" state="m"/>
-    <connection from="i2_fs_i3_fs" to="i3_fs_i2_fs" fromLane="1" toLane="1" via=":i3_fs_11_0" dir="t" state="m"/>
-    <connection from="i2_tn_i2_fn" to="i2_fn_i3_fn" fromLane="0" toLane="0" via=":i2_fn_4_0" dir="r" state="M"/>
-    <connection from="i2_tn_i2_fn" to="i2_fn_i3_fn" fromLane="1" toLane="1" via=":i2_fn_4_1" dir="r" state="M"/>
-    <connection from="i2_tn_i2_fn" to="i2_fn_i1_fn" fromLane="1" toLane="1" via=":i2_fn_6_0" dir="l" state="M"/>
-    <connection from="i2_tn_i2_fn" to="i2_fn_i2_tn" fromLane="1" toLane="1" via=":i2_fn_7_0" dir="t" state="m"/>
+    <connection from="i2_tn_i2_fn" to="i2_fn_fn_m2" fromLane="0" toLane="0" via=":i2_fn_9_0" dir="r" state="M"/>
+    <connection from="i2_tn_i2_fn" to="i2_fn_bn_3" fromLane="0" toLane="0" via=":i2_fn_10_0" dir="s" state="M"/>
+    <connection from="i2_tn_i2_fn" to="i2_fn_fn_m1" fromLane="1" toLane="1" via=":i2_fn_11_0" dir="l" state="M"/>
+    <connection from="i2_tn_i2_fn" to="i2_fn_i2_tn" fromLane="1" toLane="1" via=":i2_fn_12_0" dir="t" state="m"/>
     <connection from="i2_tn_i2_ts" to="i2_ts_i2_fs" fromLane="0" toLane="0" via=":i2_ts_0_0" tl="i2_ts" linkIndex="0" dir="s" state="o"/>
     <connection from="i2_tn_i2_ts" to="i2_ts_i2_fs" fromLane="1" toLane="1" via=":i2_ts_0_1" tl="i2_ts" linkIndex="1" dir="s" state="o"/>
     <connection from="i2_tn_i2_ts" to="i2_e_on" fromLane="1" toLane="0" via=":i2_ts_2_0" tl="i2_ts" linkIndex="2" dir="l" state="o"/>
-    <connection from="i2_ts_i2_fs" to="i2_fs_i1_fs" fromLane="0" toLane="0" via=":i2_fs_0_0" dir="r" state="M"/>
-    <connection from="i2_ts_i2_fs" to="i2_fs_i1_fs" fromLane="1" toLane="1" via=":i2_fs_0_1" dir="r" state="M"/>
-    <connection from="i2_ts_i2_fs" to="i2_fs_i3_fs" fromLane="1" toLane="1" via=":i2_fs_2_0" dir="l" state="M"/>
+    <connection from="i2_ts_i2_fs" to="i2_fs_fs_m1" fromLane="0" toLane="0" via=":i2_fs_0_0" dir="r" state="M"/>
+    <connection from="i2_ts_i2_fs" to="i2_fs_bs_3" fromLane="0" toLane="0" via=":i2_fs_1_0" dir="s" state="M"/>
+    <connection from="i2_ts_i2_fs" to="i2_fs_fs_m2" fromLane="1" toLane="1" via=":i2_fs_2_0" dir="l" state="M"/>
     <connection from="i2_ts_i2_fs" to="i2_fs_i2_ts" fromLane="1" toLane="1" via=":i2_fs_3_0" dir="t" state="m"/>
     <connection from="i2_ts_i2_tn" to="i2_tn_i2_fn" fromLane="0" toLane="0" via=":i2_tn_6_0" tl="i2_tn" linkIndex="6" dir="s" state="o"/>
     <connection from="i2_ts_i2_tn" to="i2_tn_i2_fn" fromLane="1" toLane="1" via=":i2_tn_6_1" tl="i2_tn" linkIndex="7" dir="s" state="o"/>
@@ -1692,33 +3148,43 @@
     <connection from="i3_e_off" to="i3_e_on" fromLane="0" toLane="0" via=":i3_ts_7_0" tl="i3_ts" linkIndex="7" dir="s" state="O"/>
     <connection from="i3_e_off" to="i3_ts_i3_tn" fromLane="0" toLane="1" via=":i3_ts_8_0" tl="i3_ts" linkIndex="8" dir="l" state="O"/>
     <connection from="i3_e_on" to="i3_e_mrg_i3_e_acc" fromLane="0" toLane="0" via=":i3_e_mrg_0_0" dir="s" state="M"/>
-    <connection from="i3_fn_fn_e" to="fn_e_hw_e" fromLane="0" toLane="0" via=":fn_e_2_0" dir="s" state="M"/>
-    <connection from="i3_fn_fn_e" to="fn_e_hw_e" fromLane="1" toLane="1" via=":fn_e_2_1" dir="s" state="M"/>
-    <connection from="i3_fn_i2_fn" to="i2_fn_i1_fn" fromLane="0" toLane="0" via=":i2_fn_0_0" dir="s" state="m"/>
-    <connection from="i3_fn_i2_fn" to="i2_fn_i1_fn" fromLane="1" toLane="1" via=":i2_fn_0_1" dir="s" state="m"/>
-    <connection from="i3_fn_i2_fn" to="i2_fn_i2_tn" fromLane="1" toLane="1" via=":i2_fn_2_0" dir="l" state="m"/>
-    <connection from="i3_fn_i2_fn" to="i2_fn_i3_fn" fromLane="1" toLane="1" via=":i2_fn_3_0" dir="t" state="m"/>
+    <connection from="i3_fn_bn_5" to="bn_5_bn_6" fromLane="0" toLane="0" via=":bn_5_3_0" dir="r" state="m"/>
+    <connection from="i3_fn_bn_5" to="bn_5_bn_4" fromLane="0" toLane="0" via=":bn_5_4_0" dir="l" state="m"/>
+    <connection from="i3_fn_bn_5" to="bn_5_i3_fn" fromLane="0" toLane="0" via=":bn_5_5_0" dir="t" state="m"/>
+    <connection from="i3_fn_fn_e" to="fn_e_hw_e" fromLane="0" toLane="0" via=":fn_e_7_0" dir="s" state="M"/>
+    <connection from="i3_fn_fn_e" to="fn_e_hw_e" fromLane="1" toLane="1" via=":fn_e_7_1" dir="s" state="M"/>
+    <connection from="i3_fn_fn_e" to="fn_e_bn_6" fromLane="1" toLane="0" via=":fn_e_9_0" dir="l" state="m"/>
+    <connection from="i3_fn_fn_e" to="fn_e_i3_fn" fromLane="1" toLane="1" via=":fn_e_10_0" dir="t" state="m"/>
+    <connection from="i3_fn_fn_m2" to="fn_m2_bn_4" fromLane="0" toLane="0" via=":fn_m2_3_0" dir="r" state="M"/>
+    <connection from="i3_fn_fn_m2" to="fn_m2_i2_fn" fromLane="0" toLane="0" via=":fn_m2_4_0" dir="s" state="M"/>
+    <connection from="i3_fn_fn_m2" to="fn_m2_i2_fn" fromLane="1" toLane="1" via=":fn_m2_4_1" dir="s" state="M"/>
+    <connection from="i3_fn_fn_m2" to="fn_m2_i3_fn" fromLane="1" toLane="1" via=":fn_m2_6_0" dir="t" state="m"/>
     <connection from="i3_fn_i3_tn" to="i3_w_on" fromLane="0" toLane="0" via=":i3_tn_0_0" tl="i3_tn" linkIndex="0" dir="r" state="o"/>
     <connection from="i3_fn_i3_tn" to="i3_tn_i3_ts" fromLane="0" toLane="0" via=":i3_tn_1_0" tl="i3_tn" linkIndex="1" dir="s" state="o"/>
     <connection from="i3_fn_i3_tn" to="i3_tn_i3_ts" fromLane="1" toLane="1" via=":i3_tn_1_1" tl="i3_tn" linkIndex="2" dir="s" state="o"/>
-    <connection from="i3_fs_fs_e" to="fs_e_hw_e" fromLane="0" toLane="0" via=":fs_e_2_0" dir="s" state="M"/>
-    <connection from="i3_fs_fs_e" to="fs_e_hw_e" fromLane="1" toLane="1" via=":fs_e_2_1" dir="s" state="M"/>
-    <connection from="i3_fs_i2_fs" to="i2_fs_i2_ts" fromLane="0" toLane="0" via=":i2_fs_4_0" dir="r" state="M"/>
-    <connection from="i3_fs_i2_fs" to="i2_fs_i2_ts" fromLane="1" toLane="1" via=":i2_fs_4_1" dir="r" state="M"/>
-    <connection from="i3_fs_i2_fs" to="i2_fs_i1_fs" fromLane="1" toLane="1" via=":i2_fs_6_0" dir="s" state="m"/>
-    <connection from="i3_fs_i2_fs" to="i2_fs_i3_fs" fromLane="1" toLane="1" via=":i2_fs_7_0" dir="t" state="m"/>
+    <connection from="i3_fs_bs_5" to="bs_5_bs_4" fromLane="0" toLane="0" via=":bs_5_0_0" dir="r" state="m"/>
+    <connection from="i3_fs_bs_5" to="bs_5_bs_6" fromLane="0" toLane="0" via=":bs_5_1_0" dir="l" state="m"/>
+    <connection from="i3_fs_bs_5" to="bs_5_i3_fs" fromLane="0" toLane="0" via=":bs_5_2_0" dir="t" state="m"/>
+    <connection from="i3_fs_fs_e" to="fs_e_bs_6" fromLane="0" toLane="0" via=":fs_e_7_0" dir="r" state="M"/>
+    <connection from="i3_fs_fs_e" to="fs_e_hw_e" fromLane="0" toLane="0" via=":fs_e_8_0" dir="s" state="M"/>
+    <connection from="i3_fs_fs_e" to="fs_e_hw_e" fromLane="1" toLane="1" via=":fs_e_8_1" dir="s" state="M"/>
+    <connection from="i3_fs_fs_e" to="fs_e_i3_fs" fromLane="1" toLane="1" via=":fs_e_10_0" dir="t" state="m"/>
+    <connection from="i3_fs_fs_m2" to="fs_m2_i2_fs" fromLane="0" toLane="0" via=":fs_m2_0_0" dir="s" state="M"/>
+    <connection from="i3_fs_fs_m2" to="fs_m2_i2_fs" fromLane="1" toLane="1" via=":fs_m2_0_1" dir="s" state="M"/>
+    <connection from="i3_fs_fs_m2" to="fs_m2_bs_4" fromLane="1" toLane="0" via=":fs_m2_2_0" dir="l" state="m"/>
+    <connection from="i3_fs_fs_m2" to="fs_m2_i3_fs" fromLane="1" toLane="1" via=":fs_m2_3_0" dir="t" state="m"/>
     <connection from="i3_fs_i3_ts" to="i3_e_on" fromLane="0" toLane="0" via=":i3_ts_3_0" tl="i3_ts" linkIndex="3" dir="r" state="o"/>
     <connection from="i3_fs_i3_ts" to="i3_ts_i3_tn" fromLane="0" toLane="0" via=":i3_ts_4_0" tl="i3_ts" linkIndex="4" dir="s" state="o"/>
     <connection from="i3_fs_i3_ts" to="i3_ts_i3_tn" fromLane="1" toLane="1" via=":i3_ts_4_1" tl="i3_ts" linkIndex="5" dir="s" state="o"/>
-    <connection from="i3_tn_i3_fn" to="i3_fn_fn_e" fromLane="0" toLane="0" via=":i3_fn_4_0" dir="r" state="M"/>
-    <connection from="i3_tn_i3_fn" to="i3_fn_fn_e" fromLane="1" toLane="1" via=":i3_fn_4_1" dir="r" state="M"/>
-    <connection from="i3_tn_i3_fn" to="i3_fn_i2_fn" fromLane="1" toLane="1" via=":i3_fn_6_0" dir="l" state="M"/>
-    <connection from="i3_tn_i3_fn" to="i3_fn_i3_tn" fromLane="1" toLane="1" via=":i3_fn_7_0" dir="t" state="m"/>
+    <connection from="i3_tn_i3_fn" to="i3_fn_fn_e" fromLane="0" toLane="0" via=":i3_fn_9_0" dir="r" state="M"/>
+    <connection from="i3_tn_i3_fn" to="i3_fn_bn_5" fromLane="0" toLane="0" via=":i3_fn_10_0" dir="s" state="M"/>
+    <connection from="i3_tn_i3_fn" to="i3_fn_fn_m2" fromLane="1" toLane="1" via=":i3_fn_11_0" dir="l" state="M"/>
+    <connection from="i3_tn_i3_fn" to="i3_fn_i3_tn" fromLane="1" toLane="1" via=":i3_fn_12_0" dir="t" state="m"/>
     <connection from="i3_tn_i3_ts" to="i3_ts_i3_fs" fromLane="0" toLane="0" via=":i3_ts_0_0" tl="i3_ts" linkIndex="0" dir="s" state="o"/>
     <connection from="i3_tn_i3_ts" to="i3_ts_i3_fs" fromLane="1" toLane="1" via=":i3_ts_0_1" tl="i3_ts" linkIndex="1" dir="s" state="o"/>
     <connection from="i3_tn_i3_ts" to="i3_e_on" fromLane="1" toLane="0" via=":i3_ts_2_0" tl="i3_ts" linkIndex="2" dir="l" state="o"/>
-    <connection from="i3_ts_i3_fs" to="i3_fs_i2_fs" fromLane="0" toLane="0" via=":i3_fs_0_0" dir="r" state="M"/>
-    <connection from="i3_ts_i3_fs" to="i3_fs_i2_fs" fromLane="1" toLane="1" via=":i3_fs_0_1" dir="r" state="M"/>
+    <connection from="i3_ts_i3_fs" to="i3_fs_fs_m2" fromLane="0" toLane="0" via=":i3_fs_0_0" dir="r" state="M"/>
+    <connection from="i3_ts_i3_fs" to="i3_fs_bs_5" fromLane="0" toLane="0" via=":i3_fs_1_0" dir="s" state="M"/>
     <connection from="i3_ts_i3_fs" to="i3_fs_fs_e" fromLane="1" toLane="1" via=":i3_fs_2_0" dir="l" state="M"/>
     <connection from="i3_ts_i3_fs" to="i3_fs_i3_ts" fromLane="1" toLane="1" via=":i3_fs_3_0" dir="t" state="m"/>
     <connection from="i3_ts_i3_tn" to="i3_tn_i3_fn" fromLane="0" toLane="0" via=":i3_tn_6_0" tl="i3_tn" linkIndex="6" dir="s" state="o"/>
@@ -1750,22 +3216,246 @@
     <connection from="i3_w_off" to="i3_tn_i3_ts" fromLane="0" toLane="1" via=":i3_tn_5_0" tl="i3_tn" linkIndex="5" dir="l" state="O"/>
     <connection from="i3_w_on" to="i3_w_mrg_i3_w_acc" fromLane="0" toLane="0" via=":i3_w_mrg_0_0" dir="s" state="M"/>
 
-    <connection from=":fn_e_0" to="fn_e_i3_fn" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fn_e_0" to="fn_e_i3_fn" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":fn_e_2" to="fn_e_hw_e" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fn_e_2" to="fn_e_hw_e" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":fn_w_0" to="fn_w_hw_w" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fn_w_0" to="fn_w_hw_w" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":fn_w_2" to="fn_w_i1_fn" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fn_w_2" to="fn_w_i1_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":bn_0_0" to="bn_0_fn_w" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_0_1" to="bn_0_bn_1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_1_0" to="bn_1_bn_0" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_1_1" to="bn_1_i1_fn" fromLane="0" toLane="0" via=":bn_1_9_0" dir="l" state="m"/>
+    <connection from=":bn_1_9" to="bn_1_i1_fn" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_1_2" to="bn_1_bn_2" fromLane="0" toLane="0" via=":bn_1_10_0" dir="t" state="m"/>
+    <connection from=":bn_1_10" to="bn_1_bn_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_1_3" to="bn_1_bn_2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_1_4" to="bn_1_bn_0" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_1_5" to="bn_1_i1_fn" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_1_6" to="bn_1_i1_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_1_7" to="bn_1_bn_2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_1_8" to="bn_1_bn_0" fromLane="0" toLane="0" via=":bn_1_11_0" dir="t" state="m"/>
+    <connection from=":bn_1_11" to="bn_1_bn_0" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_2_0" to="bn_2_bn_1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_2_1" to="bn_2_fn_m1" fromLane="0" toLane="0" via=":bn_2_9_0" dir="l" state="m"/>
+    <connection from=":bn_2_9" to="bn_2_fn_m1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_2_2" to="bn_2_bn_3" fromLane="0" toLane="0" via=":bn_2_10_0" dir="t" state="m"/>
+    <connection from=":bn_2_10" to="bn_2_bn_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_2_3" to="bn_2_bn_3" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_2_4" to="bn_2_bn_1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_2_5" to="bn_2_fn_m1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_2_6" to="bn_2_fn_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_2_7" to="bn_2_bn_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_2_8" to="bn_2_bn_1" fromLane="0" toLane="0" via=":bn_2_11_0" dir="t" state="m"/>
+    <connection from=":bn_2_11" to="bn_2_bn_1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_3_0" to="bn_3_bn_2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_3_1" to="bn_3_i2_fn" fromLane="0" toLane="0" via=":bn_3_9_0" dir="l" state="m"/>
+    <connection from=":bn_3_9" to="bn_3_i2_fn" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_3_2" to="bn_3_bn_4" fromLane="0" toLane="0" via=":bn_3_10_0" dir="t" state="m"/>
+    <connection from=":bn_3_10" to="bn_3_bn_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_3_3" to="bn_3_bn_4" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_3_4" to="bn_3_bn_2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_3_5" to="bn_3_i2_fn" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_3_6" to="bn_3_i2_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_3_7" to="bn_3_bn_4" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_3_8" to="bn_3_bn_2" fromLane="0" toLane="0" via=":bn_3_11_0" dir="t" state="m"/>
+    <connection from=":bn_3_11" to="bn_3_bn_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_4_0" to="bn_4_bn_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_4_1" to="bn_4_fn_m2" fromLane="0" toLane="0" via=":bn_4_9_0" dir="l" state="m"/>
+    <connection from=":bn_4_9" to="bn_4_fn_m2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_4_2" to="bn_4_bn_5" fromLane="0" toLane="0" via=":bn_4_10_0" dir="t" state="m"/>
+    <connection from=":bn_4_10" to="bn_4_bn_5" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_4_3" to="bn_4_bn_5" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_4_4" to="bn_4_bn_3" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_4_5" to="bn_4_fn_m2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_4_6" to="bn_4_fn_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_4_7" to="bn_4_bn_5" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_4_8" to="bn_4_bn_3" fromLane="0" toLane="0" via=":bn_4_11_0" dir="t" state="m"/>
+    <connection from=":bn_4_11" to="bn_4_bn_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_5_0" to="bn_5_bn_4" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_5_1" to="bn_5_i3_fn" fromLane="0" toLane="0" via=":bn_5_9_0" dir="l" state="m"/>
+    <connection from=":bn_5_9" to="bn_5_i3_fn" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_5_2" to="bn_5_bn_6" fromLane="0" toLane="0" via=":bn_5_10_0" dir="t" state="m"/>
+    <connection from=":bn_5_10" to="bn_5_bn_6" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_5_3" to="bn_5_bn_6" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_5_4" to="bn_5_bn_4" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_5_5" to="bn_5_i3_fn" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_5_6" to="bn_5_i3_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bn_5_7" to="bn_5_bn_6" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bn_5_8" to="bn_5_bn_4" fromLane="0" toLane="0" via=":bn_5_11_0" dir="t" state="m"/>
+    <connection from=":bn_5_11" to="bn_5_bn_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bn_6_0" to="bn_6_bn_5" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bn_6_1" to="bn_6_fn_e" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_0_0" to="bs_0_bs_1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_0_1" to="bs_0_fs_w" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_1_0" to="bs_1_bs_0" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_1_1" to="bs_1_bs_2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_1_2" to="bs_1_i1_fs" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_1_3" to="bs_1_i1_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_1_4" to="bs_1_bs_0" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_1_5" to="bs_1_bs_2" fromLane="0" toLane="0" via=":bs_1_9_0" dir="t" state="m"/>
+    <connection from=":bs_1_9" to="bs_1_bs_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_1_6" to="bs_1_bs_2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_1_7" to="bs_1_i1_fs" fromLane="0" toLane="0" via=":bs_1_10_0" dir="l" state="m"/>
+    <connection from=":bs_1_10" to="bs_1_i1_fs" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_1_8" to="bs_1_bs_0" fromLane="0" toLane="0" via=":bs_1_11_0" dir="t" state="m"/>
+    <connection from=":bs_1_11" to="bs_1_bs_0" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_2_0" to="bs_2_bs_1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_2_1" to="bs_2_bs_3" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_2_2" to="bs_2_fs_m1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_2_3" to="bs_2_fs_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_2_4" to="bs_2_bs_1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_2_5" to="bs_2_bs_3" fromLane="0" toLane="0" via=":bs_2_9_0" dir="t" state="m"/>
+    <connection from=":bs_2_9" to="bs_2_bs_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_2_6" to="bs_2_bs_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_2_7" to="bs_2_fs_m1" fromLane="0" toLane="0" via=":bs_2_10_0" dir="l" state="m"/>
+    <connection from=":bs_2_10" to="bs_2_fs_m1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_2_8" to="bs_2_bs_1" fromLane="0" toLane="0" via=":bs_2_11_0" dir="t" state="m"/>
+    <connection from=":bs_2_11" to="bs_2_bs_1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_3_0" to="bs_3_bs_2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_3_1" to="bs_3_bs_4" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_3_2" to="bs_3_i2_fs" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_3_3" to="bs_3_i2_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_3_4" to="bs_3_bs_2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_3_5" to="bs_3_bs_4" fromLane="0" toLane="0" via=":bs_3_9_0" dir="t" state="m"/>
+    <connection from=":bs_3_9" to="bs_3_bs_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_3_6" to="bs_3_bs_4" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_3_7" to="bs_3_i2_fs" fromLane="0" toLane="0" via=":bs_3_10_0" dir="l" state="m"/>
+    <connection from=":bs_3_10" to="bs_3_i2_fs" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_3_8" to="bs_3_bs_2" fromLane="0" toLane="0" via=":bs_3_11_0" dir="t" state="m"/>
+    <connection from=":bs_3_11" to="bs_3_bs_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_4_0" to="bs_4_bs_3" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_4_1" to="bs_4_bs_5" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_4_2" to="bs_4_fs_m2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_4_3" to="bs_4_fs_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_4_4" to="bs_4_bs_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_4_5" to="bs_4_bs_5" fromLane="0" toLane="0" via=":bs_4_9_0" dir="t" state="m"/>
+    <connection from=":bs_4_9" to="bs_4_bs_5" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_4_6" to="bs_4_bs_5" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_4_7" to="bs_4_fs_m2" fromLane="0" toLane="0" via=":bs_4_10_0" dir="l" state="m"/>
+    <connection from=":bs_4_10" to="bs_4_fs_m2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_4_8" to="bs_4_bs_3" fromLane="0" toLane="0" via=":bs_4_11_0" dir="t" state="m"/>
+    <connection from=":bs_4_11" to="bs_4_bs_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_5_0" to="bs_5_bs_4" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_5_1" to="bs_5_bs_6" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_5_2" to="bs_5_i3_fs" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_5_3" to="bs_5_i3_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_5_4" to="bs_5_bs_4" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_5_5" to="bs_5_bs_6" fromLane="0" toLane="0" via=":bs_5_9_0" dir="t" state="m"/>
+    <connection from=":bs_5_9" to="bs_5_bs_6" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_5_6" to="bs_5_bs_6" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":bs_5_7" to="bs_5_i3_fs" fromLane="0" toLane="0" via=":bs_5_10_0" dir="l" state="m"/>
+    <connection from=":bs_5_10" to="bs_5_i3_fs" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":bs_5_8" to="bs_5_bs_4" fromLane="0" toLane="0" via=":bs_5_11_0" dir="t" state="m"/>
+    <connection from=":bs_5_11" to="bs_5_bs_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":bs_6_0" to="bs_6_bs_5" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":bs_6_1" to="bs_6_fs_e" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fn_e_0" to="fn_e_i3_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_e_1" to="fn_e_hw_e" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fn_e_2" to="fn_e_bn_6" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fn_e_3" to="fn_e_bn_6" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_e_4" to="fn_e_i3_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_e_4" to="fn_e_i3_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_e_6" to="fn_e_hw_e" fromLane="0" toLane="1" via=":fn_e_11_0" dir="t" state="m"/>
+    <connection from=":fn_e_11" to="fn_e_hw_e" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_e_7" to="fn_e_hw_e" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_e_7" to="fn_e_hw_e" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_e_9" to="fn_e_bn_6" fromLane="0" toLane="0" via=":fn_e_12_0" dir="l" state="m"/>
+    <connection from=":fn_e_12" to="fn_e_bn_6" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fn_e_10" to="fn_e_i3_fn" fromLane="0" toLane="1" via=":fn_e_13_0" dir="t" state="m"/>
+    <connection from=":fn_e_13" to="fn_e_i3_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_m1_0" to="fn_m1_i1_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_m1_1" to="fn_m1_i2_fn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fn_m1_2" to="fn_m1_bn_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fn_m1_3" to="fn_m1_bn_2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_m1_4" to="fn_m1_i1_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_m1_4" to="fn_m1_i1_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_m1_6" to="fn_m1_i2_fn" fromLane="0" toLane="1" via=":fn_m1_11_0" dir="t" state="m"/>
+    <connection from=":fn_m1_11" to="fn_m1_i2_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_m1_7" to="fn_m1_i2_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_m1_7" to="fn_m1_i2_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_m1_9" to="fn_m1_bn_2" fromLane="0" toLane="0" via=":fn_m1_12_0" dir="l" state="m"/>
+    <connection from=":fn_m1_12" to="fn_m1_bn_2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fn_m1_10" to="fn_m1_i1_fn" fromLane="0" toLane="1" via=":fn_m1_13_0" dir="t" state="m"/>
+    <connection from=":fn_m1_13" to="fn_m1_i1_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_m2_0" to="fn_m2_i2_fn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_m2_1" to="fn_m2_i3_fn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fn_m2_2" to="fn_m2_bn_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fn_m2_3" to="fn_m2_bn_4" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_m2_4" to="fn_m2_i2_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_m2_4" to="fn_m2_i2_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_m2_6" to="fn_m2_i3_fn" fromLane="0" toLane="1" via=":fn_m2_11_0" dir="t" state="m"/>
+    <connection from=":fn_m2_11" to="fn_m2_i3_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_m2_7" to="fn_m2_i3_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_m2_7" to="fn_m2_i3_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_m2_9" to="fn_m2_bn_4" fromLane="0" toLane="0" via=":fn_m2_12_0" dir="l" state="m"/>
+    <connection from=":fn_m2_12" to="fn_m2_bn_4" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fn_m2_10" to="fn_m2_i2_fn" fromLane="0" toLane="1" via=":fn_m2_13_0" dir="t" state="m"/>
+    <connection from=":fn_m2_13" to="fn_m2_i2_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_w_0" to="fn_w_hw_w" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_w_1" to="fn_w_i1_fn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fn_w_2" to="fn_w_bn_0" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fn_w_3" to="fn_w_bn_0" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fn_w_4" to="fn_w_hw_w" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_w_4" to="fn_w_hw_w" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_w_6" to="fn_w_i1_fn" fromLane="0" toLane="1" via=":fn_w_11_0" dir="t" state="m"/>
+    <connection from=":fn_w_11" to="fn_w_i1_fn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fn_w_7" to="fn_w_i1_fn" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fn_w_7" to="fn_w_i1_fn" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fn_w_9" to="fn_w_bn_0" fromLane="0" toLane="0" via=":fn_w_12_0" dir="l" state="m"/>
+    <connection from=":fn_w_12" to="fn_w_bn_0" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fn_w_10" to="fn_w_hw_w" fromLane="0" toLane="1" via=":fn_w_13_0" dir="t" state="m"/>
+    <connection from=":fn_w_13" to="fn_w_hw_w" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":fs_e_0" to="fs_e_i3_fs" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":fs_e_0" to="fs_e_i3_fs" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":fs_e_2" to="fs_e_hw_e" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fs_e_2" to="fs_e_hw_e" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_e_2" to="fs_e_bs_6" fromLane="0" toLane="0" via=":fs_e_11_0" dir="l" state="m"/>
+    <connection from=":fs_e_11" to="fs_e_bs_6" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fs_e_3" to="fs_e_hw_e" fromLane="0" toLane="1" via=":fs_e_12_0" dir="t" state="m"/>
+    <connection from=":fs_e_12" to="fs_e_hw_e" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_e_4" to="fs_e_hw_e" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_e_5" to="fs_e_i3_fs" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fs_e_6" to="fs_e_bs_6" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fs_e_7" to="fs_e_bs_6" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_e_8" to="fs_e_hw_e" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_e_8" to="fs_e_hw_e" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_e_10" to="fs_e_i3_fs" fromLane="0" toLane="1" via=":fs_e_13_0" dir="t" state="m"/>
+    <connection from=":fs_e_13" to="fs_e_i3_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_m1_0" to="fs_m1_i1_fs" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_m1_0" to="fs_m1_i1_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_m1_2" to="fs_m1_bs_2" fromLane="0" toLane="0" via=":fs_m1_11_0" dir="l" state="m"/>
+    <connection from=":fs_m1_11" to="fs_m1_bs_2" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fs_m1_3" to="fs_m1_i2_fs" fromLane="0" toLane="1" via=":fs_m1_12_0" dir="t" state="m"/>
+    <connection from=":fs_m1_12" to="fs_m1_i2_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_m1_4" to="fs_m1_i2_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_m1_5" to="fs_m1_i1_fs" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fs_m1_6" to="fs_m1_bs_2" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fs_m1_7" to="fs_m1_bs_2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_m1_8" to="fs_m1_i2_fs" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_m1_8" to="fs_m1_i2_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_m1_10" to="fs_m1_i1_fs" fromLane="0" toLane="1" via=":fs_m1_13_0" dir="t" state="m"/>
+    <connection from=":fs_m1_13" to="fs_m1_i1_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_m2_0" to="fs_m2_i2_fs" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_m2_0" to="fs_m2_i2_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_m2_2" to="fs_m2_bs_4" fromLane="0" toLane="0" via=":fs_m2_11_0" dir="l" state="m"/>
+    <connection from=":fs_m2_11" to="fs_m2_bs_4" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fs_m2_3" to="fs_m2_i3_fs" fromLane="0" toLane="1" via=":fs_m2_12_0" dir="t" state="m"/>
+    <connection from=":fs_m2_12" to="fs_m2_i3_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_m2_4" to="fs_m2_i3_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_m2_5" to="fs_m2_i2_fs" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fs_m2_6" to="fs_m2_bs_4" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fs_m2_7" to="fs_m2_bs_4" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_m2_8" to="fs_m2_i3_fs" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_m2_8" to="fs_m2_i3_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_m2_10" to="fs_m2_i2_fs" fromLane="0" toLane="1" via=":fs_m2_13_0" dir="t" state="m"/>
+    <connection from=":fs_m2_13" to="fs_m2_i2_fs" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":fs_w_0" to="fs_w_hw_w" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":fs_w_0" to="fs_w_hw_w" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":fs_w_2" to="fs_w_i1_fs" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":fs_w_2" to="fs_w_i1_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_w_2" to="fs_w_bs_0" fromLane="0" toLane="0" via=":fs_w_11_0" dir="l" state="m"/>
+    <connection from=":fs_w_11" to="fs_w_bs_0" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":fs_w_3" to="fs_w_i1_fs" fromLane="0" toLane="1" via=":fs_w_12_0" dir="t" state="m"/>
+    <connection from=":fs_w_12" to="fs_w_i1_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":fs_w_4" to="fs_w_i1_fs" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_w_5" to="fs_w_hw_w" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":fs_w_6" to="fs_w_bs_0" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":fs_w_7" to="fs_w_bs_0" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":fs_w_8" to="fs_w_i1_fs" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":fs_w_8" to="fs_w_i1_fs" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":fs_w_10" to="fs_w_hw_w" fromLane="0" toLane="1" via=":fs_w_13_0" dir="t" state="m"/>
+    <connection from=":fs_w_13" to="fs_w_hw_w" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":hw_e_0" to="hw_e_i3_w_dec" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":hw_e_0" to="hw_e_i3_w_dec" fromLane="1" toLane="1" dir="r" state="M"/>
     <connection from=":hw_e_0" to="hw_e_i3_w_dec" fromLane="2" toLane="2" dir="r" state="M"/>
@@ -1807,30 +3497,42 @@
     <connection from=":i1_e_mrg_1" to="i1_e_mrg_i1_e_acc" fromLane="1" toLane="2" dir="s" state="M"/>
     <connection from=":i1_e_mrg_1" to="i1_e_mrg_i1_e_acc" fromLane="2" toLane="3" dir="s" state="M"/>
     <connection from=":i1_e_mrg_1" to="i1_e_mrg_i1_e_acc" fromLane="3" toLane="4" dir="s" state="M"/>
-    <connection from=":i1_fn_0" to="i1_fn_fn_w" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i1_fn_0" to="i1_fn_fn_w" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i1_fn_2" to="i1_fn_i1_tn" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i1_fn_3" to="i1_fn_i2_fn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i1_fn_4" to="i1_fn_i2_fn" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i1_fn_4" to="i1_fn_i2_fn" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i1_fn_6" to="i1_fn_fn_w" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i1_fn_7" to="i1_fn_i1_tn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i1_fn_8" to="i1_fn_i1_tn" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i1_fn_8" to="i1_fn_i1_tn" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i1_fn_10" to="i1_fn_i2_fn" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i1_fn_11" to="i1_fn_fn_w" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i1_fn_0" to="i1_fn_fn_w" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fn_1" to="i1_fn_i1_tn" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fn_2" to="i1_fn_fn_m1" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fn_3" to="i1_fn_bn_1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i1_fn_4" to="i1_fn_bn_1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fn_5" to="i1_fn_fn_w" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fn_5" to="i1_fn_fn_w" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fn_7" to="i1_fn_i1_tn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fn_8" to="i1_fn_fn_m1" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i1_fn_9" to="i1_fn_fn_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fn_10" to="i1_fn_bn_1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fn_11" to="i1_fn_fn_w" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fn_12" to="i1_fn_i1_tn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i1_fn_13" to="i1_fn_i1_tn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fn_14" to="i1_fn_fn_m1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fn_14" to="i1_fn_fn_m1" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fn_16" to="i1_fn_bn_1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i1_fn_17" to="i1_fn_fn_w" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i1_fs_0" to="i1_fs_fs_w" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i1_fs_0" to="i1_fs_fs_w" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i1_fs_2" to="i1_fs_i2_fs" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fs_1" to="i1_fs_bs_1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fs_2" to="i1_fs_fs_m1" fromLane="0" toLane="1" dir="l" state="M"/>
     <connection from=":i1_fs_3" to="i1_fs_i1_ts" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i1_fs_4" to="i1_fs_i1_ts" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i1_fs_4" to="i1_fs_i1_ts" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i1_fs_6" to="i1_fs_fs_w" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i1_fs_7" to="i1_fs_i2_fs" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i1_fs_8" to="i1_fs_i2_fs" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i1_fs_8" to="i1_fs_i2_fs" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i1_fs_10" to="i1_fs_i1_ts" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i1_fs_11" to="i1_fs_fs_w" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i1_fs_5" to="i1_fs_fs_w" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fs_5" to="i1_fs_fs_w" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fs_7" to="i1_fs_bs_1" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i1_fs_8" to="i1_fs_fs_m1" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i1_fs_9" to="i1_fs_fs_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fs_10" to="i1_fs_i1_ts" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fs_11" to="i1_fs_fs_w" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fs_12" to="i1_fs_bs_1" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i1_fs_13" to="i1_fs_bs_1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i1_fs_14" to="i1_fs_fs_m1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i1_fs_14" to="i1_fs_fs_m1" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i1_fs_16" to="i1_fs_i1_ts" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i1_fs_17" to="i1_fs_fs_w" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i1_tn_0" to="i1_w_on" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":i1_tn_1" to="i1_tn_i1_ts" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":i1_tn_1" to="i1_tn_i1_ts" fromLane="1" toLane="1" dir="s" state="M"/>
@@ -1891,30 +3593,42 @@
     <connection from=":i2_e_mrg_1" to="i2_e_mrg_i2_e_acc" fromLane="1" toLane="2" dir="s" state="M"/>
     <connection from=":i2_e_mrg_1" to="i2_e_mrg_i2_e_acc" fromLane="2" toLane="3" dir="s" state="M"/>
     <connection from=":i2_e_mrg_1" to="i2_e_mrg_i2_e_acc" fromLane="3" toLane="4" dir="s" state="M"/>
-    <connection from=":i2_fn_0" to="i2_fn_i1_fn" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i2_fn_0" to="i2_fn_i1_fn" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i2_fn_2" to="i2_fn_i2_tn" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i2_fn_3" to="i2_fn_i3_fn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i2_fn_4" to="i2_fn_i3_fn" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i2_fn_4" to="i2_fn_i3_fn" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i2_fn_6" to="i2_fn_i1_fn" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i2_fn_7" to="i2_fn_i2_tn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i2_fn_8" to="i2_fn_i2_tn" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i2_fn_8" to="i2_fn_i2_tn" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i2_fn_10" to="i2_fn_i3_fn" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i2_fn_11" to="i2_fn_i1_fn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i2_fs_0" to="i2_fs_i1_fs" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i2_fs_0" to="i2_fs_i1_fs" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i2_fs_2" to="i2_fs_i3_fs" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fn_0" to="i2_fn_fn_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fn_1" to="i2_fn_i2_tn" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fn_2" to="i2_fn_fn_m2" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fn_3" to="i2_fn_bn_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i2_fn_4" to="i2_fn_bn_3" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fn_5" to="i2_fn_fn_m1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fn_5" to="i2_fn_fn_m1" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fn_7" to="i2_fn_i2_tn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fn_8" to="i2_fn_fn_m2" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i2_fn_9" to="i2_fn_fn_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fn_10" to="i2_fn_bn_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fn_11" to="i2_fn_fn_m1" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fn_12" to="i2_fn_i2_tn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i2_fn_13" to="i2_fn_i2_tn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fn_14" to="i2_fn_fn_m2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fn_14" to="i2_fn_fn_m2" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fn_16" to="i2_fn_bn_3" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i2_fn_17" to="i2_fn_fn_m1" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i2_fs_0" to="i2_fs_fs_m1" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fs_1" to="i2_fs_bs_3" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fs_2" to="i2_fs_fs_m2" fromLane="0" toLane="1" dir="l" state="M"/>
     <connection from=":i2_fs_3" to="i2_fs_i2_ts" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i2_fs_4" to="i2_fs_i2_ts" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i2_fs_4" to="i2_fs_i2_ts" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i2_fs_6" to="i2_fs_i1_fs" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i2_fs_7" to="i2_fs_i3_fs" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i2_fs_8" to="i2_fs_i3_fs" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i2_fs_8" to="i2_fs_i3_fs" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i2_fs_10" to="i2_fs_i2_ts" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i2_fs_11" to="i2_fs_i1_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i2_fs_5" to="i2_fs_fs_m1" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fs_5" to="i2_fs_fs_m1" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fs_7" to="i2_fs_bs_3" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i2_fs_8" to="i2_fs_fs_m2" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i2_fs_9" to="i2_fs_fs_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fs_10" to="i2_fs_i2_ts" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fs_11" to="i2_fs_fs_m1" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fs_12" to="i2_fs_bs_3" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i2_fs_13" to="i2_fs_bs_3" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i2_fs_14" to="i2_fs_fs_m2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i2_fs_14" to="i2_fs_fs_m2" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i2_fs_16" to="i2_fs_i2_ts" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i2_fs_17" to="i2_fs_fs_m1" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i2_tn_0" to="i2_w_on" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":i2_tn_1" to="i2_tn_i2_ts" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":i2_tn_1" to="i2_tn_i2_ts" fromLane="1" toLane="1" dir="s" state="M"/>
@@ -1975,30 +3689,42 @@
     <connection from=":i3_e_mrg_1" to="i3_e_mrg_i3_e_acc" fromLane="1" toLane="2" dir="s" state="M"/>
     <connection from=":i3_e_mrg_1" to="i3_e_mrg_i3_e_acc" fromLane="2" toLane="3" dir="s" state="M"/>
     <connection from=":i3_e_mrg_1" to="i3_e_mrg_i3_e_acc" fromLane="3" toLane="4" dir="s" state="M"/>
-    <connection from=":i3_fn_0" to="i3_fn_i2_fn" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i3_fn_0" to="i3_fn_i2_fn" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i3_fn_2" to="i3_fn_i3_tn" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i3_fn_3" to="i3_fn_fn_e" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i3_fn_4" to="i3_fn_fn_e" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i3_fn_4" to="i3_fn_fn_e" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i3_fn_6" to="i3_fn_i2_fn" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i3_fn_7" to="i3_fn_i3_tn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i3_fn_8" to="i3_fn_i3_tn" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i3_fn_8" to="i3_fn_i3_tn" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i3_fn_10" to="i3_fn_fn_e" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i3_fn_11" to="i3_fn_i2_fn" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i3_fs_0" to="i3_fs_i2_fs" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i3_fs_0" to="i3_fs_i2_fs" fromLane="1" toLane="1" dir="r" state="M"/>
+    <connection from=":i3_fn_0" to="i3_fn_fn_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fn_1" to="i3_fn_i3_tn" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fn_2" to="i3_fn_fn_e" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i3_fn_3" to="i3_fn_bn_5" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i3_fn_4" to="i3_fn_bn_5" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fn_5" to="i3_fn_fn_m2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i3_fn_5" to="i3_fn_fn_m2" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fn_7" to="i3_fn_i3_tn" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i3_fn_8" to="i3_fn_fn_e" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i3_fn_9" to="i3_fn_fn_e" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fn_10" to="i3_fn_bn_5" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i3_fn_11" to="i3_fn_fn_m2" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i3_fn_12" to="i3_fn_i3_tn" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i3_fn_13" to="i3_fn_i3_tn" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fn_14" to="i3_fn_fn_e" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i3_fn_14" to="i3_fn_fn_e" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fn_16" to="i3_fn_bn_5" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i3_fn_17" to="i3_fn_fn_m2" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i3_fs_0" to="i3_fs_fs_m2" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fs_1" to="i3_fs_bs_5" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":i3_fs_2" to="i3_fs_fs_e" fromLane="0" toLane="1" dir="l" state="M"/>
     <connection from=":i3_fs_3" to="i3_fs_i3_ts" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i3_fs_4" to="i3_fs_i3_ts" fromLane="0" toLane="0" dir="r" state="M"/>
-    <connection from=":i3_fs_4" to="i3_fs_i3_ts" fromLane="1" toLane="1" dir="r" state="M"/>
-    <connection from=":i3_fs_6" to="i3_fs_i2_fs" fromLane="0" toLane="1" dir="s" state="M"/>
-    <connection from=":i3_fs_7" to="i3_fs_fs_e" fromLane="0" toLane="1" dir="t" state="M"/>
-    <connection from=":i3_fs_8" to="i3_fs_fs_e" fromLane="0" toLane="0" dir="s" state="M"/>
-    <connection from=":i3_fs_8" to="i3_fs_fs_e" fromLane="1" toLane="1" dir="s" state="M"/>
-    <connection from=":i3_fs_10" to="i3_fs_i3_ts" fromLane="0" toLane="1" dir="l" state="M"/>
-    <connection from=":i3_fs_11" to="i3_fs_i2_fs" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i3_fs_5" to="i3_fs_fs_m2" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i3_fs_5" to="i3_fs_fs_m2" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fs_7" to="i3_fs_bs_5" fromLane="0" toLane="0" dir="l" state="M"/>
+    <connection from=":i3_fs_8" to="i3_fs_fs_e" fromLane="0" toLane="1" dir="t" state="M"/>
+    <connection from=":i3_fs_9" to="i3_fs_fs_e" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fs_10" to="i3_fs_i3_ts" fromLane="0" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fs_11" to="i3_fs_fs_m2" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i3_fs_12" to="i3_fs_bs_5" fromLane="0" toLane="0" dir="t" state="M"/>
+    <connection from=":i3_fs_13" to="i3_fs_bs_5" fromLane="0" toLane="0" dir="r" state="M"/>
+    <connection from=":i3_fs_14" to="i3_fs_fs_e" fromLane="0" toLane="0" dir="s" state="M"/>
+    <connection from=":i3_fs_14" to="i3_fs_fs_e" fromLane="1" toLane="1" dir="s" state="M"/>
+    <connection from=":i3_fs_16" to="i3_fs_i3_ts" fromLane="0" toLane="1" dir="l" state="M"/>
+    <connection from=":i3_fs_17" to="i3_fs_fs_m2" fromLane="0" toLane="1" dir="t" state="M"/>
     <connection from=":i3_tn_0" to="i3_w_on" fromLane="0" toLane="0" dir="r" state="M"/>
     <connection from=":i3_tn_1" to="i3_tn_i3_ts" fromLane="0" toLane="0" dir="s" state="M"/>
     <connection from=":i3_tn_1" to="i3_tn_i3_ts" fromLane="1" toLane="1" dir="s" state="M"/>

@@ -41,6 +41,24 @@
     <node id="i3_w_acc" x="1380.00" y="15.00" type="priority"/>
     <node id="fs_w" x="150.00" y="-260.00" type="priority"/>
     <node id="fs_e" x="1850.00" y="-260.00" type="priority"/>
+    <node id="fs_m1" x="675.00" y="-260.00" type="priority"/>
+    <node id="fs_m2" x="1325.00" y="-260.00" type="priority"/>
+    <node id="bs_0" x="150.00" y="-430.00" type="priority"/>
+    <node id="bs_1" x="350.00" y="-430.00" type="priority"/>
+    <node id="bs_2" x="675.00" y="-430.00" type="priority"/>
+    <node id="bs_3" x="1000.00" y="-430.00" type="priority"/>
+    <node id="bs_4" x="1325.00" y="-430.00" type="priority"/>
+    <node id="bs_5" x="1650.00" y="-430.00" type="priority"/>
+    <node id="bs_6" x="1850.00" y="-430.00" type="priority"/>
     <node id="fn_w" x="150.00" y="260.00" type="priority"/>
     <node id="fn_e" x="1850.00" y="260.00" type="priority"/>
+    <node id="fn_m1" x="675.00" y="260.00" type="priority"/>
+    <node id="fn_m2" x="1325.00" y="260.00" type="priority"/>
+    <node id="bn_0" x="150.00" y="430.00" type="priority"/>
+    <node id="bn_1" x="350.00" y="430.00" type="priority"/>
+    <node id="bn_2" x="675.00" y="430.00" type="priority"/>
+    <node id="bn_3" x="1000.00" y="430.00" type="priority"/>
+    <node id="bn_4" x="1325.00" y="430.00" type="priority"/>
+    <node id="bn_5" x="1650.00" y="430.00" type="priority"/>
+    <node id="bn_6" x="1850.00" y="430.00" type="priority"/>
 </nodes>

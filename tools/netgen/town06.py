@@ -7,7 +7,8 @@
     crossroad bridges the highway (z = +8 m) between two signalised ramp
     terminals and continues to the frontage roads.
   * Frontage roads (y = +-260 m, 2 lanes per direction) link the
-    interchanges; at both ends of the highway a signalised terminus joins
+    interchanges; 1-lane back streets (y = +-430 m) with cross streets form
+    a ladder of local roads behind them; at both ends of the highway a signalised terminus joins
     the carriageways to curved link roads into the frontage roads.
 
 Usage: town06.py OUT_DIR
@@ -18,7 +19,8 @@ import sys
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from netgen import (Net, Path, Carriageway, interchange_ramps,
                     finish_interchange, bezier, PRIO_ARTERIAL, PRIO_COLLECTOR,
-                    SPEED_ARTERIAL, SPEED_STREET, SPEED_HIGHWAY)
+                    PRIO_STREET, SPEED_ARTERIAL, SPEED_STREET,
+                    SPEED_HIGHWAY)
 
 LENGTH = 2000.0
 M = 30.0  # distance between the carriageway lines
@@ -26,6 +28,8 @@ D = 130.0  # ramp terminal distance from the carriageway line
 FRONTAGE_Y = 260.0
 BRIDGE_Z = 8.0
 IC_X = [350.0, 1000.0, 1650.0]
+MID_X = [675.0, 1325.0]  # extra frontage-road junctions between interchanges
+BACK_Y = 430.0  # back streets behind the frontage roads
 END_X = 60.0  # the termini sit this far beyond the straight carriageways
 
 
@@ -70,15 +74,28 @@ def build():
     net.delete_connection(cw_e.edge_into("hw_e"), cw_w.edge_out_of("hw_e"))
     net.delete_connection(cw_w.edge_into("hw_w"), cw_e.edge_out_of("hw_w"))
 
-    # Frontage roads and the curved links from the termini.
+    # Frontage roads, a back street behind each, and the curved links from
+    # the termini.
     for side, sgn in (("s", -1.0), ("n", 1.0)):
         y = sgn * FRONTAGE_Y
         west_end = net.node("f%s_w" % side, 150.0, y)
         east_end = net.node("f%s_e" % side, LENGTH - 150.0, y)
-        nodes = [west_end] + ["i%d_f%s" % (k + 1, side)
-                              for k in range(len(IC_X))] + [east_end]
-        net.street(nodes, 2, SPEED_ARTERIAL, PRIO_COLLECTOR,
+        mids = []
+        for k, x in enumerate(MID_X):
+            mids.append(net.node("f%s_m%d" % (side, k + 1), x, y))
+        front = [west_end, "i1_f%s" % side, mids[0], "i2_f%s" % side,
+                 mids[1], "i3_f%s" % side, east_end]
+        net.street(front, 2, SPEED_ARTERIAL, PRIO_COLLECTOR,
                    name="%s Frontage Rd" % ("North" if sgn > 0 else "South"))
+        # Back street with rungs to the frontage road at every node.
+        back = []
+        for k, n in enumerate(front):
+            x = net.pos(n)[0]
+            b = net.node("b%s_%d" % (side, k), x, sgn * BACK_Y)
+            back.append(b)
+            net.road(n, b, 1, SPEED_STREET, PRIO_STREET)
+        net.street(back, 1, SPEED_STREET, PRIO_STREET,
+                   name="%s Back St" % ("North" if sgn > 0 else "South"))
         p0 = (-END_X, 0.0)
         p3 = (150.0, y)
         net.road("hw_w", west_end, 2, SPEED_STREET, PRIO_COLLECTOR,
