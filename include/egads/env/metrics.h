@@ -1,0 +1,111 @@
+// Episode records and the paper's evaluation metrics (appendix A.5): OR, ER,
+// ASD, AR, DS, plus route completion and collision rate.
+//
+//   egads::EpisodeRecorder rec(/*max_steps=*/500, /*route_length_m=*/route_len);
+//   ...each step:
+//   rec.AddStep({.f1 = r.f1, .f2 = r.f2, .distance_m = ego.last_step_distance_m(),
+//                .collided = hit.has_value(), .off_road = !net.OnRoad(ego_center),
+//                .route_progress_m = progress});
+//   ...at the end:
+//   egads::EpisodeRecord ep = rec.Finish(tracker.reason());
+//   episodes.push_back(ep);
+//   egads::Summary s = egads::Summarize(episodes);
+//   std::cout << egads::FormatSummaryTable({{"town04", s}});
+//   out["town04"] = s.ToJson();
+//
+// Definitions (the paper's formulas leave the step counts and the "safe"
+// distance open; this is what we compute):
+//   OR  = episodes that ended off-road (termination kOutOfLane) / episodes
+//   ER  = Σ completed steps / Σ max_steps, where an episode's completed steps
+//         are the steps it survived, and an episode that reached its
+//         destination counts as fully completed (max_steps): ending early
+//         by arriving is success, not failure.
+//   ASD = mean safe distance; an episode's safe distance is the distance
+//         driven up to and including the step of its first incident
+//         (collision or off-road), or all of it when there was none.
+//   AR  = mean episode return of f1 (the paper reports f1 for every method)
+//   DS  = ER × AR
+//   route_completion = mean of progress along the route / route length,
+//         clamped to [0, 1] (1 when the destination was reached)
+//   collision_rate   = episodes with a collision / episodes
+// Over zero episodes every metric is 0.
+#pragma once
+
+#include <nlohmann/json.hpp>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "egads/env/termination.h"
+
+namespace egads {
+
+struct EpisodeRecord {
+  int steps = 0;
+  int max_steps = 500;
+  double return_f1 = 0.0;
+  double return_f2 = 0.0;
+  double distance_m = 0.0;
+  double safe_distance_m = 0.0;  // distance until the first incident
+  double route_length_m = 0.0;
+  double route_completion = 0.0;  // in [0, 1]
+  bool collided = false;
+  bool off_road = false;  // ended off-road
+  TerminationReason termination = TerminationReason::kNone;
+  bool reached_destination = false;
+
+  nlohmann::json ToJson() const;  // keys are the field names; termination as ToString
+};
+
+// One step as the recorder needs it.
+struct StepRecord {
+  double f1 = 0.0;
+  double f2 = 0.0;
+  double distance_m = 0.0;  // driven in this step
+  bool collided = false;
+  bool off_road = false;          // an off-road incident this step
+  double route_progress_m = 0.0;  // distance covered along the route so far
+};
+
+// Accumulates the steps of one episode into an EpisodeRecord.
+class EpisodeRecorder {
+ public:
+  EpisodeRecorder(int max_steps, double route_length_m);
+
+  void AddStep(const StepRecord& step);
+  // Closes the episode. off_road = (reason == kOutOfLane); collided when any
+  // step collided or reason == kCollision; reached_destination when reason
+  // == kDestination.
+  EpisodeRecord Finish(TerminationReason reason) const;
+
+  int steps() const { return record_.steps; }
+
+ private:
+  EpisodeRecord record_;
+  bool incident_ = false;
+  double progress_m_ = 0.0;
+};
+
+struct Summary {
+  int episodes = 0;
+  double off_road_rate = 0.0;        // OR
+  double completion_rate = 0.0;      // ER
+  double avg_safe_distance_m = 0.0;  // ASD
+  double avg_return = 0.0;           // AR (f1)
+  double driving_score = 0.0;        // DS = ER × AR
+  double avg_return_f2 = 0.0;
+  double route_completion = 0.0;
+  double collision_rate = 0.0;
+
+  // Keys "OR", "ER", "ASD", "AR", "DS", "route_completion",
+  // "collision_rate", "episodes", and "AR_f2".
+  nlohmann::json ToJson() const;
+};
+
+Summary Summarize(const std::vector<EpisodeRecord>& episodes);
+
+// A Markdown table, one row per (name, summary), in the given order:
+// | name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate |
+std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows);
+
+}  // namespace egads

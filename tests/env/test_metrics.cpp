@@ -1,0 +1,137 @@
+#include <algorithm>
+#include <catch2/catch.hpp>
+#include <string>
+#include <vector>
+
+#include "egads/env/metrics.h"
+
+using egads::EpisodeRecord;
+using egads::EpisodeRecorder;
+using egads::StepRecord;
+using egads::Summary;
+using egads::TerminationReason;
+
+namespace {
+
+EpisodeRecord Episode(int steps, int max_steps, double f1, double safe_m, double completion,
+                      TerminationReason why) {
+  EpisodeRecord e;
+  e.steps = steps;
+  e.max_steps = max_steps;
+  e.return_f1 = f1;
+  e.return_f2 = f1 - 10.0;
+  e.safe_distance_m = safe_m;
+  e.distance_m = safe_m + 1.0;
+  e.route_completion = completion;
+  e.termination = why;
+  e.collided = why == TerminationReason::kCollision;
+  e.off_road = why == TerminationReason::kOutOfLane;
+  e.reached_destination = why == TerminationReason::kDestination;
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("EpisodeRecorder sums returns and distance until the first incident", "[metrics]") {
+  EpisodeRecorder rec(/*max_steps=*/100, /*route_length_m=*/200.0);
+  rec.AddStep({.f1 = 1.0, .f2 = 0.5, .distance_m = 10.0, .route_progress_m = 10.0});
+  rec.AddStep(
+      {.f1 = 2.0, .f2 = 1.5, .distance_m = 10.0, .off_road = true, .route_progress_m = 18.0});
+  rec.AddStep({.f1 = -1.0, .f2 = -2.0, .distance_m = 5.0, .route_progress_m = 20.0});
+  rec.AddStep({.f1 = 3.0, .f2 = 3.0, .distance_m = 5.0, .route_progress_m = 50.0});
+  EpisodeRecord e = rec.Finish(TerminationReason::kOutOfLane);
+  CHECK(e.steps == 4);
+  CHECK(e.max_steps == 100);
+  CHECK(e.return_f1 == Approx(5.0));
+  CHECK(e.return_f2 == Approx(3.0));
+  CHECK(e.distance_m == Approx(30.0));
+  CHECK(e.safe_distance_m == Approx(20.0));  // up to and including the off-road step
+  CHECK(e.route_completion == Approx(0.25));
+  CHECK(e.off_road);
+  CHECK_FALSE(e.collided);
+  CHECK_FALSE(e.reached_destination);
+  CHECK(e.termination == TerminationReason::kOutOfLane);
+
+  EpisodeRecorder ok(100, 50.0);
+  ok.AddStep({.f1 = 1.0, .distance_m = 49.0, .route_progress_m = 48.0});
+  e = ok.Finish(TerminationReason::kDestination);
+  CHECK(e.reached_destination);
+  CHECK(e.route_completion == 1.0);
+  CHECK(e.safe_distance_m == Approx(49.0));
+
+  EpisodeRecorder crash(100, 50.0);
+  crash.AddStep({.distance_m = 3.0, .collided = true, .route_progress_m = 80.0});
+  e = crash.Finish(TerminationReason::kCollision);
+  CHECK(e.collided);
+  CHECK(e.route_completion == 1.0);  // clamped
+  CHECK(e.safe_distance_m == Approx(3.0));
+}
+
+TEST_CASE("EpisodeRecord::ToJson names every field", "[metrics]") {
+  EpisodeRecord e = Episode(10, 500, 12.5, 30.0, 0.2, TerminationReason::kStandstill);
+  nlohmann::json j = e.ToJson();
+  CHECK(j["steps"] == 10);
+  CHECK(j["max_steps"] == 500);
+  CHECK(j["return_f1"].get<double>() == 12.5);
+  CHECK(j["termination"] == "standstill");
+  for (const char* k : {"return_f2", "distance_m", "safe_distance_m", "route_length_m",
+                        "route_completion", "collided", "off_road", "reached_destination"}) {
+    CHECK(j.contains(k));
+  }
+}
+
+TEST_CASE("Summarize computes OR, ER, ASD, AR, DS as defined", "[metrics]") {
+  std::vector<EpisodeRecord> eps = {
+      Episode(500, 500, 100.0, 400.0, 0.6, TerminationReason::kMaxSteps),
+      Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision),
+      Episode(200, 500, 20.0, 80.0, 0.2, TerminationReason::kOutOfLane),
+      Episode(250, 500, 150.0, 300.0, 1.0, TerminationReason::kDestination),  // counts 500
+  };
+  Summary s = egads::Summarize(eps);
+  CHECK(s.episodes == 4);
+  CHECK(s.off_road_rate == Approx(0.25));
+  CHECK(s.collision_rate == Approx(0.25));
+  CHECK(s.completion_rate == Approx((500.0 + 100 + 200 + 500) / 2000.0));  // 0.65
+  CHECK(s.avg_safe_distance_m == Approx((400.0 + 50 + 80 + 300) / 4.0));   // 207.5
+  CHECK(s.avg_return == Approx(30.0));
+  CHECK(s.avg_return_f2 == Approx(20.0));
+  CHECK(s.driving_score == Approx(0.65 * 30.0));
+  CHECK(s.route_completion == Approx(0.475));
+
+  nlohmann::json j = s.ToJson();
+  CHECK(j["OR"].get<double>() == Approx(0.25));
+  CHECK(j["ER"].get<double>() == Approx(0.65));
+  CHECK(j["ASD"].get<double>() == Approx(207.5));
+  CHECK(j["AR"].get<double>() == Approx(30.0));
+  CHECK(j["DS"].get<double>() == Approx(19.5));
+  CHECK(j["route_completion"].get<double>() == Approx(0.475));
+  CHECK(j["collision_rate"].get<double>() == Approx(0.25));
+  CHECK(j["episodes"] == 4);
+
+  // Mixed episode lengths weigh by max_steps.
+  s = egads::Summarize({Episode(50, 100, 1.0, 0, 0, TerminationReason::kCollision),
+                        Episode(300, 300, 1.0, 0, 0, TerminationReason::kMaxSteps)});
+  CHECK(s.completion_rate == Approx(350.0 / 400.0));
+}
+
+TEST_CASE("Summarize over no episodes is all zeros", "[metrics]") {
+  Summary s = egads::Summarize({});
+  CHECK(s.episodes == 0);
+  CHECK(s.completion_rate == 0.0);
+  CHECK(s.driving_score == 0.0);
+  CHECK(s.ToJson()["episodes"] == 0);
+}
+
+TEST_CASE("FormatSummaryTable prints one Markdown row per summary", "[metrics]") {
+  Summary a =
+      egads::Summarize({Episode(500, 500, 100.0, 400.0, 0.6, TerminationReason::kMaxSteps)});
+  Summary b =
+      egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision)});
+  const std::string t = egads::FormatSummaryTable({{"town03", a}, {"my|net", b}});
+  CHECK(t.find("| name | episodes | OR | ER | ASD (m) | AR | DS |") == 0);
+  CHECK(t.find("| town03 | 1 | 0.000 | 1.000 | 400.0 | 100.00 | 100.00 | 0.600 | 0.000 |") !=
+        std::string::npos);
+  CHECK(t.find("| my\\|net | 1 | 0.000 | 0.200 | 50.0 | -150.00 | -30.00 | 0.100 | 1.000 |") !=
+        std::string::npos);
+  CHECK(std::count(t.begin(), t.end(), '\n') == 4);
+}
