@@ -183,6 +183,13 @@ Var Tape::Full(const Shape& shape, float v) {
   return out;
 }
 
+Var Tape::Randn(const Shape& shape, Rng& rng) {
+  Var out = AddNode(shape, {}, nullptr);
+  float* p = node(out.id()).value;
+  for (int64_t i = 0; i < shape.numel(); ++i) p[i] = rng.Normal();
+  return out;
+}
+
 Var Tape::Input(const Tensor& t) {
   Var v = Constant(t);
   node(v.id()).requires_grad = g_grad_enabled;

@@ -113,6 +113,8 @@ class Tape {
   Var Constant(const Shape& shape, const float* data);
   Var Full(const Shape& shape, float v);
   Var Zeros(const Shape& shape) { return Full(shape, 0.0f); }
+  // Standard normal noise written straight into the arena (no gradient).
+  Var Randn(const Shape& shape, Rng& rng);
   // A leaf whose gradient is wanted (e.g. an input under gradcheck); read it
   // with Var::grad() after Backward.
   Var Input(const Tensor& t);
