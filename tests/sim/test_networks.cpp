@@ -7,6 +7,7 @@
 #include <libsumo/libsumo.h>
 
 #include <algorithm>
+#include <cctype>
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <cstdlib>
@@ -18,6 +19,8 @@
 #include <vector>
 
 namespace {
+
+constexpr double kPi = 3.14159265358979323846;
 
 struct P3 {
   double x = 0, y = 0, z = 0;
@@ -205,11 +208,11 @@ double TotalTurnDeg(const std::vector<P3>& s, bool absolute = false) {
                                  s[i - 1].x - s[i - 2].x);
     const double a1 = std::atan2(s[i].y - s[i - 1].y, s[i].x - s[i - 1].x);
     double d = a1 - a0;
-    while (d > M_PI) d -= 2 * M_PI;
-    while (d < -M_PI) d += 2 * M_PI;
+    while (d > kPi) d -= 2 * kPi;
+    while (d < -kPi) d += 2 * kPi;
     total += absolute ? std::abs(d) : d;
   }
-  return total * 180.0 / M_PI;
+  return total * 180.0 / kPi;
 }
 
 // Edges whose geometry bends by at least min_turn_deg in total, leaving out
@@ -390,7 +393,8 @@ void CheckCommon(const NetText& net, int min_tls) {
 }
 
 void CheckLoadsInSumo(const std::string& town) {
-  if (std::getenv("SUMO_HOME") == nullptr) setenv("SUMO_HOME", "/usr/share/sumo", 1);
+  if (std::getenv("SUMO_HOME") == nullptr)
+    setenv("SUMO_HOME", "/usr/share/sumo", 1);
   libsumo::Simulation::start({"sumo", "-n", NetPath(town), "--no-step-log",
                               "true", "--no-warnings", "true", "-e", "1"});
   CHECK(libsumo::Edge::getIDCount() > 0);
