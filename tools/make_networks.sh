@@ -12,6 +12,7 @@ set -euo pipefail
 
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
+export PYTHONDONTWRITEBYTECODE=1
 PYTHON="${PYTHON:-/usr/bin/python3}"
 GEN=1
 TOWNS=()
