@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <stdexcept>
@@ -24,31 +25,37 @@ constexpr Rgb kBevRoute{0, 0, 255}, kBevVehicle{0, 255, 0}, kBevEgo{255, 0, 0};
 constexpr Rgb kSemColor[6] = {{0, 0, 0},      {128, 64, 128}, {157, 234, 50},
                               {0, 160, 255},  {0, 0, 142},    {220, 20, 60}};
 
-cv::Scalar ToScalar(Rgb c) { return cv::Scalar(c.r, c.g, c.b); }
+std::uint32_t Pack(Rgb c) { return std::uint32_t(c.r) | std::uint32_t(c.g) << 8 | std::uint32_t(c.b) << 16; }
 
 // Colour of something drawn `age` frames ago out of `history`: fades from
 // `c` towards the road colour.
-cv::Scalar Faded(Rgb c, int age, int history) {
+Rgb Faded(Rgb c, int age, int history) {
   const double a = double(age) / history;
-  return cv::Scalar((1 - a) * c.r + a * kBevRoad.r, (1 - a) * c.g + a * kBevRoad.g,
-                    (1 - a) * c.b + a * kBevRoad.b);
+  auto mix = [a](unsigned char x, unsigned char road) {
+    return (unsigned char)std::lround((1 - a) * x + a * road);
+  };
+  return {mix(c.r, kBevRoad.r), mix(c.g, kBevRoad.g), mix(c.b, kBevRoad.b)};
 }
+
+int VehicleIndex(int age) { return age == 0 ? int(SemanticClass::kVehicle) : 6 + 2 * (age - 1); }
+int EgoIndex(int age) { return age == 0 ? int(SemanticClass::kEgo) : 7 + 2 * (age - 1); }
 
 int BaseIndexOf(const std::string& name) {
   const auto& b = BaseObservationTypes();
   return int(std::find(b.begin(), b.end(), name) - b.begin());
 }
 
-void PaletteFill(const cv::Mat& classes, const Rgb* palette, cv::Mat& rgb) {
-  const int n = classes.rows * classes.cols;
-  const unsigned char* src = classes.ptr<unsigned char>();
+// rgb (CV_8UC3) = palette[index] per pixel; palette entries 0x00BBGGRR.
+void PaletteFill(const cv::Mat& index, const std::uint32_t* palette, cv::Mat& rgb) {
+  const int n = index.rows * index.cols;
+  const unsigned char* src = index.ptr<unsigned char>();
   unsigned char* dst = rgb.ptr<unsigned char>();
-  for (int i = 0; i < n; ++i) {
-    const Rgb c = palette[src[i]];
-    dst[3 * i] = c.r;
-    dst[3 * i + 1] = c.g;
-    dst[3 * i + 2] = c.b;
-  }
+  // 4-byte stores overlapping the next pixel; the last pixel byte by byte.
+  for (int i = 0; i + 1 < n; ++i) std::memcpy(dst + 3 * i, &palette[src[i]], 4);
+  const std::uint32_t last = palette[src[n - 1]];
+  dst[3 * (n - 1)] = last & 0xff;
+  dst[3 * (n - 1) + 1] = (last >> 8) & 0xff;
+  dst[3 * (n - 1) + 2] = (last >> 16) & 0xff;
 }
 
 std::string FileName(const std::string& name) {
@@ -126,6 +133,16 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
     road_ = std::make_unique<DirectRoadLayer>(net_, *markings_);
   }
   classes_ = cv::Mat::zeros(S, S, CV_8UC1);
+  canvas_ = cv::Mat::zeros(S, S, CV_8UC1);
+  const Rgb bev[6] = {kBevOffRoad, kBevRoad, kBevMarking, kBevRoute, kBevVehicle, kBevEgo};
+  for (int i = 0; i < 6; ++i) {
+    bev_palette_[i] = Pack(bev[i]);
+    sem_palette_[i] = Pack(kSemColor[i]);
+  }
+  for (int age = 1; age < options_.history; ++age) {
+    bev_palette_[VehicleIndex(age)] = Pack(Faded(kBevVehicle, age, options_.history));
+    bev_palette_[EgoIndex(age)] = Pack(Faded(kBevEgo, age, options_.history));
+  }
   frames_.resize(options_.history);
   for (auto& f : frames_) f.others.reserve(64);
   if (need_[kLidar] || need_[kLidarNoGround]) {
@@ -169,25 +186,21 @@ Rasterizer::Box Rasterizer::MakeBox(const VehicleState& v) {
 
 bool Rasterizer::BoxInView(const ViewFrame& view, const Box& b) const {
   // Circle test around the view's centre: cheap and conservative.
-  const double r = options_.range_m;
-  const Eigen::Vector2d h(std::cos(view.yaw_rad), std::sin(view.yaw_rad));
-  const Eigen::Vector2d mid = view.ego_m + (0.5 * r - options_.d_behind_m) * h;
-  const double reach = r * M_SQRT1_2 + b.half_len + b.half_wid;
-  return (b.center - mid).squaredNorm() <= reach * reach;
+  const double reach = options_.range_m * M_SQRT1_2 + b.half_len + b.half_wid;
+  return (b.center - view.center_m).squaredNorm() <= reach * reach;
 }
 
-void Rasterizer::DrawBox(cv::Mat& img, const ViewFrame& view, const Box& b,
-                         const cv::Scalar& color) const {
+void Rasterizer::DrawBox(cv::Mat& canvas, const ViewFrame& view, const Box& b, int value) const {
   const Eigen::Vector2d f = b.half_len * b.axis_f, l = b.half_wid * b.axis_l;
   const cv::Point pts[4] = {view.to_pixel.Fixed(b.center + f + l, kShift),
                             view.to_pixel.Fixed(b.center + f - l, kShift),
                             view.to_pixel.Fixed(b.center - f - l, kShift),
                             view.to_pixel.Fixed(b.center - f + l, kShift)};
-  cv::fillConvexPoly(img, pts, 4, color, cv::LINE_8, kShift);
+  cv::fillConvexPoly(canvas, pts, 4, cv::Scalar(value), cv::LINE_8, kShift);
 }
 
-void Rasterizer::DrawRoute(cv::Mat& img, const ViewFrame& view,
-                           const std::vector<Eigen::Vector2d>& route, const cv::Scalar& color) const {
+void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
+                           const std::vector<Eigen::Vector2d>& route, int value) const {
   if (route.size() < 2) return;
   const int thickness = std::max(1, int(std::lround(0.75 * view.pixels_per_m)));
   const double S = view.size_px, pad = thickness + 1;
@@ -204,7 +217,7 @@ void Rasterizer::DrawRoute(cv::Mat& img, const ViewFrame& view,
   auto flush = [&] {
     if (n >= 2) {
       const cv::Point* p = run;
-      cv::polylines(img, &p, &n, 1, false, color, thickness, cv::LINE_8, kShift);
+      cv::polylines(canvas, &p, &n, 1, false, cv::Scalar(value), thickness, cv::LINE_8, kShift);
     }
     n = 0;
   };
@@ -214,8 +227,8 @@ void Rasterizer::DrawRoute(cv::Mat& img, const ViewFrame& view,
     if ((prev_code & cur_code) != 0) {
       flush();
     } else {
-      if (n == 0) run[n++] = cv::Point(int(std::lround(prev.x * scale)), int(std::lround(prev.y * scale)));
-      run[n++] = cv::Point(int(std::lround(cur.x * scale)), int(std::lround(cur.y * scale)));
+      if (n == 0) run[n++] = cv::Point(cvRound(prev.x * scale), cvRound(prev.y * scale));
+      run[n++] = cv::Point(cvRound(cur.x * scale), cvRound(cur.y * scale));
       if (n == 64) {
         const cv::Point last = run[63];
         flush();
@@ -273,31 +286,28 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
 }
 
 void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
-  cv::Mat& img = base_[kBirdeye];
-  const Rgb palette[3] = {kBevOffRoad, kBevRoad, kBevMarking};
-  PaletteFill(classes_, palette, img);
-  DrawRoute(img, view, route, ToScalar(kBevRoute));
+  classes_.copyTo(canvas_);
+  DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
   const int H = options_.history;
   for (int age = filled_ - 1; age >= 0; --age) {
     const Frame& f = frames_[(head_ - age + H) % H];
-    const cv::Scalar vehicle = Faded(kBevVehicle, age, H), ego = Faded(kBevEgo, age, H);
     for (const Box& b : f.others) {
-      if (BoxInView(view, b)) DrawBox(img, view, b, vehicle);
+      if (BoxInView(view, b)) DrawBox(canvas_, view, b, VehicleIndex(age));
     }
-    if (BoxInView(view, f.ego)) DrawBox(img, view, f.ego, ego);
+    if (BoxInView(view, f.ego)) DrawBox(canvas_, view, f.ego, EgoIndex(age));
   }
+  PaletteFill(canvas_, bev_palette_, base_[kBirdeye]);
 }
 
 void Rasterizer::RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
-  cv::Mat& img = base_[kSemantic];
-  PaletteFill(classes_, kSemColor, img);
-  DrawRoute(img, view, route, ToScalar(kSemColor[int(SemanticClass::kRoute)]));
+  classes_.copyTo(canvas_);
+  DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
   const Frame& f = frames_[head_];
-  const cv::Scalar vehicle = ToScalar(kSemColor[int(SemanticClass::kVehicle)]);
   for (const Box& b : f.others) {
-    if (BoxInView(view, b)) DrawBox(img, view, b, vehicle);
+    if (BoxInView(view, b)) DrawBox(canvas_, view, b, int(SemanticClass::kVehicle));
   }
-  DrawBox(img, view, f.ego, ToScalar(kSemColor[int(SemanticClass::kEgo)]));
+  DrawBox(canvas_, view, f.ego, int(SemanticClass::kEgo));
+  PaletteFill(canvas_, sem_palette_, base_[kSemantic]);
 }
 
 void Rasterizer::CastRays(const ViewFrame& view) {
@@ -370,7 +380,7 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
     if (col >= 0 && col < S && row >= 0 && row < S) obstacle_ch.at<unsigned char>(row, col) = 255;
   }
   route_ch.setTo(cv::Scalar(0));
-  DrawRoute(route_ch, view, route, cv::Scalar(255));
+  DrawRoute(route_ch, view, route, 255);
 
   if (ground) {
     // Ground: road surface inside the polygon the rays sweep before they stop.
@@ -378,7 +388,7 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
     for (int i = 0; i < n; ++i) {
       const double u = view.ego_u - 0.5 - hit_m_[i] * ray_sin_[i] * ppm;
       const double v = view.ego_v - 0.5 - hit_m_[i] * ray_cos_[i] * ppm;
-      fan_[i] = cv::Point(int(std::lround(u * scale)), int(std::lround(v * scale)));
+      fan_[i] = cv::Point(cvRound(u * scale), cvRound(v * scale));
     }
     const cv::Point* fan = fan_.data();
     cv::fillPoly(ground_ch, &fan, &n, 1, cv::Scalar(255), cv::LINE_8, kShift);
@@ -455,7 +465,7 @@ void WriteNetworkOverview(const RoadNetwork& net, const std::string& path, doubl
   for (int i = 0; i < int(all.size()); ++i) all[i] = i;
   DrawLanes(net, markings, all, T, ppm, classes);
   cv::Mat rgb(h, w, CV_8UC3);
-  const Rgb palette[3] = {kBevOffRoad, kBevRoad, kBevMarking};
+  const std::uint32_t palette[256] = {Pack(kBevOffRoad), Pack(kBevRoad), Pack(kBevMarking)};
   PaletteFill(classes, palette, rgb);
   Rasterizer::WritePng(rgb, path);
 }

@@ -33,14 +33,14 @@ int LaneIndexFromId(const std::string& id) {
 ViewFrame::ViewFrame(const VehicleState& ego, const ObservationOptions& opts)
     : ViewFrame(ego.center_m, ego.yaw_rad, opts) {}
 
-ViewFrame::ViewFrame(const Eigen::Vector2d& center_m, double yaw, const ObservationOptions& opts)
-    : ego_m(center_m), yaw_rad(yaw), size_px(opts.image_size_px), pixels_per_m(opts.pixels_per_m()) {
+ViewFrame::ViewFrame(const Eigen::Vector2d& ego_pos, double yaw, const ObservationOptions& opts)
+    : ego_m(ego_pos), yaw_rad(yaw), size_px(opts.image_size_px), pixels_per_m(opts.pixels_per_m()) {
   const double s = std::sin(yaw), c = std::cos(yaw), k = pixels_per_m;
   ego_u = 0.5 * size_px;
   ego_v = size_px - opts.d_behind_m * k;
   // Ego frame: forward f = d.h, left l = d.n with h = (c, s), n = (-s, c);
   // image: u = ego_u - k l, v = ego_v - k f; OpenCV coords are u - 0.5, v - 0.5.
-  const double ex = center_m.x(), ey = center_m.y();
+  const double ex = ego_pos.x(), ey = ego_pos.y();
   to_pixel.m[0][0] = k * s;
   to_pixel.m[0][1] = -k * c;
   to_pixel.m[0][2] = ego_u - 0.5 - k * (s * ex - c * ey);
@@ -49,12 +49,14 @@ ViewFrame::ViewFrame(const Eigen::Vector2d& center_m, double yaw, const Observat
   to_pixel.m[1][2] = ego_v - 0.5 + k * (c * ex + s * ey);
 
   const Eigen::Vector2d h(c, s), n(-s, c);
+  heading = h;
+  center_m = ego_pos + (0.5 * opts.range_m - opts.d_behind_m) * h;
   const double f_lo = -opts.d_behind_m, f_hi = opts.range_m - opts.d_behind_m;
   const double l_half = 0.5 * opts.range_m;
-  corners_m[0] = center_m + f_lo * h - l_half * n;
-  corners_m[1] = center_m + f_lo * h + l_half * n;
-  corners_m[2] = center_m + f_hi * h + l_half * n;
-  corners_m[3] = center_m + f_hi * h - l_half * n;
+  corners_m[0] = ego_pos + f_lo * h - l_half * n;
+  corners_m[1] = ego_pos + f_lo * h + l_half * n;
+  corners_m[2] = ego_pos + f_hi * h + l_half * n;
+  corners_m[3] = ego_pos + f_hi * h - l_half * n;
   lo_m = hi_m = corners_m[0];
   for (const auto& p : corners_m) {
     lo_m = lo_m.cwiseMin(p);

@@ -25,6 +25,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <memory>
 #include <opencv2/core.hpp>
 #include <string>
@@ -87,9 +88,10 @@ class Rasterizer {
     double half_len, half_wid;
   };
   static Box MakeBox(const VehicleState& v);
-  void DrawBox(cv::Mat& img, const ViewFrame& view, const Box& b, const cv::Scalar& color) const;
-  void DrawRoute(cv::Mat& img, const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
-                 const cv::Scalar& color) const;
+  // Both draw `value` into a one-channel canvas.
+  void DrawBox(cv::Mat& canvas, const ViewFrame& view, const Box& b, int value) const;
+  void DrawRoute(cv::Mat& canvas, const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                 int value) const;
   bool BoxInView(const ViewFrame& view, const Box& b) const;
   void RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route);
   void RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route);
@@ -114,6 +116,12 @@ class Rasterizer {
   std::unique_ptr<LaneMarkings> markings_;
   std::unique_ptr<RoadLayer> road_;
   cv::Mat classes_;                               // road layer of this frame
+  // Birdeye and semantic are drawn as palette indices into one channel
+  // (one byte per pixel is what OpenCV fills fastest), then coloured.
+  // Indices: SemanticClass values 0-5, then vehicle / ego drawn k frames ago
+  // at 6 + 2 (k - 1) / 7 + 2 (k - 1).
+  cv::Mat canvas_;
+  std::uint32_t bev_palette_[256] = {}, sem_palette_[256] = {};  // index -> 0x00BBGGRR
   Observation obs_;
 
   // History ring: frames_[(head_ - k) mod history] is k frames ago.

@@ -37,17 +37,19 @@ struct PixelAffine {
   cv::Point Fixed(const Eigen::Vector2d& p, int shift) const {
     cv::Point2d q = (*this)(p);
     const double s = double(1 << shift);
-    return {int(std::lround(q.x * s)), int(std::lround(q.y * s))};
+    return {cvRound(q.x * s), cvRound(q.y * s)};
   }
 };
 
 // The ego-centred, heading-up view of one frame.
 struct ViewFrame {
   ViewFrame(const VehicleState& ego, const ObservationOptions& opts);
-  ViewFrame(const Eigen::Vector2d& center_m, double yaw_rad, const ObservationOptions& opts);
+  ViewFrame(const Eigen::Vector2d& ego_pos, double yaw_rad, const ObservationOptions& opts);
 
   Eigen::Vector2d ego_m;                   // world position of the ego centre
   double yaw_rad = 0.0;
+  Eigen::Vector2d heading;                 // (cos yaw, sin yaw)
+  Eigen::Vector2d center_m;                // world position of the view's centre
   int size_px = 0;                         // S
   double pixels_per_m = 0.0;
   double ego_u = 0.0, ego_v = 0.0;         // continuous image coords of the ego (pixel (c,r) spans [c,c+1))
