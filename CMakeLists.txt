@@ -13,7 +13,8 @@ endif()
 option(EGADS_NATIVE "Compile with -march=native" ON)
 option(EGADS_BUILD_TESTS "Build the Catch2 test suite" ON)
 
-add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+# OpenCV 4.6 headers mix enum types, which C++20 flags on every include.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
 if(EGADS_NATIVE)
   add_compile_options(-march=native)
 endif()

@@ -44,7 +44,10 @@ for town in "${TOWNS[@]}"; do
       --junctions.corner-detail 5 \
       --junctions.limit-turn-speed 5.5 \
       --no-turnarounds.tls true \
-      --tls.default-type static \
+      --tls.default-type actuated \
+      --tls.cycle.time 60 \
+      --tls.min-dur 5 \
+      --tls.max-dur 25 \
       --tls.yellow.time 3 \
       --aggregate-warnings 5 2>&1 | sed "s|^|[$town] |"
     # Replace the dated header line by a fixed one.

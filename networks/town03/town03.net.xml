@@ -19,8 +19,11 @@
     </processing>
 
     <tls_building>
+        <tls.cycle.time value="60"/>
         <tls.yellow.time value="3"/>
-        <tls.default-type value="static"/>
+        <tls.default-type value="actuated"/>
+        <tls.min-dur value="5"/>
+        <tls.max-dur value="25"/>
     </tls_building>
 
     <junctions>
@@ -2496,78 +2499,78 @@
         <lane id="w6_w5_0" index="0" speed="13.89" length="129.60" shape="-1.60,776.80 -1.60,647.20"/>
     </edge>
 
-    <tlLogic id="a1" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGGGGGg"/>
+    <tlLogic id="a1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGGGGGg" minDur="7" maxDur="25"/>
         <phase duration="3"  state="rrryyyyyyyy"/>
-        <phase duration="42" state="GGGGrrrrrrr"/>
+        <phase duration="27" state="GGGGrrrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrrrrr"/>
     </tlLogic>
-    <tlLogic id="a3" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="a3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="b1" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGGgrrrGGGGg"/>
+    <tlLogic id="b1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGGgrrrGGGGg" minDur="7" maxDur="25"/>
         <phase duration="3"  state="rrryyyyyrrryyyyy"/>
-        <phase duration="42" state="GGgrrrrrGGgrrrrr"/>
+        <phase duration="27" state="GGgrrrrrGGgrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrrryyyrrrrr"/>
     </tlLogic>
-    <tlLogic id="b3" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="b3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="c1" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrrGGGGgrrrrGGGGg"/>
+    <tlLogic id="c1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrrGGGGgrrrrGGGGg" minDur="7" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyyrrrryyyyy"/>
-        <phase duration="42" state="GGGgrrrrrGGGgrrrrr"/>
+        <phase duration="27" state="GGGgrrrrrGGGgrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrrryyyyrrrrr"/>
     </tlLogic>
-    <tlLogic id="c2" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrGGGgrrr"/>
+    <tlLogic id="c2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrGGGgrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrryyyyrrr"/>
-        <phase duration="42" state="rrrrGGgrrrrGGg"/>
+        <phase duration="27" state="rrrrGGgrrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyrrrryyy"/>
     </tlLogic>
-    <tlLogic id="c4" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrGGGgrrr"/>
+    <tlLogic id="c4" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrGGGgrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrryyyyrrr"/>
-        <phase duration="42" state="rrrrGGgrrrrGGg"/>
+        <phase duration="27" state="rrrrGGgrrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyrrrryyy"/>
     </tlLogic>
-    <tlLogic id="c5" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrGGGgrrr"/>
+    <tlLogic id="c5" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrGGGgrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrryyyyrrr"/>
-        <phase duration="42" state="rrrrGGgrrrrGGg"/>
+        <phase duration="27" state="rrrrGGgrrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyrrrryyy"/>
     </tlLogic>
-    <tlLogic id="d1" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGGGGGg"/>
+    <tlLogic id="d1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGGGGGg" minDur="7" maxDur="25"/>
         <phase duration="3"  state="rrryyyyyyyy"/>
-        <phase duration="42" state="GGGGrrrrrrr"/>
+        <phase duration="27" state="GGGGrrrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrrrrr"/>
     </tlLogic>
-    <tlLogic id="d3" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="d3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="e3" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="e3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="five" type="static" programID="0" offset="0">
-        <phase duration="27" state="GGggrrrrrrrrGGGgrrrr"/>
+    <tlLogic id="five" type="actuated" programID="0" offset="0">
+        <phase duration="17" state="GGggrrrrrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrrrrrryyyyrrrr"/>
-        <phase duration="27" state="rrrrGGggrrrrrrrrGGGg"/>
+        <phase duration="17" state="rrrrGGggrrrrrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrrrrrryyyy"/>
-        <phase duration="27" state="rrrrrrrrGGGGGrrrrrrr"/>
+        <phase duration="17" state="rrrrrrrrGGGGGrrrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrrrrrryyyyyrrrrrrr"/>
     </tlLogic>
 

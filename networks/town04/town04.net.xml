@@ -20,8 +20,11 @@
     </processing>
 
     <tls_building>
+        <tls.cycle.time value="60"/>
         <tls.yellow.time value="3"/>
-        <tls.default-type value="static"/>
+        <tls.default-type value="actuated"/>
+        <tls.min-dur value="5"/>
+        <tls.max-dur value="25"/>
     </tls_building>
 
     <junctions>
@@ -2486,74 +2489,74 @@
         <lane id="w_out_on_0" index="0" speed="19.44" length="194.92" shape="-0.71,676.93 0.41,666.85 5.99,651.06 14.39,637.19 24.86,624.72 36.68,613.17 49.13,602.00 61.52,590.71 73.16,578.79 83.37,565.77 91.48,551.15 96.84,534.41 98.64,516.49"/>
     </edge>
 
-    <tlLogic id="g1_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="g1_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g2_2" type="static" programID="0" offset="0">
-        <phase duration="24" state="rrrrGGGggrrrrrrrrGGGGg"/>
+    <tlLogic id="g2_2" type="actuated" programID="0" offset="0">
+        <phase duration="14" state="rrrrGGGggrrrrrrrrGGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyggrrrrrrrryyyyg"/>
-        <phase duration="6"  state="rrrrrrrGGrrrrrrrrrrrrG"/>
+        <phase duration="6"  state="rrrrrrrGGrrrrrrrrrrrrG" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrrrrryyrrrrrrrrrrrry"/>
-        <phase duration="24" state="GGGgrrrrrGGggrrrrrrrrr"/>
+        <phase duration="14" state="GGGgrrrrrGGggrrrrrrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrrryyyyrrrrrrrrr"/>
-        <phase duration="24" state="rrrrrrrrrrrrrGGGGGrrrr"/>
+        <phase duration="14" state="rrrrrrrrrrrrrGGGGGrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrrrrrrrrrrryyyyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g3_1" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrGGGgrrr"/>
+    <tlLogic id="g3_1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrGGGgrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrryyyyrrr"/>
-        <phase duration="42" state="rrrrGGgrrrrGGg"/>
+        <phase duration="27" state="rrrrGGgrrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyrrrryyy"/>
     </tlLogic>
-    <tlLogic id="g3_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g3_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g3_3" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrGGGgrrr"/>
+    <tlLogic id="g3_3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrGGGgrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrryyyyrrr"/>
-        <phase duration="42" state="rrrrGGgrrrrGGg"/>
+        <phase duration="27" state="rrrrGGgrrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyrrrryyy"/>
     </tlLogic>
-    <tlLogic id="g4_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="g4_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g5_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGGgrrrGGGg"/>
+    <tlLogic id="g5_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGGgrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyrrryyyy"/>
-        <phase duration="42" state="GGgrrrrGGgrrrr"/>
+        <phase duration="27" state="GGgrrrrGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrrryyyrrrr"/>
     </tlLogic>
-    <tlLogic id="te_in" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrGGgGGG"/>
+    <tlLogic id="te_in" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrGGgGGG" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrryyyyyy"/>
-        <phase duration="42" state="GGGrrrrrr"/>
+        <phase duration="27" state="GGGrrrrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="yyyrrrrrr"/>
     </tlLogic>
-    <tlLogic id="tn_in" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGgGGGrrr"/>
+    <tlLogic id="tn_in" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGgGGGrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyyyrrr"/>
-        <phase duration="42" state="rrrrrrGGG"/>
+        <phase duration="27" state="rrrrrrGGG" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrrrrryyy"/>
     </tlLogic>
-    <tlLogic id="ts_in" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGrrrGGg"/>
+    <tlLogic id="ts_in" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrryyy"/>
-        <phase duration="42" state="rrrGGGrrr"/>
+        <phase duration="27" state="rrrGGGrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrryyyrrr"/>
     </tlLogic>
-    <tlLogic id="tw_in" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGrrrGGg"/>
+    <tlLogic id="tw_in" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrryyy"/>
-        <phase duration="42" state="rrrGGGrrr"/>
+        <phase duration="27" state="rrrGGGrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrryyyrrr"/>
     </tlLogic>
 

@@ -19,8 +19,11 @@
     </processing>
 
     <tls_building>
+        <tls.cycle.time value="60"/>
         <tls.yellow.time value="3"/>
-        <tls.default-type value="static"/>
+        <tls.default-type value="actuated"/>
+        <tls.min-dur value="5"/>
+        <tls.max-dur value="25"/>
     </tls_building>
 
     <junctions>
@@ -1999,100 +2002,100 @@
         <lane id="sky_w_sky_e_1" index="1" speed="22.22" length="779.76" shape="10.40,408.40 125.00,408.40,8.00 675.00,408.40,8.00 789.60,408.40"/>
     </edge>
 
-    <tlLogic id="g1_1" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g1_1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g1_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+    <tlLogic id="g1_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g1_3" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g1_3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g1_4" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g1_4" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g2_1" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g2_1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g2_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+    <tlLogic id="g2_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g2_3" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g2_3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g2_4" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g2_4" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g3_1" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g3_1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g3_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g3_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g3_3" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g3_3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g3_4" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g3_4" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g4_1" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g4_1" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g4_2" type="static" programID="0" offset="0">
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+    <tlLogic id="g4_2" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
     </tlLogic>
-    <tlLogic id="g4_3" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g4_3" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
-    <tlLogic id="g4_4" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGGgrrrr"/>
+    <tlLogic id="g4_4" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGGgrrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyyyrrrr"/>
-        <phase duration="42" state="rrrrGGGgrrrrGGGg"/>
+        <phase duration="27" state="rrrrGGGgrrrrGGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyrrrryyyy"/>
     </tlLogic>
 

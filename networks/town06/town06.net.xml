@@ -20,8 +20,11 @@
     </processing>
 
     <tls_building>
+        <tls.cycle.time value="60"/>
         <tls.yellow.time value="3"/>
-        <tls.default-type value="static"/>
+        <tls.default-type value="actuated"/>
+        <tls.min-dur value="5"/>
+        <tls.max-dur value="25"/>
     </tls_building>
 
     <junctions>
@@ -2004,52 +2007,52 @@
         <lane id="i3_w_on_0" index="0" speed="19.44" length="185.18" shape="1723.22,575.18 1717.13,574.31 1703.11,567.94 1690.82,558.37 1679.83,546.47 1669.64,533.06 1659.78,518.92 1649.82,504.84 1639.30,491.62 1627.83,480.03 1614.97,470.85 1600.29,464.80 1584.77,462.80"/>
     </edge>
 
-    <tlLogic id="hw_e" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGgrrrrGGG"/>
+    <tlLogic id="hw_e" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGgrrrrGGG" minDur="17" maxDur="25"/>
         <phase duration="3"  state="yyyyrrrryyy"/>
-        <phase duration="42" state="rrrrGGGGGrr"/>
+        <phase duration="27" state="rrrrGGGGGrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="rrrryyyyyrr"/>
     </tlLogic>
-    <tlLogic id="hw_w" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGGGGgrrr"/>
+    <tlLogic id="hw_w" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGGGGgrrr" minDur="17" maxDur="25"/>
         <phase duration="3"  state="yyyyyyyrrr"/>
-        <phase duration="42" state="GrrrrrrGGG"/>
+        <phase duration="27" state="GrrrrrrGGG" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yrrrrrryyy"/>
     </tlLogic>
-    <tlLogic id="i1_tn" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGrrrGGg"/>
+    <tlLogic id="i1_tn" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrryyy"/>
-        <phase duration="42" state="rrrGGGrrr"/>
+        <phase duration="27" state="rrrGGGrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrryyyrrr"/>
     </tlLogic>
-    <tlLogic id="i1_ts" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGgGGGrrr"/>
+    <tlLogic id="i1_ts" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGgGGGrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyyyrrr"/>
-        <phase duration="42" state="rrrrrrGGG"/>
+        <phase duration="27" state="rrrrrrGGG" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrrrrryyy"/>
     </tlLogic>
-    <tlLogic id="i2_tn" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGrrrGGg"/>
+    <tlLogic id="i2_tn" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrryyy"/>
-        <phase duration="42" state="rrrGGGrrr"/>
+        <phase duration="27" state="rrrGGGrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrryyyrrr"/>
     </tlLogic>
-    <tlLogic id="i2_ts" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGgGGGrrr"/>
+    <tlLogic id="i2_ts" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGgGGGrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyyyrrr"/>
-        <phase duration="42" state="rrrrrrGGG"/>
+        <phase duration="27" state="rrrrrrGGG" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrrrrryyy"/>
     </tlLogic>
-    <tlLogic id="i3_tn" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGGrrrGGg"/>
+    <tlLogic id="i3_tn" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGGrrrGGg" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyrrryyy"/>
-        <phase duration="42" state="rrrGGGrrr"/>
+        <phase duration="27" state="rrrGGGrrr" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrryyyrrr"/>
     </tlLogic>
-    <tlLogic id="i3_ts" type="static" programID="0" offset="0">
-        <phase duration="42" state="GGgGGGrrr"/>
+    <tlLogic id="i3_ts" type="actuated" programID="0" offset="0">
+        <phase duration="27" state="GGgGGGrrr" minDur="5" maxDur="25"/>
         <phase duration="3"  state="yyyyyyrrr"/>
-        <phase duration="42" state="rrrrrrGGG"/>
+        <phase duration="27" state="rrrrrrGGG" minDur="8" maxDur="25"/>
         <phase duration="3"  state="rrrrrryyy"/>
     </tlLogic>
 

@@ -190,16 +190,22 @@ Route RoutePlanner::MakeRoute(const std::vector<std::string>& edge_ids) const {
       route.polyline_m.pop_back();
       route.polyline_m.push_back(lane_of(edges[i], chosen->from_lane).shape_m.back());
     }
-    // Follow the junction's internal lanes (there may be several in a row).
-    std::string via = chosen->via_lane;
-    for (int guard = 0; !via.empty() && guard < 8; ++guard) {
-      auto it = net_.lane_index.find(via);
-      if (it == net_.lane_index.end()) break;
-      const Lane& internal = net_.lanes[it->second];
-      AppendPoints(&route.polyline_m, internal.shape_m);
-      route.corridor_lane_ids.insert(internal.id);
-      auto next = internal_next_lane_.find(internal.id);
-      via = next == internal_next_lane_.end() ? "" : next->second;
+    // Every junction lane between the two edges is "in lane" (a driver may
+    // take any of them); the centre line follows the chosen link's internal
+    // lanes (there may be several in a row).
+    for (const Link& l : links_[edges[i]]) {
+      if (l.to_edge != edges[i + 1]) continue;
+      const bool is_chosen = &l == chosen;
+      std::string via = l.via_lane;
+      for (int guard = 0; !via.empty() && guard < 8; ++guard) {
+        auto it = net_.lane_index.find(via);
+        if (it == net_.lane_index.end()) break;
+        const Lane& internal = net_.lanes[it->second];
+        if (is_chosen) AppendPoints(&route.polyline_m, internal.shape_m);
+        route.corridor_lane_ids.insert(internal.id);
+        auto next = internal_next_lane_.find(internal.id);
+        via = next == internal_next_lane_.end() ? "" : next->second;
+      }
     }
     cur_lane = chosen->to_lane;
     AppendPoints(&route.polyline_m, lane_of(edges[i + 1], cur_lane).shape_m);

@@ -12,7 +12,7 @@
 namespace egads::detail {
 
 struct RawVehicle {
-  double front_x, front_y;  // SUMO position: front bumper centre
+  double front_x, front_y, z;  // SUMO position: front bumper centre
   double angle_deg;         // SUMO angle: clockwise from north
   double speed_mps;
 };

@@ -36,8 +36,8 @@ class BACKEND_NAME final : public SumoBackend {
   void RemoveVehicle(const std::string& id) override { SUMO_API::Vehicle::remove(id); }
   std::vector<std::string> VehicleIds() override { return SUMO_API::Vehicle::getIDList(); }
   RawVehicle Vehicle(const std::string& id) override {
-    libsumo::TraCIPosition p = SUMO_API::Vehicle::getPosition(id);
-    return {p.x, p.y, SUMO_API::Vehicle::getAngle(id), SUMO_API::Vehicle::getSpeed(id)};
+    libsumo::TraCIPosition p = SUMO_API::Vehicle::getPosition3D(id);
+    return {p.x, p.y, p.z, SUMO_API::Vehicle::getAngle(id), SUMO_API::Vehicle::getSpeed(id)};
   }
   double VehicleLength(const std::string& id) override { return SUMO_API::Vehicle::getLength(id); }
   double VehicleWidth(const std::string& id) override { return SUMO_API::Vehicle::getWidth(id); }

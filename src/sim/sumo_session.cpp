@@ -126,6 +126,7 @@ VehicleState ToState(const std::string& id, const detail::RawVehicle& raw,
   s.length_m = shape.first;
   s.width_m = shape.second;
   s.speed_mps = std::max(0.0, raw.speed_mps);
+  s.z_m = raw.z;
   s.center_m = Eigen::Vector2d(raw.front_x, raw.front_y) - 0.5 * s.length_m * s.Heading();
   return s;
 }
@@ -139,16 +140,23 @@ std::optional<VehicleState> SumoSession::Vehicle(const std::string& vehicle_id) 
   });
 }
 
-void SumoSession::QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id) {
-  Guarded("vehicle query", [&] {
+bool SumoSession::QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id,
+                                VehicleState* excluded_state) {
+  return Guarded("vehicle query", [&] {
     ids_ = backend_->VehicleIds();
     out->resize(ids_.size());
     size_t n = 0;
+    bool excluded_present = false;
     for (const std::string& id : ids_) {
-      if (id == exclude_id) continue;
+      if (id == exclude_id) {
+        excluded_present = true;
+        if (excluded_state) *excluded_state = ToState(id, backend_->Vehicle(id), Shape(id));
+        continue;
+      }
       (*out)[n++] = ToState(id, backend_->Vehicle(id), Shape(id));
     }
     out->resize(n);
+    return excluded_present;
   });
 }
 

@@ -70,8 +70,11 @@ class SumoSession {
   // inserted, arrived, or teleporting).
   std::optional<VehicleState> Vehicle(const std::string& vehicle_id);
   // States of all vehicles in the network except `exclude_id`, into *out
-  // (cleared first; its capacity is reused between steps).
-  void QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id = "");
+  // (cleared first; its capacity is reused between steps). Returns whether
+  // `exclude_id` is in the network, and then its state in *excluded_state
+  // when that is given.
+  bool QueryVehicles(std::vector<VehicleState>* out, const std::string& exclude_id = "",
+                     VehicleState* excluded_state = nullptr);
   int VehicleCount();
   int PendingCount();
 

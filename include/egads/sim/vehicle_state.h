@@ -24,6 +24,7 @@ struct VehicleState {
   Eigen::Vector2d center_m = Eigen::Vector2d::Zero();  // centre of the bounding box
   double yaw_rad = 0.0;                                // CCW from +x (east)
   double speed_mps = 0.0;                              // along the heading, >= 0
+  double z_m = 0.0;                                    // height: tunnels and bridges cross in plan view
   double length_m = 4.8;
   double width_m = 1.9;
 

@@ -1,0 +1,18 @@
+// The `egads` command line: each subcommand registers itself on the app.
+//
+//   CLI::App app{"egads"};
+//   egads::cli::AddDriveCommand(app);
+//   return egads::cli::Run(app, argc, argv);   // exit 2 on bad input
+#pragma once
+
+#include <CLI/CLI.hpp>
+
+namespace egads::cli {
+
+void AddDriveCommand(CLI::App& app);
+
+// Parses and runs; maps --help to 0, bad flags, bad files and bad config
+// values to 2 (with the message on stderr), simulator failures to 1.
+int Run(CLI::App& app, int argc, char** argv);
+
+}  // namespace egads::cli

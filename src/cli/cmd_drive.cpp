@@ -1,0 +1,89 @@
+// egads drive: drive episodes with a fixed policy (SUMO's expert driver or
+// random actions) and print the paper's metrics.
+#include <iostream>
+#include <memory>
+#include <random>
+
+#include "egads/cli/commands.h"
+#include "egads/common/error.h"
+#include "egads/env/driving_env.h"
+#include "egads/env/metrics.h"
+
+namespace egads::cli {
+namespace {
+
+struct DriveArgs {
+  std::string net, routes, mode = "random", policy = "sumo";
+  int episodes = 5;
+  uint64_t seed = 1;
+  int vehicles = TrafficOptions{}.vehicles;
+  int max_steps = TerminationOptions{}.max_steps;
+  bool gui = false, json = false;
+};
+
+void RunDrive(const DriveArgs& a) {
+  EnvOptions opts;
+  opts.net_file = a.net;
+  opts.routes_file = a.routes;
+  opts.mode = ParseRouteMode(a.mode, "--mode");
+  if (a.policy != "sumo" && a.policy != "random")
+    throw egads::ConfigError("--policy", a.policy, "one of: sumo, random");
+  opts.control = a.policy == "sumo" ? EgoControl::kSumoExpert : EgoControl::kAgent;
+  if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
+  opts.seed = a.seed;
+  opts.gui = a.gui;
+  opts.traffic.vehicles = a.vehicles;
+  opts.termination.max_steps = a.max_steps;
+  DrivingEnv env(opts);
+  std::mt19937_64 policy_rng(a.seed ^ 0x5eedULL);
+  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  std::vector<EpisodeRecord> episodes;
+  for (int e = 0; e < a.episodes; ++e) {
+    env.Reset();
+    const StepResult* r = nullptr;
+    do {
+      r = &env.Step(uniform(policy_rng), uniform(policy_rng));
+    } while (!r->done);
+    episodes.push_back(env.episode());
+    const EpisodeRecord& m = episodes.back();
+    std::cerr << "episode " << e + 1 << "/" << a.episodes << ": " << ToString(m.termination) << " after "
+              << m.steps << " steps, " << static_cast<int>(m.distance_m) << " m, route "
+              << static_cast<int>(100 * m.route_completion) << "%, return f1 " << static_cast<int>(m.return_f1)
+              << "\n";
+  }
+  Summary summary = Summarize(episodes);
+  if (a.json) {
+    nlohmann::json out;
+    out["net"] = a.net;
+    out["policy"] = a.policy;
+    out["mode"] = a.mode;
+    out["seed"] = a.seed;
+    out["episodes"] = nlohmann::json::array();
+    for (const EpisodeRecord& m : episodes) out["episodes"].push_back(m.ToJson());
+    out["summary"] = summary.ToJson();
+    std::cout << out.dump(2) << "\n";
+  } else {
+    std::cout << FormatSummaryTable({{a.policy + " on " + a.net, summary}});
+  }
+}
+
+}  // namespace
+
+void AddDriveCommand(CLI::App& app) {
+  auto args = std::make_shared<DriveArgs>();
+  CLI::App* cmd = app.add_subcommand("drive", "Drive episodes with SUMO's expert or random actions; print OR, ER, ASD, AR, DS");
+  cmd->add_option("--net", args->net, "SUMO network (.net.xml)")->required();
+  cmd->add_option("--routes", args->routes, "Routes file (route pools bg_*, ego_random_*, ego_roundabout_*, or SUMO traffic)");
+  cmd->add_option("--mode", args->mode, "Ego route mode: random | roundabout")->capture_default_str();
+  cmd->add_option("--policy", args->policy, "sumo (SUMO's driver model, capped at the desired speed) | random")
+      ->capture_default_str();
+  cmd->add_option("--episodes", args->episodes, "Number of episodes")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->capture_default_str();
+  cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
+  cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
+  cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci)");
+  cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");
+  cmd->callback([args] { RunDrive(*args); });
+}
+
+}  // namespace egads::cli

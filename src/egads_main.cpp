@@ -1,0 +1,9 @@
+// egads: train, evaluate and inspect end-to-end driving agents in SUMO.
+#include "egads/cli/commands.h"
+
+int main(int argc, char** argv) {
+  CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety constraints, demos)"};
+  app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  egads::cli::AddDriveCommand(app);
+  return egads::cli::Run(app, argc, argv);
+}

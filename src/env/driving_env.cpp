@@ -1,0 +1,326 @@
+#include "egads/env/driving_env.h"
+
+#include <chrono>
+#include <cmath>
+
+#include "egads/common/error.h"
+
+namespace egads {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double SecondsSince(Clock::time_point t0) {
+  return std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
+constexpr const char* kEgoType = "egads_ego";
+
+// SplitMix64: decorrelates the per-episode seeds drawn from one base seed.
+uint64_t MixSeed(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+}  // namespace
+
+RouteMode ParseRouteMode(const std::string& value, const std::string& key) {
+  if (value == "random") return RouteMode::kRandom;
+  if (value == "roundabout") return RouteMode::kRoundabout;
+  throw ConfigError(key, value, "one of: random, roundabout");
+}
+
+std::string ToString(RouteMode mode) { return mode == RouteMode::kRandom ? "random" : "roundabout"; }
+
+void EnvOptions::Validate() const {
+  if (net_file.empty()) throw ConfigError("env.net", "", "the path of a SUMO .net.xml file");
+  if (!(min_route_m > 10.0 && min_route_m < max_route_m))
+    throw ConfigError("env.min_route_m", std::to_string(min_route_m), "a length in (10, env.max_route_m)");
+  if (!(destination_tolerance_m > 0.0 && destination_tolerance_m < min_route_m))
+    throw ConfigError("env.destination_tolerance_m", std::to_string(destination_tolerance_m),
+                      "a length in (0, env.min_route_m)");
+  if (traffic_topup_interval < 1)
+    throw ConfigError("env.traffic_topup_interval", std::to_string(traffic_topup_interval), "an integer >= 1");
+  if (!(level_separation_m > 0.0))
+    throw ConfigError("env.level_separation_m", std::to_string(level_separation_m), "a height > 0");
+  if (!(neighbour_range_m >= obs.range_m))
+    throw ConfigError("env.neighbour_range_m", std::to_string(neighbour_range_m), "a range >= obs.range_m");
+  traffic.Validate();
+  ego.Validate();
+  reward.Validate();
+  termination.Validate();
+  ttc.Validate();
+  obs.Validate();
+  if (std::abs(termination.dt_s - ego.dt_s) > 1e-9)
+    throw ConfigError("termination.dt_s", std::to_string(termination.dt_s), "the same step as ego.dt_s");
+}
+
+DrivingEnv::DrivingEnv(EnvOptions options)
+    : options_(std::move(options)),
+      net_((options_.Validate(), ReadNetFile(options_.net_file))),
+      roads_(net_.DrivableLanes()),
+      planner_(net_),
+      ego_(options_.ego),
+      termination_(options_.termination),
+      rng_(options_.seed) {
+  if (!options_.routes_file.empty()) routes_file_ = ReadRoutesFile(options_.routes_file, planner_);
+  if (options_.mode == RouteMode::kRoundabout && !planner_.HasRoundabout() && routes_file_.ego_roundabout.empty())
+    throw ConfigError("mode", "roundabout", "a network with a roundabout, and " + options_.net_file + " has none");
+  SumoOptions sumo;
+  sumo.net_file = options_.net_file;
+  if (routes_file_.has_vehicles) sumo.route_files = {options_.routes_file};
+  sumo.seed = options_.seed;
+  sumo.step_length_s = options_.ego.dt_s;
+  sumo.gui = options_.gui;
+  sumo_ = std::make_unique<SumoSession>(sumo);
+  traffic_ = std::make_unique<TrafficManager>(*sumo_, planner_, options_.traffic, routes_file_.background,
+                                              MixSeed(options_.seed));
+  if (!options_.obs.types.empty()) raster_ = std::make_unique<Rasterizer>(roads_, options_.obs);
+}
+
+DrivingEnv::~DrivingEnv() = default;
+
+Route DrivingEnv::PickRoute(std::mt19937_64& rng) const {
+  const bool roundabout = options_.mode == RouteMode::kRoundabout;
+  const auto& pool = roundabout ? routes_file_.ego_roundabout : routes_file_.ego_random;
+  if (!pool.empty())
+    return planner_.MakeRoute(pool[std::uniform_int_distribution<size_t>(0, pool.size() - 1)(rng)].edges);
+  RouteRequest request{.min_length_m = options_.min_route_m, .max_length_m = options_.max_route_m,
+                       .through_roundabout = roundabout};
+  std::optional<Route> route = planner_.RandomRoute(rng, request);
+  if (!route)
+    throw ConfigError("env.min_route_m/max_route_m",
+                      std::to_string(options_.min_route_m) + ".." + std::to_string(options_.max_route_m),
+                      "a length range for which " + options_.net_file + " has " +
+                          (roundabout ? "roundabout " : "") + "routes");
+  return *route;
+}
+
+VehicleState DrivingEnv::StartPose() const {
+  // Box centre a little way along the route, heading along it.
+  const auto& pts = route_.polyline_m;
+  const double s_target = 0.5 * options_.ego.length_m + 1.0;
+  double s = 0.0;
+  size_t k = 1;
+  while (k + 1 < pts.size() && s + (pts[k] - pts[k - 1]).norm() < s_target) s += (pts[k] - pts[k - 1]).norm(), ++k;
+  Eigen::Vector2d dir = (pts[k] - pts[k - 1]).normalized();
+  VehicleState pose;
+  pose.id = ego_id_;
+  pose.center_m = pts[k - 1] + std::min(s_target - s, (pts[k] - pts[k - 1]).norm()) * dir;
+  pose.yaw_rad = std::atan2(dir.y(), dir.x());
+  pose.length_m = options_.ego.length_m;
+  pose.width_m = options_.ego.width_m;
+  return pose;
+}
+
+void DrivingEnv::SpawnEgo() {
+  ego_id_ = ego_respawns_ == 0 ? options_.ego.id : options_.ego.id + "#" + std::to_string(ego_respawns_);
+  if (options_.control == EgoControl::kAgent) {
+    sumo_->AddVehicle(ego_id_, "egads_ego_route", {.type = kEgoType});
+    sumo_->PlaceVehicle(ego_id_, ego_.State());
+    sumo_->SetExternalControl(ego_id_);
+  } else {
+    sumo_->AddVehicle(ego_id_, "egads_ego_route", {.type = kEgoType, .depart_lane = "best", .depart_pos = "base"});
+  }
+}
+
+const Observation& DrivingEnv::Reset(std::optional<uint64_t> seed) {
+  const uint64_t episode_seed = seed ? *seed : MixSeed(options_.seed + 1000003ULL * episodes_started_);
+  ++episodes_started_;
+  std::mt19937_64 rng(episode_seed);
+  if (episodes_started_ > 1 || seed) sumo_->Reload(episode_seed);
+  route_ = PickRoute(rng);
+  ego_respawns_ = 0;
+  ego_id_ = options_.ego.id;
+  sumo_->AddVehicleType(kEgoType, options_.ego.length_m, options_.ego.width_m, options_.reward.desired_speed_mps);
+  sumo_->AddRoute("egads_ego_route", route_.edges);
+  ego_.Reset(StartPose());
+  SpawnEgo();
+  // The ego goes in first, so that background cars placed at random free
+  // positions find it in their way.
+  sumo_->Step();
+  traffic_->Populate(rng);
+  sumo_->Step();
+  if (options_.gui) sumo_->TrackInGui(ego_id_);
+  rng_.seed(MixSeed(episode_seed));
+  termination_.Reset();
+  recorder_.emplace(options_.termination.max_steps, route_.length_m);
+  progress_segment_ = 0;
+  progress_m_ = 0.0;
+  if (raster_) raster_->Reset();
+
+  VehicleState sumo_ego;
+  ego_in_sumo_ = sumo_->QueryVehicles(&all_vehicles_, ego_id_, &sumo_ego);
+  ego_state_ = options_.control == EgoControl::kSumoExpert && ego_in_sumo_ ? sumo_ego : ego_.State();
+  if (ego_in_sumo_) ego_state_.z_m = sumo_ego.z_m;
+  if (options_.control == EgoControl::kSumoExpert) ego_.Reset(ego_state_);
+  ego_was_in_sumo_ = ego_in_sumo_;
+  SelectNeighbours();
+  AdvanceProgress(ego_state_.center_m);
+  result_ = StepResult{};
+  Observe();
+  return *result_.obs;
+}
+
+double DrivingEnv::AdvanceProgress(const Eigen::Vector2d& p) {
+  // Search a window ahead of the last matched segment: progress never jumps
+  // to a far part of a route that passes close to itself.
+  const auto& pts = route_.polyline_m;
+  const int last = static_cast<int>(pts.size()) - 2;
+  int best = progress_segment_;
+  double best_d = std::numeric_limits<double>::max(), best_t = 0.0;
+  for (int k = std::max(0, progress_segment_ - 5); k <= std::min(last, progress_segment_ + 40); ++k) {
+    Eigen::Vector2d ab = pts[k + 1] - pts[k];
+    double len2 = std::max(ab.squaredNorm(), 1e-12);
+    double t = std::clamp((p - pts[k]).dot(ab) / len2, 0.0, 1.0);
+    double d = (pts[k] + t * ab - p).squaredNorm();
+    if (d < best_d) best_d = d, best = k, best_t = t;
+  }
+  progress_segment_ = best;
+  double s = 0.0;
+  for (int k = 0; k < best; ++k) s += (pts[k + 1] - pts[k]).norm();
+  s += best_t * (pts[best + 1] - pts[best]).norm();
+  progress_m_ = std::max(progress_m_, s);
+  return progress_m_;
+}
+
+double DrivingEnv::LateralOffset(const VehicleState& ego) const {
+  const Eigen::Vector2d r = Eigen::Vector2d::Constant(6.0);
+  double best = std::numeric_limits<double>::max(), signed_best = best;
+  for (int lane : roads_.LanesInBox(ego.center_m - r, ego.center_m + r)) {
+    if (!route_.corridor_lane_ids.count(roads_.lane(lane).id)) continue;
+    double off = roads_.ProjectOnLane(lane, ego.center_m).lateral_m;
+    if (std::abs(off) < best) best = std::abs(off), signed_best = off;
+  }
+  if (best < std::numeric_limits<double>::max()) return signed_best;
+  // Far from every route lane: the distance to the route's centre line.
+  double d = std::numeric_limits<double>::max();
+  for (const Eigen::Vector2d& w : route_.polyline_m) d = std::min(d, (w - ego.center_m).norm());
+  return d;
+}
+
+void DrivingEnv::SelectNeighbours() {
+  // Vehicles within range and on the ego's level: a car on a bridge above
+  // or in a tunnel below crosses the ego's path in plan view only.
+  neighbours_.clear();
+  for (const VehicleState& v : all_vehicles_)
+    if ((v.center_m - ego_state_.center_m).norm() <= options_.neighbour_range_m &&
+        std::abs(v.z_m - ego_state_.z_m) < options_.level_separation_m)
+      neighbours_.push_back(v);
+}
+
+void DrivingEnv::Observe() {
+  if (!raster_) {
+    result_.obs = &empty_obs_;
+    return;
+  }
+  auto t0 = Clock::now();
+  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m);
+  timing_.raster_s += SecondsSince(t0);
+}
+
+const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
+  EGADS_CHECK(recorder_, "call Reset() before Step()");
+  EGADS_CHECK(!termination_.done(), "episode already ended (" << ToString(termination_.reason())
+                                                              << "); call Reset()");
+  const VehicleState before = ego_state_;
+  const bool expert = options_.control == EgoControl::kSumoExpert;
+  StepResult& r = result_;
+  r = StepResult{};
+
+  auto t0 = Clock::now();
+  if (!expert) {
+    ego_.Step(accel_action, steer_action);
+    if (!ego_in_sumo_) {
+      // SUMO took the ego out (it drove past the end of its route, or far
+      // off every lane): put it back under a fresh id.
+      ++ego_respawns_;
+      SpawnEgo();
+    }
+    sumo_->PlaceVehicle(ego_id_, ego_.State());
+  }
+  sumo_->Step();
+  if (sumo_->time_s() > 0 && (termination_.steps() + 1) % options_.traffic_topup_interval == 0)
+    traffic_->TopUp(rng_, before.center_m);
+  timing_.sim_s += SecondsSince(t0);
+
+  auto t1 = Clock::now();
+  VehicleState sumo_ego;
+  ego_in_sumo_ = sumo_->QueryVehicles(&all_vehicles_, ego_id_, &sumo_ego);
+  // SUMO removing the expert ego means it arrived at the end of its route.
+  const bool ego_arrived = expert && !ego_in_sumo_ && ego_was_in_sumo_;
+  ego_was_in_sumo_ |= ego_in_sumo_;
+  if (expert && ego_in_sumo_) {
+    ego_state_ = sumo_ego;
+  } else if (!expert) {
+    ego_state_ = ego_.State();
+    if (ego_in_sumo_) ego_state_.z_m = sumo_ego.z_m;  // the level SUMO mapped the ego to
+  }
+  SelectNeighbours();
+  timing_.query_s += SecondsSince(t1);
+
+  auto t2 = Clock::now();
+  const double dt = options_.ego.dt_s;
+  if (expert) {
+    // The expert's action, recovered from its motion.
+    double yaw_rate = std::remainder(ego_state_.yaw_rad - before.yaw_rad, 2 * M_PI) / dt;
+    double v = std::max(0.5 * (ego_state_.speed_mps + before.speed_mps), 0.1);
+    r.accel_mps2 = (ego_state_.speed_mps - before.speed_mps) / dt;
+    r.steer_rad = std::atan(options_.ego.wheelbase_m * yaw_rate / v);
+    r.commanded_steer_rad = r.steer_rad;
+    r.action = {std::clamp(r.accel_mps2 / options_.ego.max_accel_mps2, -1.0, 1.0),
+                std::clamp(r.steer_rad / options_.ego.max_steer_rad, -1.0, 1.0)};
+  } else {
+    r.accel_mps2 = ego_.accel_mps2();
+    r.steer_rad = ego_.actual_steer_rad();
+    r.commanded_steer_rad = ego_.commanded_steer_rad();
+    PhysicalAction a = ego_.ToPhysical(accel_action, steer_action);
+    r.action = {a.accel_mps2 / options_.ego.max_accel_mps2, a.steer_rad / options_.ego.max_steer_rad};
+  }
+  r.collided_with = FindCollision(ego_state_, neighbours_);
+  r.safety = ComputeTtc(ego_state_, neighbours_, route_.polyline_m, options_.ttc);
+  r.lateral_offset_m = LateralOffset(ego_state_);
+  r.off_road = !roads_.OnRoad(ego_state_.center_m);
+  r.route_progress_m = AdvanceProgress(ego_state_.center_m);
+  const bool reached =
+      ego_arrived || r.route_progress_m >= route_.length_m - options_.destination_tolerance_m;
+  std::optional<RouteFrame> frame = RouteFrameAt(route_.polyline_m, ego_state_.center_m);
+
+  RewardInputs in;
+  in.collided = r.collided_with.has_value();
+  in.speed_mps = ego_state_.speed_mps;
+  in.v_lon_mps = frame ? LongitudinalSpeed(ego_state_, frame->tangent) : ego_state_.speed_mps;
+  in.lateral_offset_m = r.lateral_offset_m;
+  in.actual_steer_rad = r.steer_rad;
+  in.commanded_steer_rad = r.commanded_steer_rad;
+  in.front_ttc_penalty = r.safety.front_penalty;
+  in.lateral_ttc_penalty = r.safety.lateral_penalty;
+  r.reward = ComputeReward(in, options_.reward);
+
+  const double moved = (ego_state_.center_m - before.center_m).norm();
+  r.reason = termination_.Update({.collided = in.collided,
+                                  .lateral_offset_m = r.lateral_offset_m,
+                                  .distance_moved_m = moved,
+                                  .speed_mps = ego_state_.speed_mps,
+                                  .reached_destination = reached});
+  r.done = r.reason != TerminationReason::kNone;
+  recorder_->AddStep({.f1 = r.reward.f1,
+                      .f2 = r.reward.f2,
+                      .distance_m = moved,
+                      .collided = in.collided,
+                      .off_road = std::abs(r.lateral_offset_m) > options_.termination.max_lateral_offset_m,
+                      .route_progress_m = r.route_progress_m});
+  timing_.safety_s += SecondsSince(t2);
+  ++timing_.steps;
+
+  Observe();
+  return r;
+}
+
+EpisodeRecord DrivingEnv::episode() const {
+  EGADS_CHECK(recorder_, "no episode yet: call Reset()");
+  return recorder_->Finish(termination_.reason());
+}
+
+}  // namespace egads
