@@ -14,6 +14,23 @@ using MapRM = Eigen::Map<MatrixRM>;
 using ConstMapRM = Eigen::Map<const MatrixRM>;
 using RowVec = Eigen::Matrix<float, 1, Eigen::Dynamic>;
 
+// C (m, n; ldc) = op(A) op(B) + beta C on row-major buffers, op = transpose
+// when ta / tb (A stored (k, m) when ta, else (m, k); B likewise). Threaded
+// by a coarse, shape-determined split (gemm.cpp).
+void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b, int64_t ldb,
+          float beta, float* c, int64_t ldc);
+
+// for i in [0, n): f(i), over OpenMP threads when n >= min_parallel.
+template <class F>
+inline void ParallelFor(int64_t n, int64_t min_parallel, F&& f) {
+  if (n < min_parallel || omp_get_max_threads() == 1) {
+    for (int64_t i = 0; i < n; ++i) f(i);
+    return;
+  }
+#pragma omp parallel for schedule(static)
+  for (int64_t i = 0; i < n; ++i) f(i);
+}
+
 // Sum of x[0..n) in double over fixed contiguous per-thread ranges, combined
 // in thread order: the same result for the same thread count.
 inline double DeterministicSum(const float* x, int64_t n) {

@@ -160,7 +160,6 @@ void Conv2dBackward(Tape& tape, const Node& node) {
   float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
   if (db != nullptr) BiasGrad(node.grad, n_total, o, pix, db);
   if (dx == nullptr && dw == nullptr) return;
-  ConstMapRM wm(nw.value, o, kk);                                   // W: (O, K)
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
@@ -171,11 +170,11 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     if (dw != nullptr) {
 #pragma omp parallel for schedule(static)
       for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
-      MapRM(dw, o, kk).noalias() += ConstMapRM(dyc, o, cols) * ConstMapRM(col, kk, cols).transpose();  // (O, K)
+      Gemm(false, true, o, kk, cols, dyc, cols, col, cols, 1.0f, dw, kk);  // dW (O, K) += dY col^T
       tape.AddFlops(2.0 * o * kk * cols);
     }
     if (dx != nullptr) {
-      MapRM(col, kk, cols).noalias() = wm.transpose() * ConstMapRM(dyc, o, cols);  // dcol: (K, nb P)
+      Gemm(true, false, kk, cols, o, nw.value, kk, dyc, cols, 0.0f, col, cols);  // dcol (K, nb P) = W^T dY
       tape.AddFlops(2.0 * o * kk * cols);
 #pragma omp parallel for schedule(static)
       for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * g.c * g.h * g.w);
@@ -206,7 +205,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
   node.iarg = {n_total, g.c, g.h, g.w, o, k, stride, pad};
   const float* xv = tape.node(x.id()).value;
   const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
-  ConstMapRM wm(tape.node(w.id()).value, o, g.rows());              // W: (O, K)
+  const float* wv = tape.node(w.id()).value;                        // W: (O, K)
   const int64_t kk = g.rows(), pix = g.pixels();
   const int64_t chunk = ChunkImages(g, n_total);
   float* yv = node.value;
@@ -217,7 +216,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
 #pragma omp parallel for schedule(static)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
-    MapRM(yc, o, cols).noalias() = wm * ConstMapRM(col, kk, cols);
+    Gemm(false, false, o, cols, kk, wv, kk, col, cols, 0.0f, yc, cols);  // Y (O, nb P) = W col
     ColsToBatch<false>(yc, nb, o, pix, bv, yv + n0 * o * pix);      // y: (nb, O, Ho, Wo)
   }
   tape.AddFlops(2.0 * o * kk * pix * n_total);
@@ -253,7 +252,6 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
   float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
   if (db != nullptr) BiasGrad(node.grad, n_total, g.c, g.h * g.w, db);
   if (dx == nullptr && dw == nullptr) return;
-  ConstMapRM wm(nw.value, c, kk);                                   // W: (C, K)
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
@@ -264,11 +262,11 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
     if (dw != nullptr) {
       BatchToCols(nx.value + n0 * c * pix, nb, c, pix, xc);
-      MapRM(dw, c, kk).noalias() += ConstMapRM(xc, c, cols) * ConstMapRM(dcol, kk, cols).transpose();  // (C, K)
+      Gemm(false, true, c, kk, cols, xc, cols, dcol, cols, 1.0f, dw, kk);  // dW (C, K) += X dcol^T
       tape.AddFlops(2.0 * c * kk * cols);
     }
     if (dx != nullptr) {
-      MapRM(xc, c, cols).noalias() = wm * ConstMapRM(dcol, kk, cols);  // dX: (C, nb P)
+      Gemm(false, false, c, cols, kk, nw.value, kk, dcol, cols, 0.0f, xc, cols);  // dX (C, nb P) = W dcol
       tape.AddFlops(2.0 * c * kk * cols);
       ColsToBatch<true>(xc, nb, c, pix, nullptr, dx + n0 * c * pix);
     }
@@ -299,7 +297,7 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
   const int64_t kk = g.rows(), pix = g.pixels(), out_img = o * ho * wo;
   const float* xv = tape.node(x.id()).value;
   const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
-  ConstMapRM wm(tape.node(w.id()).value, c, kk);                    // W: (C, K)
+  const float* wv = tape.node(w.id()).value;                        // W: (C, K)
   float* yv = node.value;
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
@@ -308,7 +306,7 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
     float* xc = Scratch(0, c * cols);                               // X: (C, nb P)
     BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
-    MapRM(col, kk, cols).noalias() = wm.transpose() * ConstMapRM(xc, c, cols);
+    Gemm(true, false, kk, cols, c, wv, kk, xc, cols, 0.0f, col, cols);  // col (K, nb P) = W^T X
 #pragma omp parallel for schedule(static)
     for (int64_t n = 0; n < nb; ++n) {
       float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)

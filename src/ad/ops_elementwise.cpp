@@ -6,6 +6,7 @@
 
 #include "egads/ad/ops.h"
 #include "egads/common/error.h"
+#include "internal.h"
 
 namespace egads::ad {
 
@@ -27,8 +28,7 @@ void UnaryBackward(Tape& tape, const Node& n) {
   const float* dy = n.grad;
   const float* farg = n.farg.data();
   const int64_t size = n.shape.numel();
-#pragma omp parallel for schedule(static) if (size > kParallelMin)
-  for (int64_t i = 0; i < size; ++i) dx[i] += dy[i] * Op::D(x[i], y[i], farg);
+  ParallelFor(size, kParallelMin, [&](int64_t i) { dx[i] += dy[i] * Op::D(x[i], y[i], farg); });
 }
 
 template <class Op>
@@ -41,8 +41,7 @@ Var UnaryOp(Var x, float a0 = 0.0f, float a1 = 0.0f) {
   float* y = n.value;
   const float* farg = n.farg.data();
   const int64_t size = n.shape.numel();
-#pragma omp parallel for schedule(static) if (size > kParallelMin)
-  for (int64_t i = 0; i < size; ++i) y[i] = Op::F(xv[i], farg);
+  ParallelFor(size, kParallelMin, [&](int64_t i) { y[i] = Op::F(xv[i], farg); });
   return out;
 }
 
@@ -233,12 +232,10 @@ void BinaryBackward(Tape& tape, const Node& n) {
   const int64_t size = n.shape.numel();
   if (na.shape == n.shape && nb.shape == n.shape) {  // no broadcasting
     if (da != nullptr) {
-#pragma omp parallel for schedule(static) if (size > kParallelMin)
-      for (int64_t i = 0; i < size; ++i) da[i] += dy[i] * Op::Da(a[i], b[i], y[i]);
+      ParallelFor(size, kParallelMin, [&](int64_t i) { da[i] += dy[i] * Op::Da(a[i], b[i], y[i]); });
     }
     if (db != nullptr) {
-#pragma omp parallel for schedule(static) if (size > kParallelMin)
-      for (int64_t i = 0; i < size; ++i) db[i] += dy[i] * Op::Db(a[i], b[i], y[i]);
+      ParallelFor(size, kParallelMin, [&](int64_t i) { db[i] += dy[i] * Op::Db(a[i], b[i], y[i]); });
     }
     return;
   }
@@ -269,21 +266,20 @@ Var BinaryOp(Var a, Var b) {
   const float* bv = nb.value;
   const int64_t size = out_shape.numel();
   if (na.shape == out_shape && nb.shape == out_shape) {
-#pragma omp parallel for schedule(static) if (size > kParallelMin)
-    for (int64_t i = 0; i < size; ++i) y[i] = Op::F(av[i], bv[i]);
+    ParallelFor(size, kParallelMin, [&](int64_t i) { y[i] = Op::F(av[i], bv[i]); });
     return out;
   }
   const Broadcast4 bc = MakeBroadcast(na.shape, nb.shape, out_shape);
-#pragma omp parallel for collapse(2) schedule(static) if (size > kParallelMin)
-  for (int64_t i0 = 0; i0 < bc.dims[0]; ++i0)
-    for (int64_t i1 = 0; i1 < bc.dims[1]; ++i1)
-      for (int64_t i2 = 0; i2 < bc.dims[2]; ++i2) {
+  ParallelFor(bc.dims[0] * bc.dims[1], size >= kParallelMin ? 2 : bc.dims[0] * bc.dims[1] + 1, [&](int64_t i01) {
+    const int64_t i0 = i01 / bc.dims[1], i1 = i01 % bc.dims[1];
+    for (int64_t i2 = 0; i2 < bc.dims[2]; ++i2) {
         int64_t o = ((i0 * bc.dims[1] + i1) * bc.dims[2] + i2) * bc.dims[3];
         int64_t oa = i0 * bc.sa[0] + i1 * bc.sa[1] + i2 * bc.sa[2];
         int64_t ob = i0 * bc.sb[0] + i1 * bc.sb[1] + i2 * bc.sb[2];
         for (int64_t i3 = 0; i3 < bc.dims[3]; ++i3, ++o, oa += bc.sa[3], ob += bc.sb[3])
           y[o] = Op::F(av[oa], bv[ob]);
       }
+  });
   return out;
 }
 

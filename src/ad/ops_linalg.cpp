@@ -18,11 +18,11 @@ void MatMulBackward(Tape& tape, const Node& node) {
   const int64_t m = na.shape[0], k = na.shape[1], n = nb.shape[1];
   ConstMapRM dy(node.grad, m, n);
   if (float* da = tape.InputGrad(node, 0)) {
-    MapRM(da, m, k).noalias() += dy * ConstMapRM(nb.value, k, n).transpose();
+    Gemm(false, true, m, k, n, node.grad, n, nb.value, n, 1.0f, da, k);  // da += dy b^T
     tape.AddFlops(2.0 * m * n * k);
   }
   if (float* db = tape.InputGrad(node, 1)) {
-    MapRM(db, k, n).noalias() += ConstMapRM(na.value, m, k).transpose() * dy;
+    Gemm(true, false, k, n, m, na.value, k, node.grad, n, 1.0f, db, n);  // db += a^T dy
     tape.AddFlops(2.0 * m * n * k);
   }
 }
@@ -36,8 +36,7 @@ Var MatMul(Var a, Var b) {
   Tape& tape = *a.tape();
   const int64_t m = sa[0], k = sa[1], n = sb[1];
   Var out = tape.AddNode(Shape{m, n}, {a, b}, &MatMulBackward);
-  MapRM(tape.node(out.id()).value, m, n).noalias() =
-      ConstMapRM(tape.node(a.id()).value, m, k) * ConstMapRM(tape.node(b.id()).value, k, n);
+  Gemm(false, false, m, n, k, tape.node(a.id()).value, k, tape.node(b.id()).value, n, 0.0f, tape.node(out.id()).value, n);
   tape.AddFlops(2.0 * m * n * k);
   return out;
 }
@@ -53,11 +52,11 @@ void LinearBackward(Tape& tape, const Node& node) {
   const int64_t b = nx.shape[0], in = nx.shape[1], out = nw.shape[0];
   ConstMapRM dy(node.grad, b, out);
   if (float* dx = tape.InputGrad(node, 0)) {
-    MapRM(dx, b, in).noalias() += dy * ConstMapRM(nw.value, out, in);
+    Gemm(false, false, b, in, out, node.grad, out, nw.value, in, 1.0f, dx, in);  // dx += dy w
     tape.AddFlops(2.0 * b * in * out);
   }
   if (float* dw = tape.InputGrad(node, 1)) {
-    MapRM(dw, out, in).noalias() += dy.transpose() * ConstMapRM(nx.value, b, in);
+    Gemm(true, false, out, in, b, node.grad, out, nx.value, in, 1.0f, dw, in);  // dw += dy^T x
     tape.AddFlops(2.0 * b * in * out);
   }
   if (node.num_inputs > 2) {
@@ -81,7 +80,7 @@ Var Linear(Var x, Var w, Var bias) {
   Var y = bias.valid() ? tape.AddNode(Shape{b, out}, {x, w, bias}, &LinearBackward)
                        : tape.AddNode(Shape{b, out}, {x, w}, &LinearBackward);
   MapRM ym(tape.node(y.id()).value, b, out);
-  ym.noalias() = ConstMapRM(tape.node(x.id()).value, b, in) * ConstMapRM(tape.node(w.id()).value, out, in).transpose();
+  Gemm(false, true, b, out, in, tape.node(x.id()).value, in, tape.node(w.id()).value, in, 0.0f, ym.data(), out);
   if (bias.valid()) ym.rowwise() += Eigen::Map<const RowVec>(tape.node(bias.id()).value, out);
   tape.AddFlops(2.0 * b * in * out);
   return y;

@@ -11,6 +11,8 @@ namespace egads::ad {
 
 namespace {
 
+constexpr int64_t kParallelMin = 1 << 15;
+
 int NormAxis(int axis, int ndim) {
   const int a = axis < 0 ? axis + ndim : axis;
   EGADS_CHECK(a >= 0 && a < ndim, "axis " << axis << " out of range for " << ndim << "-D tensor");
@@ -51,13 +53,13 @@ void ReduceBackward(Tape& tape, const Node& node) {
   const int64_t outer = node.iarg[0], n = node.iarg[1], inner = node.iarg[2];
   const float scale = node.farg[0];
   const float* dy = node.grad;
-#pragma omp parallel for schedule(static) if (outer * n * inner > (1 << 15))
-  for (int64_t o = 0; o < outer; ++o)
+  ParallelFor(outer, outer * n * inner >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
     for (int64_t j = 0; j < n; ++j) {
       float* dxr = dx + (o * n + j) * inner;
       const float* dyr = dy + o * inner;
       for (int64_t i = 0; i < inner; ++i) dxr[i] += scale * dyr[i];
     }
+  });
 }
 
 Var Reduce(Var x, int axis, bool keepdim, bool mean) {
@@ -73,8 +75,7 @@ Var Reduce(Var x, int axis, bool keepdim, bool mean) {
   const float* xv = tape.node(x.id()).value;
   float* y = node.value;
   const float scale = node.farg[0];
-#pragma omp parallel for schedule(static) if (outer * n * inner > (1 << 15))
-  for (int64_t o = 0; o < outer; ++o) {
+  ParallelFor(outer, outer * n * inner >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
     float* yr = y + o * inner;
     for (int64_t i = 0; i < inner; ++i) yr[i] = 0.0f;
     for (int64_t j = 0; j < n; ++j) {
@@ -82,7 +83,7 @@ Var Reduce(Var x, int axis, bool keepdim, bool mean) {
       for (int64_t i = 0; i < inner; ++i) yr[i] += xr[i];
     }
     for (int64_t i = 0; i < inner; ++i) yr[i] *= scale;
-  }
+  });
   return out;
 }
 
@@ -93,8 +94,7 @@ void ReduceAllBackward(Tape& tape, const Node& node) {
   if (dx == nullptr) return;
   const float g = node.grad[0] * node.farg[0];
   const int64_t size = tape.input(node, 0).shape.numel();
-#pragma omp parallel for schedule(static) if (size > (1 << 15))
-  for (int64_t i = 0; i < size; ++i) dx[i] += g;
+  ParallelFor(size, kParallelMin, [&](int64_t i) { dx[i] += g; });
 }
 
 Var ReduceAll(Var x, bool mean) {
@@ -122,8 +122,7 @@ void ReshapeBackward(Tape& tape, const Node& node) {
   if (dx == nullptr) return;
   const int64_t size = node.shape.numel();
   const float* dy = node.grad;
-#pragma omp parallel for schedule(static) if (size > (1 << 15))
-  for (int64_t i = 0; i < size; ++i) dx[i] += dy[i];
+  ParallelFor(size, kParallelMin, [&](int64_t i) { dx[i] += dy[i]; });
 }
 }  // namespace
 

@@ -15,36 +15,38 @@ thread_local bool g_grad_enabled = true;
 constexpr int64_t kAlignFloats = 16;  // 64 bytes
 }  // namespace
 
-// Bump allocator over 64-byte aligned blocks. Reset() rewinds; when a step
-// needed more than one block, the blocks are merged into one of the total
-// size, so the next step of the same shape fits without allocating.
+// Bump allocator over a list of 64-byte aligned blocks. Reset() rewinds to
+// the first block and keeps them all: a step that makes the same sequence of
+// allocations as the previous one lands in the same places, so steady-state
+// steps allocate nothing and touch no fresh pages.
 class Tape::Arena {
  public:
-  ~Arena() { FreeAll(); }
+  ~Arena() {
+    for (auto& b : blocks_) std::free(b.ptr);
+  }
 
   float* Alloc(int64_t n) {
     n = (n + kAlignFloats - 1) / kAlignFloats * kAlignFloats;
     if (n == 0) n = kAlignFloats;
-    if (blocks_.empty() || used_ + n > blocks_.back().size) {
-      int64_t size = std::max<int64_t>(n, std::max<int64_t>(int64_t{1} << 20, total_ / 2));
-      blocks_.push_back({static_cast<float*>(std::aligned_alloc(64, static_cast<size_t>(size) * 4)), size});
-      EGADS_CHECK(blocks_.back().ptr != nullptr, "arena out of memory allocating " << size * 4 << " bytes");
+    while (current_ < blocks_.size() && used_ + n > blocks_[current_].size) {
+      ++current_;  // skip blocks too small for this request
+      used_ = 0;
+    }
+    if (current_ == blocks_.size()) {
+      const int64_t size = std::max<int64_t>(n, std::max<int64_t>(int64_t{1} << 22, total_));
+      auto* ptr = static_cast<float*>(std::aligned_alloc(64, static_cast<size_t>(size) * 4));
+      EGADS_CHECK(ptr != nullptr, "arena out of memory allocating " << size * 4 << " bytes");
+      blocks_.push_back({ptr, size});
       total_ += size;
       used_ = 0;
     }
-    float* p = blocks_.back().ptr + used_;
+    float* p = blocks_[current_].ptr + used_;
     used_ += n;
     return p;
   }
 
   void Reset() {
-    if (blocks_.size() > 1) {
-      int64_t total = total_;
-      FreeAll();
-      blocks_.push_back({static_cast<float*>(std::aligned_alloc(64, static_cast<size_t>(total) * 4)), total});
-      EGADS_CHECK(blocks_.back().ptr != nullptr, "arena out of memory allocating " << total * 4 << " bytes");
-      total_ = total;
-    }
+    current_ = 0;
     used_ = 0;
   }
 
@@ -55,13 +57,8 @@ class Tape::Arena {
     float* ptr;
     int64_t size;
   };
-  void FreeAll() {
-    for (auto& b : blocks_) std::free(b.ptr);
-    blocks_.clear();
-    total_ = 0;
-    used_ = 0;
-  }
   std::vector<Block> blocks_;
+  size_t current_ = 0;
   int64_t used_ = 0;
   int64_t total_ = 0;
 };
@@ -98,7 +95,9 @@ NoGradGuard::~NoGradGuard() { g_grad_enabled = previous_; }
 void SetNumThreads(int n) {
   EGADS_CHECK(n >= 1, "thread count must be >= 1, got " << n);
   omp_set_num_threads(n);
-  Eigen::setNbThreads(n);
+  // Eigen's own GEMM threading syncs finely and suffers when a core is busy;
+  // Gemm (gemm.cpp) splits the work coarsely over OpenMP threads instead.
+  Eigen::setNbThreads(1);
 }
 
 int NumThreads() { return omp_get_max_threads(); }
@@ -106,6 +105,7 @@ int NumThreads() { return omp_get_max_threads(); }
 // ---- Tape ----
 
 Tape::Tape() : arena_(std::make_unique<Arena>()) {
+  Eigen::setNbThreads(1);
   nodes_.reserve(1024);
   input_ids_.reserve(2048);
 }

@@ -25,6 +25,18 @@ Permutation::Permutation(int64_t dim, ad::Rng& rng) : perm_(static_cast<size_t>(
   for (int64_t i = 0; i < dim; ++i) inverse_[static_cast<size_t>(perm_[static_cast<size_t>(i)])] = i;
 }
 
+void Permutation::set_perm(const std::vector<int64_t>& perm) {
+  EGADS_CHECK(perm.size() == perm_.size(), "permutation of " << perm_.size() << " expected, got " << perm.size());
+  std::vector<int64_t> inv(perm.size(), -1);
+  for (size_t i = 0; i < perm.size(); ++i) {
+    EGADS_CHECK(perm[i] >= 0 && perm[i] < static_cast<int64_t>(perm.size()) && inv[static_cast<size_t>(perm[i])] < 0,
+                "not a permutation");
+    inv[static_cast<size_t>(perm[i])] = static_cast<int64_t>(i);
+  }
+  perm_ = perm;
+  inverse_ = inv;
+}
+
 FlowOutput Permutation::Forward(Var x, Var) {
   CheckInput(x, static_cast<int64_t>(perm_.size()));
   return {ad::IndexSelect(x, 1, perm_), x.tape()->Zeros({x.dim(0)})};
@@ -62,6 +74,12 @@ LuLinear::LuLinear(int64_t dim, ad::Rng& rng)
       upper_mask_.at(i, j) = j > i ? 1.0f : 0.0f;
     }
   }
+}
+
+void LuLinear::set_permutation(const std::vector<int64_t>& p) {
+  EGADS_CHECK(static_cast<int64_t>(p.size()) == dim_, "permutation of " << dim_ << " expected, got " << p.size());
+  perm_matrix_.Fill(0.0f);
+  for (int64_t i = 0; i < dim_; ++i) perm_matrix_.at(i, p[static_cast<size_t>(i)]) = 1.0f;
 }
 
 Var LuLinear::Weight(ad::Tape& t) {

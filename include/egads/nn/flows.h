@@ -34,6 +34,8 @@ class Permutation : public Flow {
   FlowOutput Forward(ad::Var x, ad::Var context) override;
   FlowOutput Inverse(ad::Var y, ad::Var context) override;
   const std::vector<int64_t>& perm() const { return perm_; }
+  // Replaces the permutation (e.g. to match a reference implementation).
+  void set_perm(const std::vector<int64_t>& perm);
 
  private:
   std::vector<int64_t> perm_, inverse_;
@@ -49,6 +51,8 @@ class LuLinear : public Flow {
   FlowOutput Forward(ad::Var x, ad::Var context) override;
   FlowOutput Inverse(ad::Var y, ad::Var context) override;
   ad::Var Weight(ad::Tape& tape);  // W: (D, D)
+  // Sets P: P[i, p[i]] = 1 (fixed, not trained).
+  void set_permutation(const std::vector<int64_t>& p);
 
  private:
   int64_t dim_;
@@ -110,6 +114,8 @@ class FlowStack : public Flow {
   FlowOutput Forward(ad::Var x, ad::Var context) override;
   FlowOutput Inverse(ad::Var y, ad::Var context) override;
   size_t num_layers() const { return layers_.size(); }
+  // Layer 3k is step k's Permutation, 3k+1 its LuLinear, 3k+2 its AffineCoupling.
+  Flow& layer(size_t i) { return *layers_[i]; }
 
  private:
   std::vector<std::unique_ptr<Flow>> layers_;

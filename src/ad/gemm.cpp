@@ -1,0 +1,94 @@
+// Threaded GEMM on row-major buffers. Work is split coarsely into one
+// independent Eigen GEMM per thread (over output columns, output rows, or —
+// when the output is small and the inner dimension long — over the inner
+// dimension with per-thread partial sums added in thread order). No
+// fine-grained synchronisation, and the split depends only on the shapes and
+// the thread count, so results are identical run to run.
+#include <algorithm>
+#include <vector>
+
+#include "internal.h"
+
+namespace egads::ad {
+
+namespace {
+
+using Stride = Eigen::OuterStride<>;
+using CMap = Eigen::Map<const MatrixRM, 0, Stride>;
+using MMap = Eigen::Map<MatrixRM, 0, Stride>;
+
+// op(X) of a row-major buffer: X is (rows, cols) with leading dim ld, or its
+// transpose when trans. Returns op(X)[r0:r0+nr, c0:c0+nc] as an Eigen expression.
+inline CMap Block(const float* x, int64_t ld, bool trans, int64_t r0, int64_t nr, int64_t c0, int64_t nc) {
+  // Stored block: rows [r0, r0+nr) x cols [c0, c0+nc) of op(X); if trans, the
+  // stored buffer's rows are op's columns.
+  if (!trans) return CMap(x + r0 * ld + c0, nr, nc, Stride(ld));
+  return CMap(x + c0 * ld + r0, nc, nr, Stride(ld));
+}
+
+void SerialGemm(bool ta, bool tb, int64_t m0, int64_t m, int64_t n0, int64_t n, int64_t k0, int64_t k, const float* a,
+                int64_t lda, const float* b, int64_t ldb, float beta, float* c, int64_t ldc) {
+  MMap cm(c, m, n, Stride(ldc));
+  CMap ab = Block(a, lda, ta, m0, m, k0, k);  // op(A)[m0:, k0:] (stored form)
+  CMap bb = Block(b, ldb, tb, k0, k, n0, n);  // op(B)[k0:, n0:] (stored form)
+  // ab is the stored block of A; transpose() when ta gives (m, k).
+  if (beta == 0.0f) {
+    if (!ta && !tb) cm.noalias() = ab * bb;
+    if (ta && !tb) cm.noalias() = ab.transpose() * bb;
+    if (!ta && tb) cm.noalias() = ab * bb.transpose();
+    if (ta && tb) cm.noalias() = ab.transpose() * bb.transpose();
+  } else {
+    if (beta != 1.0f) cm *= beta;
+    if (!ta && !tb) cm.noalias() += ab * bb;
+    if (ta && !tb) cm.noalias() += ab.transpose() * bb;
+    if (!ta && tb) cm.noalias() += ab * bb.transpose();
+    if (ta && tb) cm.noalias() += ab.transpose() * bb.transpose();
+  }
+}
+
+}  // namespace
+
+void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b, int64_t ldb,
+          float beta, float* c, int64_t ldc) {
+  const int nt = omp_get_max_threads();
+  const double flops = 2.0 * m * n * k;
+  if (nt == 1 || flops < 4e6) {
+    SerialGemm(ta, tb, 0, m, 0, n, 0, k, a, lda, b, ldb, beta, c, ldc);
+    return;
+  }
+  const int64_t kMinSplit = 64;
+  if (n >= nt * kMinSplit && n >= m) {  // split output columns
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num(), th = omp_get_num_threads();
+      const int64_t lo = (n * t / th) / 16 * 16, hi = t + 1 == th ? n : (n * (t + 1) / th) / 16 * 16;
+      if (hi > lo) SerialGemm(ta, tb, 0, m, lo, hi - lo, 0, k, a, lda, b, ldb, beta, c + lo, ldc);
+    }
+  } else if (m >= nt * kMinSplit) {  // split output rows
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num(), th = omp_get_num_threads();
+      const int64_t lo = (m * t / th) / 16 * 16, hi = t + 1 == th ? m : (m * (t + 1) / th) / 16 * 16;
+      if (hi > lo) SerialGemm(ta, tb, lo, hi - lo, 0, n, 0, k, a, lda, b, ldb, beta, c + lo * ldc, ldc);
+    }
+  } else if (k >= nt * 4 * kMinSplit) {  // small output, long inner dimension
+    thread_local std::vector<float> partial;
+    partial.assign(static_cast<size_t>((nt - 1) * m * n), 0.0f);
+    float* part = partial.data();
+#pragma omp parallel num_threads(nt)
+    {
+      const int t = omp_get_thread_num(), th = omp_get_num_threads();
+      const int64_t lo = k * t / th, hi = k * (t + 1) / th;
+      if (t == 0) {
+        SerialGemm(ta, tb, 0, m, 0, n, lo, hi - lo, a, lda, b, ldb, beta, c, ldc);
+      } else {
+        SerialGemm(ta, tb, 0, m, 0, n, lo, hi - lo, a, lda, b, ldb, 0.0f, part + (t - 1) * m * n, n);
+      }
+    }
+    for (int t = 1; t < nt; ++t) MMap(c, m, n, Stride(ldc)) += ConstMapRM(part + (t - 1) * m * n, m, n);
+  } else {
+    SerialGemm(ta, tb, 0, m, 0, n, 0, k, a, lda, b, ldb, beta, c, ldc);
+  }
+}
+
+}  // namespace egads::ad

@@ -1,0 +1,151 @@
+#include "egads/bench/train_step.h"
+
+#include <Eigen/Core>
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "egads/common/error.h"
+#include "egads/optim/adam.h"
+
+namespace egads::bench {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); }
+
+// Core clock in GHz from a chain of dependent integer adds (1 per cycle).
+double MeasureClockGhz() {
+  const int64_t iters = 50'000'000;
+  double best = 0.0;
+  for (int rep = 0; rep < 3; ++rep) {
+    int64_t x = 0;
+    const auto t0 = Clock::now();
+    for (int64_t i = 0; i < iters; ++i) {
+      asm volatile(
+          "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+          "add $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\tadd $1, %0\n\t"
+          : "+r"(x));
+    }
+    const double s = std::chrono::duration<double>(Clock::now() - t0).count();
+    best = std::max(best, 10.0 * static_cast<double>(iters) / s / 1e9);
+  }
+  return best;
+}
+
+}  // namespace
+
+nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
+  if (options.image_size != 64 && options.image_size != 128)
+    throw ConfigError("image_size", std::to_string(options.image_size), "64 or 128");
+  if (options.threads < 1) throw ConfigError("threads", std::to_string(options.threads), "an integer >= 1");
+  ad::SetNumThreads(options.threads);
+  const WorldModelConfig config = WorldModelConfig::Egads(options.image_size);
+  ad::Rng rng(options.seed);
+  BenchWorldModel model(config, rng);
+  optim::Adam adam(model.Parameters(), {.lr = 1e-3f, .eps = 1e-7f, .clip_norm = 100.0f});
+  const int64_t t_len = options.seq, batch = options.batch, px = options.image_size;
+  const ad::Tensor images = ad::Tensor::Uniform({t_len * batch, config.channels, px, px}, rng, -0.5f, 0.5f);
+  const ad::Tensor actions = ad::Tensor::Uniform({t_len, batch, config.action_dim}, rng, -1.0f, 1.0f);
+  const ad::Tensor rewards = ad::Tensor::Randn({t_len, batch}, rng);
+  const ad::Tensor noise = ad::Tensor::Randn({t_len, batch, config.stoch}, rng);
+
+  ad::Tape tape;
+  double parts[5] = {0, 0, 0, 0, 0};
+  std::vector<double> steps_ms;
+  double flop_per_step = 0.0;
+  float loss_value = 0.0f;
+  for (int step = 0; step < options.repeats + 1; ++step) {
+    const auto t0 = Clock::now();
+    tape.Reset();
+    tape.ResetFlops();
+    ad::Var x = tape.Constant(images);
+    ad::Var embed = model.Encode(x);
+    const auto t1 = Clock::now();
+    ad::Var kl;
+    WorldModelLosses out;
+    out.embed = embed;
+    out.features = model.Rssm(embed, tape.Constant(actions), tape.Constant(noise), &kl);
+    const auto t2 = Clock::now();
+    model.Heads(out.features, x, tape.Constant(rewards), kl, &out);
+    const auto t3 = Clock::now();
+    adam.ZeroGrad();
+    tape.Backward(out.loss);
+    const auto t4 = Clock::now();
+    adam.Step();
+    const auto t5 = Clock::now();
+    loss_value = out.loss.item();
+    if (step == 0) continue;  // warm-up: first-touch of the arena and scratch
+    const double p[5] = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t4, t5)};
+    for (int i = 0; i < 5; ++i) parts[i] += p[i];
+    steps_ms.push_back(Ms(t0, t5));
+    flop_per_step = tape.flops();
+  }
+  const double n = options.repeats;
+  double total = 0.0;
+  for (double s : steps_ms) total += s;
+  const double ms = total / n;
+  return {{"image_size", options.image_size},
+          {"threads", options.threads},
+          {"batch", options.batch},
+          {"seq", options.seq},
+          {"repeats", options.repeats},
+          {"ms_per_step", ms},
+          {"gflop_per_step", flop_per_step / 1e9},
+          {"gflops", flop_per_step / 1e9 / (ms / 1e3)},
+          {"loss", loss_value},
+          {"steps_ms", steps_ms},
+          {"parts_ms",
+           {{"encoder", parts[0] / n},
+            {"rssm", parts[1] / n},
+            {"decoder_and_losses", parts[2] / n},
+            {"backward", parts[3] / n},
+            {"adam", parts[4] / n}}}};
+}
+
+nlohmann::json RunTapeOverhead(int ops, int repeats) {
+  ad::Parameter x(ad::Shape{1, 8});
+  x.value.Fill(0.5f);
+  ad::Tape tape;
+  double best_ns = 1e300;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = Clock::now();
+    tape.Reset();
+    ad::Var y = tape.Param(x);
+    for (int i = 0; i < ops; ++i) y = (i % 2 == 0) ? ad::MulScalar(y, 0.999f) : ad::AddScalar(y, 0.001f);
+    tape.Backward(ad::SumAll(y));
+    const double ns = std::chrono::duration<double, std::nano>(Clock::now() - t0).count() / (ops + 1);
+    best_ns = std::min(best_ns, ns);
+  }
+  return {{"ns_per_op", best_ns}, {"ops", ops}, {"repeats", repeats}, {"what", "forward + backward, (1, 8) tensors, best repeat"}};
+}
+
+nlohmann::json RunGemm(int threads) {
+  ad::SetNumThreads(threads);
+  using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
+  // (M, K) x (K, N) shapes of the 64 px encoder/decoder im2col GEMMs.
+  const int64_t shapes[][3] = {{64, 512, 7840}, {128, 1024, 8192}, {256, 2048, 4096}, {1152, 64, 16224}, {3200, 128, 8192}};
+  nlohmann::json rows = nlohmann::json::array();
+  double best = 0.0;
+  for (const auto& s : shapes) {
+    const int64_t m = s[0], k = s[1], n = s[2];
+    Mat a = Mat::Random(m, k), b = Mat::Random(k, n), c(m, n);
+    c.noalias() = a * b;  // warm-up
+    double best_s = 1e300;
+    for (int r = 0; r < 5; ++r) {
+      const auto t0 = Clock::now();
+      c.noalias() = a * b;
+      best_s = std::min(best_s, std::chrono::duration<double>(Clock::now() - t0).count());
+    }
+    const double gf = 2.0 * m * n * k / best_s / 1e9;
+    best = std::max(best, gf);
+    rows.push_back({{"m", m}, {"k", k}, {"n", n}, {"gflops", gf}});
+  }
+  const double ghz = MeasureClockGhz();
+  const double peak = threads * 2 * 16 * 2 * ghz;
+  return {{"gflops", best}, {"shapes", rows}, {"clock_ghz", ghz}, {"peak_gflops", peak}, {"fraction_of_peak", best / peak},
+          {"threads", threads}};
+}
+
+}  // namespace egads::bench
