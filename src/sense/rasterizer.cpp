@@ -370,7 +370,7 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
   cv::Mat& obstacle_ch = lidar_ch_[1];
   cv::Mat& route_ch = lidar_ch_[2];
 
-  obstacle_ch.setTo(cv::Scalar(0));
+  std::memset(obstacle_ch.data, 0, obstacle_ch.total());
   for (int i = 0; i < n; ++i) {
     if (hit_m_[i] >= range) continue;
     // Ego frame (f, l) -> continuous image (u, v) -> pixel.
@@ -379,12 +379,12 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
     const int col = int(std::floor(u)), row = int(std::floor(v));
     if (col >= 0 && col < S && row >= 0 && row < S) obstacle_ch.at<unsigned char>(row, col) = 255;
   }
-  route_ch.setTo(cv::Scalar(0));
+  std::memset(route_ch.data, 0, route_ch.total());
   DrawRoute(route_ch, view, route, 255);
 
   if (ground) {
     // Ground: road surface inside the polygon the rays sweep before they stop.
-    ground_ch.setTo(cv::Scalar(0));
+    std::memset(ground_ch.data, 0, ground_ch.total());
     for (int i = 0; i < n; ++i) {
       const double u = view.ego_u - 0.5 - hit_m_[i] * ray_sin_[i] * ppm;
       const double v = view.ego_v - 0.5 - hit_m_[i] * ray_cos_[i] * ppm;

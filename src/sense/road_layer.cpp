@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
 #include <limits>
 #include <map>
 #include <opencv2/imgproc.hpp>
@@ -148,7 +149,7 @@ void DrawLanes(const RoadNetwork& net, const LaneMarkings& markings, const std::
 
 void DirectRoadLayer::Render(const ViewFrame& view, cv::Mat& classes) {
   classes.create(view.size_px, view.size_px, CV_8UC1);
-  classes.setTo(cv::Scalar(0));
+  std::memset(classes.data, 0, classes.total());  // create() gives a continuous buffer
   const std::vector<int> lanes = net_.LanesInBox(view.lo_m, view.hi_m);
   DrawLanes(net_, markings_, lanes, view.to_pixel, view.pixels_per_m, classes);
 }

@@ -11,6 +11,7 @@
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
+#include <algorithm>
 #include <random>
 
 #include "egads/sense/rasterizer.h"
@@ -80,13 +81,19 @@ std::vector<Step> Drive(const egads::RoadNetwork& net, int frames, unsigned seed
   return steps;
 }
 
-double MicrosPerFrame(egads::Rasterizer& r, const std::vector<Step>& steps) {
+// Best of `rounds` drives (the machine is shared: the minimum is the least
+// disturbed measurement).
+double MicrosPerFrame(egads::Rasterizer& r, const std::vector<Step>& steps, int rounds = 5) {
   for (int i = 0; i < 100; ++i) r.Render(steps[i].ego, steps[i].others, steps[i].route);  // warm up
-  r.Reset();
-  const auto t0 = std::chrono::steady_clock::now();
-  for (const Step& s : steps) r.Render(s.ego, s.others, s.route);
-  const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size();
+  double best = 1e30;
+  for (int k = 0; k < rounds; ++k) {
+    r.Reset();
+    const auto t0 = std::chrono::steady_clock::now();
+    for (const Step& s : steps) r.Render(s.ego, s.others, s.route);
+    const auto t1 = std::chrono::steady_clock::now();
+    best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size());
+  }
+  return best;
 }
 
 }  // namespace
@@ -138,10 +145,14 @@ TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][se
       for (egads::RoadLayer* layer : {static_cast<egads::RoadLayer*>(&direct), static_cast<egads::RoadLayer*>(&tiled)}) {
         cv::Mat out;
         for (int i = 0; i < 100; ++i) layer->Render(egads::ViewFrame(steps[i].ego, o), out);
-        const auto t0 = std::chrono::steady_clock::now();
-        for (const Step& s : steps) layer->Render(egads::ViewFrame(s.ego, o), out);
-        const auto t1 = std::chrono::steady_clock::now();
-        std::printf(" %9.1f", std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size());
+        double best = 1e30;
+        for (int k = 0; k < 5; ++k) {
+          const auto t0 = std::chrono::steady_clock::now();
+          for (const Step& s : steps) layer->Render(egads::ViewFrame(s.ego, o), out);
+          const auto t1 = std::chrono::steady_clock::now();
+          best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size());
+        }
+        std::printf(" %9.1f", best);
       }
     }
     std::printf("\n");
