@@ -93,3 +93,8 @@ if(TARGET egads_cli)
   target_link_libraries(egads PRIVATE egads_cli)
   set_target_properties(egads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
+
+# The CLI tests run the binary.
+if(TARGET test_cli AND TARGET egads)
+  add_dependencies(test_cli egads)
+endif()

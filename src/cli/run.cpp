@@ -1,4 +1,5 @@
 #include <iostream>
+#include <string>
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
@@ -7,6 +8,18 @@ namespace egads::cli {
 
 int Run(CLI::App& app, int argc, char** argv) {
   app.require_subcommand(1);
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string known;
+    bool found = false;
+    for (const CLI::App* sub : app.get_subcommands([](CLI::App*) { return true; })) {
+      found |= sub->get_name() == argv[1];
+      known += (known.empty() ? "" : ", ") + sub->get_name();
+    }
+    if (!found) {
+      std::cerr << "egads: error: unknown command '" << argv[1] << "' (commands: " << known << ")\n";
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

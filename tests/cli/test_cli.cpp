@@ -1,0 +1,81 @@
+// The `egads` binary as a user runs it: exit codes, --help, JSON output.
+#include <catch2/catch.hpp>
+#include <array>
+#include <cstdio>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+namespace {
+
+struct RunResult {
+  int exit_code;
+  std::string out;  // stdout and stderr together
+};
+
+RunResult RunEgads(const std::string& args, bool stdout_only = false) {
+  const std::string cmd = std::string(EGADS_BINARY_DIR) + "/egads " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
+  FILE* pipe = popen(cmd.c_str(), "r");
+  REQUIRE(pipe);
+  std::string out;
+  std::array<char, 4096> buf;
+  size_t n;
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
+  int status = pclose(pipe);
+  return {WEXITSTATUS(status), out};
+}
+
+std::string Town(const std::string& t) { return std::string(EGADS_SOURCE_DIR) + "/networks/" + t + "/" + t + ".net.xml"; }
+
+}  // namespace
+
+TEST_CASE("cli: --help works for the binary and for drive") {
+  RunResult top = RunEgads("--help");
+  CHECK(top.exit_code == 0);
+  CHECK_THAT(top.out, Catch::Contains("drive"));
+  RunResult drive = RunEgads("drive --help");
+  CHECK(drive.exit_code == 0);
+  CHECK_THAT(drive.out, Catch::Contains("--policy") && Catch::Contains("--mode") && Catch::Contains("--json"));
+}
+
+TEST_CASE("cli: drive --json prints episodes and the summary") {
+  RunResult r = RunEgads("drive --net " + Town("town03") + " --episodes 2 --seed 4 --json", true);
+  REQUIRE(r.exit_code == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  REQUIRE(j["episodes"].size() == 2);
+  for (const char* key : {"OR", "ER", "ASD", "AR", "DS", "route_completion", "collision_rate"})
+    CHECK(j["summary"].contains(key));
+  CHECK(j["episodes"][0].contains("return_f1"));
+  CHECK(j["summary"]["collision_rate"] == 0.0);
+}
+
+TEST_CASE("cli: bad input gets a clear error and exit code 2") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
+  std::filesystem::create_directories(dir);
+  const std::string malformed = dir + "/cli_malformed.net.xml";
+  std::ofstream(malformed) << "<net><edge id=\"a\"><lane id=\"a_0\" shape=\"0,0 ten,0\"/></edge></net>";
+  const std::string bad_routes = dir + "/cli_bad.rou.xml";
+  std::ofstream(bad_routes) << "<routes><route id=\"ego_random_0\" edges=\"no_such_edge\"/></routes>";
+  struct Case {
+    std::string args, expect;
+  };
+  const Case cases[] = {
+      {"drive --net /no/such/file.net.xml", "/no/such/file.net.xml"},
+      {"drive --net " + malformed, "ten"},
+      {"drive --net " + Town("town03") + " --routes " + bad_routes, "no_such_edge"},
+      {"drive --net " + Town("town03") + " --mode loop", "loop"},
+      {"drive --net " + Town("town03") + " --policy genius", "genius"},
+      {"drive --net " + Town("town03") + " --seed banana", "banana"},
+      {"drive --net " + Town("town05") + " --mode roundabout", "roundabout"},
+      {"drive --net " + Town("town03") + " --episodes 0", "--episodes"},
+      {"drive", "--net"},
+      {"fly", "fly"},
+  };
+  for (const Case& c : cases) {
+    INFO(c.args);
+    RunResult r = RunEgads(c.args);
+    INFO(r.out);
+    CHECK(r.exit_code == 2);
+    CHECK_THAT(r.out, Catch::Contains(c.expect));
+  }
+}
