@@ -5,5 +5,6 @@ int main(int argc, char** argv) {
   CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety constraints, demos)"};
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   egads::cli::AddDriveCommand(app);
+  egads::cli::AddRoutesCommand(app);
   return egads::cli::Run(app, argc, argv);
 }
