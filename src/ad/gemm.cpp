@@ -52,40 +52,47 @@ void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int
           float beta, float* c, int64_t ldc) {
   const int nt = omp_get_max_threads();
   const double flops = 2.0 * m * n * k;
-  if (nt == 1 || flops < 4e6) {
+  if (nt == 1 || flops < 3e7) {  // below ~0.3 ms a parallel region costs more than it saves
     SerialGemm(ta, tb, 0, m, 0, n, 0, k, a, lda, b, ldb, beta, c, ldc);
     return;
   }
-  const int64_t kMinSplit = 64;
-  if (n >= nt * kMinSplit && n >= m) {  // split output columns
-#pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num(), th = omp_get_num_threads();
-      const int64_t lo = (n * t / th) / 16 * 16, hi = t + 1 == th ? n : (n * (t + 1) / th) / 16 * 16;
+  // A few chunks per thread, handed out dynamically: a thread that loses its
+  // core to another process does not hold the others up. Each chunk's result
+  // does not depend on which thread computes it.
+  const int64_t kMinChunk = 128;
+  auto chunks_for = [&](int64_t len, int64_t min_chunk) {
+    return static_cast<int>(std::min<int64_t>(4 * nt, std::max<int64_t>(1, len / min_chunk)));
+  };
+  if (n >= m && n >= 2 * kMinChunk) {  // split output columns
+    const int nc = chunks_for(n, kMinChunk);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int q = 0; q < nc; ++q) {
+      const int64_t lo = (n * q / nc) / 16 * 16, hi = q + 1 == nc ? n : (n * (q + 1) / nc) / 16 * 16;
       if (hi > lo) SerialGemm(ta, tb, 0, m, lo, hi - lo, 0, k, a, lda, b, ldb, beta, c + lo, ldc);
     }
-  } else if (m >= nt * kMinSplit) {  // split output rows
-#pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num(), th = omp_get_num_threads();
-      const int64_t lo = (m * t / th) / 16 * 16, hi = t + 1 == th ? m : (m * (t + 1) / th) / 16 * 16;
+  } else if (m >= 2 * kMinChunk) {  // split output rows
+    const int nc = chunks_for(m, kMinChunk);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int q = 0; q < nc; ++q) {
+      const int64_t lo = (m * q / nc) / 16 * 16, hi = q + 1 == nc ? m : (m * (q + 1) / nc) / 16 * 16;
       if (hi > lo) SerialGemm(ta, tb, lo, hi - lo, 0, n, 0, k, a, lda, b, ldb, beta, c + lo * ldc, ldc);
     }
-  } else if (k >= nt * 4 * kMinSplit) {  // small output, long inner dimension
+  } else if (k >= 8 * kMinChunk) {  // small output, long inner dimension
+    const int nc = chunks_for(k, 4 * kMinChunk);
     thread_local std::vector<float> partial;
-    partial.assign(static_cast<size_t>((nt - 1) * m * n), 0.0f);
+    partial.resize(static_cast<size_t>((nc - 1) * m * n));
     float* part = partial.data();
-#pragma omp parallel num_threads(nt)
-    {
-      const int t = omp_get_thread_num(), th = omp_get_num_threads();
-      const int64_t lo = k * t / th, hi = k * (t + 1) / th;
-      if (t == 0) {
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nt)
+    for (int q = 0; q < nc; ++q) {
+      const int64_t lo = k * q / nc, hi = k * (q + 1) / nc;
+      if (q == 0) {
         SerialGemm(ta, tb, 0, m, 0, n, lo, hi - lo, a, lda, b, ldb, beta, c, ldc);
       } else {
-        SerialGemm(ta, tb, 0, m, 0, n, lo, hi - lo, a, lda, b, ldb, 0.0f, part + (t - 1) * m * n, n);
+        SerialGemm(ta, tb, 0, m, 0, n, lo, hi - lo, a, lda, b, ldb, 0.0f, part + (q - 1) * m * n, n);
       }
     }
-    for (int t = 1; t < nt; ++t) MMap(c, m, n, Stride(ldc)) += ConstMapRM(part + (t - 1) * m * n, m, n);
+    MMap cm(c, m, n, Stride(ldc));
+    for (int q = 1; q < nc; ++q) cm += ConstMapRM(part + (q - 1) * m * n, m, n);  // fixed order
   } else {
     SerialGemm(ta, tb, 0, m, 0, n, 0, k, a, lda, b, ldb, beta, c, ldc);
   }

@@ -34,7 +34,7 @@ inline void ParallelFor(int64_t n, int64_t min_parallel, F&& f) {
 // Sum of x[0..n) in double over fixed contiguous per-thread ranges, combined
 // in thread order: the same result for the same thread count.
 inline double DeterministicSum(const float* x, int64_t n) {
-  if (n < (1 << 15)) {
+  if (n < (1 << 18)) {
     double s = 0.0;
     for (int64_t i = 0; i < n; ++i) s += x[i];
     return s;

@@ -93,7 +93,7 @@ void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float*
 
 // (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
 void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* cols) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     for (int64_t c = 0; c < ch; ++c)
       std::memcpy(cols + c * nb * pix + n * pix, x + (n * ch + c) * pix, static_cast<size_t>(pix) * 4);
@@ -101,7 +101,7 @@ void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* col
 // x[n, c, :] (+)= cols[c, n*P:] (+ bias[c]).
 template <bool kAccumulate>
 void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const float* bias, float* x) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     for (int64_t c = 0; c < ch; ++c) {
       const float* src = cols + c * nb * pix + n * pix;
@@ -168,7 +168,7 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     BatchToCols(node.grad + n0 * o * pix, nb, o, pix, dyc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     if (dw != nullptr) {
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
       for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
       Gemm(false, true, o, kk, cols, dyc, cols, col, cols, 1.0f, dw, kk);  // dW (O, K) += dY col^T
       tape.AddFlops(2.0 * o * kk * cols);
@@ -176,7 +176,7 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     if (dx != nullptr) {
       Gemm(true, false, kk, cols, o, nw.value, kk, dyc, cols, 0.0f, col, cols);  // dcol (K, nb P) = W^T dY
       tape.AddFlops(2.0 * o * kk * cols);
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
       for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * g.c * g.h * g.w);
     }
   }
@@ -213,7 +213,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
     const int64_t nb = std::min(chunk, n_total - n0);
     const int64_t cols = nb * pix;
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
     Gemm(false, false, o, cols, kk, wv, kk, col, cols, 0.0f, yc, cols);  // Y (O, nb P) = W col
@@ -257,7 +257,7 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     const int64_t nb = std::min(chunk, n_total - n0);
     const int64_t cols = nb * pix;
     float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, node.grad + (n0 + n) * out_img, dcol, cols, n * pix);
     float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
     if (dw != nullptr) {
@@ -307,7 +307,7 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
     BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     Gemm(true, false, kk, cols, c, wv, kk, xc, cols, 0.0f, col, cols);  // col (K, nb P) = W^T X
-#pragma omp parallel for schedule(static)
+#pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) {
       float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)
       for (int64_t oc = 0; oc < o; ++oc) std::fill(img + oc * ho * wo, img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);

@@ -12,7 +12,7 @@ namespace egads::ad {
 
 namespace {
 
-constexpr int64_t kParallelMin = 1 << 15;
+constexpr int64_t kParallelMin = 1 << 18;  // elements; smaller loops stay serial
 
 // ---------------------------------------------------------------------------
 // Unary ops. Op::F(x, farg) is the forward; Op::D(x, y, farg) is dy/dx given

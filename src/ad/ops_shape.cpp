@@ -11,7 +11,7 @@ namespace egads::ad {
 
 namespace {
 
-constexpr int64_t kParallelMin = 1 << 15;
+constexpr int64_t kParallelMin = 1 << 18;  // elements; smaller loops stay serial
 
 int NormAxis(int axis, int ndim) {
   const int a = axis < 0 ? axis + ndim : axis;
@@ -53,6 +53,14 @@ void ReduceBackward(Tape& tape, const Node& node) {
   const int64_t outer = node.iarg[0], n = node.iarg[1], inner = node.iarg[2];
   const float scale = node.farg[0];
   const float* dy = node.grad;
+  if (inner == 1) {  // reducing the last axis
+    ParallelFor(outer, outer * n >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
+      const float g = scale * dy[o];
+      float* dxr = dx + o * n;
+      for (int64_t j = 0; j < n; ++j) dxr[j] += g;
+    });
+    return;
+  }
   ParallelFor(outer, outer * n * inner >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
     for (int64_t j = 0; j < n; ++j) {
       float* dxr = dx + (o * n + j) * inner;
@@ -75,6 +83,15 @@ Var Reduce(Var x, int axis, bool keepdim, bool mean) {
   const float* xv = tape.node(x.id()).value;
   float* y = node.value;
   const float scale = node.farg[0];
+  if (inner == 1) {  // reducing the last axis: one dot-like sum per row
+    ParallelFor(outer, outer * n >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
+      const float* xr = xv + o * n;
+      float s = 0.0f;
+      for (int64_t j = 0; j < n; ++j) s += xr[j];
+      y[o] = s * scale;
+    });
+    return out;
+  }
   ParallelFor(outer, outer * n * inner >= kParallelMin ? 2 : outer + 1, [&](int64_t o) {
     float* yr = y + o * inner;
     for (int64_t i = 0; i < inner; ++i) yr[i] = 0.0f;
@@ -118,6 +135,7 @@ Var MeanAll(Var x) { return ReduceAll(x, true); }
 // ---------------------------------------------------------------------------
 namespace {
 void ReshapeBackward(Tape& tape, const Node& node) {
+  if (tape.ShareGradWithInput(node, 0)) return;  // dx is dy, no copy
   float* dx = tape.InputGrad(node, 0);
   if (dx == nullptr) return;
   const int64_t size = node.shape.numel();

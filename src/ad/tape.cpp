@@ -168,6 +168,13 @@ float* Tape::InputGrad(const Node& n, int i) {
   return in.grad;
 }
 
+bool Tape::ShareGradWithInput(const Node& n, int i) {
+  Node& in = nodes_[static_cast<size_t>(input_ids_[n.input_begin + i])];
+  if (!in.requires_grad || in.grad != nullptr || in.shape.numel() != n.shape.numel()) return false;
+  in.grad = n.grad;
+  return true;
+}
+
 Var Tape::Constant(const Shape& shape, const float* data) {
   Var v = AddNode(shape, {}, nullptr);
   std::memcpy(node(v.id()).value, data, static_cast<size_t>(shape.numel()) * 4);

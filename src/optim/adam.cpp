@@ -44,7 +44,7 @@ float Adam::Step() {
     float* m = m_[k].data();
     float* v = v_[k].data();
     const int64_t n = params_[k].param->value.numel();
-#pragma omp parallel for schedule(static) if (n > (1 << 16))
+#pragma omp parallel for schedule(static) if (n > (1 << 20))
     for (int64_t i = 0; i < n; ++i) {
       const float gi = g[i] * scale;
       m[i] = b1 * m[i] + (1.0f - b1) * gi;

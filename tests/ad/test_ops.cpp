@@ -211,7 +211,7 @@ TEST_CASE("threaded GEMM paths match a naive product", "[ad][threads]") {
   SetNumThreads(2);
   Rng rng(11);
   // Shapes that take the column split, the row split and the inner split.
-  for (auto [m, k, n] : {std::tuple<int64_t, int64_t, int64_t>{64, 64, 1024}, {1024, 64, 64}, {16, 10000, 16}}) {
+  for (auto [m, k, n] : {std::tuple<int64_t, int64_t, int64_t>{64, 256, 1024}, {1024, 256, 64}, {16, 60000, 16}}) {
     INFO("m=" << m << " k=" << k << " n=" << n);
     Parameter a = RandParam({m, k}, rng), b = RandParam({k, n}, rng);
     Tensor r = Tensor::Randn({m, n}, rng);
@@ -230,12 +230,12 @@ TEST_CASE("threaded GEMM paths match a naive product", "[ad][threads]") {
     REQUIRE(max_err < 1e-4);
     // da = r b^T, db = a^T r at sampled entries.
     for (int64_t i = 0; i < m; i += 13)
-      for (int64_t q = 0; q < k; q += 97) {
+      for (int64_t q = 0; q < k; q += 997) {
         double s = 0.0;
         for (int64_t j = 0; j < n; ++j) s += static_cast<double>(r.at(i, j)) * b.value.at(q, j);
         REQUIRE(a.grad.at(i, q) == Approx(s).margin(1e-3 * (1.0 + std::abs(s))));
       }
-    for (int64_t q = 0; q < k; q += 97)
+    for (int64_t q = 0; q < k; q += 997)
       for (int64_t j = 0; j < n; j += 11) {
         double s = 0.0;
         for (int64_t i = 0; i < m; ++i) s += static_cast<double>(a.value.at(i, q)) * r.at(i, j);

@@ -143,6 +143,10 @@ class Tape {
   // Gradient buffer of input i (zeroed on first use), or nullptr when that
   // input needs no gradient — ops skip such inputs.
   float* InputGrad(const Node& n, int i);
+  // For views (same numel): when input i needs a gradient and has none yet,
+  // let it share n's gradient buffer (n's gradient is final once its
+  // backward runs) and return true; otherwise return false.
+  bool ShareGradWithInput(const Node& n, int i);
   // Arena memory valid until Reset (uninitialised).
   float* AllocFloats(int64_t n);
   int64_t* AllocInts(int64_t n);
