@@ -112,6 +112,10 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
         if (plus == std::string::npos) break;
         start = plus + 1;
       }
+      for (std::size_t k = 0; k < out.parts.size(); ++k) {
+        out.from_to.push_back(3 * out.parts[k].source + out.parts[k].channel);
+        out.from_to.push_back(int(k));
+      }
     }
     outputs_.push_back(std::move(out));
   }
@@ -192,11 +196,9 @@ bool Rasterizer::BoxInView(const ViewFrame& view, const Box& b) const {
 
 void Rasterizer::DrawBox(cv::Mat& canvas, const ViewFrame& view, const Box& b, int value) const {
   const Eigen::Vector2d f = b.half_len * b.axis_f, l = b.half_wid * b.axis_l;
-  const cv::Point pts[4] = {view.to_pixel.Fixed(b.center + f + l, kShift),
-                            view.to_pixel.Fixed(b.center + f - l, kShift),
-                            view.to_pixel.Fixed(b.center - f - l, kShift),
-                            view.to_pixel.Fixed(b.center - f + l, kShift)};
-  cv::fillConvexPoly(canvas, pts, 4, cv::Scalar(value), cv::LINE_8, kShift);
+  const cv::Point2d pts[4] = {view.to_pixel(b.center + f + l), view.to_pixel(b.center + f - l),
+                              view.to_pixel(b.center - f - l), view.to_pixel(b.center - f + l)};
+  FillConvex(canvas, pts, 4, (unsigned char)value);
 }
 
 void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
@@ -271,16 +273,11 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
     const Output& out = outputs_[o];
     if (out.base >= 0) continue;
     // mixChannels numbers the channels of all sources consecutively: source b
-    // is base_[b] with 3 channels, so channel ch of b is 3 b + ch.
+    // is base_[b] with 3 channels (unused ones stand in with a used buffer).
     cv::Mat srcs[4];
-    for (int b = 0; b < 4; ++b) srcs[b] = need_[b] ? base_[b] : base_[std::find(need_, need_ + 4, true) - need_];
-    int from_to[2 * 64];
-    const int np = int(out.parts.size());
-    for (int k = 0; k < np; ++k) {
-      from_to[2 * k] = 3 * out.parts[k].source + out.parts[k].channel;
-      from_to[2 * k + 1] = k;
-    }
-    cv::mixChannels(srcs, 4, &obs_.images[o].image, 1, from_to, np);
+    const int any = int(std::find(need_, need_ + 4, true) - need_);
+    for (int b = 0; b < 4; ++b) srcs[b] = base_[need_[b] ? b : any];
+    cv::mixChannels(srcs, 4, &obs_.images[o].image, 1, out.from_to.data(), out.parts.size());
   }
   return obs_;
 }

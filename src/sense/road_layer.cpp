@@ -13,8 +13,6 @@
 namespace egads {
 namespace {
 
-constexpr int kShift = 4;  // fixed-point bits for OpenCV drawing (1/16 pixel)
-
 Eigen::Vector2d LeftNormal(const Eigen::Vector2d& d) { return {-d.y(), d.x()}; }
 
 // Lane index within its edge from a SUMO lane id ("edge_2" -> 2), or -1.
@@ -105,12 +103,45 @@ LaneMarkings::LaneMarkings(const RoadNetwork& net, double dash_m, double gap_m) 
   }
 }
 
+void FillConvex(cv::Mat& canvas, const cv::Point2d* pts, int n, unsigned char value) {
+  EGADS_CHECK(canvas.type() == CV_8UC1 && n >= 3 && n <= 8, "type " << canvas.type() << ", n " << n);
+  double ymin = pts[0].y, ymax = pts[0].y;
+  for (int i = 1; i < n; ++i) {
+    ymin = std::min(ymin, pts[i].y);
+    ymax = std::max(ymax, pts[i].y);
+  }
+  const int r0 = std::max(0, int(std::ceil(ymin))), r1 = std::min(canvas.rows - 1, int(std::floor(ymax)));
+  const double w_max = canvas.cols - 1;
+  for (int r = r0; r <= r1; ++r) {
+    double xl = std::numeric_limits<double>::max(), xr = -xl;
+    for (int i = 0; i < n; ++i) {
+      const cv::Point2d& p = pts[i];
+      const cv::Point2d& q = pts[(i + 1) % n];
+      if ((p.y <= r && r <= q.y) || (q.y <= r && r <= p.y)) {
+        if (p.y == q.y) {
+          xl = std::min({xl, p.x, q.x});
+          xr = std::max({xr, p.x, q.x});
+        } else {
+          const double x = p.x + (r - p.y) * (q.x - p.x) / (q.y - p.y);
+          xl = std::min(xl, x);
+          xr = std::max(xr, x);
+        }
+      }
+    }
+    if (xl > xr) continue;
+    xl = std::max(xl, 0.0);
+    xr = std::min(xr, w_max);
+    const int c0 = int(std::ceil(xl)), c1 = int(std::floor(xr));
+    if (c1 >= c0) std::memset(canvas.ptr<unsigned char>(r) + c0, value, std::size_t(c1 - c0 + 1));
+  }
+}
+
 void DrawLanes(const RoadNetwork& net, const LaneMarkings& markings, const std::vector<int>& lanes,
                const PixelAffine& T, double pixels_per_m, cv::Mat& classes) {
   EGADS_CHECK(classes.type() == CV_8UC1, "road classes must be CV_8UC1, got type " << classes.type());
-  const cv::Scalar road(double(SemanticClass::kRoad));
-  const cv::Scalar mark(double(SemanticClass::kMarking));
-  cv::Point pts[4];
+  const auto road = (unsigned char)SemanticClass::kRoad;
+  const auto mark = (unsigned char)SemanticClass::kMarking;
+  cv::Point2d pts[4];
   for (int li : lanes) {
     const Lane& lane = net.lane(li);
     const double hw = 0.5 * lane.width_m;
@@ -124,25 +155,36 @@ void DrawLanes(const RoadNetwork& net, const LaneMarkings& markings, const std::
       if (have_prev && (n - prev_n).squaredNorm() > 1e-4 * hw * hw) {
         // Joint patch: the parallelogram a +- prev_n, a +- n covers the wedge
         // the two quads leave open on the outside of the bend.
-        pts[0] = T.Fixed(a + prev_n, kShift);
-        pts[1] = T.Fixed(a + n, kShift);
-        pts[2] = T.Fixed(a - prev_n, kShift);
-        pts[3] = T.Fixed(a - n, kShift);
-        cv::fillConvexPoly(classes, pts, 4, road, cv::LINE_8, kShift);
+        pts[0] = T(a + prev_n);
+        pts[1] = T(a + n);
+        pts[2] = T(a - prev_n);
+        pts[3] = T(a - n);
+        FillConvex(classes, pts, 4, road);
       }
-      pts[0] = T.Fixed(a + n, kShift);
-      pts[1] = T.Fixed(b + n, kShift);
-      pts[2] = T.Fixed(b - n, kShift);
-      pts[3] = T.Fixed(a - n, kShift);
-      cv::fillConvexPoly(classes, pts, 4, road, cv::LINE_8, kShift);
+      pts[0] = T(a + n);
+      pts[1] = T(b + n);
+      pts[2] = T(b - n);
+      pts[3] = T(a - n);
+      FillConvex(classes, pts, 4, road);
       prev_n = n;
       have_prev = true;
     }
   }
-  const int thickness = std::max(1, int(std::lround(0.15 * pixels_per_m)));
+  // Markings as thin quads: 0.15 m, but never under one pixel so that no
+  // row or column of a line is skipped.
+  const double half_w_px = 0.5 * std::max(1.0, 0.15 * pixels_per_m);
   for (int li : lanes) {
     for (const auto& [a, b] : markings.per_lane[li]) {
-      cv::line(classes, T.Fixed(a, kShift), T.Fixed(b, kShift), mark, thickness, cv::LINE_8, kShift);
+      const cv::Point2d pa = T(a), pb = T(b);
+      cv::Point2d d = pb - pa;
+      const double len = std::hypot(d.x, d.y);
+      if (len < 1e-9) continue;
+      const cv::Point2d nrm(-d.y / len * half_w_px, d.x / len * half_w_px);
+      pts[0] = pa + nrm;
+      pts[1] = pb + nrm;
+      pts[2] = pb - nrm;
+      pts[3] = pa - nrm;
+      FillConvex(classes, pts, 4, mark);
     }
   }
 }

@@ -98,7 +98,7 @@ double MicrosPerFrame(egads::Rasterizer& r, const std::vector<Step>& steps, int 
 
 }  // namespace
 
-TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][sense][raster]") {
+TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][.raster_bench]") {
   const char* png_dir = std::getenv("EGADS_RASTER_PNG_DIR");
   for (const char* town : {"town03", "town04", "town05", "town06"}) {
     const std::string path = std::string(EGADS_SOURCE_DIR) + "/networks/" + town + "/" + town + ".net.xml";

@@ -106,6 +106,7 @@ class Rasterizer {
     std::string name;
     int base = -1;                   // base type index, or -1 for a fusion
     std::vector<FusionPart> parts;   // fusion only
+    std::vector<int> from_to;        // fusion only: cv::mixChannels pairs (source channel 3 b + c -> k)
   };
 
   const RoadNetwork& net_;

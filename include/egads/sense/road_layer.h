@@ -58,6 +58,12 @@ struct ViewFrame {
   Eigen::Vector2d corners_m[4];            // world corners of the view
 };
 
+// Fills the convex polygon pts[0..n) (OpenCV pixel coords, n <= 8) with
+// `value` in a CV_8UC1 image: every pixel whose centre lies inside or on the
+// boundary. Clips to the image. Far cheaper per call than cv::fillConvexPoly
+// for the small polygons (vehicle boxes, lane segments) drawn every frame.
+void FillConvex(cv::Mat& canvas, const cv::Point2d* pts, int n, unsigned char value);
+
 // Lane markings, prepared once per network: for each lane, the world
 // segments to draw along its left border (dashed between lanes of one edge
 // driving the same way, solid on the left border of an edge's leftmost lane).
