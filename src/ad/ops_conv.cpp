@@ -145,7 +145,7 @@ ConvGeom Conv2dGeom(const Node& node) {
 //   forward   col (K, nb P) = im2col(x)           ; Y (O, nb P) = W (O, K) col
 //             y[n, o, :] = Y[o, n P:] + bias[o]
 //   backward  dY (O, nb P) <- dy                   ; dbias[o] += sum dy[:, o]
-//             col = im2col(x) (recomputed, not saved)
+//             col = im2col(x) (kept from the forward when dW is needed)
 //             dW (O, K) += dY col^T               ; dcol (K, nb P) = W^T dY
 //             dx += col2im(dcol)
 // ---------------------------------------------------------------------------
@@ -168,9 +168,12 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     BatchToCols(node.grad + n0 * o * pix, nb, o, pix, dyc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     if (dw != nullptr) {
+      const float* xcol = node.saved != nullptr ? node.saved + n0 * kk * pix : col;  // saved by forward
+      if (node.saved == nullptr) {
 #pragma omp parallel for schedule(dynamic, 1)
-      for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
-      Gemm(false, true, o, kk, cols, dyc, cols, col, cols, 1.0f, dw, kk);  // dW (O, K) += dY col^T
+        for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
+      }
+      Gemm(false, true, o, kk, cols, dyc, cols, xcol, cols, 1.0f, dw, kk);  // dW (O, K) += dY col^T
       tape.AddFlops(2.0 * o * kk * cols);
     }
     if (dx != nullptr) {
@@ -209,10 +212,14 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
   const int64_t kk = g.rows(), pix = g.pixels();
   const int64_t chunk = ChunkImages(g, n_total);
   float* yv = node.value;
+  // When dW will be needed, keep the columns for backward (K N P floats on
+  // the tape) instead of recomputing them there.
+  const bool save = node.requires_grad && tape.node(w.id()).requires_grad;
+  if (save) node.saved = tape.AllocFloats(kk * pix * n_total);   // chunk after chunk, each (K, nb P)
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
     const int64_t cols = nb * pix;
-    float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
+    float* col = save ? node.saved + n0 * kk * pix : Scratch(1, kk * cols);  // col: (K, nb P)
 #pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
