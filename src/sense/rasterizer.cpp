@@ -58,6 +58,35 @@ void PaletteFill(const cv::Mat& index, const std::uint32_t* palette, cv::Mat& rg
   dst[3 * (n - 1) + 2] = (last >> 16) & 0xff;
 }
 
+// dst[p * C + k] = src[k][3 * p]: stacks channels of 3-channel images.
+template <int C>
+void InterleaveFixed(const unsigned char* const* src_in, int n, unsigned char* dst) {
+  const unsigned char* src[C];
+  for (int k = 0; k < C; ++k) src[k] = src_in[k];
+  for (int p = 0; p < n; ++p, dst += C) {
+    for (int k = 0; k < C; ++k) dst[k] = src[k][3 * p];
+  }
+}
+
+void Interleave(const unsigned char* const* src, int C, int n, unsigned char* dst) {
+  switch (C) {
+    case 1: return InterleaveFixed<1>(src, n, dst);
+    case 2: return InterleaveFixed<2>(src, n, dst);
+    case 3: return InterleaveFixed<3>(src, n, dst);
+    case 4: return InterleaveFixed<4>(src, n, dst);
+    case 5: return InterleaveFixed<5>(src, n, dst);
+    case 6: return InterleaveFixed<6>(src, n, dst);
+    case 7: return InterleaveFixed<7>(src, n, dst);
+    case 8: return InterleaveFixed<8>(src, n, dst);
+    case 9: return InterleaveFixed<9>(src, n, dst);
+    case 12: return InterleaveFixed<12>(src, n, dst);
+    default:
+      for (int p = 0; p < n; ++p, dst += C) {
+        for (int k = 0; k < C; ++k) dst[k] = src[k][3 * p];
+      }
+  }
+}
+
 std::string FileName(const std::string& name) {
   std::string s = name;
   for (char& ch : s) {
@@ -111,10 +140,6 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
         }
         if (plus == std::string::npos) break;
         start = plus + 1;
-      }
-      for (std::size_t k = 0; k < out.parts.size(); ++k) {
-        out.from_to.push_back(3 * out.parts[k].source + out.parts[k].channel);
-        out.from_to.push_back(int(k));
       }
     }
     outputs_.push_back(std::move(out));
@@ -272,12 +297,12 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   for (std::size_t o = 0; o < outputs_.size(); ++o) {
     const Output& out = outputs_[o];
     if (out.base >= 0) continue;
-    // mixChannels numbers the channels of all sources consecutively: source b
-    // is base_[b] with 3 channels (unused ones stand in with a used buffer).
-    cv::Mat srcs[4];
-    const int any = int(std::find(need_, need_ + 4, true) - need_);
-    for (int b = 0; b < 4; ++b) srcs[b] = base_[need_[b] ? b : any];
-    cv::mixChannels(srcs, 4, &obs_.images[o].image, 1, out.from_to.data(), out.parts.size());
+    // Interleave by hand: cv::mixChannels costs more than the images it mixes.
+    const int C = int(out.parts.size()), n = options_.image_size_px * options_.image_size_px;
+    std::vector<const unsigned char*>& src = fusion_src_;
+    src.resize(C);
+    for (int k = 0; k < C; ++k) src[k] = base_[out.parts[k].source].data + out.parts[k].channel;
+    Interleave(src.data(), C, n, obs_.images[o].image.data);
   }
   return obs_;
 }

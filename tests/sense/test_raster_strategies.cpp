@@ -137,3 +137,23 @@ TEST_CASE("raster: network overview PNG", "[sense][raster]") {
   CHECK(cv::countNonZero(img.reshape(1)) > 0);
   std::remove(path.c_str());
 }
+
+TEST_CASE("raster: convex fill covers pixel centres inside, clipped", "[sense][raster]") {
+  cv::Mat img = cv::Mat::zeros(8, 8, CV_8UC1);
+  // Centres (2..4, 2..3) lie inside [1.5, 4.2] x [1.5, 3.0]; 3.0 is on the edge.
+  const cv::Point2d rect[4] = {{1.5, 1.5}, {4.2, 1.5}, {4.2, 3.0}, {1.5, 3.0}};
+  egads::FillConvex(img, rect, 4, 7);
+  CHECK(cv::countNonZero(img) == 6);
+  CHECK(img.at<unsigned char>(2, 2) == 7);
+  CHECK(img.at<unsigned char>(3, 4) == 7);
+  CHECK(img.at<unsigned char>(1, 2) == 0);
+  CHECK(img.at<unsigned char>(2, 5) == 0);
+  // Far outside, and partly outside: no writes out of bounds.
+  const cv::Point2d far[4] = {{-1e6, -1e6}, {-1e6 + 5, -1e6}, {-1e6 + 5, -1e6 + 5}, {-1e6, -1e6 + 5}};
+  egads::FillConvex(img, far, 4, 9);
+  const cv::Point2d big[3] = {{-100, -100}, {100, -100}, {-100, 100}};
+  egads::FillConvex(img, big, 3, 1);
+  CHECK(img.at<unsigned char>(0, 0) == 1);
+  CHECK(img.at<unsigned char>(7, 7) == 0);  // beyond the diagonal x + y = 0
+  CHECK(cv::countNonZero(img == 9) == 0);
+}

@@ -106,7 +106,6 @@ class Rasterizer {
     std::string name;
     int base = -1;                   // base type index, or -1 for a fusion
     std::vector<FusionPart> parts;   // fusion only
-    std::vector<int> from_to;        // fusion only: cv::mixChannels pairs (source channel 3 b + c -> k)
   };
 
   const RoadNetwork& net_;
@@ -138,6 +137,7 @@ class Rasterizer {
   std::vector<double> hit_m_;              // per ray: distance to the first box, or lidar range
   std::vector<cv::Point> fan_;             // visibility polygon, fixed point
   cv::Mat lidar_ch_[3];                    // ground, obstacle, route
+  std::vector<const unsigned char*> fusion_src_;  // scratch: channel sources of one fusion
   cv::Mat zeros_;                          // the empty ground channel of lidar_noground
 };
 
