@@ -2,6 +2,7 @@
 //
 //   build/test_sense "[.bench]"            # prints one table per network
 //   EGADS_RASTER_PNG_DIR=/tmp/png build/test_sense "[.bench]"   # also writes sample frames
+//   EGADS_BENCH_TOWN=town03 build/test_sense "[.bench]"          # one network only
 //
 // The ego drives along the lanes (0.8 m per frame, i.e. 8 m/s at 0.1 s),
 // hopping to a lane that starts where the current one ends; 30 vehicles
@@ -100,7 +101,9 @@ double MicrosPerFrame(egads::Rasterizer& r, const std::vector<Step>& steps, int 
 
 TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][.raster_bench]") {
   const char* png_dir = std::getenv("EGADS_RASTER_PNG_DIR");
+  const char* only = std::getenv("EGADS_BENCH_TOWN");  // e.g. town03: just that one
   for (const char* town : {"town03", "town04", "town05", "town06"}) {
+    if (only && std::string(only) != town) continue;
     const std::string path = std::string(EGADS_SOURCE_DIR) + "/networks/" + town + "/" + town + ".net.xml";
     const egads::NetFile file = egads::ReadNetFile(path);
     const egads::RoadNetwork net(file.DrivableLanes());
