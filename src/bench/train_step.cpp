@@ -19,7 +19,7 @@ double Ms(Clock::time_point a, Clock::time_point b) { return std::chrono::durati
 double MeasureClockGhz() {
   const int64_t iters = 50'000'000;
   double best = 0.0;
-  for (int rep = 0; rep < 3; ++rep) {
+  for (int rep = 0; rep < 5; ++rep) {
     int64_t x = 0;
     const auto t0 = Clock::now();
     for (int64_t i = 0; i < iters; ++i) {
@@ -123,26 +123,31 @@ nlohmann::json RunTapeOverhead(int ops, int repeats) {
 
 nlohmann::json RunGemm(int threads) {
   ad::SetNumThreads(threads);
-  using Mat = Eigen::Matrix<float, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>;
-  // (M, K) x (K, N) shapes of the 64 px encoder/decoder im2col GEMMs.
+  // (M, K) x (K, N) shapes of the 64 px encoder/decoder im2col GEMMs, run
+  // through ad::MatMul (the same threaded GEMM the convolutions use).
   const int64_t shapes[][3] = {{64, 512, 7840}, {128, 1024, 8192}, {256, 2048, 4096}, {1152, 64, 16224}, {3200, 128, 8192}};
   nlohmann::json rows = nlohmann::json::array();
   double best = 0.0;
+  ad::Rng rng(3);
   for (const auto& s : shapes) {
     const int64_t m = s[0], k = s[1], n = s[2];
-    Mat a = Mat::Random(m, k), b = Mat::Random(k, n), c(m, n);
-    c.noalias() = a * b;  // warm-up
+    const ad::Tensor a = ad::Tensor::Uniform({m, k}, rng, -1.0f, 1.0f), b = ad::Tensor::Uniform({k, n}, rng, -1.0f, 1.0f);
+    ad::NoGradGuard no_grad;
+    ad::Tape tape;
     double best_s = 1e300;
-    for (int r = 0; r < 5; ++r) {
+    for (int r = 0; r < 6; ++r) {
+      tape.Reset();
+      ad::Var va = tape.Constant(a), vb = tape.Constant(b);
       const auto t0 = Clock::now();
-      c.noalias() = a * b;
-      best_s = std::min(best_s, std::chrono::duration<double>(Clock::now() - t0).count());
+      ad::MatMul(va, vb);
+      if (r > 0) best_s = std::min(best_s, std::chrono::duration<double>(Clock::now() - t0).count());
     }
     const double gf = 2.0 * m * n * k / best_s / 1e9;
     best = std::max(best, gf);
     rows.push_back({{"m", m}, {"k", k}, {"n", n}, {"gflops", gf}});
   }
   const double ghz = MeasureClockGhz();
+  // Zen 5: two 512-bit FMA pipes per core = 2 x 16 lanes x 2 flop per cycle.
   const double peak = threads * 2 * 16 * 2 * ghz;
   return {{"gflops", best}, {"shapes", rows}, {"clock_ghz", ghz}, {"peak_gflops", peak}, {"fraction_of_peak", best / peak},
           {"threads", threads}};
