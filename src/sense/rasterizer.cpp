@@ -220,7 +220,10 @@ bool Rasterizer::BoxInView(const ViewFrame& view, const Box& b) const {
 }
 
 void Rasterizer::DrawBox(cv::Mat& canvas, const ViewFrame& view, const Box& b, int value) const {
-  const Eigen::Vector2d f = b.half_len * b.axis_f, l = b.half_wid * b.axis_l;
+  // At least one pixel across, so that no vehicle falls between pixel centres.
+  const double min_half = 0.5 / view.pixels_per_m;
+  const Eigen::Vector2d f = std::max(b.half_len, min_half) * b.axis_f;
+  const Eigen::Vector2d l = std::max(b.half_wid, min_half) * b.axis_l;
   const cv::Point2d pts[4] = {view.to_pixel(b.center + f + l), view.to_pixel(b.center + f - l),
                               view.to_pixel(b.center - f - l), view.to_pixel(b.center - f + l)};
   FillConvex(canvas, pts, 4, (unsigned char)value);
@@ -282,6 +285,7 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   frame.others.clear();
   const double keep = options_.range_m * M_SQRT1_2 + options_.range_m + 40.0;
   for (const auto& v : others) {
+    if (!ego.id.empty() && v.id == ego.id) continue;  // the ego itself, when listed among all vehicles
     if ((v.center_m - ego.center_m).squaredNorm() <= keep * keep) frame.others.push_back(MakeBox(v));
   }
 

@@ -38,7 +38,6 @@ RoadNetwork StraightRoad() {
 
 VehicleState Car(Vec c, double yaw, double len = 4.8, double wid = 1.9) {
   VehicleState v;
-  v.id = "v";
   v.center_m = c;
   v.yaw_rad = yaw;
   v.length_m = len;
@@ -387,4 +386,33 @@ TEST_CASE("raster: PNGs are written", "[sense][raster]") {
   CHECK(back.rows == 64);
   CHECK_THROWS_AS(r.WritePngs("/nonexistent_dir_egads/x_"), egads::IoError);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("raster: the ego listed among the others is not an obstacle", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"lidar", "birdeye"}));
+  VehicleState ego = Car({0, -1.6}, 0.0);
+  ego.id = "ego";
+  VehicleState other = Car({10, -1.6}, 0.0);
+  other.id = "car1";
+  const egads::Observation& obs = r.Render(ego, {ego, other}, kNoRoute);
+  std::vector<cv::Mat> ch;
+  cv::split(obs.Get("lidar"), ch);
+  CHECK(cv::countNonZero(ch[1]) >= 5);       // returns from car1
+  CHECK(ch[1].at<unsigned char>(80, 64) == 0);  // none at the ego centre
+  CHECK(IsRgb(obs.Get("birdeye"), 80, 64, 255, 0, 0));
+}
+
+TEST_CASE("raster: other image sizes keep the frame", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  for (int size : {8, 96, 256}) {
+    Rasterizer r(net, Opts({"birdeye"}, size));
+    const cv::Mat& bev = r.Render(Car({0, -1.6}, 0.7), {}, kNoRoute).Get("birdeye");
+    REQUIRE(bev.rows == size);
+    REQUIRE(bev.cols == size);
+    // Ego centre at (S / 2, S - 12 m * S / 32 m).
+    const int u = size / 2, v = size - 12 * size / 32;
+    CHECK(IsRgb(bev, v, u, 255, 0, 0));
+    CHECK(IsRgb(bev, v - 1, u - 1, 255, 0, 0));
+  }
 }

@@ -20,7 +20,9 @@ using Vec = Eigen::Vector2d;
 RoadNetwork CurvyNetwork() {
   std::vector<Lane> lanes;
   for (int k = 0; k < 2; ++k) {
-    Lane ring{.id = "ring_" + std::to_string(k), .edge_id = "ring"};
+    Lane ring;
+    ring.id = "ring_" + std::to_string(k);
+    ring.edge_id = "ring";
     ring.width_m = 3.5;
     const double r = 60.0 - 3.5 * k;  // lane 0 (rightmost, driving CCW) is outside
     for (int i = 0; i <= 72; ++i) {
@@ -32,7 +34,11 @@ RoadNetwork CurvyNetwork() {
   Lane cross{.id = "x_0", .edge_id = "x", .shape_m = {{-150, 3}, {-20, 3}, {20, 10}, {150, 10}},
              .width_m = 3.0};
   lanes.push_back(cross);
-  Lane link{.id = ":j_0_0", .edge_id = ":j_0", .width_m = 3.2, .internal = true};
+  Lane link;
+  link.id = ":j_0_0";
+  link.edge_id = ":j_0";
+  link.width_m = 3.2;
+  link.internal = true;
   for (int i = 0; i <= 10; ++i) {
     const double t = i / 10.0;
     link.shape_m.push_back({20 + 40 * t, 10 + 30 * t * t});

@@ -83,7 +83,7 @@ class Rasterizer {
 
   // Renders every requested type for this step and records the step in the
   // history. `others` may hold vehicles anywhere; those outside the view are
-  // skipped. `route_polyline`: world points the ego should follow.
+  // skipped, and so is one with the ego's id (when the id is not empty). `route_polyline`: world points the ego should follow.
   const Observation& Render(const VehicleState& ego, const std::vector<VehicleState>& others,
                             const std::vector<Eigen::Vector2d>& route_polyline);
 
