@@ -1,0 +1,83 @@
+// Behaviour learning in imagination (Dreamer v1): tanh-Normal actor, value
+// critic, lambda-returns, and the behaviour-cloning term for demonstrations.
+//
+//   egads::agent::Actor actor(config, rng);
+//   egads::agent::Critic critic(config, rng);
+//   egads::ad::Var h0 = tape.Constant(beliefs), s0 = tape.Constant(stochs);  // (N, D), (N, S), detached
+//   egads::agent::Imagination im = egads::agent::Imagine(wm, actor, critic, h0, s0, config, rng);
+//   egads::ad::Var actor_loss = egads::agent::ActorLoss(im, config.entropy_scale);
+//   tape.Backward(actor_loss);   // reaches the actor through the dynamics; the caller
+//                                // steps only the actor's optimiser
+//   // critic: on another tape, ValueLoss(critic, features, returns, weights) with the
+//   // imagined features and returns copied in as constants.
+//
+// Imagination: states tau = 0..H, tau = 0 the start (posterior) state;
+// a_tau ~ pi(. | [h_tau, s_tau]); h_{tau+1} = GRU(...), s_{tau+1} ~ p_K(. | h_{tau+1})
+// (prior base + prior flow); r_tau = r_hat(s_{tau+1}); v_tau = v(s_tau).
+#pragma once
+
+#include "egads/agent/config.h"
+#include "egads/agent/world_model.h"
+#include "egads/nn/distributions.h"
+#include "egads/nn/layers.h"
+
+namespace egads::agent {
+
+// Lambda-returns, computed backwards from the bootstrap V_H = values[H]:
+//   V_tau = r_tau + d_tau ((1 - lambda) v_{tau+1} + lambda V_{tau+1}),  tau = H-1 .. 0.
+// rewards: (H, N), values: (H + 1, N), discounts: (H, N) (gamma, or gamma
+// times a continuation probability) -> (H, N). Differentiable in all inputs.
+// With lambda = 1 it is the discounted return bootstrapped with v_H; with
+// lambda = 0 the one-step TD target r_tau + d_tau v_{tau+1}.
+ad::Var LambdaReturns(ad::Var rewards, ad::Var values, ad::Var discounts, float lambda);
+
+// features (N, F) -> tanh-Normal over (N, A). MLP actor_layers x actor_units
+// (ELU) to 2A outputs [m, r]: mean = 5 tanh(m / 5), std = softplus(r + c) +
+// 1e-4 with c = log(exp(init_std) - 1), so std = init_std at r = 0.
+class Actor : public nn::Module {
+ public:
+  Actor(const AgentConfig& config, ad::Rng& rng);
+  nn::TanhNormal Forward(ad::Var features);
+
+ private:
+  int64_t action_dim_;
+  float raw_init_std_;
+  nn::Mlp mlp_;
+};
+
+// features (N, F) -> value (N). MLP value_layers x value_units (ELU) to 1.
+class Critic : public nn::Module {
+ public:
+  Critic(const AgentConfig& config, ad::Rng& rng);
+  ad::Var Forward(ad::Var features);
+
+ private:
+  nn::Mlp mlp_;
+};
+
+struct Imagination {
+  ad::Var features;  // (H + 1, N, F), tau = 0 the start state
+  ad::Var rewards;   // (H, N)
+  ad::Var values;    // (H + 1, N)
+  ad::Var returns;   // (H, N) lambda-returns
+  ad::Var weights;   // (H, N) constant gamma^tau (the chance of reaching step tau)
+  ad::Var entropy;   // () mean one-sample policy entropy -log pi(a_tau | s_tau)
+};
+
+// start_belief: (N, D), start_stoch: (N, S), both without gradient.
+Imagination Imagine(WorldModel& world_model, Actor& actor, Critic& critic, ad::Var start_belief,
+                    ad::Var start_stoch, const AgentConfig& config, ad::Rng& rng);
+
+// () = -mean(weights * returns) - entropy_scale * entropy.
+ad::Var ActorLoss(const Imagination& imagination, float entropy_scale);
+
+// features: (M, F), targets: (M), weights: (M), all constants -> () =
+// 0.5 mean(weights * (v(features) - targets)^2).
+ad::Var ValueLoss(Critic& critic, ad::Var features, ad::Var targets, ad::Var weights);
+
+// features: (N, F) (posterior states of demo steps, no gradient), actions:
+// (N, A) the expert's actions in [-1, 1] -> () mean log pi(a | s), with
+// gradient into the actor. Actions are clipped to |a| <= 1 - 1e-3 first.
+ad::Var BcLogProb(Actor& actor, ad::Var features, ad::Var actions);
+
+}  // namespace egads::agent

@@ -1,0 +1,94 @@
+// The NFRL agent: world model + actor + critic, their three Adam optimisers,
+// acting, training, open-loop imagination and checkpoints.
+//
+//   egads::agent::AgentConfig config;                  // defaults = EGADS sizes
+//   egads::agent::Agent agent(config, /*seed=*/1);
+//   egads::agent::ActState state = agent.InitialState();   // at every episode start
+//   std::vector<float> a = agent.Act(obs_hwc, &state, /*explore=*/true);
+//   nlohmann::json losses = agent.Train(replay.Sample(32, 32, rng));   // + &demo_batch with bc_weight > 0
+//   agent.Save("run/agent");  agent.Load("run/agent");
+//
+// One Train call: (1) the world model's ELBO on the batch, one Adam step;
+// (2) imagination of `horizon` steps from every posterior state of the batch
+// (detached), the actor loss -mean(gamma^tau V^lambda_tau) - entropy_scale H
+// (- bc_weight mean log pi(a_expert | s_expert) with demos), backpropagated
+// through the dynamics, one Adam step of the actor only; (3) the critic
+// regresses the detached lambda-returns, one Adam step of the critic only.
+// Each part has its own tape, reused across calls.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <string>
+#include <vector>
+
+#include "egads/ad/tape.h"
+#include "egads/agent/actor_critic.h"
+#include "egads/agent/config.h"
+#include "egads/agent/replay.h"
+#include "egads/agent/world_model.h"
+#include "egads/optim/adam.h"
+
+namespace egads::agent {
+
+struct ActState {
+  std::vector<float> belief, stoch, prev_action;  // batch 1: (belief), (stoch), (action_dim)
+};
+
+class Agent {
+ public:
+  Agent(const AgentConfig& config, uint64_t seed);
+
+  const AgentConfig& config() const { return config_; }
+  ActState InitialState() const;
+  // Filters the observation (uint8 HWC, S x S x C) into the posterior, then
+  // picks an action in [-1, 1]^A and updates *state. explore: a policy sample
+  // plus N(0, expl_noise^2) noise, clipped to [-1, 1] (Dreamer v1), with a
+  // posterior sample; otherwise tanh of the policy mean at the posterior mode.
+  std::vector<float> Act(const uint8_t* image_hwc, ActState* state, bool explore);
+  // One update (see the file comment). Returns {"loss_model", "loss_actor",
+  // "loss_value", "kl", "recon", "reward_loss", "entropy", "grad_norm_model",
+  // "grad_norm_actor", "grad_norm_value", "imag_return", "imag_reward",
+  // "imag_value"} and, with demos, "loss_bc" (= -mean log pi(a_expert)).
+  nlohmann::json Train(const SequenceBatch& batch, const SequenceBatch* demos = nullptr);
+  // Behaviour cloning step of the actor only: loss -mean log pi(a_t | s_t)
+  // with s_t the world model's posterior of the demo sequence. {"loss_bc"}.
+  nlohmann::json TrainBehaviourCloning(const SequenceBatch& demos);
+  // Open-loop prediction (the paper's Figure 3). context_images: T0 frames
+  // (T0 x S x S x C), context_actions: T0 x A, replay convention (a_t taken
+  // after o_t). Returns F = actions_future.size() / A imagined frames for the
+  // steps T0 .. T0 + F - 1: frame 0 follows context_actions[T0 - 1], frame k
+  // follows actions_future[k - 1] (so callers pass the replay's actions of the
+  // same steps they predict; actions_future[F - 1] is not needed). Uses the
+  // posterior and prior means (deterministic).
+  std::vector<std::vector<uint8_t>> Imagine(const std::vector<uint8_t>& context_images,
+                                            const std::vector<float>& context_actions, int context_steps,
+                                            const std::vector<float>& actions_future);
+  // Decoded posterior (mode) states of the batch's first sequence: T frames.
+  std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
+  // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state)
+  // and dir/agent.json (config, RNG state, counters); each written atomically.
+  void Save(const std::string& dir) const;
+  // IoError naming the file and the first mismatching parameter.
+  void Load(const std::string& dir);
+  int64_t NumParameters() const;
+  int64_t train_steps() const { return train_steps_; }
+
+  WorldModel& world_model() { return *world_model_; }
+  Actor& actor() { return *actor_; }
+  Critic& critic() { return *critic_; }
+
+ private:
+  AgentConfig config_;
+  std::mt19937_64 engine_;  // the agent's only RNG state; each call draws a seed from it
+  std::unique_ptr<WorldModel> world_model_;
+  std::unique_ptr<Actor> actor_;
+  std::unique_ptr<Critic> critic_;
+  std::unique_ptr<optim::Adam> model_adam_, actor_adam_, value_adam_;
+  ad::Tape model_tape_, actor_tape_, value_tape_, eval_tape_;
+  int64_t train_steps_ = 0;
+};
+
+}  // namespace egads::agent

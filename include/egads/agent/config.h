@@ -1,0 +1,45 @@
+// Hyperparameters of the NFRL agent (world model, flows, actor-critic, demos).
+//
+//   nlohmann::json j = {{"image_size", 64}, {"flow_steps", 5}, {"bc_weight", 1.5}};
+//   egads::agent::AgentConfig c = egads::agent::AgentConfig::FromJson(j);  // others keep defaults
+//   c.Validate();                         // throws egads::ConfigError("agent.<key>", value, range)
+//   nlohmann::json back = c.ToJson();     // every field, same key names
+//
+// Defaults are the EGADS code base's (Dreamer v1 sizes, 5 flow steps).
+#pragma once
+
+#include <nlohmann/json.hpp>
+
+namespace egads::agent {
+
+struct AgentConfig {
+  int image_size = 64;  // S; images S x S x channels, uint8 HWC; 64 (4 conv layers) or 128 (5)
+  int channels = 3;
+  int action_dim = 2;
+  int belief = 200, stoch = 30, hidden = 200, cnn_depth = 32;
+  int flow_steps = 5;  // K for both posterior and prior flows; 0 = plain Dreamer (closed-form KL)
+  int flow_hidden = 128;
+  double free_nats = 3.0;
+  double kl_scale = 1.0, recon_scale = 1.0, reward_scale = 1.0;  // coefficients of the joint loss
+  int horizon = 15;
+  double gamma = 0.99, lambda = 0.95;
+  double entropy_scale = 1e-3;
+  int actor_layers = 4, actor_units = 400, value_layers = 3, value_units = 400, reward_layers = 2,
+      reward_units = 400;
+  double actor_init_std = 5.0, expl_noise = 0.3;
+  double model_lr = 1e-3, actor_lr = 8e-5, value_lr = 8e-5, adam_eps = 1e-7, grad_clip = 100.0;
+  int batch = 32, chunk = 32;
+  double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
+  int threads = 2;
+
+  // Reads keys from j (flat object, keys = the field names above); missing
+  // keys keep their defaults. Unknown keys and wrong types are ConfigError
+  // naming "agent.<key>"; the result is Validate()d.
+  static AgentConfig FromJson(const nlohmann::json& j);
+  nlohmann::json ToJson() const;
+  // Range-checks every field; ConfigError names "agent.<key>", the value and
+  // the allowed range.
+  void Validate() const;
+};
+
+}  // namespace egads::agent

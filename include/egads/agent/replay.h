@@ -1,0 +1,74 @@
+// Replay of environment steps with uint8 images and bounded memory; sampling
+// of fixed-length sequences for world-model training.
+//
+//   egads::agent::ReplayBuffer replay(/*capacity_steps=*/100000, 64, 64, 3, /*action_dim=*/2);
+//   replay.Add(obs_hwc, action, reward, /*first=*/true);   // first step of an episode
+//   ...
+//   std::mt19937_64 rng(1);
+//   if (replay.CanSample(32)) {
+//     egads::agent::SequenceBatch b = replay.Sample(/*batch=*/32, /*chunk=*/32, rng);
+//     // b.images (T, B, H, W, C), b.actions (T, B, A), b.rewards (T, B), b.first (T, B)
+//   }
+//   replay.Save("run/replay.bin");   // atomic; Load checks shapes and a checksum
+//
+// Convention: step t stores the observation o_t, the action a_t taken after
+// seeing o_t, the reward r_t received for a_t, and first_t = true when o_t
+// starts an episode. The world model (world_model.h) therefore feeds a_{t-1}
+// into the transition to s_t, and regresses reward r_{t-1} from s_t (skipped
+// when first_t, since r_{t-1} then belongs to the previous episode).
+#pragma once
+
+#include <cstdint>
+#include <random>
+#include <string>
+#include <vector>
+
+namespace egads::agent {
+
+struct SequenceBatch {
+  int chunk = 0, batch = 0;  // T, B
+  int height = 0, width = 0, channels = 0;
+  std::vector<uint8_t> images;  // (T, B, H, W, C)
+  std::vector<float> actions;   // (T, B, A)
+  std::vector<float> rewards;   // (T, B)
+  std::vector<uint8_t> first;   // (T, B)
+  int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
+};
+
+// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 5) bytes, all
+// allocated up front.
+class ReplayBuffer {
+ public:
+  ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim);
+
+  // Appends one step; beyond capacity the oldest step is dropped.
+  void Add(const uint8_t* image_hwc, const float* action, float reward, bool first);
+  int64_t size() const { return size_; }
+  int64_t total_added() const { return total_added_; }
+  int64_t capacity() const { return capacity_; }
+  bool CanSample(int chunk) const { return chunk >= 1 && size_ >= chunk; }
+  // B sequences of T consecutive steps, uniform over start positions; a
+  // sequence never spans the write position (no splice of newest and oldest).
+  // Episode boundaries inside a sequence are marked by first = 1; the step
+  // at which the buffer's retained history begins is always marked first.
+  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng) const;
+  // Binary file of the retained steps (oldest first), written to path.tmp and
+  // renamed into place.
+  void Save(const std::string& path) const;
+  // Replaces the contents; IoError naming path when the file is missing, of
+  // other dimensions, truncated or corrupt. Keeps the newest `capacity` steps.
+  void Load(const std::string& path);
+
+ private:
+  int64_t Physical(int64_t logical) const { return (head_ + logical) % capacity_; }  // logical 0 = oldest
+  int64_t capacity_;
+  int height_, width_, channels_, action_dim_;
+  int64_t image_bytes_;
+  std::vector<uint8_t> images_;
+  std::vector<float> actions_, rewards_;
+  std::vector<uint8_t> first_;
+  int64_t head_ = 0;  // physical index of the oldest step
+  int64_t size_ = 0, total_added_ = 0;
+};
+
+}  // namespace egads::agent

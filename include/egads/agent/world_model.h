@@ -1,0 +1,123 @@
+// The NFRL world model: conv encoder, RSSM (GRU belief h_t, stochastic s_t)
+// whose posterior and prior are base Normals pushed through normalizing flows
+// conditioned on h_t, image decoder and reward head.
+//
+//   egads::ad::Rng rng(1);
+//   egads::agent::WorldModel wm(config, rng);
+//   egads::ad::Tape tape;
+//   egads::agent::WorldModelLoss out = wm.Loss(tape, batch, rng);   // batch: SequenceBatch (T, B)
+//   tape.Backward(out.loss);                                        // grads into wm.Parameters()
+//   // out.beliefs (T*B, belief), out.stochs (T*B, stoch): start states for imagination
+//
+// Time alignment (replay.h convention: step t = o_t, a_t after o_t, r_t for
+// a_t, first_t): h_t = GRU(elu(fc([s_{t-1}, a_{t-1}])), h_{t-1}), with
+// h_{t-1}, s_{t-1}, a_{t-1} zeroed when first_t (and at t = 0 of a chunk);
+// s_t ~ q_K(. | h_t, embed(o_t)); the decoder reconstructs o_t from [h_t, s_t]
+// and the reward head on [h_t, s_t] predicts r_{t-1} (masked when first_t or
+// t = 0). In imagination the same head on s_{t+1} scores the action a_t.
+//
+// Flow directions. Posterior: s0 ~ q0 = N(mu_q, sigma_q) (from [h, embed]),
+// s = f_psi(s0 | h) = post_flow.Forward, so log q_K(s) = log q0(s0) - log|det df_psi/ds0|.
+// Prior: z0 ~ p0 = N(mu_p, sigma_p) (from h), s = f_omega(z0 | h) = prior_flow.Forward
+// (used to sample in imagination), so the density of s is evaluated through
+// the inverse: log p_K(s) = log p0(f_omega^-1(s)) + log|det df_omega^-1/ds|.
+// The KL term is the one-sample estimate at the posterior sample s:
+//   KL_t ~= log q0(s0) - logdet_post - [log p0(f_omega^-1(s)) + logdet_prior_inv],
+// unbiased for KL(q_K || p_K). With flow_steps = 0 (plain Dreamer) the loss
+// uses the closed-form Gaussian KL(q0 || p0) instead (same expectation,
+// no sampling variance).
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <vector>
+
+#include "egads/agent/config.h"
+#include "egads/agent/replay.h"
+#include "egads/nn/distributions.h"
+#include "egads/nn/flows.h"
+#include "egads/nn/layers.h"
+
+namespace egads::agent {
+
+enum class KlMode { kAuto, kClosedForm, kSample };  // kAuto: closed form iff flow_steps == 0
+
+struct WorldModelLoss {
+  ad::Var loss;             // () recon_scale*recon + reward_scale*reward + kl_scale*mean max(KL, free nats)
+  ad::Var recon, reward;    // () negative log-likelihoods (0.5 squared error, unit variance)
+  ad::Var kl;               // () mean KL before the free-nats clip
+  ad::Var kl_per_step;      // (T, B)
+  ad::Var beliefs, stochs;  // (T*B, belief), (T*B, stoch), time-major
+  ad::Var features;         // (T*B, belief + stoch) = [h, s]
+};
+
+// Posterior filtering of a sequence (no decoder).
+struct FilterResult {
+  ad::Var beliefs, stochs, features;  // (T*B, belief), (T*B, stoch), (T*B, belief + stoch)
+  ad::Var kl;                         // (T, B) when computed, else invalid
+  ad::Var images;                     // (T*B, C, S, S) the observations as floats in [-0.5, 0.5]
+};
+
+class WorldModel : public nn::Module {
+ public:
+  WorldModel(const AgentConfig& config, ad::Rng& rng);
+
+  const AgentConfig& config() const { return c_; }
+  int64_t feature_dim() const { return c_.belief + c_.stoch; }
+  int64_t embed_dim() const { return embed_dim_; }
+
+  // uint8 HWC images (n of them, contiguous) -> a tape constant (n, C, S, S)
+  // in [-0.5, 0.5], written straight into the arena.
+  ad::Var ImagesToVar(ad::Tape& tape, const uint8_t* images_hwc, int64_t n) const;
+  // images: (N, C, S, S) -> embed (N, E).
+  ad::Var Encode(ad::Var images);
+  // features: (N, F) -> images (N, C, S, S) (mean of a unit-variance Gaussian).
+  ad::Var Decode(ad::Var features);
+  // features: (N, F) -> reward (N).
+  ad::Var Reward(ad::Var features);
+  // belief (B, D), stoch (B, S), action (B, A) -> next belief (B, D).
+  ad::Var Transition(ad::Var belief, ad::Var stoch, ad::Var action);
+  // belief (B, D) -> base prior p0 = N(mu, softplus(.) + 0.1), each (B, S).
+  nn::Normal PriorBase(ad::Var belief);
+  // belief (B, D), embed (B, E) -> base posterior q0, each (B, S).
+  nn::Normal PosteriorBase(ad::Var belief, ad::Var embed);
+  // Prior sample s = f_omega(mu + sigma eps | h); eps: (B, S) -> (B, S).
+  ad::Var SamplePrior(ad::Var belief, ad::Var eps);
+
+  struct PosteriorStep {
+    ad::Var stoch;  // (B, S)
+    ad::Var kl;     // (B), invalid when not requested
+  };
+  // Posterior sample s = f_psi(mu_q + sigma_q eps | h) (eps invalid: the mode,
+  // f_psi(mu_q)); with want_kl, the KL term per `mode` (see the file comment).
+  PosteriorStep Posterior(ad::Var belief, ad::Var embed, ad::Var eps, bool want_kl, KlMode mode = KlMode::kAuto);
+
+  // Filters a whole batch with posterior samples drawn from rng.
+  FilterResult Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl,
+                      KlMode mode = KlMode::kAuto);
+  // The ELBO loss of a batch (filter + decoder + reward + KL).
+  WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng);
+
+  // NCHW float images in [-0.5, 0.5] (n, C, S, S) -> n uint8 HWC frames.
+  std::vector<std::vector<uint8_t>> ToFrames(const float* nchw, int64_t n) const;
+
+ private:
+  void FixFlowPermutations(nn::FlowStack& flow, uint64_t seed);
+  struct Deconv {
+    int64_t out;
+    int kernel, pad;
+  };
+  AgentConfig c_;
+  int64_t embed_dim_ = 0, dec_input_ = 0;
+  std::vector<std::unique_ptr<nn::Conv2d>> encoder_;
+  nn::Linear fc_input_;
+  nn::GRUCell gru_;
+  nn::Linear fc_prior_, fc_prior_out_, fc_post_, fc_post_out_;
+  nn::FlowStack prior_flow_, post_flow_;
+  nn::Linear dec_fc_;
+  std::vector<std::unique_ptr<nn::ConvTranspose2d>> decoder_;
+  nn::Mlp reward_;
+  std::vector<float> reward_target_, reward_mask_;  // scratch (T, B), reused
+};
+
+}  // namespace egads::agent

@@ -1,0 +1,116 @@
+#include "egads/agent/actor_critic.h"
+
+#include <cmath>
+
+#include "egads/common/error.h"
+
+namespace egads::agent {
+
+using ad::Var;
+
+namespace {
+
+std::vector<int64_t> Hidden(int layers, int units) { return std::vector<int64_t>(static_cast<size_t>(layers), units); }
+
+// A (rows, cols) constant with row r filled by value(r).
+template <class F>
+Var RowConstant(ad::Tape& tape, int64_t rows, int64_t cols, F value) {
+  Var v = tape.AddNode({rows, cols}, {}, nullptr);
+  float* p = tape.node(v.id()).value;
+  for (int64_t r = 0; r < rows; ++r) {
+    const float x = value(r);
+    for (int64_t c = 0; c < cols; ++c) p[r * cols + c] = x;
+  }
+  return v;
+}
+
+Var Row(Var x, int64_t r) { return ad::Reshape(ad::Slice(x, 0, r, r + 1), {x.dim(1)}); }
+
+}  // namespace
+
+Var LambdaReturns(Var rewards, Var values, Var discounts, float lambda) {
+  EGADS_CHECK(rewards.shape().ndim() == 2 && discounts.shape() == rewards.shape(),
+              "rewards and discounts must be (H, N), got " << rewards.shape().ToString() << " and "
+                                                           << discounts.shape().ToString());
+  const int64_t h = rewards.dim(0), n = rewards.dim(1);
+  EGADS_CHECK(values.shape() == ad::Shape({h + 1, n}),
+              "values must be (H + 1, N) = (" << h + 1 << ", " << n << "), got " << values.shape().ToString());
+  std::vector<Var> out(static_cast<size_t>(h));
+  Var next = Row(values, h);  // V_H = v_H
+  for (int64_t t = h - 1; t >= 0; --t) {
+    Var v_next = Row(values, t + 1);
+    Var mix = v_next * (1.0f - lambda) + next * lambda;
+    next = Row(rewards, t) + Row(discounts, t) * mix;
+    out[static_cast<size_t>(t)] = next;
+  }
+  return ad::Stack(out, 0);
+}
+
+Actor::Actor(const AgentConfig& c, ad::Rng& rng)
+    : action_dim_(c.action_dim),
+      raw_init_std_(static_cast<float>(std::log(std::expm1(c.actor_init_std)))),
+      mlp_(c.belief + c.stoch, Hidden(c.actor_layers, c.actor_units), 2 * c.action_dim, nn::Activation::kElu, rng) {
+  RegisterModule("mlp", mlp_);
+}
+
+nn::TanhNormal Actor::Forward(Var features) {
+  Var out = mlp_.Forward(features);  // (N, 2A)
+  Var mean = ad::Tanh(ad::Slice(out, 1, 0, action_dim_) * 0.2f) * 5.0f;
+  Var std = ad::Softplus(ad::Slice(out, 1, action_dim_, 2 * action_dim_) + raw_init_std_) + 1e-4f;
+  return {mean, std};
+}
+
+Critic::Critic(const AgentConfig& c, ad::Rng& rng)
+    : mlp_(c.belief + c.stoch, Hidden(c.value_layers, c.value_units), 1, nn::Activation::kElu, rng) {
+  RegisterModule("mlp", mlp_);
+}
+
+Var Critic::Forward(Var features) { return ad::Reshape(mlp_.Forward(features), {features.dim(0)}); }
+
+Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_belief, Var start_stoch,
+                    const AgentConfig& c, ad::Rng& rng) {
+  ad::Tape& tape = *start_belief.tape();
+  const int64_t n = start_belief.dim(0), h_len = c.horizon, f_dim = wm.feature_dim();
+  EGADS_CHECK(start_stoch.shape() == ad::Shape({n, c.stoch}), "start stoch must be (N, S)");
+  Var h = start_belief, s = start_stoch;
+  std::vector<Var> feats;
+  std::vector<Var> log_probs;
+  feats.reserve(static_cast<size_t>(h_len + 1));
+  feats.push_back(ad::Concat({h, s}, 1));
+  for (int64_t t = 0; t < h_len; ++t) {
+    nn::TanhNormal pi = actor.Forward(feats.back());
+    nn::TanhNormal::Draw draw = pi.Sample(rng);           // (N, A)
+    log_probs.push_back(pi.LogProbPreTanh(draw.pre_tanh));  // (N)
+    h = wm.Transition(h, s, draw.action);
+    s = wm.SamplePrior(h, tape.Randn({n, c.stoch}, rng));
+    feats.push_back(ad::Concat({h, s}, 1));
+  }
+  Imagination im;
+  im.features = ad::Stack(feats, 0);  // (H+1, N, F)
+  im.values = ad::Reshape(critic.Forward(ad::Reshape(im.features, {(h_len + 1) * n, f_dim})), {h_len + 1, n});
+  Var next_feats = ad::Reshape(ad::Slice(im.features, 0, 1, h_len + 1), {h_len * n, f_dim});
+  im.rewards = ad::Reshape(wm.Reward(next_feats), {h_len, n});
+  const float gamma = static_cast<float>(c.gamma);
+  Var discounts = RowConstant(tape, h_len, n, [&](int64_t) { return gamma; });
+  im.returns = LambdaReturns(im.rewards, im.values, discounts, static_cast<float>(c.lambda));
+  im.weights = RowConstant(tape, h_len, n, [&](int64_t t) { return static_cast<float>(std::pow(c.gamma, t)); });
+  im.entropy = -ad::MeanAll(ad::Stack(log_probs, 0));
+  return im;
+}
+
+Var ActorLoss(const Imagination& im, float entropy_scale) {
+  Var objective = ad::MeanAll(im.weights * im.returns);
+  return -objective - im.entropy * entropy_scale;
+}
+
+Var ValueLoss(Critic& critic, Var features, Var targets, Var weights) {
+  Var v = critic.Forward(features);
+  return ad::MeanAll(weights * ad::Square(v - targets)) * 0.5f;
+}
+
+Var BcLogProb(Actor& actor, Var features, Var actions) {
+  nn::TanhNormal pi = actor.Forward(features);
+  return ad::MeanAll(pi.LogProb(actions, 1e-3f));
+}
+
+}  // namespace egads::agent

@@ -1,0 +1,261 @@
+#include "egads/agent/agent.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include "egads/common/error.h"
+
+namespace egads::agent {
+
+using ad::Var;
+
+namespace {
+
+optim::AdamOptions Options(double lr, const AgentConfig& c) {
+  return {.lr = static_cast<float>(lr), .eps = static_cast<float>(c.adam_eps), .clip_norm = static_cast<float>(c.grad_clip)};
+}
+
+void WriteTextAtomic(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw IoError(tmp, "a writable file");
+    out << text;
+    if (!out) throw IoError(tmp, "a writable file", "write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw IoError(path, "a writable file", ec.message());
+}
+
+// Posterior-sequence features of a demo batch with the actions aligned to
+// them: (T*B, F) features and (T*B, A) actions a_t (taken after o_t).
+struct DemoInputs {
+  Var features, actions;
+};
+
+DemoInputs DemoFeatures(ad::Tape& tape, WorldModel& wm, const SequenceBatch& demos, ad::Rng& rng) {
+  DemoInputs d;
+  {
+    ad::NoGradGuard no_grad;
+    d.features = wm.Filter(tape, demos, rng, /*want_kl=*/false).features;
+  }
+  const int64_t n = static_cast<int64_t>(demos.chunk) * demos.batch;
+  d.actions = tape.Constant({n, wm.config().action_dim}, demos.actions.data());
+  return d;
+}
+
+}  // namespace
+
+Agent::Agent(const AgentConfig& config, uint64_t seed) : config_(config), engine_(seed) {
+  config_.Validate();
+  ad::SetNumThreads(config_.threads);
+  ad::Rng rng(engine_());
+  world_model_ = std::make_unique<WorldModel>(config_, rng);
+  actor_ = std::make_unique<Actor>(config_, rng);
+  critic_ = std::make_unique<Critic>(config_, rng);
+  model_adam_ = std::make_unique<optim::Adam>(world_model_->Parameters(), Options(config_.model_lr, config_));
+  actor_adam_ = std::make_unique<optim::Adam>(actor_->Parameters(), Options(config_.actor_lr, config_));
+  value_adam_ = std::make_unique<optim::Adam>(critic_->Parameters(), Options(config_.value_lr, config_));
+}
+
+ActState Agent::InitialState() const {
+  ActState s;
+  s.belief.assign(static_cast<size_t>(config_.belief), 0.0f);
+  s.stoch.assign(static_cast<size_t>(config_.stoch), 0.0f);
+  s.prev_action.assign(static_cast<size_t>(config_.action_dim), 0.0f);
+  return s;
+}
+
+std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool explore) {
+  EGADS_CHECK(state != nullptr && state->belief.size() == static_cast<size_t>(config_.belief) &&
+                  state->stoch.size() == static_cast<size_t>(config_.stoch) &&
+                  state->prev_action.size() == static_cast<size_t>(config_.action_dim),
+              "ActState does not match the agent (use InitialState())");
+  ad::NoGradGuard no_grad;
+  ad::Rng rng(engine_());
+  ad::Tape& tape = eval_tape_;
+  tape.Reset();
+  const int64_t a_dim = config_.action_dim;
+  Var h = tape.Constant({1, config_.belief}, state->belief.data());
+  Var s = tape.Constant({1, config_.stoch}, state->stoch.data());
+  Var a = tape.Constant({1, a_dim}, state->prev_action.data());
+  Var embed = world_model_->Encode(world_model_->ImagesToVar(tape, image_hwc, 1));
+  h = world_model_->Transition(h, s, a);
+  Var eps = explore ? tape.Randn({1, config_.stoch}, rng) : Var();
+  s = world_model_->Posterior(h, embed, eps, /*want_kl=*/false).stoch;
+  nn::TanhNormal pi = actor_->Forward(ad::Concat({h, s}, 1));
+  Var action_var = explore ? pi.Sample(rng).action : pi.Mode();
+  std::vector<float> action(action_var.data(), action_var.data() + a_dim);
+  if (explore) {
+    for (auto& x : action)
+      x = std::clamp(x + static_cast<float>(config_.expl_noise) * rng.Normal(), -1.0f, 1.0f);
+  }
+  std::copy(h.data(), h.data() + config_.belief, state->belief.begin());
+  std::copy(s.data(), s.data() + config_.stoch, state->stoch.begin());
+  state->prev_action = action;
+  return action;
+}
+
+nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos) {
+  ad::Rng rng(engine_());
+  nlohmann::json out;
+  // (1) World model.
+  model_tape_.Reset();
+  WorldModelLoss wm = world_model_->Loss(model_tape_, batch, rng);
+  model_adam_->ZeroGrad();
+  model_tape_.Backward(wm.loss);
+  out["grad_norm_model"] = model_adam_->Step();
+  out["loss_model"] = wm.loss.item();
+  out["kl"] = wm.kl.item();
+  out["recon"] = wm.recon.item();
+  out["reward_loss"] = wm.reward.item();
+
+  // (2) Actor in imagination from the (pre-update, detached) posterior states.
+  const int64_t n = static_cast<int64_t>(batch.chunk) * batch.batch, h_len = config_.horizon;
+  const int64_t f_dim = world_model_->feature_dim();
+  actor_tape_.Reset();
+  Var h0 = actor_tape_.Constant({n, config_.belief}, wm.beliefs.data());
+  Var s0 = actor_tape_.Constant({n, config_.stoch}, wm.stochs.data());
+  Imagination im = agent::Imagine(*world_model_, *actor_, *critic_, h0, s0, config_, rng);
+  Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale));
+  if (demos != nullptr && config_.bc_weight > 0.0) {
+    DemoInputs d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);
+    Var log_pi = BcLogProb(*actor_, d.features, d.actions);
+    out["loss_bc"] = -log_pi.item();
+    actor_loss = actor_loss - log_pi * static_cast<float>(config_.bc_weight);
+  }
+  actor_adam_->ZeroGrad();
+  actor_tape_.Backward(actor_loss);  // also reaches world-model and critic grads: not stepped, zeroed before use
+  out["grad_norm_actor"] = actor_adam_->Step();
+  out["loss_actor"] = actor_loss.item();
+  out["entropy"] = im.entropy.item();
+  out["imag_return"] = ad::MeanAll(im.returns).item();
+  out["imag_reward"] = ad::MeanAll(im.rewards).item();
+  out["imag_value"] = ad::MeanAll(im.values).item();
+
+  // (3) Critic on the imagined states tau = 0..H-1 and their detached returns.
+  value_tape_.Reset();
+  Var feats = value_tape_.Constant({h_len * n, f_dim}, im.features.data());  // first H*N rows of (H+1, N, F)
+  Var targets = value_tape_.Constant({h_len * n}, im.returns.data());
+  Var weights = value_tape_.Constant({h_len * n}, im.weights.data());
+  Var value_loss = ValueLoss(*critic_, feats, targets, weights);
+  value_adam_->ZeroGrad();
+  value_tape_.Backward(value_loss);
+  out["grad_norm_value"] = value_adam_->Step();
+  out["loss_value"] = value_loss.item();
+  ++train_steps_;
+  return out;
+}
+
+nlohmann::json Agent::TrainBehaviourCloning(const SequenceBatch& demos) {
+  ad::Rng rng(engine_());
+  actor_tape_.Reset();
+  DemoInputs d = DemoFeatures(actor_tape_, *world_model_, demos, rng);
+  Var loss = -BcLogProb(*actor_, d.features, d.actions);
+  actor_adam_->ZeroGrad();
+  actor_tape_.Backward(loss);
+  const float norm = actor_adam_->Step();
+  return {{"loss_bc", loss.item()}, {"grad_norm_actor", norm}};
+}
+
+std::vector<std::vector<uint8_t>> Agent::Imagine(const std::vector<uint8_t>& context_images,
+                                                 const std::vector<float>& context_actions, int context_steps,
+                                                 const std::vector<float>& actions_future) {
+  const int64_t a_dim = config_.action_dim, px = static_cast<int64_t>(config_.image_size) * config_.image_size;
+  const int64_t frame = px * config_.channels;
+  EGADS_CHECK(context_steps >= 1, "Imagine needs at least one context frame");
+  EGADS_CHECK(static_cast<int64_t>(context_images.size()) == context_steps * frame,
+              "context_images must hold " << context_steps << " frames of " << frame << " bytes");
+  EGADS_CHECK(static_cast<int64_t>(context_actions.size()) == context_steps * a_dim,
+              "context_actions must hold " << context_steps << " x " << a_dim);
+  EGADS_CHECK(actions_future.size() % static_cast<size_t>(a_dim) == 0, "actions_future must be F x " << a_dim);
+  const int64_t future = static_cast<int64_t>(actions_future.size()) / a_dim;
+  ad::NoGradGuard no_grad;
+  ad::Tape& tape = eval_tape_;
+  tape.Reset();
+  Var embed = world_model_->Encode(world_model_->ImagesToVar(tape, context_images.data(), context_steps));
+  Var h = tape.Zeros({1, config_.belief}), s = tape.Zeros({1, config_.stoch}), a = tape.Zeros({1, a_dim});
+  for (int64_t t = 0; t < context_steps; ++t) {
+    h = world_model_->Transition(h, s, a);
+    s = world_model_->Posterior(h, ad::Slice(embed, 0, t, t + 1), Var(), false).stoch;
+    a = tape.Constant({1, a_dim}, context_actions.data() + t * a_dim);
+  }
+  std::vector<Var> feats;
+  for (int64_t k = 0; k < future; ++k) {
+    if (k > 0) a = tape.Constant({1, a_dim}, actions_future.data() + (k - 1) * a_dim);
+    h = world_model_->Transition(h, s, a);
+    s = world_model_->SamplePrior(h, tape.Zeros({1, config_.stoch}));  // prior mode pushed through the flow
+    feats.push_back(ad::Concat({h, s}, 1));
+  }
+  if (future == 0) return {};
+  Var images = world_model_->Decode(ad::Concat(feats, 0));
+  return world_model_->ToFrames(images.data(), future);
+}
+
+std::vector<std::vector<uint8_t>> Agent::Reconstruct(const SequenceBatch& batch) {
+  SequenceBatch one;
+  one.chunk = batch.chunk;
+  one.batch = 1;
+  one.height = batch.height;
+  one.width = batch.width;
+  one.channels = batch.channels;
+  const size_t frame = static_cast<size_t>(batch.height) * batch.width * batch.channels;
+  const size_t a_dim = static_cast<size_t>(config_.action_dim);
+  for (int t = 0; t < batch.chunk; ++t) {
+    const size_t i = static_cast<size_t>(t) * batch.batch;
+    one.images.insert(one.images.end(), batch.images.begin() + i * frame, batch.images.begin() + (i + 1) * frame);
+    one.actions.insert(one.actions.end(), batch.actions.begin() + i * a_dim, batch.actions.begin() + (i + 1) * a_dim);
+    one.rewards.push_back(batch.rewards[i]);
+    one.first.push_back(batch.first[i]);
+  }
+  ad::NoGradGuard no_grad;
+  ad::Tape& tape = eval_tape_;
+  tape.Reset();
+  ad::Rng rng(engine_());
+  FilterResult f = world_model_->Filter(tape, one, rng, false);
+  Var images = world_model_->Decode(f.features);
+  return world_model_->ToFrames(images.data(), one.chunk);
+}
+
+void Agent::Save(const std::string& dir) const {
+  std::error_code ec;
+  std::filesystem::create_directories(dir, ec);
+  if (ec) throw IoError(dir, "a writable checkpoint directory", ec.message());
+  optim::SaveCheckpoint(dir + "/world_model.ckpt", *world_model_, *model_adam_);
+  optim::SaveCheckpoint(dir + "/actor.ckpt", *actor_, *actor_adam_);
+  optim::SaveCheckpoint(dir + "/value.ckpt", *critic_, *value_adam_);
+  std::ostringstream rng_state;
+  rng_state << engine_;
+  nlohmann::json meta = {{"config", config_.ToJson()}, {"rng", rng_state.str()}, {"train_steps", train_steps_}};
+  WriteTextAtomic(dir + "/agent.json", meta.dump(2));
+}
+
+void Agent::Load(const std::string& dir) {
+  const std::string meta_path = dir + "/agent.json";
+  std::ifstream in(meta_path);
+  if (!in) throw IoError(meta_path, "an agent checkpoint (agent.json)");
+  nlohmann::json meta;
+  try {
+    in >> meta;
+  } catch (const nlohmann::json::exception& e) {
+    throw IoError(meta_path, "an agent checkpoint (agent.json)", e.what());
+  }
+  if (!meta.contains("rng") || !meta["rng"].is_string() || !meta.contains("train_steps"))
+    throw IoError(meta_path, "an agent checkpoint (agent.json)", "missing rng or train_steps");
+  optim::LoadCheckpoint(dir + "/world_model.ckpt", *world_model_, model_adam_.get());
+  optim::LoadCheckpoint(dir + "/actor.ckpt", *actor_, actor_adam_.get());
+  optim::LoadCheckpoint(dir + "/value.ckpt", *critic_, value_adam_.get());
+  std::istringstream rng_state(meta["rng"].get<std::string>());
+  rng_state >> engine_;
+  if (!rng_state) throw IoError(meta_path, "an agent checkpoint (agent.json)", "bad rng state");
+  train_steps_ = meta["train_steps"].get<int64_t>();
+}
+
+int64_t Agent::NumParameters() const {
+  return world_model_->NumParameters() + actor_->NumParameters() + critic_->NumParameters();
+}
+
+}  // namespace egads::agent

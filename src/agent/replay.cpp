@@ -1,0 +1,199 @@
+#include "egads/agent/replay.h"
+
+#include <cstdio>
+#include <cstring>
+#include <filesystem>
+#include <fstream>
+
+#include "egads/common/error.h"
+
+namespace egads::agent {
+
+namespace {
+
+constexpr char kMagic[8] = {'E', 'G', 'R', 'P', 'L', 'Y', '0', '1'};
+
+// FNV-1a over 8-byte words of the byte stream (independent of how it is
+// split into Add calls): cheap enough for GB-sized buffers.
+struct Checksum {
+  uint64_t h = 1469598103934665603ull;
+  uint8_t pending[8] = {};
+  int num_pending = 0;
+  void Word(const uint8_t* p) {
+    uint64_t w;
+    std::memcpy(&w, p, 8);
+    h = (h ^ w) * 1099511628211ull;
+  }
+  void Add(const void* data, size_t n) {
+    const auto* p = static_cast<const uint8_t*>(data);
+    size_t i = 0;
+    while (num_pending > 0 && i < n) {
+      pending[num_pending++] = p[i++];
+      if (num_pending == 8) {
+        Word(pending);
+        num_pending = 0;
+      }
+    }
+    for (; i + 8 <= n; i += 8) Word(p + i);
+    for (; i < n; ++i) pending[num_pending++] = p[i];
+  }
+  uint64_t Final() {
+    for (int i = 0; i < num_pending; ++i) h = (h ^ pending[i]) * 1099511628211ull;
+    num_pending = 0;
+    return h;
+  }
+};
+
+struct Header {
+  char magic[8];
+  int64_t height, width, channels, action_dim, size, total_added;
+};
+
+}  // namespace
+
+ReplayBuffer::ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim)
+    : capacity_(capacity_steps), height_(height), width_(width), channels_(channels), action_dim_(action_dim) {
+  EGADS_CHECK(capacity_steps >= 1 && height >= 1 && width >= 1 && channels >= 1 && action_dim >= 1,
+              "replay dimensions must be positive: capacity " << capacity_steps << ", " << height << "x" << width
+                                                              << "x" << channels << ", action " << action_dim);
+  image_bytes_ = static_cast<int64_t>(height) * width * channels;
+  images_.resize(static_cast<size_t>(capacity_ * image_bytes_));
+  actions_.resize(static_cast<size_t>(capacity_ * action_dim_));
+  rewards_.resize(static_cast<size_t>(capacity_));
+  first_.resize(static_cast<size_t>(capacity_));
+}
+
+void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first) {
+  int64_t slot;
+  if (size_ < capacity_) {
+    slot = Physical(size_);
+    ++size_;
+  } else {
+    slot = head_;  // overwrite the oldest
+    head_ = (head_ + 1) % capacity_;
+  }
+  std::memcpy(&images_[static_cast<size_t>(slot * image_bytes_)], image_hwc, static_cast<size_t>(image_bytes_));
+  std::memcpy(&actions_[static_cast<size_t>(slot * action_dim_)], action, sizeof(float) * action_dim_);
+  rewards_[static_cast<size_t>(slot)] = reward;
+  first_[static_cast<size_t>(slot)] = first ? 1 : 0;
+  ++total_added_;
+}
+
+SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) const {
+  EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
+  EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");
+  SequenceBatch b;
+  b.chunk = chunk;
+  b.batch = batch;
+  b.height = height_;
+  b.width = width_;
+  b.channels = channels_;
+  const size_t tb = static_cast<size_t>(chunk) * batch;
+  b.images.resize(tb * static_cast<size_t>(image_bytes_));
+  b.actions.resize(tb * action_dim_);
+  b.rewards.resize(tb);
+  b.first.resize(tb);
+  std::uniform_int_distribution<int64_t> start_dist(0, size_ - chunk);
+  for (int j = 0; j < batch; ++j) {
+    const int64_t start = start_dist(rng);
+    for (int t = 0; t < chunk; ++t) {
+      const int64_t logical = start + t;
+      const int64_t p = Physical(logical);
+      const size_t o = static_cast<size_t>(t) * batch + j;
+      std::memcpy(&b.images[o * image_bytes_], &images_[static_cast<size_t>(p * image_bytes_)],
+                  static_cast<size_t>(image_bytes_));
+      std::memcpy(&b.actions[o * action_dim_], &actions_[static_cast<size_t>(p * action_dim_)],
+                  sizeof(float) * action_dim_);
+      b.rewards[o] = rewards_[static_cast<size_t>(p)];
+      // The oldest retained step may be mid-episode (its start was evicted):
+      // it still starts the retained history.
+      b.first[o] = (first_[static_cast<size_t>(p)] || logical == 0) ? 1 : 0;
+    }
+  }
+  return b;
+}
+
+void ReplayBuffer::Save(const std::string& path) const {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
+    if (!out) throw IoError(tmp, "a writable replay file");
+    Header h{};
+    std::memcpy(h.magic, kMagic, 8);
+    h.height = height_;
+    h.width = width_;
+    h.channels = channels_;
+    h.action_dim = action_dim_;
+    h.size = size_;
+    h.total_added = total_added_;
+    out.write(reinterpret_cast<const char*>(&h), sizeof(h));
+    Checksum sum;
+    auto write = [&](const void* p, size_t n) {
+      out.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
+      sum.Add(p, n);
+    };
+    // Oldest first, in at most two contiguous runs per array.
+    const int64_t run1 = std::min(size_, capacity_ - head_), run2 = size_ - run1;
+    auto arrays = [&](int64_t begin, int64_t n) {
+      if (n <= 0) return;
+      write(&images_[static_cast<size_t>(begin * image_bytes_)], static_cast<size_t>(n * image_bytes_));
+    };
+    arrays(head_, run1);
+    arrays(0, run2);
+    write(&actions_[static_cast<size_t>(head_ * action_dim_)], sizeof(float) * run1 * action_dim_);
+    if (run2 > 0) write(actions_.data(), sizeof(float) * run2 * action_dim_);
+    write(&rewards_[static_cast<size_t>(head_)], sizeof(float) * run1);
+    if (run2 > 0) write(rewards_.data(), sizeof(float) * run2);
+    write(&first_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
+    if (run2 > 0) write(first_.data(), static_cast<size_t>(run2));
+    const uint64_t digest = sum.Final();
+    out.write(reinterpret_cast<const char*>(&digest), sizeof(digest));
+    out.flush();
+    if (!out) throw IoError(tmp, "a writable replay file", "write failed");
+  }
+  std::error_code ec;
+  std::filesystem::rename(tmp, path, ec);
+  if (ec) throw IoError(path, "a writable replay file", ec.message());
+}
+
+void ReplayBuffer::Load(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw IoError(path, "a replay file");
+  Header h{};
+  in.read(reinterpret_cast<char*>(&h), sizeof(h));
+  if (!in || std::memcmp(h.magic, kMagic, 8) != 0) throw IoError(path, "a replay file", "bad magic");
+  if (h.height != height_ || h.width != width_ || h.channels != channels_ || h.action_dim != action_dim_) {
+    throw IoError(path, "a replay of " + std::to_string(height_) + "x" + std::to_string(width_) + "x" +
+                            std::to_string(channels_) + " images and " + std::to_string(action_dim_) + " actions",
+                  "file has " + std::to_string(h.height) + "x" + std::to_string(h.width) + "x" +
+                      std::to_string(h.channels) + " and " + std::to_string(h.action_dim));
+  }
+  if (h.size < 0 || h.total_added < h.size) throw IoError(path, "a replay file", "bad step counts");
+  const int64_t n = h.size;
+  std::vector<uint8_t> images(static_cast<size_t>(n * image_bytes_)), first(static_cast<size_t>(n));
+  std::vector<float> actions(static_cast<size_t>(n * action_dim_)), rewards(static_cast<size_t>(n));
+  Checksum sum;
+  auto read = [&](void* p, size_t bytes) {
+    in.read(static_cast<char*>(p), static_cast<std::streamsize>(bytes));
+    if (!in) throw IoError(path, "a replay file", "truncated");
+    sum.Add(p, bytes);
+  };
+  read(images.data(), images.size());
+  read(actions.data(), actions.size() * sizeof(float));
+  read(rewards.data(), rewards.size() * sizeof(float));
+  read(first.data(), first.size());
+  uint64_t stored = 0;
+  in.read(reinterpret_cast<char*>(&stored), sizeof(stored));
+  if (!in || stored != sum.Final()) throw IoError(path, "a replay file", "checksum mismatch");
+  // Keep the newest `capacity_` steps, oldest at physical 0.
+  const int64_t keep = std::min(n, capacity_), skip = n - keep;
+  std::memcpy(images_.data(), images.data() + skip * image_bytes_, static_cast<size_t>(keep * image_bytes_));
+  std::memcpy(actions_.data(), actions.data() + skip * action_dim_, sizeof(float) * keep * action_dim_);
+  std::memcpy(rewards_.data(), rewards.data() + skip, sizeof(float) * keep);
+  std::memcpy(first_.data(), first.data() + skip, static_cast<size_t>(keep));
+  head_ = 0;
+  size_ = keep;
+  total_added_ = h.total_added;
+}
+
+}  // namespace egads::agent

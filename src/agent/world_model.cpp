@@ -1,0 +1,290 @@
+#include "egads/agent/world_model.h"
+
+#include <algorithm>
+#include <cmath>
+#include <numeric>
+#include <random>
+#include <string>
+
+#include "egads/common/error.h"
+
+namespace egads::agent {
+
+using ad::Var;
+
+namespace {
+
+std::vector<int64_t> Hidden(int layers, int units) { return std::vector<int64_t>(static_cast<size_t>(layers), units); }
+
+// (B, 2S) -> Normal(mean, softplus(raw) + 0.1).
+nn::Normal SplitNormal(Var ms, int64_t s) {
+  return {ad::Slice(ms, 1, 0, s), ad::Softplus(ad::Slice(ms, 1, s, 2 * s)) + 0.1f};
+}
+
+}  // namespace
+
+WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
+    : c_(c),
+      fc_input_(c.stoch + c.action_dim, c.hidden, rng),
+      gru_(c.hidden, c.belief, rng),
+      fc_prior_(c.belief, c.hidden, rng),
+      fc_prior_out_(c.hidden, 2 * c.stoch, rng),
+      fc_post_(c.belief + [&] {
+        // Encoder output side: 4 convs (k4 s2) at 64 px, 5 at 128 px; 2 x 2 either way.
+        int64_t side = c.image_size;
+        const int convs = c.image_size == 128 ? 5 : 4;
+        for (int i = 0; i < convs; ++i) side = (side - 4) / 2 + 1;
+        return static_cast<int64_t>(c.cnn_depth) * (1 << (convs - 1)) * side * side;
+      }(), c.hidden, rng),
+      fc_post_out_(c.hidden, 2 * c.stoch, rng),
+      prior_flow_(c.stoch, c.belief, c.flow_steps, c.flow_hidden, rng),
+      post_flow_(c.stoch, c.belief, c.flow_steps, c.flow_hidden, rng),
+      dec_fc_(c.belief + c.stoch, 32 * c.cnn_depth, rng),
+      reward_(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units), 1, nn::Activation::kElu, rng) {
+  c.Validate();
+  const int d = c.cnn_depth;
+  const int convs = c.image_size == 128 ? 5 : 4;
+  // Encoder: (N, C, S, S) -> depth x (1, 2, 4, 8[, 16]) channels, kernel 4, stride 2.
+  int64_t in = c.channels, side = c.image_size;
+  for (int i = 0; i < convs; ++i) {
+    const int64_t out = static_cast<int64_t>(d) << i;
+    encoder_.push_back(std::make_unique<nn::Conv2d>(in, out, 4, 2, 0, rng));
+    RegisterModule("encoder.conv" + std::to_string(i), *encoder_.back());
+    in = out;
+    side = (side - 4) / 2 + 1;
+  }
+  embed_dim_ = in * side * side;
+  RegisterModule("rssm.fc_input", fc_input_);
+  RegisterModule("rssm.gru", gru_);
+  RegisterModule("rssm.fc_prior", fc_prior_);
+  RegisterModule("rssm.fc_prior_out", fc_prior_out_);
+  RegisterModule("rssm.fc_post", fc_post_);
+  RegisterModule("rssm.fc_post_out", fc_post_out_);
+  RegisterModule("prior_flow", prior_flow_);
+  RegisterModule("post_flow", post_flow_);
+  RegisterModule("decoder.fc", dec_fc_);
+  // Decoder: (N, 32d, 1, 1) -> 5 -> 13 -> 30 -> 64 (-> 128) px.
+  dec_input_ = 32 * d;
+  std::vector<Deconv> deconvs = {{4 * d, 5, 0}, {2 * d, 5, 0}, {d, 6, 0}};
+  if (c.image_size == 128) {
+    deconvs.push_back({std::max(1, d / 2), 6, 0});
+    deconvs.push_back({c.channels, 6, 2});
+  } else {
+    deconvs.push_back({c.channels, 6, 0});
+  }
+  in = dec_input_;
+  for (size_t i = 0; i < deconvs.size(); ++i) {
+    decoder_.push_back(std::make_unique<nn::ConvTranspose2d>(in, deconvs[i].out, deconvs[i].kernel, 2, deconvs[i].pad, rng));
+    RegisterModule("decoder.deconv" + std::to_string(i), *decoder_.back());
+    in = deconvs[i].out;
+  }
+  RegisterModule("reward", reward_);
+  FixFlowPermutations(prior_flow_, 0x9e3779b97f4a7c15ull);
+  FixFlowPermutations(post_flow_, 0xc2b2ae3d27d4eb4full);
+}
+
+// The flows' permutations are structure, not parameters: they are not in the
+// checkpoint files, so they are drawn from a fixed seed (not the agent's) and
+// every WorldModel of a given config has the same ones.
+void WorldModel::FixFlowPermutations(nn::FlowStack& flow, uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  std::vector<int64_t> perm(static_cast<size_t>(c_.stoch));
+  for (size_t i = 0; i < flow.num_layers(); ++i) {
+    std::iota(perm.begin(), perm.end(), 0);
+    std::shuffle(perm.begin(), perm.end(), rng);
+    if (auto* p = dynamic_cast<nn::Permutation*>(&flow.layer(i))) p->set_perm(perm);
+    if (auto* lu = dynamic_cast<nn::LuLinear*>(&flow.layer(i))) lu->set_permutation(perm);
+  }
+}
+
+Var WorldModel::ImagesToVar(ad::Tape& tape, const uint8_t* images_hwc, int64_t n) const {
+  const int64_t s = c_.image_size, ch = c_.channels, plane = s * s;
+  Var v = tape.AddNode({n, ch, s, s}, {}, nullptr);
+  float* out = tape.node(v.id()).value;
+  constexpr float kScale = 1.0f / 255.0f;
+#pragma omp parallel for schedule(static)
+  for (int64_t i = 0; i < n; ++i) {
+    const uint8_t* src = images_hwc + i * plane * ch;
+    float* dst = out + i * plane * ch;
+    for (int64_t p = 0; p < plane; ++p)
+      for (int64_t k = 0; k < ch; ++k) dst[k * plane + p] = static_cast<float>(src[p * ch + k]) * kScale - 0.5f;
+  }
+  return v;
+}
+
+std::vector<std::vector<uint8_t>> WorldModel::ToFrames(const float* nchw, int64_t n) const {
+  const int64_t s = c_.image_size, ch = c_.channels, plane = s * s;
+  std::vector<std::vector<uint8_t>> frames(static_cast<size_t>(n), std::vector<uint8_t>(static_cast<size_t>(plane * ch)));
+  for (int64_t i = 0; i < n; ++i) {
+    const float* src = nchw + i * plane * ch;
+    uint8_t* dst = frames[static_cast<size_t>(i)].data();
+    for (int64_t p = 0; p < plane; ++p)
+      for (int64_t k = 0; k < ch; ++k) {
+        const float v = std::round((src[k * plane + p] + 0.5f) * 255.0f);
+        dst[p * ch + k] = static_cast<uint8_t>(std::clamp(v, 0.0f, 255.0f));
+      }
+  }
+  return frames;
+}
+
+Var WorldModel::Encode(Var images) {
+  EGADS_CHECK(images.shape().ndim() == 4 && images.dim(1) == c_.channels && images.dim(2) == c_.image_size,
+              "encoder input must be (N, " << c_.channels << ", " << c_.image_size << ", " << c_.image_size
+                                           << "), got " << images.shape().ToString());
+  Var x = images;
+  for (auto& conv : encoder_) x = ad::Relu(conv->Forward(x));
+  return ad::Reshape(x, {images.dim(0), -1});
+}
+
+Var WorldModel::Decode(Var features) {
+  Var d = ad::Reshape(dec_fc_.Forward(features), {features.dim(0), dec_input_, 1, 1});
+  for (size_t i = 0; i < decoder_.size(); ++i) {
+    d = decoder_[i]->Forward(d);
+    if (i + 1 < decoder_.size()) d = ad::Relu(d);
+  }
+  return d;
+}
+
+Var WorldModel::Reward(Var features) { return ad::Reshape(reward_.Forward(features), {features.dim(0)}); }
+
+Var WorldModel::Transition(Var belief, Var stoch, Var action) {
+  Var x = ad::Elu(fc_input_.Forward(ad::Concat({stoch, action}, 1)));
+  return gru_.Forward(x, belief);
+}
+
+nn::Normal WorldModel::PriorBase(Var belief) {
+  return SplitNormal(fc_prior_out_.Forward(ad::Elu(fc_prior_.Forward(belief))), c_.stoch);
+}
+
+nn::Normal WorldModel::PosteriorBase(Var belief, Var embed) {
+  return SplitNormal(fc_post_out_.Forward(ad::Elu(fc_post_.Forward(ad::Concat({belief, embed}, 1)))), c_.stoch);
+}
+
+Var WorldModel::SamplePrior(Var belief, Var eps) {
+  Var z0 = PriorBase(belief).SampleWith(eps);
+  if (c_.flow_steps == 0) return z0;
+  return prior_flow_.Forward(z0, belief).value;
+}
+
+WorldModel::PosteriorStep WorldModel::Posterior(Var belief, Var embed, Var eps, bool want_kl, KlMode mode) {
+  nn::Normal q0 = PosteriorBase(belief, embed);
+  Var s0 = eps.valid() ? q0.SampleWith(eps) : q0.mean;
+  PosteriorStep out;
+  Var logdet_post;
+  if (c_.flow_steps > 0) {
+    nn::FlowOutput f = post_flow_.Forward(s0, belief);  // s = f_psi(s0 | h)
+    out.stoch = f.value;
+    logdet_post = f.log_det;
+  } else {
+    out.stoch = s0;
+  }
+  if (!want_kl) return out;
+  nn::Normal p0 = PriorBase(belief);
+  const bool closed = mode == KlMode::kClosedForm || (mode == KlMode::kAuto && c_.flow_steps == 0);
+  if (closed) {
+    EGADS_CHECK(c_.flow_steps == 0, "the closed-form KL needs flow_steps = 0");
+    out.kl = nn::KlDivergence(q0, p0);
+    return out;
+  }
+  EGADS_CHECK(eps.valid(), "the one-sample KL needs posterior noise");
+  // log q_K(s) = log q0(s0) - log|det df_psi/ds0|.
+  Var log_q = q0.LogProb(s0);
+  if (logdet_post.valid()) log_q = log_q - logdet_post;
+  // log p_K(s) = log p0(f_omega^-1(s | h)) + log|det df_omega^-1/ds|.
+  Var log_p;
+  if (c_.flow_steps > 0) {
+    nn::FlowOutput b = prior_flow_.Inverse(out.stoch, belief);
+    log_p = p0.LogProb(b.value) + b.log_det;
+  } else {
+    log_p = p0.LogProb(out.stoch);
+  }
+  out.kl = log_q - log_p;
+  return out;
+}
+
+FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl, KlMode mode) {
+  const int64_t t_len = batch.chunk, b = batch.batch, a_dim = c_.action_dim;
+  EGADS_CHECK(batch.height == c_.image_size && batch.width == c_.image_size && batch.channels == c_.channels,
+              "batch images " << batch.height << "x" << batch.width << "x" << batch.channels << " vs model "
+                              << c_.image_size << "x" << c_.image_size << "x" << c_.channels);
+  EGADS_CHECK(static_cast<int64_t>(batch.actions.size()) == t_len * b * a_dim &&
+                  static_cast<int64_t>(batch.first.size()) == t_len * b,
+              "batch arrays do not match (T, B, A) = (" << t_len << ", " << b << ", " << a_dim << ")");
+  Var images = ImagesToVar(tape, batch.images.data(), t_len * b);  // (T*B, C, S, S)
+  Var embed = Encode(images);                                       // (T*B, E)
+  Var h = tape.Zeros({b, c_.belief});
+  Var s = tape.Zeros({b, c_.stoch});
+  Var a = tape.Zeros({b, a_dim});
+  std::vector<Var> hs, ss, kls;
+  hs.reserve(static_cast<size_t>(t_len));
+  ss.reserve(static_cast<size_t>(t_len));
+  std::vector<float> keep(static_cast<size_t>(b));
+  for (int64_t t = 0; t < t_len; ++t) {
+    // Reset at episode starts: h_{t-1}, s_{t-1}, a_{t-1} -> 0 where first_t.
+    bool any_first = false;
+    for (int64_t j = 0; j < b; ++j) {
+      keep[static_cast<size_t>(j)] = batch.first[static_cast<size_t>(t * b + j)] ? 0.0f : 1.0f;
+      any_first = any_first || batch.first[static_cast<size_t>(t * b + j)];
+    }
+    if (t > 0 && any_first) {
+      Var m = tape.Constant({b, 1}, keep.data());
+      h = h * m;
+      s = s * m;
+      a = a * m;
+    }
+    h = Transition(h, s, a);                                 // (B, D)
+    Var e_t = ad::Slice(embed, 0, t * b, (t + 1) * b);       // (B, E)
+    PosteriorStep post = Posterior(h, e_t, tape.Randn({b, c_.stoch}, rng), want_kl, mode);
+    s = post.stoch;
+    if (want_kl) kls.push_back(post.kl);
+    hs.push_back(h);
+    ss.push_back(s);
+    a = tape.Constant({b, a_dim}, batch.actions.data() + t * b * a_dim);  // a_t, input of step t + 1
+  }
+  FilterResult r;
+  r.beliefs = ad::Reshape(ad::Stack(hs, 0), {t_len * b, c_.belief});
+  r.stochs = ad::Reshape(ad::Stack(ss, 0), {t_len * b, c_.stoch});
+  r.features = ad::Concat({r.beliefs, r.stochs}, 1);
+  if (want_kl) r.kl = ad::Stack(kls, 0);  // (T, B)
+  r.images = images;
+  return r;
+}
+
+WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng) {
+  const int64_t t_len = batch.chunk, b = batch.batch, n = t_len * b;
+  FilterResult f = Filter(tape, batch, rng, /*want_kl=*/true);
+  WorldModelLoss out;
+  out.beliefs = f.beliefs;
+  out.stochs = f.stochs;
+  out.features = f.features;
+  out.kl_per_step = f.kl;
+  // Reconstruction: 0.5 |x_hat - x|^2 summed per image, mean over (t, b).
+  Var images = f.images;
+  Var recon = Decode(f.features);
+  EGADS_CHECK(recon.shape() == images.shape(), "decoder output " << recon.shape().ToString() << " vs images "
+                                                                 << images.shape().ToString());
+  out.recon = ad::MeanAll(ad::Sum(ad::Reshape(ad::Square(recon - images), {n, -1}), 1)) * 0.5f;
+  // Reward: r_hat(s_t) ~ r_{t-1}, masked at t = 0 and episode starts.
+  reward_target_.assign(static_cast<size_t>(n), 0.0f);
+  reward_mask_.assign(static_cast<size_t>(n), 0.0f);
+  float count = 0.0f;
+  for (int64_t t = 1; t < t_len; ++t)
+    for (int64_t j = 0; j < b; ++j) {
+      const size_t i = static_cast<size_t>(t * b + j);
+      if (batch.first[i]) continue;
+      reward_target_[i] = batch.rewards[i - static_cast<size_t>(b)];
+      reward_mask_[i] = 1.0f;
+      count += 1.0f;
+    }
+  Var r_pred = Reward(f.features);  // (T*B)
+  Var err = ad::Square(r_pred - tape.Constant({n}, reward_target_.data())) * tape.Constant({n}, reward_mask_.data());
+  out.reward = ad::SumAll(err) * (0.5f / std::max(1.0f, count));
+  // KL with free nats per (t, b).
+  out.kl = ad::MeanAll(f.kl);
+  Var kl_clipped = ad::MeanAll(ad::Maximum(f.kl, tape.Full({}, static_cast<float>(c_.free_nats))));
+  out.loss = out.recon * static_cast<float>(c_.recon_scale) + out.reward * static_cast<float>(c_.reward_scale) +
+             kl_clipped * static_cast<float>(c_.kl_scale);
+  return out;
+}
+
+}  // namespace egads::agent

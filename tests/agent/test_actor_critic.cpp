@@ -1,0 +1,92 @@
+#include <catch2/catch.hpp>
+
+#include "egads/ad/gradcheck.h"
+#include "egads/agent/actor_critic.h"
+#include "test_helpers.h"
+
+using namespace egads;
+
+TEST_CASE("Lambda-returns match a hand-computed case", "[agent][actor_critic]") {
+  ad::Tape tape;
+  // H = 2, N = 2.
+  const float r[] = {1.0f, -1.0f, 2.0f, 0.0f};
+  const float v[] = {0.5f, 0.0f, 1.0f, 2.0f, 3.0f, -4.0f};
+  const float d[] = {0.9f, 0.5f, 0.9f, 0.5f};
+  ad::Var rv = tape.Constant({2, 2}, r), vv = tape.Constant({3, 2}, v), dv = tape.Constant({2, 2}, d);
+  ad::Var ret = agent::LambdaReturns(rv, vv, dv, 0.5f);
+  REQUIRE(ret.shape() == ad::Shape({2, 2}));
+  // Column 0: V_1 = 2 + 0.9 (0.5*3 + 0.5*3) = 4.7; V_0 = 1 + 0.9 (0.5*1 + 0.5*4.7) = 3.565.
+  CHECK(ret.data()[2] == Approx(4.7f));
+  CHECK(ret.data()[0] == Approx(3.565f));
+  // Column 1: V_1 = 0 + 0.5 (-4) = -2; V_0 = -1 + 0.5 (0.5*2 + 0.5*(-2)) = -1.
+  CHECK(ret.data()[3] == Approx(-2.0f));
+  CHECK(ret.data()[1] == Approx(-1.0f));
+  // lambda = 1: discounted return bootstrapped with v_H; lambda = 0: TD(0).
+  ad::Var mc = agent::LambdaReturns(rv, vv, dv, 1.0f);
+  CHECK(mc.data()[0] == Approx(1.0f + 0.9f * (2.0f + 0.9f * 3.0f)));
+  ad::Var td = agent::LambdaReturns(rv, vv, dv, 0.0f);
+  CHECK(td.data()[0] == Approx(1.0f + 0.9f * 1.0f));
+  CHECK_THROWS(agent::LambdaReturns(rv, rv, dv, 0.5f));
+}
+
+TEST_CASE("Lambda-returns are differentiable in rewards and values", "[agent][actor_critic]") {
+  ad::Rng rng(4);
+  ad::Parameter r({3, 2}), v({4, 2});
+  r.value = ad::Tensor::Randn({3, 2}, rng);
+  v.value = ad::Tensor::Randn({4, 2}, rng);
+  auto f = [&](ad::Tape& t) {
+    return agent::LambdaReturns(t.Param(r), t.Param(v), t.Full({3, 2}, 0.9f), 0.7f);
+  };
+  ad::GradcheckResult res = ad::Gradcheck(f, {&r, &v});
+  INFO(res.message);
+  CHECK(res.ok);
+}
+
+TEST_CASE("Actor starts at init_std and the BC term sends gradient to the actor", "[agent][actor_critic]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng rng(1);
+  agent::Actor actor(c, rng);
+  ad::Tape tape;
+  ad::Var feats = tape.Constant(ad::Tensor::Randn({6, c.belief + c.stoch}, rng));
+  nn::TanhNormal pi = actor.Forward(feats);
+  // Output layer near zero at init -> std close to softplus(log(e^5 - 1)) = 5.
+  for (int i = 0; i < 12; ++i) CHECK(pi.std.data()[i] == Approx(5.0f).margin(1.0f));
+  ad::Var actions = tape.Constant(ad::Tensor::Uniform({6, c.action_dim}, rng, -0.9f, 0.9f));
+  ad::Var logp = agent::BcLogProb(actor, feats, actions);
+  actor.ZeroGrad();
+  tape.Backward(-logp);
+  double norm = 0;
+  for (auto& p : actor.Parameters())
+    for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
+  CHECK(norm > 0.0);
+}
+
+TEST_CASE("Imagination shapes, and the actor loss reaches the actor through the dynamics", "[agent][actor_critic]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng rng(2);
+  agent::WorldModel wm(c, rng);
+  agent::Actor actor(c, rng);
+  agent::Critic critic(c, rng);
+  ad::Tape tape;
+  const int64_t n = 5;
+  ad::Var h0 = tape.Constant(ad::Tensor::Randn({n, c.belief}, rng));
+  ad::Var s0 = tape.Constant(ad::Tensor::Randn({n, c.stoch}, rng));
+  agent::Imagination im = agent::Imagine(wm, actor, critic, h0, s0, c, rng);
+  CHECK(im.features.shape() == ad::Shape({c.horizon + 1, n, c.belief + c.stoch}));
+  CHECK(im.rewards.shape() == ad::Shape({c.horizon, n}));
+  CHECK(im.values.shape() == ad::Shape({c.horizon + 1, n}));
+  CHECK(im.returns.shape() == ad::Shape({c.horizon, n}));
+  CHECK(im.weights.data()[n] == Approx(c.gamma));
+  ad::Var loss = agent::ActorLoss(im, 1e-3f);
+  actor.ZeroGrad();
+  wm.ZeroGrad();
+  tape.Backward(loss);
+  double actor_norm = 0, gru_norm = 0;
+  for (auto& p : actor.Parameters())
+    for (int64_t i = 0; i < p.param->grad.numel(); ++i) actor_norm += std::abs(p.param->grad[i]);
+  for (auto& p : wm.Parameters())
+    if (p.name.rfind("rssm.gru.", 0) == 0)
+      for (int64_t i = 0; i < p.param->grad.numel(); ++i) gru_norm += std::abs(p.param->grad[i]);
+  CHECK(actor_norm > 0.0);
+  CHECK(gru_norm > 0.0);  // the gradient went through the transition
+}

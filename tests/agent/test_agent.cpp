@@ -1,0 +1,143 @@
+#include <catch2/catch.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <iostream>
+
+#include "egads/agent/agent.h"
+#include "egads/common/error.h"
+#include "test_helpers.h"
+
+using namespace egads;
+using agent::Agent;
+
+namespace {
+std::string TempDir(const std::string& name) {
+  auto p = std::filesystem::temp_directory_path() / ("egads_agent_" + name);
+  std::filesystem::remove_all(p);
+  return p.string();
+}
+}  // namespace
+
+TEST_CASE("Agent acts in [-1, 1] and Train reports every loss term", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  Agent a(c, 1);
+  CHECK(a.NumParameters() > 0);
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 3);
+  agent::ActState s = a.InitialState();
+  for (int t = 0; t < 3; ++t) {
+    for (bool explore : {true, false}) {
+      std::vector<float> act = a.Act(b.images.data(), &s, explore);
+      REQUIRE(act.size() == 2u);
+      for (float x : act) CHECK((x >= -1.0f && x <= 1.0f));
+    }
+  }
+  nlohmann::json l = a.Train(b);
+  for (const char* key : {"loss_model", "loss_actor", "loss_value", "kl", "recon", "reward_loss", "entropy",
+                          "grad_norm_model", "imag_return"}) {
+    INFO(key);
+    REQUIRE(l.contains(key));
+    CHECK(l[key].is_number());
+    CHECK(std::isfinite(l[key].get<double>()));
+  }
+  CHECK_FALSE(l.contains("loss_bc"));
+  agent::AgentConfig cb = c;
+  cb.bc_weight = 1.5;
+  Agent bc(cb, 1);
+  agent::SequenceBatch demos = agent::testing::SyntheticBatch(c, 2, 4, 4);
+  nlohmann::json lb = bc.Train(b, &demos);
+  CHECK(lb.contains("loss_bc"));
+  CHECK(a.train_steps() == 1);
+}
+
+TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 5);
+  Agent a(c, 7);
+  a.Train(b);
+  const std::string dir = TempDir("ckpt");
+  a.Save(dir);
+  Agent other(c, 99);  // different init and RNG
+  other.Load(dir);
+  CHECK(other.train_steps() == 1);
+  agent::ActState sa = a.InitialState(), sb = other.InitialState();
+  for (int t = 0; t < 3; ++t) {
+    const uint8_t* img = b.images.data() + static_cast<size_t>(t) * 2 * 64 * 64 * 3;
+    CHECK(a.Act(img, &sa, false) == other.Act(img, &sb, false));
+  }
+  a.Save(dir);  // same RNG position for both
+  other.Load(dir);
+  nlohmann::json la = a.Train(b), lb = other.Train(b);
+  CHECK(la.dump() == lb.dump());
+  // A checkpoint of another architecture names the mismatching parameter.
+  agent::AgentConfig wide = c;
+  wide.belief = 20;
+  Agent w(wide, 1);
+  CHECK_THROWS_AS(w.Load(dir), egads::IoError);
+  CHECK_THROWS_WITH(w.Load(dir), Catch::Contains("world_model.ckpt"));
+  CHECK_THROWS_AS(w.Load(dir + "/missing"), egads::IoError);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("Tiny agent's model loss decreases on a fixed batch", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  Agent a(c, 3);
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 8);
+  std::vector<double> losses;
+  for (int step = 0; step < 30; ++step) losses.push_back(a.Train(b)["loss_model"].get<double>());
+  const double first = (losses[0] + losses[1] + losses[2]) / 3, last = (losses[27] + losses[28] + losses[29]) / 3;
+  INFO("first " << first << " last " << last);
+  CHECK(last < 0.7 * first);
+}
+
+TEST_CASE("Behaviour cloning raises the log-likelihood of the expert actions", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.actor_lr = 3e-3;
+  Agent a(c, 4);
+  agent::SequenceBatch demos = agent::testing::SyntheticBatch(c, 2, 4, 9);
+  const double first = a.TrainBehaviourCloning(demos)["loss_bc"].get<double>();
+  double last = first;
+  for (int step = 0; step < 40; ++step) last = a.TrainBehaviourCloning(demos)["loss_bc"].get<double>();
+  INFO("first " << first << " last " << last);
+  CHECK(last < first - 0.5);
+}
+
+TEST_CASE("Imagine and Reconstruct return uint8 frames of the image size", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  Agent a(c, 5);
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 1, 4, 10);
+  std::vector<uint8_t> ctx(b.images.begin(), b.images.begin() + 2 * 64 * 64 * 3);
+  std::vector<float> ctx_a(b.actions.begin(), b.actions.begin() + 4);
+  std::vector<float> fut(b.actions.begin() + 4, b.actions.end());
+  auto frames = a.Imagine(ctx, ctx_a, 2, fut);
+  REQUIRE(frames.size() == 2u);
+  CHECK(frames[0].size() == 64u * 64 * 3);
+  CHECK(a.Imagine(ctx, ctx_a, 2, fut) == frames);  // deterministic
+  auto rec = a.Reconstruct(b);
+  REQUIRE(rec.size() == 4u);
+  CHECK(rec[3].size() == 64u * 64 * 3);
+}
+
+// Wall time of one Train call; set EGADS_AGENT_TIMING=1 to run.
+TEST_CASE("Train wall time at the default and a small config", "[agent][.timing]") {
+  if (std::getenv("EGADS_AGENT_TIMING") == nullptr) return;
+  for (int size : {16, 32}) {
+    agent::AgentConfig c;
+    c.batch = c.chunk = size;
+    Agent a(c, 1);
+    agent::SequenceBatch b = agent::testing::SyntheticBatch(c, size, size, 1);
+    a.Train(b);  // warm-up
+    double best = 1e300, total = 0;
+    const int reps = 3;
+    for (int r = 0; r < reps; ++r) {
+      auto t0 = std::chrono::steady_clock::now();
+      a.Train(b);
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      best = std::min(best, s);
+      total += s;
+    }
+    std::cout << "Train " << size << "x" << size << " image 64 K=5: best " << best << " s, mean " << total / reps
+              << " s\n";
+  }
+}

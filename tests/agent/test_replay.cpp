@@ -1,0 +1,114 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "egads/agent/replay.h"
+#include "egads/common/error.h"
+
+using egads::agent::ReplayBuffer;
+using egads::agent::SequenceBatch;
+
+namespace {
+// Step i: image filled with i % 251, action (i, -i), reward i, first every 10 steps.
+void AddSteps(ReplayBuffer* r, int begin, int end) {
+  std::vector<uint8_t> img(4 * 4 * 3);
+  for (int i = begin; i < end; ++i) {
+    std::fill(img.begin(), img.end(), static_cast<uint8_t>(i % 251));
+    const float a[2] = {static_cast<float>(i), static_cast<float>(-i)};
+    r->Add(img.data(), a, static_cast<float>(i), i % 10 == 0);
+  }
+}
+std::string TempPath(const std::string& name) {
+  return (std::filesystem::temp_directory_path() / ("egads_agent_" + name)).string();
+}
+}  // namespace
+
+TEST_CASE("Replay samples have the documented shapes and consecutive steps", "[agent][replay]") {
+  ReplayBuffer r(100, 4, 4, 3, 2);
+  CHECK_FALSE(r.CanSample(5));
+  AddSteps(&r, 0, 50);
+  REQUIRE(r.CanSample(8));
+  CHECK_FALSE(r.CanSample(51));
+  std::mt19937_64 rng(3);
+  SequenceBatch b = r.Sample(6, 8, rng);
+  CHECK(b.chunk == 8);
+  CHECK(b.batch == 6);
+  CHECK(b.images.size() == 8u * 6 * 4 * 4 * 3);
+  CHECK(b.actions.size() == 8u * 6 * 2);
+  CHECK(b.rewards.size() == 48u);
+  CHECK(b.first.size() == 48u);
+  CHECK(b.action_dim() == 2);
+  for (int j = 0; j < 6; ++j) {
+    const int start = static_cast<int>(b.rewards[j]);
+    for (int t = 0; t < 8; ++t) {
+      const size_t o = static_cast<size_t>(t) * 6 + j;
+      const int step = start + t;
+      CHECK(b.rewards[o] == Approx(step));
+      CHECK(b.actions[o * 2] == Approx(step));
+      CHECK(b.actions[o * 2 + 1] == Approx(-step));
+      CHECK(b.images[o * 48] == step % 251);
+      CHECK(b.images[o * 48 + 47] == step % 251);
+      CHECK(b.first[o] == (step % 10 == 0 ? 1 : 0));  // episode boundaries inside a sequence
+    }
+  }
+}
+
+TEST_CASE("Replay evicts the oldest steps and never splices across the write position", "[agent][replay]") {
+  ReplayBuffer r(30, 4, 4, 3, 2);
+  AddSteps(&r, 0, 75);  // keeps steps 45..74
+  CHECK(r.size() == 30);
+  CHECK(r.total_added() == 75);
+  std::mt19937_64 rng(5);
+  bool saw_oldest = false, saw_newest = false;
+  for (int rep = 0; rep < 50; ++rep) {
+    SequenceBatch b = r.Sample(4, 10, rng);
+    for (int j = 0; j < 4; ++j) {
+      const int start = static_cast<int>(b.rewards[j]);
+      CHECK(start >= 45);
+      CHECK(start + 9 <= 74);
+      saw_oldest = saw_oldest || start == 45;
+      saw_newest = saw_newest || start + 9 == 74;
+      for (int t = 1; t < 10; ++t) CHECK(b.rewards[t * 4 + j] == Approx(start + t));
+      // The oldest retained step starts the retained history.
+      if (start == 45) CHECK(b.first[j] == 1);
+    }
+  }
+  CHECK(saw_oldest);
+  CHECK(saw_newest);
+}
+
+TEST_CASE("Replay save/load round trip and corruption errors", "[agent][replay]") {
+  ReplayBuffer r(30, 4, 4, 3, 2);
+  AddSteps(&r, 0, 47);
+  const std::string path = TempPath("replay.bin");
+  r.Save(path);
+  ReplayBuffer q(30, 4, 4, 3, 2);
+  q.Load(path);
+  CHECK(q.size() == r.size());
+  CHECK(q.total_added() == 47);
+  std::mt19937_64 a(9), b(9);
+  SequenceBatch x = r.Sample(5, 7, a), y = q.Sample(5, 7, b);
+  CHECK(x.images == y.images);
+  CHECK(x.actions == y.actions);
+  CHECK(x.rewards == y.rewards);
+  CHECK(x.first == y.first);
+  // Another shape.
+  ReplayBuffer other(30, 8, 4, 3, 2);
+  CHECK_THROWS_WITH(other.Load(path), Catch::Contains(path));
+  // Corrupt one byte of data.
+  {
+    std::fstream f(path, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekp(100);
+    char c = 0;
+    f.read(&c, 1);
+    f.seekp(100);
+    c = static_cast<char>(c ^ 0x5a);
+    f.write(&c, 1);
+  }
+  CHECK_THROWS_AS(q.Load(path), egads::IoError);
+  // Truncated.
+  std::filesystem::resize_file(path, 200);
+  CHECK_THROWS_WITH(q.Load(path), Catch::Contains("truncated"));
+  std::filesystem::remove(path);
+  CHECK_THROWS_AS(q.Load(path), egads::IoError);
+}

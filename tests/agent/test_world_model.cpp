@@ -1,0 +1,126 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "egads/agent/world_model.h"
+#include "test_helpers.h"
+
+using namespace egads;
+using agent::KlMode;
+using agent::WorldModel;
+
+namespace {
+// (rows, cols) constant whose row r repeats base row r % base_rows.
+ad::Var Repeat(ad::Tape& tape, const ad::Tensor& base, int64_t copies) {
+  const int64_t rows = base.shape()[0], cols = base.shape()[1];
+  std::vector<float> data(static_cast<size_t>(rows * copies * cols));
+  for (int64_t c = 0; c < copies; ++c)
+    std::copy(base.data(), base.data() + rows * cols, data.begin() + c * rows * cols);
+  return tape.Constant({rows * copies, cols}, data.data());
+}
+}  // namespace
+
+TEST_CASE("With K = 0 the one-sample KL estimate matches the closed-form Gaussian KL in expectation",
+          "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.flow_steps = 0;
+  ad::Rng rng(11);
+  WorldModel wm(c, rng);
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  const int64_t rows = 3, copies = 40000;
+  ad::Tensor h = ad::Tensor::Randn({rows, c.belief}, rng);
+  ad::Tensor e = ad::Tensor::Randn({rows, wm.embed_dim()}, rng, 2.0f);
+  ad::Var hv = tape.Constant(h), ev = tape.Constant(e);
+  ad::Var closed = wm.Posterior(hv, ev, tape.Randn({rows, c.stoch}, rng), true, KlMode::kClosedForm).kl;  // (3)
+  ad::Var hr = Repeat(tape, h, copies), er = Repeat(tape, e, copies);
+  ad::Var sampled = wm.Posterior(hr, er, tape.Randn({rows * copies, c.stoch}, rng), true, KlMode::kSample).kl;
+  for (int64_t r = 0; r < rows; ++r) {
+    double sum = 0, sq = 0;
+    for (int64_t k = 0; k < copies; ++k) {
+      const double v = sampled.data()[k * rows + r];
+      sum += v;
+      sq += v * v;
+    }
+    const double mean = sum / copies, sd = std::sqrt(sq / copies - mean * mean);
+    const double se = sd / std::sqrt(static_cast<double>(copies));
+    INFO("row " << r << ": closed " << closed.data()[r] << ", MC " << mean << " +- " << se);
+    CHECK(closed.data()[r] > 0.0f);
+    CHECK(std::abs(mean - closed.data()[r]) < 4.0 * se + 1e-4);
+  }
+}
+
+TEST_CASE("With flows the KL estimate is non-negative in expectation and the sample is the flowed base sample",
+          "[agent][world_model]") {
+  // KL(q_K || p_K) >= 0: a sign error in either flow's log-determinant or a
+  // wrong flow direction shows up as a negative Monte Carlo mean.
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.flow_steps = 3;
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  for (auto& p : wm.Parameters()) {
+    // Move the flows away from their near-identity initialisation.
+    if (p.name.find("_flow.") != std::string::npos)
+      for (int64_t i = 0; i < p.param->value.numel(); ++i) p.param->value[i] += 0.2f * rng.Normal();
+  }
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  const int64_t rows = 2, copies = 20000;
+  ad::Tensor h = ad::Tensor::Randn({rows, c.belief}, rng);
+  ad::Tensor e = ad::Tensor::Randn({rows, wm.embed_dim()}, rng);
+  ad::Var hr = Repeat(tape, h, copies), er = Repeat(tape, e, copies);
+  ad::Var eps = tape.Randn({rows * copies, c.stoch}, rng);
+  agent::WorldModel::PosteriorStep step = wm.Posterior(hr, er, eps, true);
+  for (int64_t r = 0; r < rows; ++r) {
+    double sum = 0, sq = 0;
+    for (int64_t k = 0; k < copies; ++k) {
+      const double v = step.kl.data()[k * rows + r];
+      REQUIRE(std::isfinite(v));
+      sum += v;
+      sq += v * v;
+    }
+    const double mean = sum / copies, se = std::sqrt((sq / copies - mean * mean) / copies);
+    INFO("row " << r << ": MC KL " << mean << " +- " << se);
+    CHECK(mean > -4.0 * se);
+  }
+  nn::Normal q0 = wm.PosteriorBase(hr, er);
+  ad::Var s0 = q0.SampleWith(eps);
+  double diff = 0;
+  for (int i = 0; i < 100; ++i) diff += std::abs(s0.data()[i] - step.stoch.data()[i]);
+  CHECK(diff > 1e-3);
+}
+
+TEST_CASE("World model loss terms are finite and every parameter group gets a gradient", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.free_nats = 0.0;  // below the free nats the KL sends no gradient (by design)
+  ad::Rng rng(2);
+  WorldModel wm(c, rng);
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 7);
+  batch.first[1 * 2 + 1] = 1;  // an episode start inside sequence 1
+  ad::Tape tape;
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  CHECK(std::isfinite(out.loss.item()));
+  CHECK(out.kl_per_step.shape() == ad::Shape({4, 2}));
+  CHECK(out.features.shape() == ad::Shape({8, c.belief + c.stoch}));
+  wm.ZeroGrad();
+  tape.Backward(out.loss);
+  for (const char* prefix : {"encoder.conv0.", "rssm.gru.", "rssm.fc_prior.", "rssm.fc_post.", "prior_flow.",
+                             "post_flow.", "decoder.deconv3.", "reward."}) {
+    double norm = 0;
+    for (auto& p : wm.Parameters())
+      if (p.name.rfind(prefix, 0) == 0)
+        for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
+    INFO(prefix);
+    CHECK(norm > 0.0);
+  }
+}
+
+TEST_CASE("128 px world model decodes 128 px images", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.image_size = 128;
+  ad::Rng rng(3);
+  WorldModel wm(c, rng);
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 1, 2, 1);
+  ad::Tape tape;
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  CHECK(std::isfinite(out.loss.item()));
+}
