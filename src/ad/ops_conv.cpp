@@ -38,6 +38,20 @@ float* Scratch(int slot, int64_t n) {
   return b.data();
 }
 
+// out[ow] = in[ow * s] for ow in [lo, hi); S > 0 fixes the stride at compile
+// time so the loop vectorises.
+template <int S>
+inline void GatherRow(const float* __restrict in, float* __restrict out, int64_t lo, int64_t hi, int64_t s) {
+  const int64_t st = S > 0 ? S : s;
+  for (int64_t ow = lo; ow < hi; ++ow) out[ow] = in[ow * st];
+}
+// out[ow * s] += in[ow] for ow in [lo, hi).
+template <int S>
+inline void ScatterAddRow(const float* __restrict in, float* __restrict out, int64_t lo, int64_t hi, int64_t s) {
+  const int64_t st = S > 0 ? S : s;
+  for (int64_t ow = lo; ow < hi; ++ow) out[ow * st] += in[ow];
+}
+
 // Output columns ow whose input column ow*s - p + kj lies inside [0, w).
 void ValidRange(const ConvGeom& g, int64_t kj, int64_t* lo, int64_t* hi) {
   const int64_t a = g.p - kj;          // need ow*s >= a
@@ -67,7 +81,13 @@ void Im2Col(const ConvGeom& g, const float* img, float* col, int64_t ld, int64_t
           }
           const float* in = img + (c * g.h + ih) * g.w - g.p + kj;
           for (int64_t ow = 0; ow < ow_lo; ++ow) out[ow] = 0.0f;
-          for (int64_t ow = ow_lo; ow < ow_hi; ++ow) out[ow] = in[ow * g.s];
+          if (g.s == 1) {
+            GatherRow<1>(in, out, ow_lo, ow_hi, 1);
+          } else if (g.s == 2) {
+            GatherRow<2>(in, out, ow_lo, ow_hi, 2);
+          } else {
+            GatherRow<0>(in, out, ow_lo, ow_hi, g.s);
+          }
           for (int64_t ow = ow_hi; ow < g.wo; ++ow) out[ow] = 0.0f;
         }
       }
@@ -86,7 +106,13 @@ void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float*
           if (ih < 0 || ih >= g.h) continue;
           const float* in = row + oh * g.wo;
           float* out = img + (c * g.h + ih) * g.w - g.p + kj;
-          for (int64_t ow = ow_lo; ow < ow_hi; ++ow) out[ow * g.s] += in[ow];
+          if (g.s == 1) {
+            ScatterAddRow<1>(in, out, ow_lo, ow_hi, 1);
+          } else if (g.s == 2) {
+            ScatterAddRow<2>(in, out, ow_lo, ow_hi, 2);
+          } else {
+            ScatterAddRow<0>(in, out, ow_lo, ow_hi, g.s);
+          }
         }
       }
 }
