@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <Eigen/Core>
+#include <algorithm>
 #include <cstdint>
 #include <vector>
 
@@ -20,36 +21,40 @@ using RowVec = Eigen::Matrix<float, 1, Eigen::Dynamic>;
 void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b, int64_t ldb,
           float beta, float* c, int64_t ldc);
 
-// for i in [0, n): f(i), over OpenMP threads when n >= min_parallel.
+// for i in [0, n): f(i), over OpenMP threads when n >= min_parallel, in
+// blocks handed out dynamically (a thread that loses its core to another
+// process does not stall the loop).
 template <class F>
 inline void ParallelFor(int64_t n, int64_t min_parallel, F&& f) {
-  if (n < min_parallel || omp_get_max_threads() == 1) {
+  const int nt = omp_get_max_threads();
+  if (n < min_parallel || nt == 1) {
     for (int64_t i = 0; i < n; ++i) f(i);
     return;
   }
-#pragma omp parallel for schedule(static)
+  const int64_t block = std::max<int64_t>(1, n / (8 * nt));
+#pragma omp parallel for schedule(dynamic, block)
   for (int64_t i = 0; i < n; ++i) f(i);
 }
 
-// Sum of x[0..n) in double over fixed contiguous per-thread ranges, combined
-// in thread order: the same result for the same thread count.
+// Sum of x[0..n) in double, over fixed blocks whose partial sums are added
+// in block order: the result does not depend on the thread count.
 inline double DeterministicSum(const float* x, int64_t n) {
-  if (n < (1 << 18)) {
+  constexpr int64_t kBlock = int64_t{1} << 16;
+  const int64_t blocks = (n + kBlock - 1) / kBlock;
+  auto block_sum = [&](int64_t b) {
     double s = 0.0;
-    for (int64_t i = 0; i < n; ++i) s += x[i];
+    const int64_t hi = std::min(n, (b + 1) * kBlock);
+    for (int64_t i = b * kBlock; i < hi; ++i) s += x[i];
+    return s;
+  };
+  if (blocks <= 4 || omp_get_max_threads() == 1) {
+    double s = 0.0;
+    for (int64_t b = 0; b < blocks; ++b) s += block_sum(b);
     return s;
   }
-  const int nt = omp_get_max_threads();
-  std::vector<double> part(static_cast<size_t>(nt), 0.0);
-#pragma omp parallel num_threads(nt)
-  {
-    const int t = omp_get_thread_num();
-    const int nth = omp_get_num_threads();
-    const int64_t lo = n * t / nth, hi = n * (t + 1) / nth;
-    double s = 0.0;
-    for (int64_t i = lo; i < hi; ++i) s += x[i];
-    part[static_cast<size_t>(t)] = s;
-  }
+  std::vector<double> part(static_cast<size_t>(blocks));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t b = 0; b < blocks; ++b) part[static_cast<size_t>(b)] = block_sum(b);
   double s = 0.0;
   for (double p : part) s += p;
   return s;

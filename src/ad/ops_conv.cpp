@@ -145,7 +145,7 @@ void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const f
 
 // dbias[c] += sum_{n, i} dy[n, c, i]; dy: (n, ch, pix). Fixed order.
 void BiasGrad(const float* dy, int64_t n, int64_t ch, int64_t pix, float* db) {
-  for (int64_t c = 0; c < ch; ++c) {
+  ParallelFor(ch, n * ch * pix >= (1 << 20) ? 2 : ch + 1, [&](int64_t c) {
     double s = 0.0;
     for (int64_t i = 0; i < n; ++i) {
       const float* r = dy + (i * ch + c) * pix;
@@ -154,7 +154,7 @@ void BiasGrad(const float* dy, int64_t n, int64_t ch, int64_t pix, float* db) {
       s += part;
     }
     db[c] += static_cast<float>(s);
-  }
+  });
 }
 
 // iarg layout shared by both convs: {N, C, H, W, O, k, stride, pad}.
