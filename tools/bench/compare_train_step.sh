@@ -2,8 +2,9 @@
 # Runs one world-model training step benchmark in egads and in PyTorch with
 # the same shapes and thread count, and prints ours / PyTorch.
 #
-#   tools/bench/compare_train_step.sh [--image-size 64|128] [--threads N] [--rounds R]
+#   tools/bench/compare_train_step.sh [--image-size 64|128] [--threads N] [--rounds R] [--repeats K]
 #
+# --repeats K sets the timed steps per run (after one warm-up) on both sides.
 # Ours runs as `build/egads bench train-step --image-size N --threads T --json`
 # (override with EGADS_BENCH_CMD, e.g. EGADS_BENCH_CMD="/path/to/driver train").
 # The two runs alternate R times (default 1) so that a change in machine load
@@ -14,11 +15,13 @@ root="$(cd "$here/../.." && pwd)"
 image_size=64
 threads=2
 rounds=1
+repeats=()
 while [[ $# -gt 0 ]]; do
   case "$1" in
     --image-size) image_size="$2"; shift 2 ;;
     --threads) threads="$2"; shift 2 ;;
     --rounds) rounds="$2"; shift 2 ;;
+    --repeats) repeats=(--repeats "$2"); shift 2 ;;
     *) echo "unknown argument: $1" >&2; exit 2 ;;
   esac
 done
@@ -27,8 +30,8 @@ python="${PYTHON:-/usr/bin/python3}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 for ((r = 0; r < rounds; ++r)); do
-  $ours_cmd --image-size "$image_size" --threads "$threads" --json | grep '^{' | tail -n 1 >> "$out/ours.jsonl"
-  "$python" "$here/train_step_torch.py" --image-size "$image_size" --threads "$threads" --json >> "$out/torch.jsonl"
+  $ours_cmd --image-size "$image_size" --threads "$threads" "${repeats[@]}" --json | grep '^{' | tail -n 1 >> "$out/ours.jsonl"
+  "$python" "$here/train_step_torch.py" --image-size "$image_size" --threads "$threads" "${repeats[@]}" --json >> "$out/torch.jsonl"
 done
 "$python" - "$out/ours.jsonl" "$out/torch.jsonl" <<'PY'
 import json, statistics, sys
