@@ -4,7 +4,10 @@
 int main(int argc, char** argv) {
   CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety constraints, demos)"};
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  egads::cli::AddTrainCommands(app);
   egads::cli::AddDriveCommand(app);
   egads::cli::AddRoutesCommand(app);
+  egads::cli::AddRenderCommand(app);
+  egads::cli::AddBenchCommand(app);
   return egads::cli::Run(app, argc, argv);
 }

@@ -11,6 +11,9 @@ namespace egads::cli {
 
 void AddDriveCommand(CLI::App& app);
 void AddRoutesCommand(CLI::App& app);
+void AddBenchCommand(CLI::App& app);
+void AddTrainCommands(CLI::App& app);  // train, eval, imagine
+void AddRenderCommand(CLI::App& app);
 
 // Parses and runs; maps --help to 0, bad flags, bad files and bad config
 // values to 2 (with the message on stderr), simulator failures to 1.

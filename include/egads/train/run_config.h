@@ -1,0 +1,66 @@
+// The configuration of a training run: environment, agent and schedule, read
+// from a JSON file with comments (configs/*.json) plus `--set key=value`
+// overrides, every key validated.
+//
+//   egads::RunConfig c = egads::LoadRunConfig("configs/nfrl_sc.json", {"agent.batch=16"});
+//   c.env.net_file = "networks/town03/town03.net.xml";
+//   nlohmann::json resolved = c.ToJson();   // written to OUT/config.json
+//
+// Layout of the file: {"env": {...}, "agent": {...}, "train": {...}}; a
+// key's name in errors is "<section>.<key>". "agent" holds the keys of
+// agent::AgentConfig (image size and channels follow from "env").
+#pragma once
+
+#include <cstdint>
+#include <nlohmann/json.hpp>
+#include <string>
+#include <vector>
+
+#include "egads/agent/config.h"
+#include "egads/env/driving_env.h"
+
+namespace egads {
+
+enum class RewardKind { kF1, kF2 };
+
+struct TrainSchedule {
+  RewardKind reward = RewardKind::kF2;
+  int64_t total_steps = 100000;    // environment steps
+  int64_t prefill_steps = 5000;    // random actions before the first update
+  int train_every = 100;           // C: collect this many steps, then
+  int train_iters = 100;           //    run this many updates
+  int64_t replay_capacity = 100000;
+  int64_t eval_every = 10000;      // environment steps between evaluations
+  int eval_episodes = 5;
+  int64_t checkpoint_every = 5000;
+  int64_t preview_every = 20000;   // reconstructions written to OUT/previews
+  double log_every_s = 10.0;       // progress line period
+  std::string comment;             // free text, kept in config.json
+};
+
+struct RunConfig {
+  EnvOptions env;             // env.net_file etc. come from the command line
+  agent::AgentConfig agent;
+  TrainSchedule train;
+  std::string obs_type = "birdeye";
+  uint64_t seed = 1;
+
+  nlohmann::json ToJson() const;
+  void Validate() const;
+};
+
+// Parses JSON that may hold // and /* */ comments; IoError names the path
+// and the line of a syntax error.
+nlohmann::json ReadJsonWithComments(const std::string& path);
+
+// Applies "a.b=value" (value parsed as JSON, else taken as a string) to j.
+// ConfigError when the key is malformed.
+void ApplyOverride(nlohmann::json* j, const std::string& assignment);
+
+// Builds a RunConfig from a config JSON (see the layout above). Unknown
+// keys are ConfigErrors naming the key and listing the known ones.
+RunConfig RunConfigFromJson(const nlohmann::json& j);
+
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides);
+
+}  // namespace egads

@@ -1,0 +1,90 @@
+// The training loop: collect SUMO experience with the agent, train it every
+// C steps, evaluate and checkpoint now and then, and log everything.
+//
+//   egads::RunConfig config = egads::LoadRunConfig("configs/nfrl_sc.json", {});
+//   config.env.net_file = "networks/town03/town03.net.xml";
+//   egads::Trainer trainer(config, "runs/nfrl_sc", {.resume = false});
+//   trainer.Run();
+//
+// The output directory holds config.json (as resolved), metrics.jsonl (one
+// JSON object per line, kind = "episode" | "train" | "eval"), previews/
+// (reconstructions) and checkpoint/ (agent weights and optimiser states,
+// replay contents, RNG states and counters), replaced atomically: the new
+// checkpoint is written to checkpoint.tmp/ and renamed into place. With
+// resume, the run continues from the last checkpoint.
+#pragma once
+
+#include <atomic>
+#include <chrono>
+#include <fstream>
+#include <memory>
+#include <random>
+#include <string>
+
+#include "egads/agent/agent.h"
+#include "egads/agent/replay.h"
+#include "egads/env/driving_env.h"
+#include "egads/train/run_config.h"
+
+namespace egads {
+
+struct TrainerOptions {
+  bool resume = false;
+  bool quiet = false;  // no progress line on stderr
+};
+
+// Evaluation of a policy on one network: deterministic actions.
+struct EvalResult {
+  std::vector<EpisodeRecord> episodes;
+  Summary summary;
+};
+EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
+                          const std::string& frames_dir = "");
+
+// Reads OUT/config.json and OUT/checkpoint/agent of a run.
+RunConfig LoadRunDirConfig(const std::string& run_dir);
+
+// Set by SIGINT/SIGTERM: the loop checkpoints and returns.
+extern std::atomic<bool> g_stop_requested;
+
+class Trainer {
+ public:
+  Trainer(RunConfig config, std::string out_dir, TrainerOptions options);
+  ~Trainer();
+  void Run();
+
+  int64_t env_steps() const { return env_steps_; }
+  int64_t episodes() const { return episodes_; }
+
+ private:
+  void RunEpisode();
+  void TrainUpdates();
+  void Evaluate();
+  void SaveCheckpoint();
+  void LoadCheckpoint();
+  void Log(nlohmann::json line);
+  void Progress(bool force);
+  double WallSeconds() const;
+  const uint8_t* ObsImage(const Observation& obs) const;
+
+  RunConfig config_;
+  std::string out_dir_;
+  TrainerOptions options_;
+  std::unique_ptr<DrivingEnv> env_;
+  std::unique_ptr<agent::Agent> agent_;
+  std::unique_ptr<agent::ReplayBuffer> replay_;
+  std::mt19937_64 rng_;
+  std::ofstream metrics_;
+
+  int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0;
+  int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
+  int eval_rounds_ = 0;
+  double wall_before_s_ = 0.0;  // wall time of earlier sessions (resume)
+  std::chrono::steady_clock::time_point start_, last_progress_;
+  int64_t steps_at_start_ = 0;
+  double env_s_ = 0, act_s_ = 0, update_s_ = 0;  // time shares
+  double last_return_ = 0.0;
+  nlohmann::json last_losses_;
+};
+
+}  // namespace egads

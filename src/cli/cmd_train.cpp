@@ -1,0 +1,232 @@
+// egads train / eval / imagine: train the NFRL agent on a network, evaluate
+// a trained run on several networks, and show what its world model imagines.
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+#include <sstream>
+
+#include "egads/cli/commands.h"
+#include "egads/common/error.h"
+#include "egads/train/trainer.h"
+
+namespace egads::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct TrainArgs {
+  std::string net, routes, mode, config = "configs/nfrl_sc.json", out;
+  std::vector<std::string> sets;
+  int64_t steps = 0;
+  bool resume = false, quiet = false;
+  uint64_t seed = 0;
+  bool seed_given = false;
+};
+
+void RunTrain(const TrainArgs& a) {
+  RunConfig config;
+  if (a.resume) {
+    config = LoadRunDirConfig(a.out);
+    for (const std::string& s : a.sets)
+      if (s.rfind("train.total_steps=", 0) != 0)
+        throw egads::ConfigError("--set", s, "only train.total_steps (or --steps) when resuming");
+  } else {
+    config = LoadRunConfig(a.config, a.sets);
+  }
+  if (!a.net.empty()) config.env.net_file = a.net;
+  if (!a.routes.empty()) config.env.routes_file = a.routes;
+  if (!a.mode.empty()) config.env.mode = ParseRouteMode(a.mode, "--mode");
+  if (a.seed_given) config.seed = a.seed;
+  if (a.steps > 0) config.train.total_steps = a.steps;
+  for (const std::string& s : a.sets)
+    if (a.resume) config.train.total_steps = std::stoll(s.substr(s.find('=') + 1));
+  if (config.env.net_file.empty()) throw egads::ConfigError("--net", "", "a SUMO network (.net.xml)");
+  config.Validate();
+  Trainer trainer(config, a.out, {.resume = a.resume, .quiet = a.quiet});
+  trainer.Run();
+}
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
+
+std::string NetName(const std::string& path) {
+  std::string name = fs::path(path).filename().string();
+  const size_t dot = name.find('.');
+  return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
+struct EvalArgs {
+  std::string checkpoint, nets, mode, frames;
+  int episodes = 10;
+  uint64_t seed = 1;
+  bool json = false;
+};
+
+// The run's config with the network swapped; its agent restored.
+std::unique_ptr<agent::Agent> LoadAgent(const std::string& run_dir, const RunConfig& config) {
+  auto agent = std::make_unique<agent::Agent>(config.agent, config.seed);
+  const std::string dir = run_dir + "/checkpoint/agent";
+  if (!fs::exists(dir)) throw egads::IoError(dir, "a checkpoint written by egads train");
+  agent->Load(dir);
+  return agent;
+}
+
+void RunEval(const EvalArgs& a) {
+  if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
+  RunConfig config = LoadRunDirConfig(a.checkpoint);
+  std::vector<std::string> nets = a.nets.empty() ? std::vector<std::string>{config.env.net_file} : SplitList(a.nets);
+  for (const std::string& n : nets)
+    if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
+  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  nlohmann::json out = nlohmann::json::object();
+  std::vector<std::pair<std::string, Summary>> rows;
+  for (const std::string& net : nets) {
+    EnvOptions env_opts = config.env;
+    env_opts.net_file = net;
+    env_opts.routes_file = "";
+    // The bundled towns' route pools go with them.
+    const std::string routes = fs::path(net).parent_path().parent_path().string() + "/../routes/" + NetName(net) + ".rou.xml";
+    if (fs::exists(routes)) env_opts.routes_file = routes;
+    if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
+    env_opts.seed = a.seed;
+    EvalResult r;
+    {
+      DrivingEnv env(env_opts);
+      r = EvaluatePolicy(env, *agent, a.episodes, a.seed, a.frames.empty() ? "" : a.frames + "/" + NetName(net));
+    }
+    nlohmann::json episodes = nlohmann::json::array();
+    for (const auto& e : r.episodes) episodes.push_back(e.ToJson());
+    out[NetName(net)] = {{"net", net}, {"summary", r.summary.ToJson()}, {"episodes", episodes}};
+    rows.push_back({NetName(net), r.summary});
+    std::cerr << "[eval] " << NetName(net) << ": ASD " << r.summary.avg_safe_distance_m << " m, DS "
+              << r.summary.driving_score << "\n";
+  }
+  if (a.json) std::cout << out.dump(2) << "\n";
+  std::cerr << FormatSummaryTable(rows);
+  if (!a.json) std::cout << FormatSummaryTable(rows);
+}
+
+struct ImagineArgs {
+  std::string checkpoint, net, out;
+  int context = 15, horizon = 15;
+  uint64_t seed = 1;
+};
+
+void RunImagine(const ImagineArgs& a) {
+  if (a.context < 1 || a.horizon < 1) throw egads::ConfigError("--context/--horizon", "", "integers >= 1");
+  RunConfig config = LoadRunDirConfig(a.checkpoint);
+  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  EnvOptions env_opts = config.env;
+  if (!a.net.empty()) env_opts.net_file = a.net;
+  env_opts.routes_file = "";
+  DrivingEnv env(env_opts);
+  const int s = config.agent.image_size, c = config.agent.channels, total = a.context + a.horizon;
+  const size_t frame = static_cast<size_t>(s) * s * c;
+  // Drive with the policy and record 2 x 15 real frames with their actions;
+  // start over if the episode ends too early.
+  std::vector<uint8_t> images;
+  std::vector<float> actions;
+  for (int attempt = 0; attempt < 20 && static_cast<int>(actions.size()) < 2 * total; ++attempt) {
+    images.clear();
+    actions.clear();
+    const Observation* obs = &env.Reset(a.seed + attempt);
+    agent::ActState state = agent->InitialState();
+    for (int t = 0; t < total; ++t) {
+      const cv::Mat& m = obs->Get(config.obs_type);
+      images.insert(images.end(), m.data, m.data + frame);
+      std::vector<float> act = agent->Act(m.data, &state, /*explore=*/false);
+      actions.insert(actions.end(), act.begin(), act.end());
+      const StepResult& r = env.Step(act[0], act[1]);
+      obs = r.obs;
+      if (r.done) break;
+    }
+  }
+  if (static_cast<int>(actions.size()) < 2 * total)
+    throw egads::Error("the policy's episodes on " + env_opts.net_file + " were shorter than " + std::to_string(total) +
+                       " steps in 20 tries; nothing to imagine");
+  std::vector<uint8_t> context(images.begin(), images.begin() + a.context * frame);
+  std::vector<float> context_actions(actions.begin(), actions.begin() + 2 * a.context);
+  std::vector<float> future(actions.begin() + 2 * a.context, actions.end());
+  std::vector<std::vector<uint8_t>> imagined = agent->Imagine(context, context_actions, a.context, future);
+  auto frames = [&](int from, int count) {
+    std::vector<std::vector<uint8_t>> out;
+    for (int t = from; t < from + count; ++t)
+      out.emplace_back(images.begin() + t * frame, images.begin() + (t + 1) * frame);
+    return out;
+  };
+  auto row = [&](const std::vector<std::vector<uint8_t>>& fs) {
+    std::vector<cv::Mat> tiles;
+    for (const auto& f : fs) {
+      cv::Mat m(s, s, CV_8UC(c), const_cast<uint8_t*>(f.data()));
+      cv::Mat rgb;
+      if (c == 3) rgb = m.clone();
+      else {
+        std::vector<cv::Mat> ch;
+        cv::split(m, ch);
+        while (ch.size() < 3) ch.push_back(cv::Mat::zeros(s, s, CV_8U));
+        cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
+      }
+      cv::copyMakeBorder(rgb, rgb, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
+      tiles.push_back(rgb);
+    }
+    cv::Mat r;
+    cv::hconcat(tiles, r);
+    return r;
+  };
+  imagined.resize(a.horizon);
+  cv::Mat grid;
+  // Row 1: the context; row 2: what really came next; row 3: what the model imagined.
+  cv::vconcat(std::vector<cv::Mat>{row(frames(0, a.context)), row(frames(a.context, a.horizon)), row(imagined)}, grid);
+  cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
+  const std::string out = a.out.empty() ? a.checkpoint + "/imagine.png" : a.out;
+  if (!cv::imwrite(out, grid)) throw egads::IoError(out, "a writable PNG file");
+  std::cerr << "wrote " << out << ": context (row 1), real future (row 2), imagined future (row 3)\n";
+}
+
+}  // namespace
+
+void AddTrainCommands(CLI::App& app) {
+  auto t = std::make_shared<TrainArgs>();
+  CLI::App* train = app.add_subcommand("train", "Train the NFRL agent on a SUMO network");
+  train->add_option("--net", t->net, "SUMO network (.net.xml)");
+  train->add_option("--routes", t->routes, "Routes file");
+  train->add_option("--mode", t->mode, "Ego route mode: random | roundabout (default: the config's)");
+  train->add_option("--config", t->config, "Config file (configs/*.json)")->capture_default_str();
+  train->add_option("--set", t->sets, "Override a config key: section.key=value (repeatable)");
+  train->add_option("--steps", t->steps, "Environment steps in total (overrides train.total_steps)");
+  train->add_option("--out", t->out, "Output directory (config.json, metrics.jsonl, checkpoint/)")->required();
+  train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");
+  train->add_option("--seed", t->seed, "Seed")->each([t](const std::string&) { t->seed_given = true; });
+  train->add_flag("--quiet", t->quiet, "No progress line");
+  train->callback([t] { RunTrain(*t); });
+
+  auto e = std::make_shared<EvalArgs>();
+  CLI::App* eval = app.add_subcommand("eval", "Evaluate a trained run on one or more networks (OR, ER, ASD, AR, DS)");
+  eval->add_option("--checkpoint", e->checkpoint, "Run directory written by egads train")->required();
+  eval->add_option("--nets", e->nets, "Networks, comma-separated (default: the training network)");
+  eval->add_option("--mode", e->mode, "random | roundabout (default: the run's)");
+  eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
+  eval->add_option("--seed", e->seed, "Seed")->capture_default_str();
+  eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
+  eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
+  eval->callback([e] { RunEval(*e); });
+
+  auto im = std::make_shared<ImagineArgs>();
+  CLI::App* imagine = app.add_subcommand("imagine", "PNG grid of real and imagined frames (the paper's Figure 3)");
+  imagine->add_option("--checkpoint", im->checkpoint, "Run directory written by egads train")->required();
+  imagine->add_option("--net", im->net, "Network to drive on (default: the training network)");
+  imagine->add_option("--out", im->out, "PNG to write (default: CHECKPOINT/imagine.png)");
+  imagine->add_option("--context", im->context, "Real frames given to the model")->capture_default_str();
+  imagine->add_option("--horizon", im->horizon, "Frames it imagines")->capture_default_str();
+  imagine->add_option("--seed", im->seed, "Seed")->capture_default_str();
+  imagine->callback([im] { RunImagine(*im); });
+}
+
+}  // namespace egads::cli

@@ -1,0 +1,196 @@
+#include "egads/train/run_config.h"
+
+#include <fstream>
+#include <sstream>
+
+#include "egads/common/error.h"
+#include "egads/sense/observation.h"
+
+namespace egads {
+namespace {
+
+std::string KeyList(const nlohmann::json& allowed) {
+  std::string out;
+  for (auto it = allowed.begin(); it != allowed.end(); ++it) out += (out.empty() ? "" : ", ") + it.key();
+  return out;
+}
+
+// Reads j[key] into *out when present, naming "<section>.<key>" on a wrong type.
+template <typename T>
+void Read(const nlohmann::json& section, const std::string& prefix, const char* key, T* out) {
+  auto it = section.find(key);
+  if (it == section.end()) return;
+  try {
+    *out = it->template get<T>();
+  } catch (const nlohmann::json::exception&) {
+    throw ConfigError(prefix + "." + key, it->dump(), std::string("a value of type ") +
+                                                          (std::is_same_v<T, std::string> ? "string"
+                                                           : std::is_same_v<T, bool>      ? "bool"
+                                                                                          : "number"));
+  }
+}
+
+void RejectUnknown(const nlohmann::json& section, const std::string& prefix, const nlohmann::json& known) {
+  if (!section.is_object()) throw ConfigError(prefix, section.dump(), "a JSON object");
+  for (auto it = section.begin(); it != section.end(); ++it)
+    if (!known.contains(it.key()))
+      throw ConfigError(prefix + "." + it.key(), it.value().dump(), "a known key (" + KeyList(known) + ")");
+}
+
+nlohmann::json EnvToJson(const RunConfig& c) {
+  return {{"mode", ToString(c.env.mode)},
+          {"vehicles", c.env.traffic.vehicles},
+          {"min_route_m", c.env.min_route_m},
+          {"max_route_m", c.env.max_route_m},
+          {"max_steps", c.env.termination.max_steps},
+          {"desired_speed_mps", c.env.reward.desired_speed_mps},
+          {"obs", c.obs_type},
+          {"image_size", c.env.obs.image_size_px},
+          {"obs_range_m", c.env.obs.range_m},
+          {"d_behind_m", c.env.obs.d_behind_m},
+          {"history", c.env.obs.history}};
+}
+
+nlohmann::json TrainToJson(const TrainSchedule& t) {
+  return {{"reward", t.reward == RewardKind::kF1 ? "f1" : "f2"},
+          {"total_steps", t.total_steps},
+          {"prefill_steps", t.prefill_steps},
+          {"train_every", t.train_every},
+          {"train_iters", t.train_iters},
+          {"replay_capacity", t.replay_capacity},
+          {"eval_every", t.eval_every},
+          {"eval_episodes", t.eval_episodes},
+          {"checkpoint_every", t.checkpoint_every},
+          {"preview_every", t.preview_every},
+          {"log_every_s", t.log_every_s},
+          {"comment", t.comment}};
+}
+
+}  // namespace
+
+nlohmann::json ReadJsonWithComments(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) throw IoError(path, "a readable JSON config file", "cannot open");
+  std::stringstream buf;
+  buf << in.rdbuf();
+  try {
+    return nlohmann::json::parse(buf.str(), nullptr, true, /*ignore_comments=*/true);
+  } catch (const nlohmann::json::parse_error& e) {
+    throw IoError(path, "valid JSON (comments allowed)", e.what());
+  }
+}
+
+void ApplyOverride(nlohmann::json* j, const std::string& assignment) {
+  const size_t eq = assignment.find('=');
+  if (eq == std::string::npos || eq == 0)
+    throw ConfigError("--set", assignment, "key=value with a dotted key, e.g. agent.batch=16");
+  const std::string key = assignment.substr(0, eq), text = assignment.substr(eq + 1);
+  nlohmann::json value;
+  try {
+    value = nlohmann::json::parse(text);
+  } catch (const nlohmann::json::parse_error&) {
+    value = text;  // a bare word is a string
+  }
+  nlohmann::json* node = j;
+  std::stringstream parts(key);
+  std::vector<std::string> path;
+  for (std::string p; std::getline(parts, p, '.');) path.push_back(p);
+  if (path.size() != 2 || path[0].empty() || path[1].empty())
+    throw ConfigError("--set", assignment, "a key of the form section.key (env., agent. or train.)");
+  (*node)[path[0]][path[1]] = value;
+}
+
+nlohmann::json RunConfig::ToJson() const {
+  nlohmann::json agent_json = agent.ToJson();
+  agent_json.erase("image_size");
+  agent_json.erase("channels");
+  agent_json.erase("action_dim");
+  return {{"seed", seed}, {"env", EnvToJson(*this)}, {"agent", agent_json}, {"train", TrainToJson(train)}};
+}
+
+void RunConfig::Validate() const {
+  const TrainSchedule& t = train;
+  auto positive = [](const char* key, int64_t v) {
+    if (v < 1) throw ConfigError(std::string("train.") + key, std::to_string(v), "an integer >= 1");
+  };
+  positive("total_steps", t.total_steps);
+  positive("train_every", t.train_every);
+  positive("train_iters", t.train_iters);
+  positive("eval_every", t.eval_every);
+  positive("eval_episodes", t.eval_episodes);
+  positive("checkpoint_every", t.checkpoint_every);
+  positive("preview_every", t.preview_every);
+  if (t.prefill_steps < 0) throw ConfigError("train.prefill_steps", std::to_string(t.prefill_steps), "an integer >= 0");
+  if (t.replay_capacity < agent.chunk * 2)
+    throw ConfigError("train.replay_capacity", std::to_string(t.replay_capacity), "at least 2 x agent.chunk steps");
+  if (!(t.log_every_s > 0)) throw ConfigError("train.log_every_s", std::to_string(t.log_every_s), "a period > 0");
+  agent.Validate();
+  if (agent.image_size != env.obs.image_size_px)
+    throw ConfigError("env.image_size", std::to_string(env.obs.image_size_px), "the agent's image size");
+}
+
+RunConfig RunConfigFromJson(const nlohmann::json& j) {
+  RunConfig c;
+  RejectUnknown(j, "config", {{"seed", 0}, {"env", 0}, {"agent", 0}, {"train", 0}, {"comment", 0}});
+  Read(j, "config", "seed", &c.seed);
+
+  const nlohmann::json env = j.value("env", nlohmann::json::object());
+  RunConfig defaults;
+  RejectUnknown(env, "env", EnvToJson(defaults));
+  std::string mode = ToString(c.env.mode);
+  Read(env, "env", "mode", &mode);
+  c.env.mode = ParseRouteMode(mode, "env.mode");
+  Read(env, "env", "vehicles", &c.env.traffic.vehicles);
+  Read(env, "env", "min_route_m", &c.env.min_route_m);
+  Read(env, "env", "max_route_m", &c.env.max_route_m);
+  Read(env, "env", "max_steps", &c.env.termination.max_steps);
+  Read(env, "env", "desired_speed_mps", &c.env.reward.desired_speed_mps);
+  Read(env, "env", "obs", &c.obs_type);
+  Read(env, "env", "image_size", &c.env.obs.image_size_px);
+  Read(env, "env", "obs_range_m", &c.env.obs.range_m);
+  Read(env, "env", "d_behind_m", &c.env.obs.d_behind_m);
+  Read(env, "env", "history", &c.env.obs.history);
+  c.env.obs.types = {c.obs_type};
+  c.env.obs.Validate();
+  c.env.traffic.Validate();
+  c.env.termination.Validate();
+  c.env.reward.Validate();
+
+  nlohmann::json agent = j.value("agent", nlohmann::json::object());
+  for (const char* derived : {"image_size", "channels", "action_dim"})
+    if (agent.contains(derived))
+      throw ConfigError(std::string("agent.") + derived, agent[derived].dump(),
+                        "no value here: it follows from env.image_size, env.obs and the action space");
+  agent["image_size"] = c.env.obs.image_size_px;
+  agent["channels"] = ObservationChannels(c.obs_type);
+  agent["action_dim"] = 2;
+  c.agent = agent::AgentConfig::FromJson(agent);
+
+  const nlohmann::json train = j.value("train", nlohmann::json::object());
+  RejectUnknown(train, "train", TrainToJson(defaults.train));
+  std::string reward = "f2";
+  Read(train, "train", "reward", &reward);
+  if (reward != "f1" && reward != "f2") throw ConfigError("train.reward", reward, "f1 or f2");
+  c.train.reward = reward == "f1" ? RewardKind::kF1 : RewardKind::kF2;
+  Read(train, "train", "total_steps", &c.train.total_steps);
+  Read(train, "train", "prefill_steps", &c.train.prefill_steps);
+  Read(train, "train", "train_every", &c.train.train_every);
+  Read(train, "train", "train_iters", &c.train.train_iters);
+  Read(train, "train", "replay_capacity", &c.train.replay_capacity);
+  Read(train, "train", "eval_every", &c.train.eval_every);
+  Read(train, "train", "eval_episodes", &c.train.eval_episodes);
+  Read(train, "train", "checkpoint_every", &c.train.checkpoint_every);
+  Read(train, "train", "preview_every", &c.train.preview_every);
+  Read(train, "train", "log_every_s", &c.train.log_every_s);
+  Read(train, "train", "comment", &c.train.comment);
+  c.Validate();
+  return c;
+}
+
+RunConfig LoadRunConfig(const std::string& path, const std::vector<std::string>& overrides) {
+  nlohmann::json j = path.empty() ? nlohmann::json::object() : ReadJsonWithComments(path);
+  for (const std::string& o : overrides) ApplyOverride(&j, o);
+  return RunConfigFromJson(j);
+}
+
+}  // namespace egads

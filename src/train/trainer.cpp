@@ -1,0 +1,344 @@
+#include "egads/train/trainer.h"
+
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <opencv2/core.hpp>
+#include <opencv2/imgcodecs.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include "egads/common/error.h"
+
+namespace egads {
+
+std::atomic<bool> g_stop_requested{false};
+
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+
+double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
+
+uint64_t MixSeed(uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
+
+void WriteTextAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw IoError(tmp, "a writable file");
+    out << text;
+    if (!out) throw IoError(tmp, "a complete write");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string FormatDuration(double s) {
+  char buf[32];
+  if (s >= 3600) std::snprintf(buf, sizeof(buf), "%dh%02dm", static_cast<int>(s / 3600), static_cast<int>(s / 60) % 60);
+  else std::snprintf(buf, sizeof(buf), "%dm%02ds", static_cast<int>(s / 60), static_cast<int>(s) % 60);
+  return buf;
+}
+
+void OnSignal(int) { g_stop_requested = true; }
+
+// Means of the numeric fields of several loss objects.
+nlohmann::json MeanLosses(const std::vector<nlohmann::json>& all) {
+  nlohmann::json mean = nlohmann::json::object();
+  for (const auto& l : all)
+    for (auto it = l.begin(); it != l.end(); ++it)
+      if (it->is_number()) mean[it.key()] = mean.value(it.key(), 0.0) + it->get<double>() / all.size();
+  return mean;
+}
+
+// Frames (uint8 HWC) side by side in one row, RGB panels for > 3 channels.
+cv::Mat Row(const std::vector<std::vector<uint8_t>>& frames, int size, int channels) {
+  std::vector<cv::Mat> tiles;
+  for (const auto& f : frames) {
+    cv::Mat m(size, size, CV_8UC(channels), const_cast<uint8_t*>(f.data()));
+    cv::Mat rgb;
+    if (channels == 3) rgb = m.clone();
+    else if (channels == 1) cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB);
+    else {
+      std::vector<cv::Mat> ch;
+      cv::split(m, ch);
+      rgb = cv::Mat();
+      cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
+    }
+    tiles.push_back(rgb);
+  }
+  cv::Mat row;
+  cv::hconcat(tiles, row);
+  return row;
+}
+
+}  // namespace
+
+RunConfig LoadRunDirConfig(const std::string& run_dir) {
+  const std::string path = run_dir + "/config.json";
+  if (!fs::exists(path)) throw IoError(path, "the config.json of a training run (egads train --out DIR)");
+  RunConfig c = RunConfigFromJson(ReadJsonWithComments(path));
+  return c;
+}
+
+EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
+                          const std::string& frames_dir) {
+  EvalResult result;
+  const std::string type = env.options().obs.types.at(0);
+  for (int e = 0; e < episodes; ++e) {
+    const Observation* obs = &env.Reset(MixSeed(seed + 7919ULL * e));
+    agent::ActState state = agent.InitialState();
+    for (int step = 0;; ++step) {
+      const cv::Mat& image = obs->Get(type);
+      if (!frames_dir.empty()) {
+        char name[64];
+        std::snprintf(name, sizeof(name), "/ep%02d_%04d.png", e, step);
+        fs::create_directories(frames_dir);
+        Rasterizer::WritePng(image, frames_dir + name);
+      }
+      std::vector<float> a = agent.Act(image.data, &state, /*explore=*/false);
+      const StepResult& r = env.Step(a[0], a[1]);
+      obs = r.obs;
+      if (r.done) break;
+    }
+    result.episodes.push_back(env.episode());
+  }
+  result.summary = Summarize(result.episodes);
+  return result;
+}
+
+Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
+    : config_(std::move(config)), out_dir_(std::move(out_dir)), options_(options), rng_(MixSeed(config_.seed)) {
+  if (out_dir_.empty()) throw ConfigError("--out", "", "an output directory");
+  fs::create_directories(out_dir_);
+  const std::string ckpt = out_dir_ + "/checkpoint";
+  if (!options_.resume && fs::exists(ckpt + "/state.json"))
+    throw ConfigError("--out", out_dir_, "a new directory, or --resume to continue the run in it");
+  if (options_.resume && !fs::exists(ckpt + "/state.json"))
+    throw IoError(ckpt + "/state.json", "a checkpoint to resume from");
+  config_.env.seed = config_.seed;
+  env_ = std::make_unique<DrivingEnv>(config_.env);
+  agent_ = std::make_unique<agent::Agent>(config_.agent, config_.seed);
+  const int s = config_.agent.image_size;
+  replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
+                                                  config_.agent.action_dim);
+  if (!options_.resume) WriteTextAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
+  next_eval_ = config_.train.eval_every;
+  next_checkpoint_ = config_.train.checkpoint_every;
+  next_preview_ = config_.train.prefill_steps + config_.train.train_every;
+  if (options_.resume) LoadCheckpoint();
+  metrics_.open(out_dir_ + "/metrics.jsonl", std::ios::app);
+  if (!metrics_) throw IoError(out_dir_ + "/metrics.jsonl", "a writable file");
+}
+
+Trainer::~Trainer() = default;
+
+double Trainer::WallSeconds() const { return wall_before_s_ + Since(start_); }
+
+void Trainer::Log(nlohmann::json line) {
+  line["env_steps"] = env_steps_;
+  line["episodes"] = episodes_;
+  line["wall_s"] = WallSeconds();
+  metrics_ << line.dump() << "\n";
+  metrics_.flush();
+}
+
+const uint8_t* Trainer::ObsImage(const Observation& obs) const { return obs.Get(config_.obs_type).data; }
+
+void Trainer::Progress(bool force) {
+  if (options_.quiet) return;
+  const double since = std::chrono::duration<double>(Clock::now() - last_progress_).count();
+  if (!force && since < config_.train.log_every_s) return;
+  last_progress_ = Clock::now();
+  const double elapsed = Since(start_);
+  const double rate = (env_steps_ - steps_at_start_) / std::max(elapsed, 1e-9);
+  const double eta = rate > 0 ? (config_.train.total_steps - env_steps_) / rate : 0.0;
+  std::fprintf(stderr, "[train] %lld/%lld steps | %lld episodes | %lld updates | %.1f steps/s | ETA %s | last return %.1f",
+               static_cast<long long>(env_steps_), static_cast<long long>(config_.train.total_steps),
+               static_cast<long long>(episodes_), static_cast<long long>(updates_), rate, FormatDuration(eta).c_str(),
+               last_return_);
+  if (last_losses_.contains("loss_model"))
+    std::fprintf(stderr, " | loss_model %.2f kl %.2f", last_losses_["loss_model"].get<double>(),
+                 last_losses_["kl"].get<double>());
+  std::fprintf(stderr, "\n");
+}
+
+void Trainer::TrainUpdates() {
+  if (!replay_->CanSample(config_.agent.chunk)) return;
+  auto t0 = Clock::now();
+  std::vector<nlohmann::json> losses;
+  agent::SequenceBatch batch;
+  for (int i = 0; i < config_.train.train_iters && !g_stop_requested; ++i) {
+    batch = replay_->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+    losses.push_back(agent_->Train(batch));
+    ++updates_;
+  }
+  update_s_ += Since(t0);
+  if (losses.empty()) return;
+  last_losses_ = MeanLosses(losses);
+  nlohmann::json line = last_losses_;
+  line["kind"] = "train";
+  line["updates"] = updates_;
+  const double total = env_s_ + act_s_ + update_s_;
+  line["time_share"] = {{"env", env_s_ / total}, {"act", act_s_ / total}, {"update", update_s_ / total}};
+  Log(line);
+  if (env_steps_ >= next_preview_) {
+    next_preview_ = env_steps_ + config_.train.preview_every;
+    // Real frames above their reconstructions.
+    const int s = config_.agent.image_size, c = config_.agent.channels, t = std::min(batch.chunk, 16);
+    std::vector<std::vector<uint8_t>> real, recon = agent_->Reconstruct(batch);
+    const size_t frame = static_cast<size_t>(s) * s * c;
+    for (int k = 0; k < t; ++k) {
+      const uint8_t* p = batch.images.data() + static_cast<size_t>(k) * batch.batch * frame;  // (T, B, ...) b = 0
+      real.emplace_back(p, p + frame);
+    }
+    recon.resize(t);
+    cv::Mat grid;
+    cv::vconcat(Row(real, s, c), Row(recon, s, c), grid);
+    cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
+    fs::create_directories(out_dir_ + "/previews");
+    cv::imwrite(out_dir_ + "/previews/recon_" + std::to_string(env_steps_) + ".png", grid);
+  }
+}
+
+void Trainer::RunEpisode() {
+  const TrainSchedule& sched = config_.train;
+  auto t0 = Clock::now();
+  const Observation* obs = &env_->Reset(MixSeed(config_.seed * 1000003ULL + episodes_));
+  env_s_ += Since(t0);
+  agent::ActState state = agent_->InitialState();
+  std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  std::vector<uint8_t> image;
+  bool first = true;
+  double ret = 0.0;
+  for (;;) {
+    const cv::Mat& m = obs->Get(config_.obs_type);
+    image.assign(m.data, m.data + m.total() * m.elemSize());
+    auto t1 = Clock::now();
+    std::vector<float> a;
+    if (env_steps_ < sched.prefill_steps) a = {uniform(rng_), uniform(rng_)};
+    else a = agent_->Act(image.data(), &state, /*explore=*/true);
+    act_s_ += Since(t1);
+    auto t2 = Clock::now();
+    const StepResult& r = env_->Step(a[0], a[1]);
+    env_s_ += Since(t2);
+    const float reward = static_cast<float>(sched.reward == RewardKind::kF1 ? r.reward.f1 : r.reward.f2);
+    replay_->Add(image.data(), a.data(), reward, first);
+    first = false;
+    ret += reward;
+    ++env_steps_;
+    obs = r.obs;
+    if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
+    Progress(false);
+    if (r.done || g_stop_requested) break;
+  }
+  ++episodes_;
+  last_return_ = ret;
+  EpisodeRecord e = env_->episode();
+  nlohmann::json line = e.ToJson();
+  line["kind"] = "episode";
+  line["return"] = ret;
+  line["collided"] = e.collided;
+  line["off_road"] = e.off_road;
+  Log(line);
+}
+
+void Trainer::Evaluate() {
+  const uint64_t seed = MixSeed(config_.seed ^ 0xe7a1ULL) + eval_rounds_;
+  EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed);
+  for (size_t i = 0; i < r.episodes.size(); ++i) {
+    nlohmann::json line = r.episodes[i].ToJson();
+    line["kind"] = "eval";
+    line["eval_round"] = eval_rounds_;
+    line["return"] = r.episodes[i].return_f1;
+    if (i + 1 == r.episodes.size()) line["summary"] = r.summary.ToJson();
+    Log(line);
+  }
+  ++eval_rounds_;
+  if (!options_.quiet)
+    std::fprintf(stderr, "[eval] %lld steps: ASD %.1f m, DS %.1f, AR %.1f, OR %.2f, collisions %.2f, route %.0f%%\n",
+                 static_cast<long long>(env_steps_), r.summary.avg_safe_distance_m, r.summary.driving_score,
+                 r.summary.avg_return, r.summary.off_road_rate, r.summary.collision_rate,
+                 100 * r.summary.route_completion);
+}
+
+void Trainer::SaveCheckpoint() {
+  const std::string final_dir = out_dir_ + "/checkpoint", tmp = out_dir_ + "/checkpoint.tmp",
+                    old = out_dir_ + "/checkpoint.old";
+  fs::remove_all(tmp);
+  fs::create_directories(tmp + "/agent");
+  agent_->Save(tmp + "/agent");
+  replay_->Save(tmp + "/replay.bin");
+  std::ostringstream rng_state;
+  rng_state << rng_;
+  nlohmann::json state = {{"env_steps", env_steps_},   {"episodes", episodes_},
+                          {"updates", updates_},       {"eval_rounds", eval_rounds_},
+                          {"next_eval", next_eval_},   {"next_checkpoint", next_checkpoint_},
+                          {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
+                          {"rng", rng_state.str()},    {"env_s", env_s_},
+                          {"act_s", act_s_},           {"update_s", update_s_}};
+  WriteTextAtomically(tmp + "/state.json", state.dump(2));
+  // Swap in the new checkpoint; the old one is removed only after.
+  fs::remove_all(old);
+  if (fs::exists(final_dir)) fs::rename(final_dir, old);
+  fs::rename(tmp, final_dir);
+  fs::remove_all(old);
+}
+
+void Trainer::LoadCheckpoint() {
+  const std::string dir = out_dir_ + "/checkpoint";
+  agent_->Load(dir + "/agent");
+  replay_->Load(dir + "/replay.bin");
+  nlohmann::json state = ReadJsonWithComments(dir + "/state.json");
+  env_steps_ = state.at("env_steps");
+  episodes_ = state.at("episodes");
+  updates_ = state.at("updates");
+  eval_rounds_ = state.at("eval_rounds");
+  next_eval_ = state.at("next_eval");
+  next_checkpoint_ = state.at("next_checkpoint");
+  next_preview_ = state.at("next_preview");
+  wall_before_s_ = state.at("wall_s");
+  env_s_ = state.at("env_s");
+  act_s_ = state.at("act_s");
+  update_s_ = state.at("update_s");
+  std::istringstream rng_state(state.at("rng").get<std::string>());
+  rng_state >> rng_;
+}
+
+void Trainer::Run() {
+  start_ = last_progress_ = Clock::now();
+  steps_at_start_ = env_steps_;
+  auto previous_int = std::signal(SIGINT, OnSignal);
+  auto previous_term = std::signal(SIGTERM, OnSignal);
+  if (!options_.quiet)
+    std::fprintf(stderr, "[train] %s: %lld parameters, %s reward, %s%s\n", out_dir_.c_str(),
+                 static_cast<long long>(agent_->NumParameters()),
+                 config_.train.reward == RewardKind::kF1 ? "f1" : "f2", config_.env.net_file.c_str(),
+                 options_.resume ? (", resumed at step " + std::to_string(env_steps_)).c_str() : "");
+  while (env_steps_ < config_.train.total_steps && !g_stop_requested) {
+    RunEpisode();
+    if (g_stop_requested) break;
+    if (env_steps_ >= next_eval_ || env_steps_ >= config_.train.total_steps) {
+      Evaluate();
+      while (next_eval_ <= env_steps_) next_eval_ += config_.train.eval_every;
+    }
+    if (env_steps_ >= next_checkpoint_ || env_steps_ >= config_.train.total_steps) {
+      SaveCheckpoint();
+      while (next_checkpoint_ <= env_steps_) next_checkpoint_ += config_.train.checkpoint_every;
+    }
+  }
+  if (g_stop_requested) {
+    std::fprintf(stderr, "[train] stopping: writing a checkpoint at step %lld\n", static_cast<long long>(env_steps_));
+    SaveCheckpoint();
+  }
+  Progress(true);
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+}
+
+}  // namespace egads
