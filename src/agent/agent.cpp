@@ -1,6 +1,7 @@
 #include "egads/agent/agent.h"
 
 #include <algorithm>
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -102,6 +103,9 @@ std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool ex
 nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos) {
   ad::Rng rng(engine_());
   nlohmann::json out;
+  using Clock = std::chrono::steady_clock;
+  auto ms = [](Clock::time_point a, Clock::time_point b) { return std::chrono::duration<double, std::milli>(b - a).count(); };
+  const auto t0 = Clock::now();
   // (1) World model.
   model_tape_.Reset();
   WorldModelLoss wm = world_model_->Loss(model_tape_, batch, rng);
@@ -113,6 +117,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["recon"] = wm.recon.item();
   out["reward_loss"] = wm.reward.item();
 
+  const auto t1 = Clock::now();
   // (2) Actor in imagination from the (pre-update, detached) posterior states.
   const int64_t n = static_cast<int64_t>(batch.chunk) * batch.batch, h_len = config_.horizon;
   const int64_t f_dim = world_model_->feature_dim();
@@ -136,6 +141,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["imag_reward"] = ad::MeanAll(im.rewards).item();
   out["imag_value"] = ad::MeanAll(im.values).item();
 
+  const auto t2 = Clock::now();
   // (3) Critic on the imagined states tau = 0..H-1 and their detached returns.
   value_tape_.Reset();
   Var feats = value_tape_.Constant({h_len * n, f_dim}, im.features.data());  // first H*N rows of (H+1, N, F)
@@ -146,6 +152,10 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   value_tape_.Backward(value_loss);
   out["grad_norm_value"] = value_adam_->Step();
   out["loss_value"] = value_loss.item();
+  const auto t3 = Clock::now();
+  out["ms_model"] = ms(t0, t1);
+  out["ms_actor"] = ms(t1, t2);
+  out["ms_value"] = ms(t2, t3);
   ++train_steps_;
   return out;
 }

@@ -169,28 +169,34 @@ void ReplayBuffer::Load(const std::string& path) {
                       std::to_string(h.channels) + " and " + std::to_string(h.action_dim));
   }
   if (h.size < 0 || h.total_added < h.size) throw IoError(path, "a replay file", "bad step counts");
-  const int64_t n = h.size;
-  std::vector<uint8_t> images(static_cast<size_t>(n * image_bytes_)), first(static_cast<size_t>(n));
-  std::vector<float> actions(static_cast<size_t>(n * action_dim_)), rewards(static_cast<size_t>(n));
+  const int64_t n = h.size, keep = std::min(n, capacity_), skip = n - keep;
   Checksum sum;
-  auto read = [&](void* p, size_t bytes) {
-    in.read(static_cast<char*>(p), static_cast<std::streamsize>(bytes));
-    if (!in) throw IoError(path, "a replay file", "truncated");
-    sum.Add(p, bytes);
+  auto fail = [&](const std::string& why) {
+    head_ = size_ = total_added_ = 0;  // never leave a half-loaded buffer behind
+    throw IoError(path, "a replay file", why);
   };
-  read(images.data(), images.size());
-  read(actions.data(), actions.size() * sizeof(float));
-  read(rewards.data(), rewards.size() * sizeof(float));
-  read(first.data(), first.size());
+  // Reads `count` records of `record` bytes, dropping the first `skip` (only
+  // when the file holds more than the capacity), into dst.
+  std::vector<uint8_t> scratch;
+  auto read = [&](void* dst, int64_t record) {
+    if (skip > 0) {
+      scratch.resize(static_cast<size_t>(skip * record));
+      in.read(reinterpret_cast<char*>(scratch.data()), static_cast<std::streamsize>(scratch.size()));
+      if (!in) fail("truncated");
+      sum.Add(scratch.data(), scratch.size());
+    }
+    const size_t bytes = static_cast<size_t>(keep * record);
+    in.read(static_cast<char*>(dst), static_cast<std::streamsize>(bytes));
+    if (!in) fail("truncated");
+    sum.Add(dst, bytes);
+  };
+  read(images_.data(), image_bytes_);
+  read(actions_.data(), static_cast<int64_t>(sizeof(float)) * action_dim_);
+  read(rewards_.data(), sizeof(float));
+  read(first_.data(), 1);
   uint64_t stored = 0;
   in.read(reinterpret_cast<char*>(&stored), sizeof(stored));
-  if (!in || stored != sum.Final()) throw IoError(path, "a replay file", "checksum mismatch");
-  // Keep the newest `capacity_` steps, oldest at physical 0.
-  const int64_t keep = std::min(n, capacity_), skip = n - keep;
-  std::memcpy(images_.data(), images.data() + skip * image_bytes_, static_cast<size_t>(keep * image_bytes_));
-  std::memcpy(actions_.data(), actions.data() + skip * action_dim_, sizeof(float) * keep * action_dim_);
-  std::memcpy(rewards_.data(), rewards.data() + skip, sizeof(float) * keep);
-  std::memcpy(first_.data(), first.data() + skip, static_cast<size_t>(keep));
+  if (!in || stored != sum.Final()) fail("checksum mismatch");
   head_ = 0;
   size_ = keep;
   total_added_ = h.total_added;

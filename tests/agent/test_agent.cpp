@@ -69,6 +69,10 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
   a.Save(dir);  // same RNG position for both
   other.Load(dir);
   nlohmann::json la = a.Train(b), lb = other.Train(b);
+  for (const char* timing : {"ms_model", "ms_actor", "ms_value"}) {
+    la.erase(timing);
+    lb.erase(timing);
+  }
   CHECK(la.dump() == lb.dump());
   // A checkpoint of another architecture names the mismatching parameter.
   agent::AgentConfig wide = c;
@@ -129,10 +133,11 @@ TEST_CASE("Train wall time at the default and a small config", "[agent][.timing]
     agent::SequenceBatch b = agent::testing::SyntheticBatch(c, size, size, 1);
     a.Train(b);  // warm-up
     double best = 1e300, total = 0;
-    const int reps = 3;
+    const int reps = size == 32 ? 1 : 2;
     for (int r = 0; r < reps; ++r) {
       auto t0 = std::chrono::steady_clock::now();
-      a.Train(b);
+      nlohmann::json l = a.Train(b);
+      std::cout << "  parts ms: model " << l["ms_model"] << ", actor " << l["ms_actor"] << ", value " << l["ms_value"] << "\n";
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       best = std::min(best, s);
       total += s;

@@ -124,3 +124,37 @@ TEST_CASE("128 px world model decodes 128 px images", "[agent][world_model]") {
   agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
   CHECK(std::isfinite(out.loss.item()));
 }
+
+TEST_CASE("The RSSM resets its state at first_t", "[agent][world_model]") {
+  // Sequence with an episode start at t = 2: what came before must not change
+  // the posterior states from t = 2 on.
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng init(8);
+  WorldModel wm(c, init);
+  agent::SequenceBatch a = agent::testing::SyntheticBatch(c, 1, 4, 12);
+  a.first = {1, 0, 1, 0};
+  agent::SequenceBatch b = a;
+  const size_t frame = 64 * 64 * 3;
+  for (size_t i = 0; i < 2 * frame; ++i) b.images[i] = static_cast<uint8_t>(255 - b.images[i]);
+  b.actions[0] = -b.actions[0];
+  b.actions[3] = 0.123f;
+  ad::NoGradGuard no_grad;
+  ad::Tape ta, tb;
+  ad::Rng ra(1), rb(1);
+  agent::FilterResult fa = wm.Filter(ta, a, ra, false), fb = wm.Filter(tb, b, rb, false);
+  const int64_t f = c.belief + c.stoch;
+  double before = 0, after = 0;
+  for (int64_t i = 0; i < 2 * f; ++i) before += std::abs(fa.features.data()[i] - fb.features.data()[i]);
+  for (int64_t i = 2 * f; i < 4 * f; ++i) after += std::abs(fa.features.data()[i] - fb.features.data()[i]);
+  CHECK(before > 1e-3);
+  CHECK(after == 0.0);
+  // Without the reset the earlier steps do leak into t = 2.
+  a.first = b.first = {1, 0, 0, 0};
+  ad::Tape tc, td;
+  ad::Rng rc(1), rd(1);
+  fa = wm.Filter(tc, a, rc, false);
+  fb = wm.Filter(td, b, rd, false);
+  after = 0;
+  for (int64_t i = 2 * f; i < 4 * f; ++i) after += std::abs(fa.features.data()[i] - fb.features.data()[i]);
+  CHECK(after > 1e-4);
+}

@@ -56,7 +56,8 @@ class ReplayBuffer {
   // renamed into place.
   void Save(const std::string& path) const;
   // Replaces the contents; IoError naming path when the file is missing, of
-  // other dimensions, truncated or corrupt. Keeps the newest `capacity` steps.
+  // other dimensions, truncated or corrupt (the buffer is then left empty).
+  // Keeps the newest `capacity` steps; reads straight into the ring.
   void Load(const std::string& path);
 
  private:
