@@ -38,7 +38,9 @@ void RejectUnknown(const nlohmann::json& section, const std::string& prefix, con
 }
 
 nlohmann::json EnvToJson(const RunConfig& c) {
-  return {{"mode", ToString(c.env.mode)},
+  return {{"net", c.env.net_file},
+          {"routes", c.env.routes_file},
+          {"mode", ToString(c.env.mode)},
           {"vehicles", c.env.traffic.vehicles},
           {"min_route_m", c.env.min_route_m},
           {"max_route_m", c.env.max_route_m},
@@ -137,6 +139,8 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   const nlohmann::json env = j.value("env", nlohmann::json::object());
   RunConfig defaults;
   RejectUnknown(env, "env", EnvToJson(defaults));
+  Read(env, "env", "net", &c.env.net_file);
+  Read(env, "env", "routes", &c.env.routes_file);
   std::string mode = ToString(c.env.mode);
   Read(env, "env", "mode", &mode);
   c.env.mode = ParseRouteMode(mode, "env.mode");

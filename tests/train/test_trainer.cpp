@@ -1,0 +1,115 @@
+// Run configs and the training loop end to end (tiny agent, short run).
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "egads/common/error.h"
+#include "egads/train/trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(EGADS_SOURCE_DIR) + "/" + rel; }
+
+// A tiny agent and a short schedule: the loop's mechanics, not learning.
+egads::RunConfig TinyRun() {
+  nlohmann::json j = egads::ReadJsonWithComments(Source("configs/smoke.json"));
+  j["env"]["vehicles"] = 30;
+  j["agent"] = {{"belief", 16}, {"stoch", 4},        {"hidden", 16},       {"cnn_depth", 4},  {"flow_steps", 1},
+                {"flow_hidden", 8}, {"horizon", 3},  {"actor_layers", 1},  {"actor_units", 16},
+                {"value_layers", 1}, {"value_units", 16}, {"reward_layers", 1}, {"reward_units", 16},
+                {"batch", 2},       {"chunk", 4}};
+  j["train"] = {{"total_steps", 300}, {"prefill_steps", 100}, {"train_every", 50},    {"train_iters", 2},
+                {"replay_capacity", 2000}, {"eval_every", 300}, {"eval_episodes", 1}, {"checkpoint_every", 150},
+                {"preview_every", 100}};
+  egads::RunConfig c = egads::RunConfigFromJson(j);
+  c.env.net_file = Source("networks/town05/town05.net.xml");
+  return c;
+}
+
+std::vector<nlohmann::json> ReadLines(const std::string& path) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+}  // namespace
+
+TEST_CASE("run config: every bundled config loads and round-trips through config.json") {
+  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke"}) {
+    INFO(name);
+    egads::RunConfig c = egads::LoadRunConfig(Source(std::string("configs/") + name + ".json"), {});
+    egads::RunConfig back = egads::RunConfigFromJson(c.ToJson());
+    CHECK(back.ToJson() == c.ToJson());
+  }
+  CHECK(egads::LoadRunConfig(Source("configs/dreamer.json"), {}).agent.flow_steps == 0);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).agent.flow_steps == 5);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl.json"), {}).train.reward == egads::RewardKind::kF1);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).train.reward == egads::RewardKind::kF2);
+}
+
+TEST_CASE("run config: --set overrides and bad keys or values are named") {
+  const std::string smoke = Source("configs/smoke.json");
+  CHECK(egads::LoadRunConfig(smoke, {"agent.batch=4", "env.mode=roundabout"}).agent.batch == 4);
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"agent.batchsize=4"}), Catch::Contains("agent.batchsize"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.reward=f3"}), Catch::Contains("train.reward") && Catch::Contains("f3"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.image_size=60"}), Catch::Contains("image_size") && Catch::Contains("60"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.total_steps=-5"}), Catch::Contains("train.total_steps"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"agent.image_size=64"}), Catch::Contains("agent.image_size"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.mode=loop"}), Catch::Contains("env.mode") && Catch::Contains("loop"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"nodot=1"}), Catch::Contains("--set"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.vehicles=\"many\""}), Catch::Contains("env.vehicles"));
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
+  fs::create_directories(dir);
+  std::ofstream(dir + "/broken_config.json") << "{ \"env\": { \"mode\": } }";
+  CHECK_THROWS_WITH(egads::LoadRunConfig(dir + "/broken_config.json", {}), Catch::Contains("broken_config.json"));
+  CHECK_THROWS_AS(egads::LoadRunConfig(dir + "/no_such_config.json", {}), egads::IoError);
+}
+
+TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resume continues the step count") {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/tiny_run";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  {
+    egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
+    trainer.Run();
+    CHECK(trainer.env_steps() >= 300);
+  }
+  REQUIRE(fs::exists(out + "/config.json"));
+  REQUIRE(fs::exists(out + "/checkpoint/state.json"));
+  REQUIRE(fs::exists(out + "/checkpoint/agent"));
+  CHECK_FALSE(fs::exists(out + "/checkpoint.tmp"));
+  std::vector<nlohmann::json> lines = ReadLines(out + "/metrics.jsonl");
+  std::map<std::string, int> kinds;
+  int64_t last_steps = 0;
+  for (const auto& l : lines) {
+    kinds[l["kind"]]++;
+    for (const char* key : {"env_steps", "episodes", "wall_s"}) CHECK(l.contains(key));
+    CHECK(l["env_steps"].get<int64_t>() >= last_steps);
+    last_steps = l["env_steps"];
+    if (l["kind"] == "train")
+      for (const char* key : {"loss_model", "loss_actor", "loss_value", "kl"}) CHECK(l.contains(key));
+    if (l["kind"] == "episode" || l["kind"] == "eval")
+      for (const char* key : {"return", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));
+  }
+  CHECK(kinds["episode"] >= 1);
+  CHECK(kinds["train"] >= 1);
+  CHECK(kinds["eval"] >= 1);
+
+  // A second session must refuse to overwrite the run unless resuming.
+  CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = false, .quiet = true}), Catch::Contains("--resume"));
+  egads::RunConfig resumed = egads::LoadRunDirConfig(out);
+  CHECK(resumed.env.net_file == config.env.net_file);
+  resumed.train.total_steps = 450;
+  {
+    egads::Trainer trainer(resumed, out, {.resume = true, .quiet = true});
+    CHECK(trainer.env_steps() == last_steps);  // starts at the checkpoint's count
+    trainer.Run();
+    CHECK(trainer.env_steps() >= 450);
+  }
+  std::vector<nlohmann::json> after = ReadLines(out + "/metrics.jsonl");
+  CHECK(after.size() > lines.size());
+  CHECK(after.back()["env_steps"].get<int64_t>() >= 450);
+}
