@@ -1,13 +1,18 @@
 #!/usr/bin/env bash
-# The main job on a fresh machine: install what is missing, build, then
-# drive the bundled Town03 analogue with SUMO's expert driver and with
-# random actions, and print the paper's metrics for both.
+# The main job on a fresh machine: install what is missing, build, train
+# NFRL+SC briefly on the Town03 analogue (configs/smoke.json: about 5
+# minutes on 2 cores), then evaluate the trained policy on Town03-06 and
+# print the metrics table. The run lands in runs/quickstart/ (metrics.jsonl,
+# checkpoint/, previews/); run again to start afresh.
 set -euo pipefail
 cd "$(dirname "${BASH_SOURCE[0]}")/.."
 export SUMO_HOME="${SUMO_HOME:-/usr/share/sumo}"
 tools/install_deps.sh
 tools/build.sh
-for policy in sumo random; do
-  build/egads drive --net networks/town03/town03.net.xml --routes routes/town03.rou.xml \
-    --policy "$policy" --episodes 5 --seed 1
-done
+run=runs/quickstart
+rm -rf "$run"
+build/egads train --net networks/town03/town03.net.xml --routes routes/town03.rou.xml \
+  --config configs/smoke.json --out "$run"
+nets=networks/town03/town03.net.xml,networks/town04/town04.net.xml,networks/town05/town05.net.xml,networks/town06/town06.net.xml
+build/egads eval --checkpoint "$run" --nets "$nets" --episodes 5
+build/egads imagine --checkpoint "$run" --out "$run/imagine.png"
