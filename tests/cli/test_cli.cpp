@@ -79,3 +79,33 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
     CHECK_THAT(r.out, Catch::Contains(c.expect));
   }
 }
+
+TEST_CASE("cli: render writes PNG frames and an MP4 per type on a network it has never seen") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/cli_render";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string net = dir + "/rand.net.xml";
+  REQUIRE(std::system(("netgenerate --rand --rand.iterations 60 --seed 5 --output-file " + net + " > /dev/null 2>&1").c_str()) == 0);
+  RunResult r = RunEgads("render --net " + net + " --steps 12 --image-size 64 --vehicles 20 --out " + dir + "/out");
+  INFO(r.out);
+  REQUIRE(r.exit_code == 0);
+  for (const char* type : {"birdeye", "lidar", "lidar_noground", "semantic"}) {
+    INFO(type);
+    CHECK(std::filesystem::exists(dir + "/out/" + type + "/00000.png"));
+    CHECK(std::filesystem::exists(dir + "/out/" + type + "/00011.png"));
+    CHECK(std::filesystem::file_size(dir + "/out/" + type + ".mp4") > 0);
+  }
+  RunResult bad = RunEgads("render --net " + net + " --obs radar --out " + dir + "/bad");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("radar") && Catch::Contains("birdeye"));
+}
+
+TEST_CASE("cli: bench env --json reports env and SUMO-only rates and the breakdown") {
+  RunResult r = RunEgads("bench env --net " + Town("town05") + " --vehicles 30 --steps 200 --obs birdeye --image-size 64 --json", true);
+  REQUIRE(r.exit_code == 0);
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["env_steps_per_s"].get<double>() > 0);
+  CHECK(j["sumo_only_steps_per_s"].get<double>() > 0);
+  for (const char* key : {"sim", "query", "raster", "safety"}) CHECK(j["breakdown_ms"].contains(key));
+  CHECK(j["breakdown_ms"]["raster"].get<double>() > 0);
+}
