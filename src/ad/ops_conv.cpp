@@ -239,8 +239,8 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
   const int64_t chunk = ChunkImages(g, n_total);
   float* yv = node.value;
   // When dW will be needed, keep the columns for backward (K N P floats on
-  // the tape) instead of recomputing them there.
-  const bool save = node.requires_grad && tape.node(w.id()).requires_grad;
+  // the tape) instead of recomputing them there — up to 1 GiB per conv.
+  const bool save = node.requires_grad && tape.node(w.id()).requires_grad && kk * pix * n_total <= (int64_t{1} << 28);
   if (save) node.saved = tape.AllocFloats(kk * pix * n_total);   // chunk after chunk, each (K, nb P)
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);

@@ -122,7 +122,9 @@ class Tape {
   Var Param(Parameter& p);
 
   // --- Backward -----------------------------------------------------------
-  // loss must hold one element; seeds dloss/dloss = 1 and walks back.
+  // loss must hold one element; seeds dloss/dloss = 1 and walks back. Call
+  // it once per recorded graph (sum several losses first, or Reset and
+  // record again): intermediate gradients are not cleared between calls.
   void Backward(Var loss);
   // Forget all nodes; keep (and consolidate) the memory for the next step.
   void Reset();
