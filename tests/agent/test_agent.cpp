@@ -129,6 +129,8 @@ TEST_CASE("Train wall time at the default and a small config", "[agent][.timing]
   for (int size : {16, 32}) {
     agent::AgentConfig c;
     c.batch = c.chunk = size;
+    if (const char* k = std::getenv("EGADS_AGENT_TIMING_K")) c.flow_steps = std::atoi(k);
+    if (const char* t = std::getenv("EGADS_AGENT_TIMING_THREADS")) c.threads = std::atoi(t);
     Agent a(c, 1);
     agent::SequenceBatch b = agent::testing::SyntheticBatch(c, size, size, 1);
     a.Train(b);  // warm-up
@@ -142,7 +144,7 @@ TEST_CASE("Train wall time at the default and a small config", "[agent][.timing]
       best = std::min(best, s);
       total += s;
     }
-    std::cout << "Train " << size << "x" << size << " image 64 K=5: best " << best << " s, mean " << total / reps
+    std::cout << "Train " << size << "x" << size << " image 64 K=" << c.flow_steps << ": best " << best << " s, mean " << total / reps
               << " s\n";
   }
 }
