@@ -5,6 +5,11 @@
 namespace egads::detail {
 namespace {
 
+// moveToXY searches lanes this far from the given position to map the
+// vehicle onto; SUMO's default of 100 m makes every call scan many lanes.
+// Farther than this from every lane, the ego is out of lane anyway.
+constexpr double kMatchThresholdM = 15.0;
+
 class BACKEND_NAME final : public SumoBackend {
  public:
   void Start(const std::vector<std::string>& args) override { SUMO_API::Simulation::start(args); }
@@ -46,7 +51,7 @@ class BACKEND_NAME final : public SumoBackend {
   }
   void MoveToXY(const std::string& id, double x, double y, double angle_deg) override {
     // keepRoute=2: place the vehicle anywhere, mapped to the nearest lane.
-    SUMO_API::Vehicle::moveToXY(id, "", -1, x, y, angle_deg, 2);
+    SUMO_API::Vehicle::moveToXY(id, "", -1, x, y, angle_deg, 2, kMatchThresholdM);
   }
   void SetSpeed(const std::string& id, double speed_mps) override {
     SUMO_API::Vehicle::setSpeed(id, speed_mps);
