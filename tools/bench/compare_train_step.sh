@@ -30,7 +30,10 @@ python="${PYTHON:-/usr/bin/python3}"
 out="$(mktemp -d)"
 trap 'rm -rf "$out"' EXIT
 for ((r = 0; r < rounds; ++r)); do
-  $ours_cmd --image-size "$image_size" --threads "$threads" "${repeats[@]}" --json | grep '^{' | tail -n 1 >> "$out/ours.jsonl"
+  # The JSON may be pretty-printed over several lines: keep one compact line.
+  $ours_cmd --image-size "$image_size" --threads "$threads" "${repeats[@]}" --json |
+    "$python" -c 'import json, sys; s = sys.stdin.read(); print(json.dumps(json.loads(s[s.index("{"):])))' \
+      >> "$out/ours.jsonl"
   "$python" "$here/train_step_torch.py" --image-size "$image_size" --threads "$threads" "${repeats[@]}" --json >> "$out/torch.jsonl"
 done
 "$python" - "$out/ours.jsonl" "$out/torch.jsonl" <<'PY'
