@@ -5,6 +5,7 @@ int main(int argc, char** argv) {
   CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety constraints, demos)"};
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   egads::cli::AddTrainCommands(app);
+  egads::cli::AddReportCommand(app);
   egads::cli::AddDriveCommand(app);
   egads::cli::AddRoutesCommand(app);
   egads::cli::AddRenderCommand(app);

@@ -16,3 +16,4 @@ build/egads train --net networks/town03/town03.net.xml --routes routes/town03.ro
 nets=networks/town03/town03.net.xml,networks/town04/town04.net.xml,networks/town05/town05.net.xml,networks/town06/town06.net.xml
 build/egads eval --checkpoint "$run" --nets "$nets" --episodes 5
 build/egads imagine --checkpoint "$run" --out "$run/imagine.png"
+build/egads report --run "$run"

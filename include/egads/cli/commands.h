@@ -13,6 +13,7 @@ void AddDriveCommand(CLI::App& app);
 void AddRoutesCommand(CLI::App& app);
 void AddBenchCommand(CLI::App& app);
 void AddTrainCommands(CLI::App& app);  // train, eval, imagine
+void AddReportCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 
 // Parses and runs; maps --help to 0, bad flags, bad files and bad config
