@@ -39,13 +39,7 @@ void RunRender(const RenderArgs& a) {
   opts.control = a.policy == "sumo" ? EgoControl::kSumoExpert : EgoControl::kAgent;
   opts.seed = a.seed;
   opts.traffic.vehicles = a.vehicles;
-  if (a.obs.empty()) {
-    opts.obs.types = BaseObservationTypes();
-  } else {
-    std::stringstream in(a.obs);
-    for (std::string t; std::getline(in, t, ',');)
-      if (!t.empty()) opts.obs.types.push_back(t);
-  }
+  opts.obs.types = a.obs.empty() ? BaseObservationTypes() : SplitList(a.obs);
   opts.obs.image_size_px = a.image_size;
   opts.obs.Validate();
   DrivingEnv env(opts);

@@ -48,14 +48,6 @@ void RunTrain(const TrainArgs& a) {
   trainer.Run();
 }
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
-}
-
 std::string NetName(const std::string& path) {
   std::string name = fs::path(path).filename().string();
   const size_t dot = name.find('.');
@@ -161,29 +153,12 @@ void RunImagine(const ImagineArgs& a) {
       out.emplace_back(images.begin() + t * frame, images.begin() + (t + 1) * frame);
     return out;
   };
-  auto row = [&](const std::vector<std::vector<uint8_t>>& fs) {
-    std::vector<cv::Mat> tiles;
-    for (const auto& f : fs) {
-      cv::Mat m(s, s, CV_8UC(c), const_cast<uint8_t*>(f.data()));
-      cv::Mat rgb;
-      if (c == 3) rgb = m.clone();
-      else {
-        std::vector<cv::Mat> ch;
-        cv::split(m, ch);
-        while (ch.size() < 3) ch.push_back(cv::Mat::zeros(s, s, CV_8U));
-        cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
-      }
-      cv::copyMakeBorder(rgb, rgb, 1, 1, 1, 1, cv::BORDER_CONSTANT, cv::Scalar(255, 255, 255));
-      tiles.push_back(rgb);
-    }
-    cv::Mat r;
-    cv::hconcat(tiles, r);
-    return r;
-  };
   imagined.resize(a.horizon);
   cv::Mat grid;
   // Row 1: the context; row 2: what really came next; row 3: what the model imagined.
-  cv::vconcat(std::vector<cv::Mat>{row(frames(0, a.context)), row(frames(a.context, a.horizon)), row(imagined)}, grid);
+  cv::vconcat(std::vector<cv::Mat>{FrameRow(frames(0, a.context), s, c, 1), FrameRow(frames(a.context, a.horizon), s, c, 1),
+                               FrameRow(imagined, s, c, 1)},
+              grid);
   cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
   const std::string out = a.out.empty() ? a.checkpoint + "/imagine.png" : a.out;
   if (!cv::imwrite(out, grid)) throw egads::IoError(out, "a writable PNG file");

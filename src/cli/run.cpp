@@ -1,10 +1,19 @@
 #include <iostream>
+#include <sstream>
 #include <string>
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
 
 namespace egads::cli {
+
+std::vector<std::string> SplitList(const std::string& s) {
+  std::vector<std::string> out;
+  std::stringstream in(s);
+  for (std::string item; std::getline(in, item, ',');)
+    if (!item.empty()) out.push_back(item);
+  return out;
+}
 
 int Run(CLI::App& app, int argc, char** argv) {
   app.require_subcommand(1);

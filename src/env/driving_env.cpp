@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "egads/common/error.h"
+#include "egads/common/seed.h"
 
 namespace egads {
 namespace {
@@ -15,13 +16,6 @@ double SecondsSince(Clock::time_point t0) {
 
 constexpr const char* kEgoType = "egads_ego";
 
-// SplitMix64: decorrelates the per-episode seeds drawn from one base seed.
-uint64_t MixSeed(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 }  // namespace
 

@@ -8,6 +8,7 @@
 #include <opencv2/imgproc.hpp>
 
 #include "egads/common/error.h"
+#include "egads/common/seed.h"
 
 namespace egads {
 
@@ -19,13 +20,6 @@ namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
-
-uint64_t MixSeed(uint64_t x) {
-  x += 0x9e3779b97f4a7c15ULL;
-  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
-  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
-  return x ^ (x >> 31);
-}
 
 void WriteTextAtomically(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
@@ -56,28 +50,28 @@ nlohmann::json MeanLosses(const std::vector<nlohmann::json>& all) {
   return mean;
 }
 
-// Frames (uint8 HWC) side by side in one row, RGB panels for > 3 channels.
-cv::Mat Row(const std::vector<std::vector<uint8_t>>& frames, int size, int channels) {
+}  // namespace
+
+cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int channels, int border_px) {
   std::vector<cv::Mat> tiles;
   for (const auto& f : frames) {
     cv::Mat m(size, size, CV_8UC(channels), const_cast<uint8_t*>(f.data()));
+    std::vector<cv::Mat> ch;
+    cv::split(m, ch);
+    if (channels == 1) ch = {ch[0], ch[0], ch[0]};
+    while (ch.size() < 3) ch.push_back(cv::Mat::zeros(size, size, CV_8U));
+    ch.resize(3);  // more than 3 channels: the first three as RGB
     cv::Mat rgb;
-    if (channels == 3) rgb = m.clone();
-    else if (channels == 1) cv::cvtColor(m, rgb, cv::COLOR_GRAY2RGB);
-    else {
-      std::vector<cv::Mat> ch;
-      cv::split(m, ch);
-      rgb = cv::Mat();
-      cv::merge(std::vector<cv::Mat>{ch[0], ch[1], ch[2]}, rgb);
-    }
+    cv::merge(ch, rgb);
+    if (border_px > 0)
+      cv::copyMakeBorder(rgb, rgb, border_px, border_px, border_px, border_px, cv::BORDER_CONSTANT,
+                         cv::Scalar(255, 255, 255));
     tiles.push_back(rgb);
   }
   cv::Mat row;
   cv::hconcat(tiles, row);
   return row;
 }
-
-}  // namespace
 
 RunConfig LoadRunDirConfig(const std::string& run_dir) {
   const std::string path = run_dir + "/config.json";
@@ -199,7 +193,7 @@ void Trainer::TrainUpdates() {
     }
     recon.resize(t);
     cv::Mat grid;
-    cv::vconcat(Row(real, s, c), Row(recon, s, c), grid);
+    cv::vconcat(FrameRow(real, s, c), FrameRow(recon, s, c), grid);
     cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
     fs::create_directories(out_dir_ + "/previews");
     cv::imwrite(out_dir_ + "/previews/recon_" + std::to_string(env_steps_) + ".png", grid);

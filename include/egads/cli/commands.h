@@ -6,6 +6,8 @@
 #pragma once
 
 #include <CLI/CLI.hpp>
+#include <string>
+#include <vector>
 
 namespace egads::cli {
 
@@ -15,6 +17,9 @@ void AddBenchCommand(CLI::App& app);
 void AddTrainCommands(CLI::App& app);  // train, eval, imagine
 void AddReportCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+
+// "a,b,,c" -> {"a", "b", "c"}.
+std::vector<std::string> SplitList(const std::string& s);
 
 // Parses and runs; maps --help to 0, bad flags, bad files and bad config
 // values to 2 (with the message on stderr), simulator failures to 1.

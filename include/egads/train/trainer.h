@@ -18,6 +18,7 @@
 #include <chrono>
 #include <fstream>
 #include <memory>
+#include <opencv2/core.hpp>
 #include <random>
 #include <string>
 
@@ -40,6 +41,10 @@ struct EvalResult {
 };
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
                           const std::string& frames_dir = "");
+
+// Frames (uint8 HWC, size x size x channels) side by side as one RGB image;
+// one channel is shown grey, more than three by their first three.
+cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int channels, int border_px = 0);
 
 // Reads OUT/config.json and OUT/checkpoint/agent of a run.
 RunConfig LoadRunDirConfig(const std::string& run_dir);
