@@ -14,7 +14,10 @@ option(EGADS_NATIVE "Compile with -march=native" ON)
 option(EGADS_BUILD_TESTS "Build the Catch2 test suite" ON)
 
 # OpenCV 4.6 headers mix enum types, which C++20 flags on every include.
-add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion)
+# Designated initializers that leave members at their defaults are intended;
+# GCC 12 reports false maybe-uninitialized warnings inside Eigen's AVX-512 code.
+add_compile_options(-Wall -Wextra -Wno-unused-parameter -Wno-deprecated-enum-enum-conversion
+                    -Wno-missing-field-initializers -Wno-maybe-uninitialized)
 if(EGADS_NATIVE)
   add_compile_options(-march=native)
 endif()
