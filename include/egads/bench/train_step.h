@@ -10,6 +10,15 @@
 //   nlohmann::json t = egads::bench::RunTapeOverhead();  // t["ns_per_op"]
 //   nlohmann::json g = egads::bench::RunGemm(2);         // g["gflops"], g["peak_gflops"]
 //
+// Measured on the 2-core Zen 5 (AVX-512), 2 threads, batch 32 x seq 32, with
+// the machine otherwise quiet (load < 1):
+//   64 px : egads 2.30 s/step, 106 GFLOP/s (245 GFLOP/step); PyTorch 1.13 18.5 s/step (ratio 0.12)
+//   128 px: egads 7.27 s/step, 107 GFLOP/s (774 GFLOP/step); PyTorch 1.13 54.4 s/step (ratio 0.13)
+//   tape overhead 37 ns per tiny op (forward + backward); GEMM 200-255 GFLOP/s
+//   on the im2col shapes, 55% of the 460 GFLOP/s peak at 3.59 GHz.
+// Under load from other processes both slow down, PyTorch far more (at load
+// ~5: egads 6.9 s vs PyTorch 106 s at 64 px).
+//
 // The world model (BenchWorldModel below) is defined inline in this header so
 // that the nn tests can compare it with its PyTorch twin
 // (tools/bench/train_step_torch.py) without linking the bench library:
