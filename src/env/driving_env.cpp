@@ -30,16 +30,16 @@ std::string ToString(RouteMode mode) { return mode == RouteMode::kRandom ? "rand
 void EnvOptions::Validate() const {
   if (net_file.empty()) throw ConfigError("env.net", "", "the path of a SUMO .net.xml file");
   if (!(min_route_m > 10.0 && min_route_m < max_route_m))
-    throw ConfigError("env.min_route_m", std::to_string(min_route_m), "a length in (10, env.max_route_m)");
+    throw ConfigError("env.min_route_m", FormatValue(min_route_m), "a length in (10, env.max_route_m)");
   if (!(destination_tolerance_m > 0.0 && destination_tolerance_m < min_route_m))
-    throw ConfigError("env.destination_tolerance_m", std::to_string(destination_tolerance_m),
+    throw ConfigError("env.destination_tolerance_m", FormatValue(destination_tolerance_m),
                       "a length in (0, env.min_route_m)");
   if (traffic_topup_interval < 1)
     throw ConfigError("env.traffic_topup_interval", std::to_string(traffic_topup_interval), "an integer >= 1");
   if (!(level_separation_m > 0.0))
-    throw ConfigError("env.level_separation_m", std::to_string(level_separation_m), "a height > 0");
+    throw ConfigError("env.level_separation_m", FormatValue(level_separation_m), "a height > 0");
   if (!(neighbour_range_m >= obs.range_m))
-    throw ConfigError("env.neighbour_range_m", std::to_string(neighbour_range_m), "a range >= obs.range_m");
+    throw ConfigError("env.neighbour_range_m", FormatValue(neighbour_range_m), "a range >= obs.range_m");
   traffic.Validate();
   ego.Validate();
   reward.Validate();
@@ -47,7 +47,7 @@ void EnvOptions::Validate() const {
   ttc.Validate();
   obs.Validate();
   if (std::abs(termination.dt_s - ego.dt_s) > 1e-9)
-    throw ConfigError("termination.dt_s", std::to_string(termination.dt_s), "the same step as ego.dt_s");
+    throw ConfigError("termination.dt_s", FormatValue(termination.dt_s), "the same step as ego.dt_s");
 }
 
 DrivingEnv::DrivingEnv(EnvOptions options)
@@ -85,7 +85,7 @@ Route DrivingEnv::PickRoute(std::mt19937_64& rng) const {
   std::optional<Route> route = planner_.RandomRoute(rng, request);
   if (!route)
     throw ConfigError("env.min_route_m/max_route_m",
-                      std::to_string(options_.min_route_m) + ".." + std::to_string(options_.max_route_m),
+                      FormatValue(options_.min_route_m) + ".." + FormatValue(options_.max_route_m),
                       "a length range for which " + options_.net_file + " has " +
                           (roundabout ? "roundabout " : "") + "routes");
   return *route;

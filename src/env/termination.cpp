@@ -9,16 +9,10 @@
 namespace egads {
 namespace {
 
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // > 0; +inf allowed when allow_inf.
 void RequirePositive(const std::string& key, double v, bool allow_inf) {
   if (!(v > 0.0) || (!allow_inf && !std::isfinite(v))) {
-    throw ConfigError(key, Str(v),
+    throw ConfigError(key, FormatValue(v),
                       allow_inf ? "a number > 0 (inf to disable)" : "a finite number > 0");
   }
 }

@@ -46,12 +46,6 @@ int PartChannels(const std::string& type, const std::string& part) {
   return 1;
 }
 
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 }  // namespace
 
 const std::vector<std::string>& BaseObservationTypes() {
@@ -107,11 +101,11 @@ void ObservationOptions::Validate() const {
                       "a positive multiple of 8 (e.g. 64 or 128), at most 4096");
   }
   if (!(range_m > 0.0) || !std::isfinite(range_m)) {
-    throw ConfigError("obs.range_m", Str(range_m), "a length > 0 in metres (e.g. 32)");
+    throw ConfigError("obs.range_m", FormatValue(range_m), "a length > 0 in metres (e.g. 32)");
   }
   if (!(d_behind_m >= 0.0 && d_behind_m < range_m)) {
-    throw ConfigError("obs.d_behind_m", Str(d_behind_m),
-                      "a length in [0, obs.range_m = " + Str(range_m) + ") metres (e.g. 12)");
+    throw ConfigError("obs.d_behind_m", FormatValue(d_behind_m),
+                      "a length in [0, obs.range_m = " + FormatValue(range_m) + ") metres (e.g. 12)");
   }
   if (history < 1 || history > 32) {
     throw ConfigError("obs.history", std::to_string(history),
@@ -121,13 +115,13 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.lidar_rays", std::to_string(lidar_rays), "an integer in [8, 8192]");
   }
   if (!(lidar_range_m > 0.0) || !std::isfinite(lidar_range_m)) {
-    throw ConfigError("obs.lidar_range_m", Str(lidar_range_m), "a length > 0 in metres");
+    throw ConfigError("obs.lidar_range_m", FormatValue(lidar_range_m), "a length > 0 in metres");
   }
   if (tile_px < 32 || tile_px > 4096) {
     throw ConfigError("obs.tile_px", std::to_string(tile_px), "an integer in [32, 4096]");
   }
   if (!(tile_cache_mb > 0.0) || !std::isfinite(tile_cache_mb)) {
-    throw ConfigError("obs.tile_cache_mb", Str(tile_cache_mb), "a memory budget > 0 in MB");
+    throw ConfigError("obs.tile_cache_mb", FormatValue(tile_cache_mb), "a memory budget > 0 in MB");
   }
 }
 

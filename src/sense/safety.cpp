@@ -12,12 +12,6 @@ namespace {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 // Half extent of box (heading h, normal n, half sizes hl, hw) along axis u.
 double Radius(const Eigen::Vector2d& h, const Eigen::Vector2d& n, double hl, double hw,
               const Eigen::Vector2d& u) {
@@ -46,18 +40,18 @@ void ValidateTiers(const std::string& key, const std::array<double, 3>& threshol
   for (int i = 0; i < 3; ++i) {
     const double t = thresholds[i];
     if (!(t > 0.0) || !std::isfinite(t) || (i > 0 && !(t < thresholds[i - 1]))) {
-      throw ConfigError("safety." + key + "_thresholds_s[" + std::to_string(i) + "]", Str(t),
+      throw ConfigError("safety." + key + "_thresholds_s[" + std::to_string(i) + "]", FormatValue(t),
                         "finite numbers > 0, strictly decreasing");
     }
     if (!(penalties[i] <= 0.0) || !std::isfinite(penalties[i])) {
       throw ConfigError("safety." + key + "_penalties[" + std::to_string(i) + "]",
-                        Str(penalties[i]), "a finite number <= 0");
+                        FormatValue(penalties[i]), "a finite number <= 0");
     }
   }
 }
 
 void RequireNonNegative(const std::string& key, double v) {
-  if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(key, Str(v), "a finite number >= 0");
+  if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(key, FormatValue(v), "a finite number >= 0");
 }
 
 }  // namespace
@@ -123,7 +117,7 @@ void TtcOptions::Validate() const {
   RequireNonNegative("safety.max_lateral_gap_m", max_lateral_gap_m);
   RequireNonNegative("safety.lateral_window_m", lateral_window_m);
   if (!(lateral_c_s >= 5.0 && lateral_c_s <= 7.0)) {
-    throw ConfigError("safety.lateral_c_s", Str(lateral_c_s), "a number in [5, 7]");
+    throw ConfigError("safety.lateral_c_s", FormatValue(lateral_c_s), "a number in [5, 7]");
   }
   ValidateTiers("front", front_thresholds_s, front_penalties);
   ValidateTiers("lateral", lateral_thresholds_s, lateral_penalties);

@@ -10,14 +10,8 @@
 namespace egads {
 namespace {
 
-std::string Str(double v) {
-  std::ostringstream os;
-  os << v;
-  return os.str();
-}
-
 void RequirePositiveFinite(const std::string& key, double v) {
-  if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(key, Str(v), "a finite number > 0");
+  if (!(v > 0.0) || !std::isfinite(v)) throw ConfigError(key, FormatValue(v), "a finite number > 0");
 }
 
 // NaN -> 0, then clamp to [-1, 1].
@@ -47,10 +41,10 @@ double ClampedDistance(double v0, double a, double v_max, double h, double* v_en
 void EgoOptions::Validate() const {
   RequirePositiveFinite("ego.max_accel_mps2", max_accel_mps2);
   if (!(max_steer_rad > 0.0) || !(max_steer_rad < M_PI / 2.0)) {
-    throw ConfigError("ego.max_steer_rad", Str(max_steer_rad), "a number in (0, pi/2)");
+    throw ConfigError("ego.max_steer_rad", FormatValue(max_steer_rad), "a number in (0, pi/2)");
   }
   if (!(steer_rate_limit_radps > 0.0)) {
-    throw ConfigError("ego.steer_rate_limit_radps", Str(steer_rate_limit_radps),
+    throw ConfigError("ego.steer_rate_limit_radps", FormatValue(steer_rate_limit_radps),
                       "a number > 0 (inf for no limit)");
   }
   RequirePositiveFinite("ego.wheelbase_m", wheelbase_m);

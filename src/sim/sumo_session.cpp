@@ -36,7 +36,7 @@ SumoSession::SumoSession(SumoOptions options) : options_(std::move(options)) {
   for (const std::string& f : options_.route_files)
     if (!std::filesystem::is_regular_file(f)) throw IoError(f, "an existing SUMO routes file", "no such file");
   if (!(options_.step_length_s > 0.0 && options_.step_length_s <= 1.0))
-    throw ConfigError("sim.step_length_s", std::to_string(options_.step_length_s), "a value in (0, 1]");
+    throw ConfigError("sim.step_length_s", FormatValue(options_.step_length_s), "a value in (0, 1]");
   EnsureSumoHome();
   backend_ = options_.gui ? detail::MakeLibtraciBackend() : detail::MakeLibsumoBackend();
   Guarded("start of " + options_.net_file, [&] { backend_->Start(CommandLine(options_.seed)); });
@@ -55,7 +55,7 @@ SumoSession::~SumoSession() {
 std::vector<std::string> SumoSession::CommandLine(uint64_t seed) const {
   std::vector<std::string> args = {options_.gui ? "sumo-gui" : "sumo",
                                    "--net-file", options_.net_file,
-                                   "--step-length", std::to_string(options_.step_length_s),
+                                   "--step-length", FormatValue(options_.step_length_s),
                                    "--seed", std::to_string(seed % 2147483647),
                                    // The ego is teleported every step and its collisions are ours
                                    // to detect; SUMO must not remove or teleport anyone for them.

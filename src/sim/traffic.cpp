@@ -78,7 +78,7 @@ void WriteRoutesFile(const std::string& path, const RoutesFile& routes, const st
 void TrafficOptions::Validate() const {
   if (vehicles < 0 || vehicles > 5000) throw ConfigError("traffic.vehicles", std::to_string(vehicles), "an integer in [0, 5000]");
   if (!(min_route_m > 0 && min_route_m < max_route_m))
-    throw ConfigError("traffic.min_route_m", std::to_string(min_route_m), "a length in (0, traffic.max_route_m)");
+    throw ConfigError("traffic.min_route_m", FormatValue(min_route_m), "a length in (0, traffic.max_route_m)");
   if (route_pool < 1) throw ConfigError("traffic.route_pool", std::to_string(route_pool), "an integer >= 1");
 }
 

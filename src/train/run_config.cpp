@@ -125,7 +125,7 @@ void RunConfig::Validate() const {
   if (t.prefill_steps < 0) throw ConfigError("train.prefill_steps", std::to_string(t.prefill_steps), "an integer >= 0");
   if (t.replay_capacity < agent.chunk * 2)
     throw ConfigError("train.replay_capacity", std::to_string(t.replay_capacity), "at least 2 x agent.chunk steps");
-  if (!(t.log_every_s > 0)) throw ConfigError("train.log_every_s", std::to_string(t.log_every_s), "a period > 0");
+  if (!(t.log_every_s > 0)) throw ConfigError("train.log_every_s", FormatValue(t.log_every_s), "a period > 0");
   agent.Validate();
   if (agent.image_size != env.obs.image_size_px)
     throw ConfigError("env.image_size", std::to_string(env.obs.image_size_px), "the agent's image size");

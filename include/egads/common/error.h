@@ -42,6 +42,14 @@ class SimError : public Error {
   using Error::Error;
 };
 
+// A number as error messages show it ("0.1", "1e-07", "inf"), for the
+// value part of a ConfigError.
+inline std::string FormatValue(double v) {
+  std::ostringstream os;
+  os << v;
+  return os.str();
+}
+
 }  // namespace egads
 
 // Programmer error: the condition must hold; the message names the bad value.
