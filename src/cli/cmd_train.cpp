@@ -9,6 +9,7 @@
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
+#include "egads/env/route_follower.h"
 #include "egads/train/trainer.h"
 
 namespace egads::cli {
@@ -100,9 +101,13 @@ void RunEval(const EvalArgs& a) {
     std::cerr << "[eval] " << NetName(net) << ": ASD " << r.summary.avg_safe_distance_m << " m, DS "
               << r.summary.driving_score << "\n";
   }
-  if (a.json) std::cout << out.dump(2) << "\n";
-  std::cerr << FormatSummaryTable(rows);
-  if (!a.json) std::cout << FormatSummaryTable(rows);
+  // The table goes to the terminal either way; with --json, stdout is JSON only.
+  if (a.json) {
+    std::cout << out.dump(2) << "\n";
+    std::cerr << FormatSummaryTable(rows);
+  } else {
+    std::cout << FormatSummaryTable(rows);
+  }
 }
 
 struct ImagineArgs {
@@ -121,11 +126,17 @@ void RunImagine(const ImagineArgs& a) {
   DrivingEnv env(env_opts);
   const int s = config.agent.image_size, c = config.agent.channels, total = a.context + a.horizon;
   const size_t frame = static_cast<size_t>(s) * s * c;
-  // Drive with the policy and record 2 x 15 real frames with their actions;
-  // start over if the episode ends too early.
+  // Drive with the policy and record context + horizon real frames with
+  // their actions. A policy that ends its episodes sooner (early in
+  // training) hands over to the route follower: the open-loop prediction
+  // needs real frames and the actions taken, whoever chose them.
   std::vector<uint8_t> images;
   std::vector<float> actions;
-  for (int attempt = 0; attempt < 20 && static_cast<int>(actions.size()) < 2 * total; ++attempt) {
+  RouteFollower follower;
+  const char* driver = "the policy";
+  for (int attempt = 0; attempt < 10 && static_cast<int>(actions.size()) < 2 * total; ++attempt) {
+    const bool use_policy = attempt < 5;
+    if (!use_policy) driver = "the route follower (the policy's episodes were too short)";
     images.clear();
     actions.clear();
     const Observation* obs = &env.Reset(a.seed + attempt);
@@ -133,7 +144,13 @@ void RunImagine(const ImagineArgs& a) {
     for (int t = 0; t < total; ++t) {
       const cv::Mat& m = obs->Get(config.obs_type);
       images.insert(images.end(), m.data, m.data + frame);
-      std::vector<float> act = agent->Act(m.data, &state, /*explore=*/false);
+      std::vector<float> act;
+      if (use_policy) {
+        act = agent->Act(m.data, &state, /*explore=*/false);
+      } else {
+        Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env_opts.ego);
+        act = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+      }
       actions.insert(actions.end(), act.begin(), act.end());
       const StepResult& r = env.Step(act[0], act[1]);
       obs = r.obs;
@@ -141,8 +158,9 @@ void RunImagine(const ImagineArgs& a) {
     }
   }
   if (static_cast<int>(actions.size()) < 2 * total)
-    throw egads::Error("the policy's episodes on " + env_opts.net_file + " were shorter than " + std::to_string(total) +
-                       " steps in 20 tries; nothing to imagine");
+    throw egads::Error("no episode on " + env_opts.net_file + " lasted " + std::to_string(total) +
+                       " steps in 10 tries; nothing to imagine");
+  std::cerr << "real frames driven by " << driver << "\n";
   std::vector<uint8_t> context(images.begin(), images.begin() + a.context * frame);
   std::vector<float> context_actions(actions.begin(), actions.begin() + 2 * a.context);
   std::vector<float> future(actions.begin() + 2 * a.context, actions.end());
