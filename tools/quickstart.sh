@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: install what is missing, build, train
-# NFRL+SC briefly on the Town03 analogue (configs/smoke.json: about 5
-# minutes on 2 cores), then evaluate the trained policy on Town03-06 and
+# NFRL+SC briefly on the Town03 analogue (configs/smoke.json: 3000 steps,
+# about a minute on 2 idle cores), then evaluate the trained policy on Town03-06 and
 # print the metrics table. The run lands in runs/quickstart/ (metrics.jsonl,
 # checkpoint/, previews/); run again to start afresh.
 set -euo pipefail
