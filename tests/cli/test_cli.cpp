@@ -109,3 +109,41 @@ TEST_CASE("cli: bench env --json reports env and SUMO-only rates and the breakdo
   for (const char* key : {"sim", "query", "raster", "safety"}) CHECK(j["breakdown_ms"].contains(key));
   CHECK(j["breakdown_ms"]["raster"].get<double>() > 0);
 }
+
+TEST_CASE("cli: train, then eval --json, imagine and report on the run directory") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/cli_train";
+  std::filesystem::remove_all(dir);
+  const std::string tiny =
+      " --set agent.belief=16 --set agent.stoch=4 --set agent.hidden=16 --set agent.cnn_depth=4"
+      " --set agent.flow_steps=1 --set agent.flow_hidden=8 --set agent.horizon=3 --set agent.actor_units=16"
+      " --set agent.value_units=16 --set agent.reward_units=16 --set agent.batch=2 --set agent.chunk=4"
+      " --set env.vehicles=20 --set train.prefill_steps=100 --set train.train_every=50 --set train.train_iters=2"
+      " --set train.eval_every=200 --set train.eval_episodes=1 --set train.checkpoint_every=200";
+  RunResult train = RunEgads("train --net " + Town("town05") + " --config " + std::string(EGADS_SOURCE_DIR) +
+                             "/configs/smoke.json --steps 200 --quiet --out " + dir + tiny);
+  INFO(train.out);
+  REQUIRE(train.exit_code == 0);
+  RunResult eval = RunEgads("eval --checkpoint " + dir + " --nets " + Town("town03") + "," + Town("town06") +
+                                " --episodes 1 --json",
+                            true);
+  INFO(eval.out);
+  REQUIRE(eval.exit_code == 0);
+  nlohmann::json j = nlohmann::json::parse(eval.out);
+  CHECK(j.contains("town03"));
+  CHECK(j.contains("town06"));
+  CHECK(j["town03"]["summary"].contains("DS"));
+  CHECK(j["town06"]["episodes"].size() == 1);
+  RunResult imagine = RunEgads("imagine --checkpoint " + dir + " --context 5 --horizon 5 --out " + dir + "/im.png");
+  INFO(imagine.out);
+  CHECK(imagine.exit_code == 0);
+  CHECK(std::filesystem::file_size(dir + "/im.png") > 0);
+  RunResult report = RunEgads("report --run " + dir);
+  CHECK(report.exit_code == 0);
+  CHECK(std::filesystem::exists(dir + "/report.png"));
+  // Training again into the same directory without --resume is refused.
+  RunResult again = RunEgads("train --net " + Town("town05") + " --config " + std::string(EGADS_SOURCE_DIR) +
+                             "/configs/smoke.json --steps 200 --quiet --out " + dir + tiny);
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.out, Catch::Contains("--resume"));
+  CHECK(RunEgads("eval --checkpoint /no/such/run").exit_code == 2);
+}
