@@ -122,34 +122,28 @@ int64_t Tape::arena_bytes() const { return arena_->bytes(); }
 
 Var Tape::AddNode(const Shape& shape, std::initializer_list<Var> inputs, BackwardFn backward,
                   bool alias_value) {
+  // An initializer list may hold empty Vars (optional inputs such as a
+  // missing bias): they are skipped.
+  return AppendNode(shape, inputs.begin(), inputs.end(), backward, alias_value, /*skip_empty=*/true);
+}
+
+Var Tape::AddNode(const Shape& shape, const std::vector<Var>& inputs, BackwardFn backward) {
+  return AppendNode(shape, inputs.data(), inputs.data() + inputs.size(), backward, /*alias_value=*/false,
+                    /*skip_empty=*/false);
+}
+
+Var Tape::AppendNode(const Shape& shape, const Var* begin, const Var* end, BackwardFn backward,
+                     bool alias_value, bool skip_empty) {
   Node n;
   n.shape = shape;
   n.value = alias_value ? nullptr : arena_->Alloc(shape.numel());
   n.input_begin = static_cast<int>(input_ids_.size());
   bool any = false;
-  for (const Var& v : inputs) {
-    if (!v.valid()) continue;
-    EGADS_CHECK(v.tape() == this, "op input lives on another tape");
-    input_ids_.push_back(v.id());
-    any = any || nodes_[static_cast<size_t>(v.id())].requires_grad;
-    ++n.num_inputs;
-  }
-  n.requires_grad = g_grad_enabled && backward != nullptr && any;
-  n.backward = n.requires_grad ? backward : nullptr;
-  nodes_.push_back(n);
-  return Var(this, static_cast<int>(nodes_.size()) - 1);
-}
-
-Var Tape::AddNode(const Shape& shape, const std::vector<Var>& inputs, BackwardFn backward) {
-  Node n;
-  n.shape = shape;
-  n.value = arena_->Alloc(shape.numel());
-  n.input_begin = static_cast<int>(input_ids_.size());
-  bool any = false;
-  for (const Var& v : inputs) {
-    EGADS_CHECK(v.valid() && v.tape() == this, "op input is empty or lives on another tape");
-    input_ids_.push_back(v.id());
-    any = any || nodes_[static_cast<size_t>(v.id())].requires_grad;
+  for (const Var* v = begin; v != end; ++v) {
+    if (skip_empty && !v->valid()) continue;
+    EGADS_CHECK(v->valid() && v->tape() == this, "op input is empty or lives on another tape");
+    input_ids_.push_back(v->id());
+    any = any || nodes_[static_cast<size_t>(v->id())].requires_grad;
     ++n.num_inputs;
   }
   n.requires_grad = g_grad_enabled && backward != nullptr && any;

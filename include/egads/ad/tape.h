@@ -162,6 +162,9 @@ class Tape {
   int64_t arena_bytes() const;
 
  private:
+  // Both AddNode overloads: one node over the inputs [begin, end).
+  Var AppendNode(const Shape& shape, const Var* begin, const Var* end, BackwardFn backward, bool alias_value,
+                 bool skip_empty);
   class Arena;
   std::vector<Node> nodes_;
   std::vector<int> input_ids_;
