@@ -1,5 +1,6 @@
 #include "egads/agent/actor_critic.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "egads/common/error.h"
@@ -48,7 +49,8 @@ Var LambdaReturns(Var rewards, Var values, Var discounts, float lambda) {
 
 Actor::Actor(const AgentConfig& c, ad::Rng& rng)
     : action_dim_(c.action_dim),
-      raw_init_std_(static_cast<float>(std::log(std::expm1(c.actor_init_std)))),
+      raw_init_std_(static_cast<float>(std::log(std::expm1(c.actor_init_std - c.actor_min_std)))),
+      min_std_(static_cast<float>(c.actor_min_std)),
       mlp_(c.belief + c.stoch, Hidden(c.actor_layers, c.actor_units), 2 * c.action_dim, nn::Activation::kElu, rng) {
   RegisterModule("mlp", mlp_);
 }
@@ -56,7 +58,7 @@ Actor::Actor(const AgentConfig& c, ad::Rng& rng)
 nn::TanhNormal Actor::Forward(Var features) {
   Var out = mlp_.Forward(features);  // (N, 2A)
   Var mean = ad::Tanh(ad::Slice(out, 1, 0, action_dim_) * 0.2f) * 5.0f;
-  Var std = ad::Softplus(ad::Slice(out, 1, action_dim_, 2 * action_dim_) + raw_init_std_) + 1e-4f;
+  Var std = ad::Softplus(ad::Slice(out, 1, action_dim_, 2 * action_dim_) + raw_init_std_) + std::max(min_std_, 1e-4f);
   return {mean, std};
 }
 
@@ -68,7 +70,7 @@ Critic::Critic(const AgentConfig& c, ad::Rng& rng)
 Var Critic::Forward(Var features) { return ad::Reshape(mlp_.Forward(features), {features.dim(0)}); }
 
 Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_belief, Var start_stoch,
-                    const AgentConfig& c, ad::Rng& rng) {
+                    const AgentConfig& c, ad::Rng& rng, Var start_weight) {
   ad::Tape& tape = *start_belief.tape();
   const int64_t n = start_belief.dim(0), h_len = c.horizon, f_dim = wm.feature_dim();
   EGADS_CHECK(start_stoch.shape() == ad::Shape({n, c.stoch}), "start stoch must be (N, S)");
@@ -77,23 +79,37 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
   std::vector<Var> log_probs;
   feats.reserve(static_cast<size_t>(h_len + 1));
   feats.push_back(ad::Concat({h, s}, 1));
+  Imagination im;
   for (int64_t t = 0; t < h_len; ++t) {
     nn::TanhNormal pi = actor.Forward(feats.back());
+    if (t == 0) {
+      const int64_t a_dim = pi.std.dim(1);
+      im.actor_std.assign(static_cast<size_t>(a_dim), 0.0);
+      for (int64_t i = 0; i < n * a_dim; ++i) im.actor_std[static_cast<size_t>(i % a_dim)] += pi.std.data()[i] / n;
+    }
     nn::TanhNormal::Draw draw = pi.Sample(rng);           // (N, A)
     log_probs.push_back(pi.LogProbPreTanh(draw.pre_tanh));  // (N)
     h = wm.Transition(h, s, draw.action);
     s = wm.SamplePrior(h, tape.Randn({n, c.stoch}, rng));
     feats.push_back(ad::Concat({h, s}, 1));
   }
-  Imagination im;
   im.features = ad::Stack(feats, 0);  // (H+1, N, F)
   im.values = ad::Reshape(critic.Forward(ad::Reshape(im.features, {(h_len + 1) * n, f_dim})), {h_len + 1, n});
   Var next_feats = ad::Reshape(ad::Slice(im.features, 0, 1, h_len + 1), {h_len * n, f_dim});
   im.rewards = ad::Reshape(wm.Reward(next_feats), {h_len, n});
   const float gamma = static_cast<float>(c.gamma);
-  Var discounts = RowConstant(tape, h_len, n, [&](int64_t) { return gamma; });
-  im.returns = LambdaReturns(im.rewards, im.values, discounts, static_cast<float>(c.lambda));
-  im.weights = RowConstant(tape, h_len, n, [&](int64_t t) { return static_cast<float>(std::pow(c.gamma, t)); });
+  if (c.continuation)
+    im.discounts = ad::Sigmoid(ad::Reshape(wm.ContinueLogit(next_feats), {h_len, n})) * gamma;
+  else
+    im.discounts = RowConstant(tape, h_len, n, [&](int64_t) { return gamma; });
+  im.returns = LambdaReturns(im.rewards, im.values, im.discounts, static_cast<float>(c.lambda));
+  // w_0 = start_weight, w_tau = w_{tau-1} d_{tau-1}, as constants.
+  im.weights = tape.AddNode({h_len, n}, {}, nullptr);
+  float* w = tape.node(im.weights.id()).value;
+  const float* d = im.discounts.data();
+  for (int64_t j = 0; j < n; ++j) w[j] = start_weight.valid() ? start_weight.data()[j] : 1.0f;
+  for (int64_t t = 1; t < h_len; ++t)
+    for (int64_t j = 0; j < n; ++j) w[t * n + j] = w[(t - 1) * n + j] * d[(t - 1) * n + j];
   im.entropy = -ad::MeanAll(ad::Stack(log_probs, 0));
   return im;
 }

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -88,11 +89,17 @@ std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool ex
   Var eps = explore ? tape.Randn({1, config_.stoch}, rng) : Var();
   s = world_model_->Posterior(h, embed, eps, /*want_kl=*/false).stoch;
   nn::TanhNormal pi = actor_->Forward(ad::Concat({h, s}, 1));
-  Var action_var = explore ? pi.Sample(rng).action : pi.Mode();
-  std::vector<float> action(action_var.data(), action_var.data() + a_dim);
+  std::vector<float> action(static_cast<size_t>(a_dim));
   if (explore) {
-    for (auto& x : action)
-      x = std::clamp(x + static_cast<float>(config_.expl_noise) * rng.Normal(), -1.0f, 1.0f);
+    // A policy sample with N(0, expl_noise^2) added before the tanh: symmetric
+    // around the sample and never clipped against the box edge.
+    Var u = pi.Sample(rng).pre_tanh;
+    for (int64_t k = 0; k < a_dim; ++k)
+      action[static_cast<size_t>(k)] =
+          std::tanh(u.data()[k] + static_cast<float>(config_.expl_noise) * rng.Normal());
+  } else {
+    Var mode = pi.Mode();
+    std::copy(mode.data(), mode.data() + a_dim, action.begin());
   }
   std::copy(h.data(), h.data() + config_.belief, state->belief.begin());
   std::copy(s.data(), s.data() + config_.stoch, state->stoch.begin());
@@ -116,6 +123,19 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["kl"] = wm.kl.item();
   out["recon"] = wm.recon.item();
   out["reward_loss"] = wm.reward.item();
+  out["reward_rmse"] = wm.stats.reward_rmse;
+  if (wm.stats.terminal_rows > 0 || !wm.cont.valid()) out["reward_rmse_terminal"] = wm.stats.reward_rmse_terminal;
+  if (wm.cont.valid()) {
+    out["loss_cont"] = wm.cont.item();
+    out["cont_acc_nonterminal"] = wm.stats.cont_acc_nonterminal;
+    if (wm.stats.terminal_rows > 0) out["cont_acc_terminal"] = wm.stats.cont_acc_terminal;
+  }
+  out["terminal_rows"] = wm.stats.terminal_rows;
+  {
+    double sum = 0.0;
+    for (float r : batch.rewards) sum += r;
+    out["batch_reward"] = sum / std::max<size_t>(1, batch.rewards.size());
+  }
 
   const auto t1 = Clock::now();
   // (2) Actor in imagination from the (pre-update, detached) posterior states.
@@ -124,7 +144,12 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   actor_tape_.Reset();
   Var h0 = actor_tape_.Constant({n, config_.belief}, wm.beliefs.data());
   Var s0 = actor_tape_.Constant({n, config_.stoch}, wm.stochs.data());
-  Imagination im = agent::Imagine(*world_model_, *actor_, *critic_, h0, s0, config_, rng);
+  // Terminal start states have nothing to imagine: weight 0.
+  std::vector<float> start_weight(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) start_weight[static_cast<size_t>(i)] =
+        !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] ? 0.0f : 1.0f;
+  Var w0 = actor_tape_.Constant({n}, start_weight.data());
+  Imagination im = agent::Imagine(*world_model_, *actor_, *critic_, h0, s0, config_, rng, w0);
   Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale));
   if (demos != nullptr && config_.bc_weight > 0.0) {
     DemoInputs d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);
@@ -138,6 +163,9 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["loss_actor"] = actor_loss.item();
   out["entropy"] = im.entropy.item();
   out["imag_return"] = ad::MeanAll(im.returns).item();
+  out["imag_return0"] = ad::MeanAll(ad::Slice(im.returns, 0, 0, 1)).item();
+  out["imag_discount"] = ad::MeanAll(im.discounts).item();
+  for (size_t k = 0; k < im.actor_std.size(); ++k) out["actor_std_" + std::to_string(k)] = im.actor_std[k];
   out["imag_reward"] = ad::MeanAll(im.rewards).item();
   out["imag_value"] = ad::MeanAll(im.values).item();
 
@@ -220,6 +248,7 @@ std::vector<std::vector<uint8_t>> Agent::Reconstruct(const SequenceBatch& batch)
     one.actions.insert(one.actions.end(), batch.actions.begin() + i * a_dim, batch.actions.begin() + (i + 1) * a_dim);
     one.rewards.push_back(batch.rewards[i]);
     one.first.push_back(batch.first[i]);
+    one.terminal.push_back(batch.terminal.empty() ? 0 : batch.terminal[i]);
   }
   ad::NoGradGuard no_grad;
   ad::Tape& tape = eval_tape_;

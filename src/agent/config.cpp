@@ -36,6 +36,10 @@ const std::vector<Field>& Fields() {
       {"kl_scale", nullptr, &C::kl_scale, 0, 1e3},
       {"recon_scale", nullptr, &C::recon_scale, 0, 1e3},
       {"reward_scale", nullptr, &C::reward_scale, 0, 1e3},
+      {"reward_symlog", &C::reward_symlog, nullptr, 0, 1},
+      {"continuation", &C::continuation, nullptr, 0, 1},
+      {"cont_scale", nullptr, &C::cont_scale, 0, 1e3},
+      {"terminal_weight", nullptr, &C::terminal_weight, 0, 1e4},
       {"horizon", &C::horizon, nullptr, 1, 1000},
       {"gamma", nullptr, &C::gamma, 0, 1},
       {"lambda", nullptr, &C::lambda, 0, 1},
@@ -47,6 +51,7 @@ const std::vector<Field>& Fields() {
       {"reward_layers", &C::reward_layers, nullptr, 0, 64},
       {"reward_units", &C::reward_units, nullptr, 1, 8192},
       {"actor_init_std", nullptr, &C::actor_init_std, 0, 1e3, true},
+      {"actor_min_std", nullptr, &C::actor_min_std, 0, 1e3},
       {"expl_noise", nullptr, &C::expl_noise, 0, 10},
       {"model_lr", nullptr, &C::model_lr, 0, 1, true},
       {"actor_lr", nullptr, &C::actor_lr, 0, 1, true},
@@ -116,6 +121,8 @@ void AgentConfig::Validate() const {
       throw ConfigError(Key(f), os.str(), Range(f));
     }
   }
+  if (!(actor_init_std > actor_min_std))
+    throw ConfigError("agent.actor_init_std", FormatValue(actor_init_std), "a number > agent.actor_min_std");
   if (image_size != 64 && image_size != 128)
     throw ConfigError("agent.image_size", std::to_string(image_size), "64 or 128");
 }

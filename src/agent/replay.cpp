@@ -11,7 +11,7 @@ namespace egads::agent {
 
 namespace {
 
-constexpr char kMagic[8] = {'E', 'G', 'R', 'P', 'L', 'Y', '0', '1'};
+constexpr char kMagic[8] = {'E', 'G', 'R', 'P', 'L', 'Y', '0', '2'};
 
 // FNV-1a over 8-byte words of the byte stream (independent of how it is
 // split into Add calls): cheap enough for GB-sized buffers.
@@ -61,9 +61,10 @@ ReplayBuffer::ReplayBuffer(int64_t capacity_steps, int height, int width, int ch
   actions_.resize(static_cast<size_t>(capacity_ * action_dim_));
   rewards_.resize(static_cast<size_t>(capacity_));
   first_.resize(static_cast<size_t>(capacity_));
+  terminal_.resize(static_cast<size_t>(capacity_));
 }
 
-void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first) {
+void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal) {
   int64_t slot;
   if (size_ < capacity_) {
     slot = Physical(size_);
@@ -76,6 +77,7 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   std::memcpy(&actions_[static_cast<size_t>(slot * action_dim_)], action, sizeof(float) * action_dim_);
   rewards_[static_cast<size_t>(slot)] = reward;
   first_[static_cast<size_t>(slot)] = first ? 1 : 0;
+  terminal_[static_cast<size_t>(slot)] = terminal ? 1 : 0;
   ++total_added_;
 }
 
@@ -93,6 +95,7 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) c
   b.actions.resize(tb * action_dim_);
   b.rewards.resize(tb);
   b.first.resize(tb);
+  b.terminal.resize(tb);
   std::uniform_int_distribution<int64_t> start_dist(0, size_ - chunk);
   for (int j = 0; j < batch; ++j) {
     const int64_t start = start_dist(rng);
@@ -108,6 +111,7 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) c
       // The oldest retained step may be mid-episode (its start was evicted):
       // it still starts the retained history.
       b.first[o] = (first_[static_cast<size_t>(p)] || logical == 0) ? 1 : 0;
+      b.terminal[o] = terminal_[static_cast<size_t>(p)];
     }
   }
   return b;
@@ -146,6 +150,8 @@ void ReplayBuffer::Save(const std::string& path) const {
     if (run2 > 0) write(rewards_.data(), sizeof(float) * run2);
     write(&first_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
     if (run2 > 0) write(first_.data(), static_cast<size_t>(run2));
+    write(&terminal_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
+    if (run2 > 0) write(terminal_.data(), static_cast<size_t>(run2));
     const uint64_t digest = sum.Final();
     out.write(reinterpret_cast<const char*>(&digest), sizeof(digest));
     out.flush();
@@ -161,7 +167,10 @@ void ReplayBuffer::Load(const std::string& path) {
   if (!in) throw IoError(path, "a replay file");
   Header h{};
   in.read(reinterpret_cast<char*>(&h), sizeof(h));
-  if (!in || std::memcmp(h.magic, kMagic, 8) != 0) throw IoError(path, "a replay file", "bad magic");
+  if (!in || std::memcmp(h.magic, kMagic, 7) != 0) throw IoError(path, "a replay file", "bad magic");
+  if (h.magic[7] != kMagic[7])
+    throw IoError(path, "a replay file of format " + std::string(1, kMagic[7]),
+                  std::string("format ") + h.magic[7] + " (written before terminal flags were stored)");
   if (h.height != height_ || h.width != width_ || h.channels != channels_ || h.action_dim != action_dim_) {
     throw IoError(path, "a replay of " + std::to_string(height_) + "x" + std::to_string(width_) + "x" +
                             std::to_string(channels_) + " images and " + std::to_string(action_dim_) + " actions",
@@ -194,6 +203,7 @@ void ReplayBuffer::Load(const std::string& path) {
   read(actions_.data(), static_cast<int64_t>(sizeof(float)) * action_dim_);
   read(rewards_.data(), sizeof(float));
   read(first_.data(), 1);
+  read(terminal_.data(), 1);
   uint64_t stored = 0;
   in.read(reinterpret_cast<char*>(&stored), sizeof(stored));
   if (!in || stored != sum.Final()) fail("checksum mismatch");

@@ -23,6 +23,8 @@ nn::Normal SplitNormal(Var ms, int64_t s) {
 
 }  // namespace
 
+Var Symexp(Var x) { return ad::Exp(ad::Relu(x)) - ad::Exp(ad::Relu(-x)); }
+
 WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
     : c_(c),
       fc_input_(c.stoch + c.action_dim, c.hidden, rng),
@@ -79,6 +81,11 @@ WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
     in = deconvs[i].out;
   }
   RegisterModule("reward", reward_);
+  if (c.continuation) {
+    cont_ = std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units), 1,
+                                      nn::Activation::kElu, rng);
+    RegisterModule("continuation", *cont_);
+  }
   FixFlowPermutations(prior_flow_, 0x9e3779b97f4a7c15ull);
   FixFlowPermutations(post_flow_, 0xc2b2ae3d27d4eb4full);
 }
@@ -145,7 +152,15 @@ Var WorldModel::Decode(Var features) {
   return d;
 }
 
-Var WorldModel::Reward(Var features) { return ad::Reshape(reward_.Forward(features), {features.dim(0)}); }
+Var WorldModel::Reward(Var features) {
+  Var r = ad::Reshape(reward_.Forward(features), {features.dim(0)});
+  return c_.reward_symlog ? Symexp(r) : r;
+}
+
+Var WorldModel::ContinueLogit(Var features) {
+  EGADS_CHECK(cont_ != nullptr, "the continuation head is off (agent.continuation = 0)");
+  return ad::Reshape(cont_->Forward(features), {features.dim(0)});
+}
 
 Var WorldModel::Transition(Var belief, Var stoch, Var action) {
   Var x = ad::Elu(fc_input_.Forward(ad::Concat({stoch, action}, 1)));
@@ -264,7 +279,11 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
   EGADS_CHECK(recon.shape() == images.shape(), "decoder output " << recon.shape().ToString() << " vs images "
                                                                  << images.shape().ToString());
   out.recon = ad::MeanAll(ad::Sum(ad::Reshape(ad::Square(recon - images), {n, -1}), 1)) * 0.5f;
-  // Reward: r_hat(s_t) ~ r_{t-1}, masked at t = 0 and episode starts.
+  // Reward: r_hat(s_t) ~ r_{t-1} (symlog'd when reward_symlog), masked at
+  // t = 0 and episode starts.
+  EGADS_CHECK(batch.terminal.empty() || batch.terminal.size() == batch.first.size(),
+              "batch.terminal must be (T, B) or empty (no terminal states)");
+  auto terminal = [&](int64_t i) { return !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] != 0; };
   reward_target_.assign(static_cast<size_t>(n), 0.0f);
   reward_mask_.assign(static_cast<size_t>(n), 0.0f);
   float count = 0.0f;
@@ -272,18 +291,56 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     for (int64_t j = 0; j < b; ++j) {
       const size_t i = static_cast<size_t>(t * b + j);
       if (batch.first[i]) continue;
-      reward_target_[i] = batch.rewards[i - static_cast<size_t>(b)];
+      const float r = batch.rewards[i - static_cast<size_t>(b)];
+      reward_target_[i] = c_.reward_symlog ? Symlog(r) : r;
       reward_mask_[i] = 1.0f;
       count += 1.0f;
     }
-  Var r_pred = Reward(f.features);  // (T*B)
-  Var err = ad::Square(r_pred - tape.Constant({n}, reward_target_.data())) * tape.Constant({n}, reward_mask_.data());
+  Var head = ad::Reshape(reward_.Forward(f.features), {n});  // (T*B)
+  Var err = ad::Square(head - tape.Constant({n}, reward_target_.data())) * tape.Constant({n}, reward_mask_.data());
   out.reward = ad::SumAll(err) * (0.5f / std::max(1.0f, count));
+  // Stats in reward units.
+  WorldModelStats& st = out.stats;
+  double se_all = 0.0, se_term = 0.0;
+  int n_term_targets = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    if (reward_mask_[static_cast<size_t>(i)] == 0.0f) continue;
+    const float pred = c_.reward_symlog ? Symexp(head.data()[i]) : head.data()[i];
+    const float target = batch.rewards[static_cast<size_t>(i - b)];
+    const double e2 = static_cast<double>(pred - target) * (pred - target);
+    se_all += e2;
+    if (terminal(i)) se_term += e2, ++n_term_targets;
+  }
+  st.reward_rmse = std::sqrt(se_all / std::max(1.0f, count));
+  st.reward_rmse_terminal = n_term_targets ? std::sqrt(se_term / n_term_targets) : 0.0;
+  // Continuation: weighted Bernoulli NLL softplus(x) - y x of y = 1 - terminal.
+  if (cont_) {
+    cont_target_.resize(static_cast<size_t>(n));
+    cont_weight_.resize(static_cast<size_t>(n));
+    for (int64_t i = 0; i < n; ++i) {
+      const bool term = terminal(i);
+      cont_target_[static_cast<size_t>(i)] = term ? 0.0f : 1.0f;
+      cont_weight_[static_cast<size_t>(i)] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
+    }
+    Var logit = ContinueLogit(f.features);
+    Var nll = ad::Softplus(logit) - logit * tape.Constant({n}, cont_target_.data());
+    out.cont = ad::MeanAll(nll * tape.Constant({n}, cont_weight_.data()));
+    int right_term = 0, right_other = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      const bool term = terminal(i), says_continue = logit.data()[i] >= 0.0f;
+      st.terminal_rows += term ? 1 : 0;
+      right_term += term && !says_continue ? 1 : 0;
+      right_other += !term && says_continue ? 1 : 0;
+    }
+    st.cont_acc_terminal = st.terminal_rows ? static_cast<double>(right_term) / st.terminal_rows : 0.0;
+    st.cont_acc_nonterminal = n > st.terminal_rows ? static_cast<double>(right_other) / (n - st.terminal_rows) : 0.0;
+  }
   // KL with free nats per (t, b).
   out.kl = ad::MeanAll(f.kl);
   Var kl_clipped = ad::MeanAll(ad::Maximum(f.kl, tape.Full({}, static_cast<float>(c_.free_nats))));
   out.loss = out.recon * static_cast<float>(c_.recon_scale) + out.reward * static_cast<float>(c_.reward_scale) +
              kl_clipped * static_cast<float>(c_.kl_scale);
+  if (out.cont.valid()) out.loss = out.loss + out.cont * static_cast<float>(c_.cont_scale);
   return out;
 }
 

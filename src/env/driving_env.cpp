@@ -303,7 +303,8 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
                       .f2 = r.reward.f2,
                       .distance_m = moved,
                       .collided = in.collided,
-                      .off_road = std::abs(r.lateral_offset_m) > options_.termination.max_lateral_offset_m,
+                      // The incident is leaving the lane; the episode may go on (cumulative rule).
+                      .off_road = std::abs(r.lateral_offset_m) > options_.termination.lane_departure_offset_m,
                       .route_progress_m = r.route_progress_m});
   timing_.safety_s += SecondsSince(t2);
   ++timing_.steps;

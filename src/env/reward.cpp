@@ -1,5 +1,6 @@
 #include "egads/env/reward.h"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
@@ -22,12 +23,13 @@ void RewardOptions::Validate() const {
   RequirePositiveFinite("reward.desired_speed_mps", desired_speed_mps);
   RequirePositiveFinite("reward.out_lane_threshold_m", out_lane_threshold_m);
   RequirePositiveFinite("reward.smooth_steer_tolerance_rad", smooth_steer_tolerance_rad);
+  RequirePositiveFinite("reward.lane_centre_cap_m", lane_centre_cap_m);
 }
 
 nlohmann::json RewardTerms::ToJson() const {
   return {{"r_c", r_c},           {"v_lon", v_lon}, {"r_f", r_f},   {"r_o", r_o},
           {"steer_sq", steer_sq}, {"r_lat", r_lat}, {"r_ft", r_ft}, {"r_lt", r_lt},
-          {"r_sc", r_sc},         {"f1", f1},       {"f2", f2}};
+          {"r_sc", r_sc},         {"r_lane", r_lane}, {"f1", f1},     {"f2", f2}};
 }
 
 double LongitudinalSpeed(const VehicleState& ego, const Eigen::Vector2d& direction) {
@@ -52,6 +54,7 @@ RewardTerms ComputeReward(const RewardInputs& in, const RewardOptions& options) 
       std::abs(in.actual_steer_rad - in.commanded_steer_rad) > options.smooth_steer_tolerance_rad
           ? -1.0
           : 0.0;
+  r.r_lane = -std::min(std::abs(in.lateral_offset_m), options.lane_centre_cap_m);
   r.f1 = 200.0 * r.r_c + r.v_lon + 10.0 * r.r_f + r.r_o - 5.0 * r.steer_sq + 0.2 * r.r_lat - 0.1;
   r.f2 = r.f1 + 200.0 * r.r_ft + 50.0 * r.r_lt + 2.0 * r.r_sc;
   return r;

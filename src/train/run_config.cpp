@@ -1,6 +1,8 @@
 #include "egads/train/run_config.h"
 
+#include <cmath>
 #include <fstream>
+#include <limits>
 #include <sstream>
 
 #include "egads/common/error.h"
@@ -45,6 +47,11 @@ nlohmann::json EnvToJson(const RunConfig& c) {
           {"min_route_m", c.env.min_route_m},
           {"max_route_m", c.env.max_route_m},
           {"max_steps", c.env.termination.max_steps},
+          {"lane_departure_m", c.env.termination.lane_departure_offset_m},
+          {"max_out_of_lane_m", c.env.termination.max_out_of_lane_distance_m},
+          {"max_lateral_offset_m", std::isfinite(c.env.termination.max_lateral_offset_m)
+                                       ? c.env.termination.max_lateral_offset_m
+                                       : 0.0},
           {"desired_speed_mps", c.env.reward.desired_speed_mps},
           {"obs", c.obs_type},
           {"image_size", c.env.obs.image_size_px},
@@ -55,8 +62,11 @@ nlohmann::json EnvToJson(const RunConfig& c) {
 
 nlohmann::json TrainToJson(const TrainSchedule& t) {
   return {{"reward", t.reward == RewardKind::kF1 ? "f1" : "f2"},
+          {"lane_centre_weight", t.lane_centre_weight},
+          {"out_lane_weight", t.out_lane_weight},
           {"total_steps", t.total_steps},
           {"prefill_steps", t.prefill_steps},
+          {"prefill_policy", t.prefill_policy},
           {"train_every", t.train_every},
           {"train_iters", t.train_iters},
           {"replay_capacity", t.replay_capacity},
@@ -69,6 +79,10 @@ nlohmann::json TrainToJson(const TrainSchedule& t) {
 }
 
 }  // namespace
+
+double TrainingReward(const RewardTerms& r, const TrainSchedule& t) {
+  return (t.reward == RewardKind::kF1 ? r.f1 : r.f2) + t.lane_centre_weight * r.r_lane + t.out_lane_weight * r.r_o;
+}
 
 nlohmann::json ReadJsonWithComments(const std::string& path) {
   std::ifstream in(path);
@@ -148,6 +162,13 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(env, "env", "min_route_m", &c.env.min_route_m);
   Read(env, "env", "max_route_m", &c.env.max_route_m);
   Read(env, "env", "max_steps", &c.env.termination.max_steps);
+  Read(env, "env", "lane_departure_m", &c.env.termination.lane_departure_offset_m);
+  Read(env, "env", "max_out_of_lane_m", &c.env.termination.max_out_of_lane_distance_m);
+  double max_lateral = 0.0;
+  Read(env, "env", "max_lateral_offset_m", &max_lateral);
+  if (max_lateral < 0.0)
+    throw ConfigError("env.max_lateral_offset_m", FormatValue(max_lateral), "a length >= 0 (0 = off)");
+  c.env.termination.max_lateral_offset_m = max_lateral > 0.0 ? max_lateral : std::numeric_limits<double>::infinity();
   Read(env, "env", "desired_speed_mps", &c.env.reward.desired_speed_mps);
   Read(env, "env", "obs", &c.obs_type);
   Read(env, "env", "image_size", &c.env.obs.image_size_px);
@@ -176,8 +197,17 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(train, "train", "reward", &reward);
   if (reward != "f1" && reward != "f2") throw ConfigError("train.reward", reward, "f1 or f2");
   c.train.reward = reward == "f1" ? RewardKind::kF1 : RewardKind::kF2;
+  Read(train, "train", "lane_centre_weight", &c.train.lane_centre_weight);
+  Read(train, "train", "out_lane_weight", &c.train.out_lane_weight);
+  if (!(c.train.lane_centre_weight >= 0.0 && c.train.lane_centre_weight <= 1e3))
+    throw ConfigError("train.lane_centre_weight", FormatValue(c.train.lane_centre_weight), "a number in [0, 1000]");
+  if (!(c.train.out_lane_weight >= 0.0 && c.train.out_lane_weight <= 1e3))
+    throw ConfigError("train.out_lane_weight", FormatValue(c.train.out_lane_weight), "a number in [0, 1000]");
   Read(train, "train", "total_steps", &c.train.total_steps);
   Read(train, "train", "prefill_steps", &c.train.prefill_steps);
+  Read(train, "train", "prefill_policy", &c.train.prefill_policy);
+  if (c.train.prefill_policy != "uniform" && c.train.prefill_policy != "smooth")
+    throw ConfigError("train.prefill_policy", c.train.prefill_policy, "uniform or smooth");
   Read(train, "train", "train_every", &c.train.train_every);
   Read(train, "train", "train_iters", &c.train.train_iters);
   Read(train, "train", "replay_capacity", &c.train.replay_capacity);

@@ -81,12 +81,13 @@ RunConfig LoadRunDirConfig(const std::string& run_dir) {
 }
 
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const std::string& frames_dir) {
+                          const std::string& frames_dir, const TrainSchedule* schedule) {
   EvalResult result;
   const std::string type = env.options().obs.types.at(0);
   for (int e = 0; e < episodes; ++e) {
     const Observation* obs = &env.Reset(MixSeed(seed + 7919ULL * e));
     agent::ActState state = agent.InitialState();
+    double ret_train = 0.0;
     for (int step = 0;; ++step) {
       const cv::Mat& image = obs->Get(type);
       if (!frames_dir.empty()) {
@@ -97,10 +98,15 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
       }
       std::vector<float> a = agent.Act(image.data, &state, /*explore=*/false);
       const StepResult& r = env.Step(a[0], a[1]);
+      if (schedule) ret_train += TrainingReward(r.reward, *schedule);
       obs = r.obs;
       if (r.done) break;
     }
     result.episodes.push_back(env.episode());
+    if (schedule) {
+      result.returns_train.push_back(ret_train);
+      result.avg_return_train += ret_train / episodes;
+    }
   }
   result.summary = Summarize(result.episodes);
   return result;
@@ -176,6 +182,16 @@ void Trainer::TrainUpdates() {
   if (losses.empty()) return;
   last_losses_ = MeanLosses(losses);
   nlohmann::json line = last_losses_;
+  // What the behaviour policy collected since the last train line.
+  if (action_count_ > 0) {
+    for (size_t k = 0; k < action_hist_.size(); ++k) {
+      line["action_edge_" + std::to_string(k)] = static_cast<double>(action_edge_[k]) / action_count_;
+      line["action_hist_" + std::to_string(k)] = action_hist_[k];
+      std::fill(action_hist_[k].begin(), action_hist_[k].end(), 0);
+      action_edge_[k] = 0;
+    }
+    action_count_ = 0;
+  }
   line["kind"] = "train";
   line["updates"] = updates_;
   const double total = env_s_ + act_s_ + update_s_;
@@ -200,6 +216,19 @@ void Trainer::TrainUpdates() {
   }
 }
 
+void Trainer::CountAction(const std::vector<float>& a) {
+  if (action_hist_.size() != a.size()) {
+    action_hist_.assign(a.size(), std::vector<int64_t>(kActionBins, 0));
+    action_edge_.assign(a.size(), 0);
+  }
+  for (size_t k = 0; k < a.size(); ++k) {
+    const int bin = std::clamp(static_cast<int>((a[k] + 1.0f) * 0.5f * kActionBins), 0, kActionBins - 1);
+    ++action_hist_[k][static_cast<size_t>(bin)];
+    action_edge_[k] += std::abs(a[k]) > 0.95f ? 1 : 0;
+  }
+  ++action_count_;
+}
+
 void Trainer::RunEpisode() {
   const TrainSchedule& sched = config_.train;
   auto t0 = Clock::now();
@@ -207,6 +236,8 @@ void Trainer::RunEpisode() {
   env_s_ += Since(t0);
   agent::ActState state = agent_->InitialState();
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
+  std::normal_distribution<float> normal(0.0f, 1.0f);
+  std::vector<float> smooth(2, 0.0f);  // the prefill's Ornstein-Uhlenbeck state
   std::vector<uint8_t> image;
   bool first = true;
   double ret = 0.0;
@@ -215,18 +246,32 @@ void Trainer::RunEpisode() {
     image.assign(m.data, m.data + m.total() * m.elemSize());
     auto t1 = Clock::now();
     std::vector<float> a;
-    if (env_steps_ < sched.prefill_steps) a = {uniform(rng_), uniform(rng_)};
-    else a = agent_->Act(image.data(), &state, /*explore=*/true);
+    if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "uniform") {
+      a = {uniform(rng_), uniform(rng_)};
+    } else if (env_steps_ < sched.prefill_steps) {
+      for (float& x : smooth) x = std::clamp(x - 0.15f * x + 0.2f * normal(rng_), -1.0f, 1.0f);
+      a = smooth;
+    } else {
+      a = agent_->Act(image.data(), &state, /*explore=*/true);
+    }
     act_s_ += Since(t1);
     auto t2 = Clock::now();
     const StepResult& r = env_->Step(a[0], a[1]);
     env_s_ += Since(t2);
-    const float reward = static_cast<float>(sched.reward == RewardKind::kF1 ? r.reward.f1 : r.reward.f2);
+    const float reward = static_cast<float>(TrainingReward(r.reward, sched));
     replay_->Add(image.data(), a.data(), reward, first);
+    CountAction(a);
     first = false;
     ret += reward;
     ++env_steps_;
     obs = r.obs;
+    if (r.done) {
+      // The state the episode ended in: the last reward is regressed from it,
+      // and it is a terminal example unless the step limit cut the episode.
+      const cv::Mat& last = obs->Get(config_.obs_type);
+      const std::vector<float> no_action(a.size(), 0.0f);
+      replay_->Add(last.data, no_action.data(), 0.0f, false, r.reason != TerminationReason::kMaxSteps);
+    }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
     Progress(false);
     if (r.done || g_stop_requested) break;
@@ -244,13 +289,17 @@ void Trainer::RunEpisode() {
 
 void Trainer::Evaluate() {
   const uint64_t seed = MixSeed(config_.seed ^ 0xe7a1ULL) + eval_rounds_;
-  EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed);
+  EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed, "", &config_.train);
   for (size_t i = 0; i < r.episodes.size(); ++i) {
     nlohmann::json line = r.episodes[i].ToJson();
     line["kind"] = "eval";
     line["eval_round"] = eval_rounds_;
     line["return"] = r.episodes[i].return_f1;
-    if (i + 1 == r.episodes.size()) line["summary"] = r.summary.ToJson();
+    line["return_train"] = r.returns_train[i];
+    if (i + 1 == r.episodes.size()) {
+      line["summary"] = r.summary.ToJson();
+      line["summary"]["AR_train"] = r.avg_return_train;
+    }
     Log(line);
   }
   ++eval_rounds_;

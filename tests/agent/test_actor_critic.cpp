@@ -49,8 +49,19 @@ TEST_CASE("Actor starts at init_std and the BC term sends gradient to the actor"
   ad::Tape tape;
   ad::Var feats = tape.Constant(ad::Tensor::Randn({6, c.belief + c.stoch}, rng));
   nn::TanhNormal pi = actor.Forward(feats);
-  // Output layer near zero at init -> std close to softplus(log(e^5 - 1)) = 5.
-  for (int i = 0; i < 12; ++i) CHECK(pi.std.data()[i] == Approx(5.0f).margin(1.0f));
+  // Output layer near zero at init -> std close to init_std (1).
+  for (int i = 0; i < 12; ++i) CHECK(pi.std.data()[i] == Approx(c.actor_init_std).margin(0.2));
+  // However negative the raw output, the std stays at least min_std.
+  {
+    agent::AgentConfig wide = c;
+    wide.actor_init_std = 5.0;
+    agent::Actor a5(wide, rng);
+    nn::TanhNormal p5 = a5.Forward(feats);
+    for (int i = 0; i < 12; ++i) CHECK(p5.std.data()[i] == Approx(5.0f).margin(1.0f));
+    ad::Var huge = tape.Constant(ad::Tensor::Randn({6, c.belief + c.stoch}, rng)) * 1e4f;
+    nn::TanhNormal extreme = actor.Forward(huge);
+    for (int i = 0; i < 12; ++i) CHECK(extreme.std.data()[i] >= Approx(c.actor_min_std));
+  }
   ad::Var actions = tape.Constant(ad::Tensor::Uniform({6, c.action_dim}, rng, -0.9f, 0.9f));
   ad::Var logp = agent::BcLogProb(actor, feats, actions);
   actor.ZeroGrad();
@@ -76,7 +87,28 @@ TEST_CASE("Imagination shapes, and the actor loss reaches the actor through the 
   CHECK(im.rewards.shape() == ad::Shape({c.horizon, n}));
   CHECK(im.values.shape() == ad::Shape({c.horizon + 1, n}));
   CHECK(im.returns.shape() == ad::Shape({c.horizon, n}));
-  CHECK(im.weights.data()[n] == Approx(c.gamma));
+  CHECK(im.discounts.shape() == ad::Shape({c.horizon, n}));
+  // Continuation: d_tau = gamma p(continue) in (0, gamma), w_0 = 1, w_1 = d_0, w_2 = d_0 d_1.
+  for (int64_t j = 0; j < n; ++j) {
+    CHECK(im.weights.data()[j] == 1.0f);
+    CHECK(im.discounts.data()[j] > 0.0f);
+    CHECK(im.discounts.data()[j] < c.gamma);
+    CHECK(im.weights.data()[n + j] == Approx(im.discounts.data()[j]));
+    CHECK(im.weights.data()[2 * n + j] == Approx(im.discounts.data()[j] * im.discounts.data()[n + j]));
+  }
+  {
+    // Without the head: constant gamma, w_tau = gamma^tau; a zero start weight zeroes its column.
+    agent::AgentConfig flat = c;
+    flat.continuation = 0;
+    ad::Rng rng2(2);
+    agent::WorldModel wm2(flat, rng2);
+    std::vector<float> w0(static_cast<size_t>(n), 1.0f);
+    w0[1] = 0.0f;
+    agent::Imagination im2 = agent::Imagine(wm2, actor, critic, h0, s0, flat, rng, tape.Constant({n}, w0.data()));
+    CHECK(im2.discounts.data()[0] == Approx(c.gamma));
+    CHECK(im2.weights.data()[2 * n] == Approx(c.gamma * c.gamma));
+    for (int64_t t = 0; t < c.horizon; ++t) CHECK(im2.weights.data()[t * n + 1] == 0.0f);
+  }
   ad::Var loss = agent::ActorLoss(im, 1e-3f);
   actor.ZeroGrad();
   wm.ZeroGrad();

@@ -102,7 +102,7 @@ TEST_CASE("Behaviour cloning raises the log-likelihood of the expert actions", "
   agent::SequenceBatch demos = agent::testing::SyntheticBatch(c, 2, 4, 9);
   const double first = a.TrainBehaviourCloning(demos)["loss_bc"].get<double>();
   double last = first;
-  for (int step = 0; step < 40; ++step) last = a.TrainBehaviourCloning(demos)["loss_bc"].get<double>();
+  for (int step = 0; step < 80; ++step) last = a.TrainBehaviourCloning(demos)["loss_bc"].get<double>();
   INFO("first " << first << " last " << last);
   CHECK(last < first - 0.5);
 }

@@ -66,22 +66,34 @@ TEST_CASE("Termination at the destination", "[termination]") {
 }
 
 TEST_CASE("Termination out of lane beyond the offset threshold", "[termination]") {
-  TerminationTracker t;
+  TerminationTracker by_default;  // the paper's cumulative rule only: 5 m off for one short step goes on
+  StepOutcome far = Driving();
+  far.lateral_offset_m = 5.0;
+  far.distance_moved_m = 0.5;
+  CHECK(by_default.Update(far) == TerminationReason::kNone);
+
+  TerminationOptions gym_carla;  // gym-carla: end at the first 2 m
+  gym_carla.max_lateral_offset_m = 2.0;
+  TerminationTracker t(gym_carla);
   StepOutcome s = Driving();
   s.lateral_offset_m = -2.0;  // not beyond
   CHECK(t.Update(s) == TerminationReason::kNone);
   s.lateral_offset_m = -2.01;
   CHECK(t.Update(s) == TerminationReason::kOutOfLane);
 
-  TerminationTracker lost;
+  TerminationTracker lost(gym_carla);
   s.lateral_offset_m = std::nan("");  // no lane found
   CHECK(lost.Update(s) == TerminationReason::kOutOfLane);
 }
 
 TEST_CASE("Termination out of lane after 10 m driven off the lane centre", "[termination]") {
-  TerminationTracker t;  // departure beyond 1 m, 10 m allowed
+  TerminationTracker t;  // departure beyond 2 m, 10 m allowed
   StepOutcome s = Driving();
-  s.lateral_offset_m = 1.5;
+  s.lateral_offset_m = 1.9;  // not out of lane: nothing counts
+  s.distance_moved_m = 1.0;
+  CHECK(t.Update(s) == TerminationReason::kNone);
+  CHECK(t.out_of_lane_distance_m() == 0.0);
+  s.lateral_offset_m = 2.5;
   s.distance_moved_m = 1.0;
   for (int i = 0; i < 10; ++i) CHECK(t.Update(s) == TerminationReason::kNone);  // exactly 10 m
   CHECK(t.out_of_lane_distance_m() == Approx(10.0));
@@ -135,6 +147,7 @@ TEST_CASE("Termination priority when several rules fire at once", "[termination]
   all.speed_mps = 0.0;
   CHECK(TerminationTracker(opt).Update(all) == TerminationReason::kCollision);
   all.collided = false;
+  opt.max_lateral_offset_m = 2.0;
   CHECK(TerminationTracker(opt).Update(all) == TerminationReason::kOutOfLane);
   all.lateral_offset_m = 0.0;
   CHECK(TerminationTracker(opt).Update(all) == TerminationReason::kDestination);

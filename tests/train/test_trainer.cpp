@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <random>
 
 #include "egads/common/error.h"
 #include "egads/train/trainer.h"
@@ -38,14 +39,16 @@ std::vector<nlohmann::json> ReadLines(const std::string& path) {
 }  // namespace
 
 TEST_CASE("run config: every bundled config loads and round-trips through config.json") {
-  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke"}) {
+  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke", "paper/nfrl_sc", "paper/nfrl", "paper/dreamer"}) {
     INFO(name);
     egads::RunConfig c = egads::LoadRunConfig(Source(std::string("configs/") + name + ".json"), {});
     egads::RunConfig back = egads::RunConfigFromJson(c.ToJson());
     CHECK(back.ToJson() == c.ToJson());
   }
   CHECK(egads::LoadRunConfig(Source("configs/dreamer.json"), {}).agent.flow_steps == 0);
-  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).agent.flow_steps == 5);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).agent.flow_steps == 2);
+  CHECK(egads::LoadRunConfig(Source("configs/paper/nfrl_sc.json"), {}).agent.flow_steps == 5);
+  CHECK(egads::LoadRunConfig(Source("configs/paper/nfrl_sc.json"), {}).agent.belief == 200);
   CHECK(egads::LoadRunConfig(Source("configs/nfrl.json"), {}).train.reward == egads::RewardKind::kF1);
   CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).train.reward == egads::RewardKind::kF2);
 }
@@ -90,26 +93,47 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
     CHECK(l["env_steps"].get<int64_t>() >= last_steps);
     last_steps = l["env_steps"];
     if (l["kind"] == "train")
-      for (const char* key : {"loss_model", "loss_actor", "loss_value", "kl"}) CHECK(l.contains(key));
+      for (const char* key : {"loss_model", "loss_actor", "loss_value", "kl", "loss_cont", "reward_rmse",
+                              "cont_acc_nonterminal", "action_edge_0", "action_edge_1", "action_hist_1",
+                              "actor_std_0", "imag_return0", "imag_discount"})
+        CHECK(l.contains(key));
     if (l["kind"] == "episode" || l["kind"] == "eval")
       for (const char* key : {"return", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));
   }
   CHECK(kinds["episode"] >= 1);
   CHECK(kinds["train"] >= 1);
+  {
+    // Every finished episode stored its final observation as an extra step,
+    // marked terminal unless the step limit cut it.
+    egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2);
+    replay.Load(out + "/checkpoint/replay.bin");
+    CHECK(replay.size() == last_steps + kinds["episode"]);
+    std::mt19937_64 rng(3);
+    egads::agent::SequenceBatch b = replay.Sample(1, static_cast<int>(replay.size()), rng);  // all of it, in order
+    int terminal = 0, ended = 0;
+    for (const auto& l : lines)
+      if (l["kind"] == "episode") ended += l["termination"] != "max_steps" ? 1 : 0;
+    for (uint8_t t : b.terminal) terminal += t;
+    CHECK(terminal == ended);
+    for (size_t i = 0; i + 1 < b.terminal.size(); ++i)
+      if (b.terminal[i]) CHECK(b.first[i + 1] == 1);  // a terminal state is followed by a new episode
+    for (size_t i = 0; i < b.terminal.size(); ++i)
+      if (b.terminal[i]) CHECK(b.rewards[i] == 0.0f);  // the final observation's own step carries no reward
+  }
   CHECK(kinds["eval"] >= 1);
 
   // A second session must refuse to overwrite the run unless resuming.
   CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = false, .quiet = true}), Catch::Contains("--resume"));
   egads::RunConfig resumed = egads::LoadRunDirConfig(out);
   CHECK(resumed.env.net_file == config.env.net_file);
-  resumed.train.total_steps = 450;
+  resumed.train.total_steps = last_steps + 150;
   {
     egads::Trainer trainer(resumed, out, {.resume = true, .quiet = true});
     CHECK(trainer.env_steps() == last_steps);  // starts at the checkpoint's count
     trainer.Run();
-    CHECK(trainer.env_steps() >= 450);
+    CHECK(trainer.env_steps() >= last_steps + 150);
   }
   std::vector<nlohmann::json> after = ReadLines(out + "/metrics.jsonl");
   CHECK(after.size() > lines.size());
-  CHECK(after.back()["env_steps"].get<int64_t>() >= 450);
+  CHECK(after.back()["env_steps"].get<int64_t>() >= last_steps + 150);
 }

@@ -14,7 +14,15 @@
 // Imagination: states tau = 0..H, tau = 0 the start (posterior) state;
 // a_tau ~ pi(. | [h_tau, s_tau]); h_{tau+1} = GRU(...), s_{tau+1} ~ p_K(. | h_{tau+1})
 // (prior base + prior flow); r_tau = r_hat(s_{tau+1}); v_tau = v(s_tau).
+// Episodes end in imagination as they do in SUMO: the discount of step tau
+// is d_tau = gamma * p(continue | s_{tau+1}) (the continuation head), so a
+// collision's penalty counts and nothing after it does; the actor and value
+// losses weight step tau by w_tau = w_0 prod_{k < tau} d_k (detached), the
+// chance of still being in the episode, with w_0 = 0 for start states that
+// are themselves terminal.
 #pragma once
+
+#include <vector>
 
 #include "egads/agent/config.h"
 #include "egads/agent/world_model.h"
@@ -33,7 +41,8 @@ ad::Var LambdaReturns(ad::Var rewards, ad::Var values, ad::Var discounts, float 
 
 // features (N, F) -> tanh-Normal over (N, A). MLP actor_layers x actor_units
 // (ELU) to 2A outputs [m, r]: mean = 5 tanh(m / 5), std = softplus(r + c) +
-// 1e-4 with c = log(exp(init_std) - 1), so std = init_std at r = 0.
+// min_std with c = log(exp(init_std - min_std) - 1), so std = init_std at
+// r = 0 and never falls below min_std (exploration cannot collapse).
 class Actor : public nn::Module {
  public:
   Actor(const AgentConfig& config, ad::Rng& rng);
@@ -41,7 +50,7 @@ class Actor : public nn::Module {
 
  private:
   int64_t action_dim_;
-  float raw_init_std_;
+  float raw_init_std_, min_std_;
   nn::Mlp mlp_;
 };
 
@@ -60,13 +69,17 @@ struct Imagination {
   ad::Var rewards;   // (H, N)
   ad::Var values;    // (H + 1, N)
   ad::Var returns;   // (H, N) lambda-returns
-  ad::Var weights;   // (H, N) constant gamma^tau (the chance of reaching step tau)
+  ad::Var discounts;  // (H, N) d_tau = gamma p(continue | s_{tau+1}) (gamma without a continuation head)
+  ad::Var weights;   // (H, N) constant w_tau (the chance of reaching step tau)
   ad::Var entropy;   // () mean one-sample policy entropy -log pi(a_tau | s_tau)
+  std::vector<double> actor_std;  // (A) mean policy std at the start states
 };
 
-// start_belief: (N, D), start_stoch: (N, S), both without gradient.
+// start_belief: (N, D), start_stoch: (N, S), both without gradient;
+// start_weight: (N) constant w_0 (invalid = all ones).
 Imagination Imagine(WorldModel& world_model, Actor& actor, Critic& critic, ad::Var start_belief,
-                    ad::Var start_stoch, const AgentConfig& config, ad::Rng& rng);
+                    ad::Var start_stoch, const AgentConfig& config, ad::Rng& rng,
+                    ad::Var start_weight = ad::Var());
 
 // () = -mean(weights * returns) - entropy_scale * entropy.
 ad::Var ActorLoss(const Imagination& imagination, float entropy_scale);

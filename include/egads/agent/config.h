@@ -21,12 +21,25 @@ struct AgentConfig {
   int flow_hidden = 128;
   double free_nats = 3.0;
   double kl_scale = 1.0, recon_scale = 1.0, reward_scale = 1.0;  // coefficients of the joint loss
+  // The reward head regresses symlog(r) = sign(r) log(1 + |r|) and imagination
+  // uses symexp of its output: f2's -80 .. -200 spikes and the +6 of good
+  // driving then share one scale (1 = on, 0 = raw rewards).
+  int reward_symlog = 1;
+  // Continuation head: a Bernoulli logit over [h, s] for "o_t is not terminal",
+  // trained on the replay's terminal flags with terminal rows weighted by
+  // terminal_weight; imagination discounts by gamma * p(continue).
+  // continuation = 0 drops it (constant gamma, episodes never end in imagination).
+  int continuation = 1;
+  double cont_scale = 1.0, terminal_weight = 5.0;
   int horizon = 15;
   double gamma = 0.99, lambda = 0.95;
   double entropy_scale = 1e-3;
   int actor_layers = 4, actor_units = 400, value_layers = 3, value_units = 400, reward_layers = 2,
       reward_units = 400;
-  double actor_init_std = 5.0, expl_noise = 0.3;
+  // Actor std = softplus(raw + c) + actor_min_std, c such that std = actor_init_std
+  // at raw = 0. Exploration adds N(0, expl_noise^2) to the pre-tanh sample, so
+  // it never piles actions up at the box edge as noise clipped there would.
+  double actor_init_std = 1.0, actor_min_std = 0.1, expl_noise = 0.0;
   double model_lr = 1e-3, actor_lr = 8e-5, value_lr = 8e-5, adam_eps = 1e-7, grad_clip = 100.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)

@@ -4,10 +4,12 @@
 //   egads::agent::ReplayBuffer replay(/*capacity_steps=*/100000, 64, 64, 3, /*action_dim=*/2);
 //   replay.Add(obs_hwc, action, reward, /*first=*/true);   // first step of an episode
 //   ...
+//   replay.Add(final_obs_hwc, zeros, 0.0f, false, /*terminal=*/true);  // the state it ended in
 //   std::mt19937_64 rng(1);
 //   if (replay.CanSample(32)) {
 //     egads::agent::SequenceBatch b = replay.Sample(/*batch=*/32, /*chunk=*/32, rng);
-//     // b.images (T, B, H, W, C), b.actions (T, B, A), b.rewards (T, B), b.first (T, B)
+//     // b.images (T, B, H, W, C), b.actions (T, B, A), b.rewards (T, B), b.first (T, B),
+//     // b.terminal (T, B)
 //   }
 //   replay.Save("run/replay.bin");   // atomic; Load checks shapes and a checksum
 //
@@ -16,6 +18,14 @@
 // starts an episode. The world model (world_model.h) therefore feeds a_{t-1}
 // into the transition to s_t, and regresses reward r_{t-1} from s_t (skipped
 // when first_t, since r_{t-1} then belongs to the previous episode).
+//
+// Episode ends: the observation an episode ends in is stored as a step of
+// its own (its action and reward are zeros and never used), so the reward of
+// the last action is regressed from the state it led to. terminal_t = true
+// when o_t is a terminal state (collision, out of lane, destination,
+// standstill): the continuation head learns 1 - terminal_t. An episode cut
+// by the step limit (truncation) stores its last observation with terminal
+// false: time running out is not a property of the state.
 #pragma once
 
 #include <cstdint>
@@ -32,17 +42,18 @@ struct SequenceBatch {
   std::vector<float> actions;   // (T, B, A)
   std::vector<float> rewards;   // (T, B)
   std::vector<uint8_t> first;   // (T, B)
+  std::vector<uint8_t> terminal;  // (T, B); empty = no terminal states (e.g. demonstrations)
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
 };
 
-// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 5) bytes, all
+// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 6) bytes, all
 // allocated up front.
 class ReplayBuffer {
  public:
   ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim);
 
   // Appends one step; beyond capacity the oldest step is dropped.
-  void Add(const uint8_t* image_hwc, const float* action, float reward, bool first);
+  void Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal = false);
   int64_t size() const { return size_; }
   int64_t total_added() const { return total_added_; }
   int64_t capacity() const { return capacity_; }
@@ -67,7 +78,7 @@ class ReplayBuffer {
   int64_t image_bytes_;
   std::vector<uint8_t> images_;
   std::vector<float> actions_, rewards_;
-  std::vector<uint8_t> first_;
+  std::vector<uint8_t> first_, terminal_;
   int64_t head_ = 0;  // physical index of the oldest step
   int64_t size_ = 0, total_added_ = 0;
 };

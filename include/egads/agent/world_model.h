@@ -15,6 +15,9 @@
 // s_t ~ q_K(. | h_t, embed(o_t)); the decoder reconstructs o_t from [h_t, s_t]
 // and the reward head on [h_t, s_t] predicts r_{t-1} (masked when first_t or
 // t = 0). In imagination the same head on s_{t+1} scores the action a_t.
+// The continuation head on [h_t, s_t] predicts 1 - terminal_t for every row;
+// since the replay stores the observation an episode ends in, the state after
+// a collision is both the reward target of the -200 and a terminal example.
 //
 // Flow directions. Posterior: s0 ~ q0 = N(mu_q, sigma_q) (from [h, embed]),
 // s = f_psi(s0 | h) = post_flow.Forward, so log q_K(s) = log q0(s0) - log|det df_psi/ds0|.
@@ -28,6 +31,7 @@
 // no sampling variance).
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -42,9 +46,21 @@ namespace egads::agent {
 
 enum class KlMode { kAuto, kClosedForm, kSample };  // kAuto: closed form iff flow_steps == 0
 
+// Host-side figures of one loss evaluation, in reward units (after symexp).
+struct WorldModelStats {
+  double reward_rmse = 0.0;           // over all reward targets
+  double reward_rmse_terminal = 0.0;  // over targets whose state is terminal (the last reward of an episode)
+  double cont_acc_terminal = 0.0;     // share of terminal rows with p(continue) < 0.5
+  double cont_acc_nonterminal = 0.0;  // share of other rows with p(continue) >= 0.5
+  int terminal_rows = 0;
+};
+
 struct WorldModelLoss {
   ad::Var loss;             // () recon_scale*recon + reward_scale*reward + kl_scale*mean max(KL, free nats)
+                            //    + cont_scale*cont
   ad::Var recon, reward;    // () negative log-likelihoods (0.5 squared error, unit variance)
+  ad::Var cont;             // () weighted Bernoulli NLL of the continuation flags (invalid when off)
+  WorldModelStats stats;
   ad::Var kl;               // () mean KL before the free-nats clip
   ad::Var kl_per_step;      // (T, B)
   ad::Var beliefs, stochs;  // (T*B, belief), (T*B, stoch), time-major
@@ -57,6 +73,12 @@ struct FilterResult {
   ad::Var kl;                         // (T, B) when computed, else invalid
   ad::Var images;                     // (T*B, C, S, S) the observations as floats in [-0.5, 0.5]
 };
+
+// symlog(x) = sign(x) log(1 + |x|) and its inverse.
+inline float Symlog(float x) { return std::copysign(std::log1p(std::abs(x)), x); }
+inline float Symexp(float x) { return std::copysign(std::expm1(std::abs(x)), x); }
+// symexp on the tape: exp(relu(x)) - exp(relu(-x)) (differentiable everywhere).
+ad::Var Symexp(ad::Var x);
 
 class WorldModel : public nn::Module {
  public:
@@ -73,8 +95,11 @@ class WorldModel : public nn::Module {
   ad::Var Encode(ad::Var images);
   // features: (N, F) -> images (N, C, S, S) (mean of a unit-variance Gaussian).
   ad::Var Decode(ad::Var features);
-  // features: (N, F) -> reward (N).
+  // features: (N, F) -> reward (N) in reward units (symexp of the head when
+  // reward_symlog).
   ad::Var Reward(ad::Var features);
+  // features: (N, F) -> logit of p(continue) (N). Needs config().continuation.
+  ad::Var ContinueLogit(ad::Var features);
   // belief (B, D), stoch (B, S), action (B, A) -> next belief (B, D).
   ad::Var Transition(ad::Var belief, ad::Var stoch, ad::Var action);
   // belief (B, D) -> base prior p0 = N(mu, softplus(.) + 0.1), each (B, S).
@@ -117,7 +142,8 @@ class WorldModel : public nn::Module {
   nn::Linear dec_fc_;
   std::vector<std::unique_ptr<nn::ConvTranspose2d>> decoder_;
   nn::Mlp reward_;
-  std::vector<float> reward_target_, reward_mask_;  // scratch (T, B), reused
+  std::unique_ptr<nn::Mlp> cont_;  // present iff config().continuation
+  std::vector<float> reward_target_, reward_mask_, cont_target_, cont_weight_;  // scratch (T, B), reused
 };
 
 }  // namespace egads::agent

@@ -33,6 +33,11 @@
 //          limit and dt 0.1 s, the steer closes 0.1 rad per step, so r_sc
 //          fires when the policy asks for a steer more than 0.15 rad away
 //          from the current one — a jerk, not ordinary steering.
+//
+// Not part of f1 or f2, reported for the training reward (train/run_config.h):
+//   r_lane = -min(|lateral offset|, lane_centre_cap_m), the EGADS code's dense
+//          lane-centre term (it trains on f + 2 r_lane + 2 r_o): without it
+//          r_o is the only lane signal and fires only beyond 2 m.
 #pragma once
 
 #include <Eigen/Core>
@@ -46,6 +51,7 @@ struct RewardOptions {
   double desired_speed_mps = 8.0;
   double out_lane_threshold_m = 2.0;
   double smooth_steer_tolerance_rad = 0.05;  // e_c
+  double lane_centre_cap_m = 10.0;           // r_lane saturates here
 
   // Throws ConfigError naming "reward.<field>".
   void Validate() const;
@@ -72,6 +78,7 @@ struct RewardTerms {
   double r_ft = 0.0;
   double r_lt = 0.0;
   double r_sc = 0.0;
+  double r_lane = 0.0;  // -min(|lateral offset|, cap), not in f1/f2
   double f1 = 0.0;
   double f2 = 0.0;
 

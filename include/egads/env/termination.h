@@ -13,12 +13,14 @@
 //
 // Rules (paper, "Measure Driving Performance Metrics", and gym-carla):
 //   kCollision    the step collided.
-//   kOutOfLane    |lateral offset| > max_lateral_offset_m (2 m, gym-carla's
-//                 out_lane_thres), or the distance driven while
-//                 |lateral offset| > lane_departure_offset_m has added up to
-//                 more than max_out_of_lane_distance_m (10 m, the paper's
-//                 "cumulative lateral deviation"). Setting a limit to +inf
-//                 turns that rule off.
+//   kOutOfLane    the distance driven while |lateral offset| >
+//                 lane_departure_offset_m (2 m, gym-carla's out_lane_thres)
+//                 has added up to more than max_out_of_lane_distance_m (10 m:
+//                 the paper's "cumulative lateral deviation", as the EGADS
+//                 code implements it), or |lateral offset| >
+//                 max_lateral_offset_m (off by default; gym-carla ends at
+//                 the first 2 m, which leaves no room to learn recovering).
+//                 Setting a limit to +inf turns that rule off.
 //   kDestination  the caller says the destination is reached.
 //   kStandstill   speed < standstill_speed_mps (0.1) for standstill_time_s
 //                 (50 s) of consecutive simulated time (steps × dt_s).
@@ -28,6 +30,7 @@
 // the timeouts (standstill, then max steps).
 #pragma once
 
+#include <limits>
 #include <string>
 
 namespace egads {
@@ -48,8 +51,8 @@ TerminationReason TerminationReasonFromString(const std::string& name);
 
 struct TerminationOptions {
   int max_steps = 500;
-  double max_lateral_offset_m = 2.0;     // end at once beyond this; +inf = off
-  double lane_departure_offset_m = 1.0;  // beyond this, driven distance counts as out of lane
+  double max_lateral_offset_m = std::numeric_limits<double>::infinity();  // end at once beyond this; +inf = off
+  double lane_departure_offset_m = 2.0;  // beyond this, driven distance counts as out of lane
   double max_out_of_lane_distance_m =
       10.0;  // end once more than this was driven out of lane; +inf = off
   double standstill_speed_mps = 0.1;

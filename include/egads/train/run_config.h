@@ -25,8 +25,19 @@ enum class RewardKind { kF1, kF2 };
 
 struct TrainSchedule {
   RewardKind reward = RewardKind::kF2;
+  // Training reward = f1 or f2 + lane_centre_weight r_lane + out_lane_weight r_o
+  // (the EGADS code's lane terms: r_o counted twice in all, -2 |d| per step).
+  // Metrics keep the paper's f1 (AR) and f2.
+  double lane_centre_weight = 2.0;
+  double out_lane_weight = 1.0;
   int64_t total_steps = 100000;    // environment steps
   int64_t prefill_steps = 5000;    // random actions before the first update
+  // The random policy of the prefill. "uniform": i.i.d. U(-1, 1) per step (a
+  // new steer command every 0.1 s jerks the wheel, so f2's r_sc fires on most
+  // steps and the data never shows smooth driving). "smooth": an
+  // Ornstein-Uhlenbeck process per dimension, a += 0.15 (0 - a) + 0.2 N(0, 1),
+  // clipped to [-1, 1] (stationary std 0.37), reset to 0 at episode starts.
+  std::string prefill_policy = "smooth";
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int64_t replay_capacity = 100000;
@@ -37,6 +48,9 @@ struct TrainSchedule {
   double log_every_s = 10.0;       // progress line period
   std::string comment;             // free text, kept in config.json
 };
+
+// The reward the agent trains on (see TrainSchedule).
+double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
 
 struct RunConfig {
   EnvOptions env;             // env.net_file etc. come from the command line

@@ -21,6 +21,7 @@
 #include <opencv2/core.hpp>
 #include <random>
 #include <string>
+#include <vector>
 
 #include "egads/agent/agent.h"
 #include "egads/agent/replay.h"
@@ -35,12 +36,16 @@ struct TrainerOptions {
 };
 
 // Evaluation of a policy on one network: deterministic actions.
+// With a schedule, each episode's return of the training reward too (f1/f2
+// plus the lane terms, TrainingReward); the summary's AR stays the paper's f1.
 struct EvalResult {
   std::vector<EpisodeRecord> episodes;
+  std::vector<double> returns_train;  // per episode, when a schedule was given
+  double avg_return_train = 0.0;
   Summary summary;
 };
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const std::string& frames_dir = "");
+                          const std::string& frames_dir = "", const TrainSchedule* schedule = nullptr);
 
 // Frames (uint8 HWC, size x size x channels) side by side as one RGB image;
 // one channel is shown grey, more than three by their first three.
@@ -63,6 +68,7 @@ class Trainer {
 
  private:
   void RunEpisode();
+  void CountAction(const std::vector<float>& action);
   void TrainUpdates();
   void Evaluate();
   void SaveCheckpoint();
@@ -90,6 +96,12 @@ class Trainer {
   double env_s_ = 0, act_s_ = 0, update_s_ = 0;  // time shares
   double last_return_ = 0.0;
   nlohmann::json last_losses_;
+  // Collected actions since the last train line: histogram over [-1, 1] in
+  // kActionBins bins and the count beyond |a| > 0.95, per dimension.
+  static constexpr int kActionBins = 10;
+  std::vector<std::vector<int64_t>> action_hist_;
+  std::vector<int64_t> action_edge_;
+  int64_t action_count_ = 0;
 };
 
 }  // namespace egads
