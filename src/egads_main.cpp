@@ -6,6 +6,7 @@ int main(int argc, char** argv) {
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   egads::cli::AddTrainCommands(app);
   egads::cli::AddReportCommand(app);
+  egads::cli::AddStudyCommand(app);
   egads::cli::AddDriveCommand(app);
   egads::cli::AddRoutesCommand(app);
   egads::cli::AddRenderCommand(app);

@@ -107,7 +107,9 @@ std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool ex
   return action;
 }
 
-nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos) {
+nlohmann::json Agent::TrainWorldModel(const SequenceBatch& batch) { return Train(batch, nullptr, false); }
+
+nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos, bool behaviour) {
   ad::Rng rng(engine_());
   nlohmann::json out;
   using Clock = std::chrono::steady_clock;
@@ -138,6 +140,11 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   }
 
   const auto t1 = Clock::now();
+  if (!behaviour) {
+    out["ms_model"] = ms(t0, t1);
+    ++train_steps_;
+    return out;
+  }
   // (2) Actor in imagination from the (pre-update, detached) posterior states.
   const int64_t n = static_cast<int64_t>(batch.chunk) * batch.batch, h_len = config_.horizon;
   const int64_t f_dim = world_model_->feature_dim();

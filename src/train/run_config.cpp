@@ -69,6 +69,7 @@ nlohmann::json TrainToJson(const TrainSchedule& t) {
           {"prefill_policy", t.prefill_policy},
           {"train_every", t.train_every},
           {"train_iters", t.train_iters},
+          {"pretrain_updates", t.pretrain_updates},
           {"replay_capacity", t.replay_capacity},
           {"eval_every", t.eval_every},
           {"eval_episodes", t.eval_episodes},
@@ -136,6 +137,8 @@ void RunConfig::Validate() const {
   positive("eval_episodes", t.eval_episodes);
   positive("checkpoint_every", t.checkpoint_every);
   positive("preview_every", t.preview_every);
+  if (t.pretrain_updates < 0)
+    throw ConfigError("train.pretrain_updates", std::to_string(t.pretrain_updates), "an integer >= 0");
   if (t.prefill_steps < 0) throw ConfigError("train.prefill_steps", std::to_string(t.prefill_steps), "an integer >= 0");
   if (t.replay_capacity < agent.chunk * 2)
     throw ConfigError("train.replay_capacity", std::to_string(t.replay_capacity), "at least 2 x agent.chunk steps");
@@ -210,6 +213,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
     throw ConfigError("train.prefill_policy", c.train.prefill_policy, "uniform or smooth");
   Read(train, "train", "train_every", &c.train.train_every);
   Read(train, "train", "train_iters", &c.train.train_iters);
+  Read(train, "train", "pretrain_updates", &c.train.pretrain_updates);
   Read(train, "train", "replay_capacity", &c.train.replay_capacity);
   Read(train, "train", "eval_every", &c.train.eval_every);
   Read(train, "train", "eval_episodes", &c.train.eval_episodes);

@@ -173,6 +173,13 @@ void Trainer::TrainUpdates() {
   auto t0 = Clock::now();
   std::vector<nlohmann::json> losses;
   agent::SequenceBatch batch;
+  // Once, when the prefill is in: the world model alone, so that the actor's
+  // first plans run in a model that has seen where episodes end.
+  for (; pretrained_ < config_.train.pretrain_updates && !g_stop_requested; ++pretrained_) {
+    batch = replay_->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+    agent_->TrainWorldModel(batch);
+    ++updates_;
+  }
   for (int i = 0; i < config_.train.train_iters && !g_stop_requested; ++i) {
     batch = replay_->Sample(config_.agent.batch, config_.agent.chunk, rng_);
     losses.push_back(agent_->Train(batch));
@@ -321,6 +328,7 @@ void Trainer::SaveCheckpoint() {
   rng_state << rng_;
   nlohmann::json state = {{"env_steps", env_steps_},   {"episodes", episodes_},
                           {"updates", updates_},       {"eval_rounds", eval_rounds_},
+                          {"pretrained", pretrained_},
                           {"next_eval", next_eval_},   {"next_checkpoint", next_checkpoint_},
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
@@ -341,6 +349,7 @@ void Trainer::LoadCheckpoint() {
   env_steps_ = state.at("env_steps");
   episodes_ = state.at("episodes");
   updates_ = state.at("updates");
+  pretrained_ = state.value("pretrained", config_.train.pretrain_updates);
   eval_rounds_ = state.at("eval_rounds");
   next_eval_ = state.at("next_eval");
   next_checkpoint_ = state.at("next_checkpoint");

@@ -52,7 +52,14 @@ class Agent {
   // "loss_value", "kl", "recon", "reward_loss", "entropy", "grad_norm_model",
   // "grad_norm_actor", "grad_norm_value", "imag_return", "imag_reward",
   // "imag_value"} and, with demos, "loss_bc" (= -mean log pi(a_expert)).
-  nlohmann::json Train(const SequenceBatch& batch, const SequenceBatch* demos = nullptr);
+  // "reward_rmse", "reward_rmse_terminal", "loss_cont", "cont_acc_terminal",
+  // "cont_acc_nonterminal", "terminal_rows", "batch_reward", "imag_return0",
+  // "imag_discount", "actor_std_<k>" (see WorldModelStats and Imagination).
+  // behaviour = false: step (1) only.
+  nlohmann::json Train(const SequenceBatch& batch, const SequenceBatch* demos = nullptr, bool behaviour = true);
+  // The world model's update alone (e.g. on the prefill data before the
+  // actor starts, so that it plans in a model that knows where episodes end).
+  nlohmann::json TrainWorldModel(const SequenceBatch& batch);
   // Behaviour cloning step of the actor only: loss -mean log pi(a_t | s_t)
   // with s_t the world model's posterior of the demo sequence. {"loss_bc"}.
   nlohmann::json TrainBehaviourCloning(const SequenceBatch& demos);

@@ -17,6 +17,7 @@ void AddBenchCommand(CLI::App& app);
 void AddTrainCommands(CLI::App& app);  // train, eval, imagine
 void AddReportCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
+void AddStudyCommand(CLI::App& app);
 
 // "a,b,,c" -> {"a", "b", "c"}.
 std::vector<std::string> SplitList(const std::string& s);

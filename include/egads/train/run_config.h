@@ -40,6 +40,7 @@ struct TrainSchedule {
   std::string prefill_policy = "smooth";
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
+  int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
   int64_t replay_capacity = 100000;
   int64_t eval_every = 10000;      // environment steps between evaluations
   int eval_episodes = 5;

@@ -87,7 +87,7 @@ class Trainer {
   std::mt19937_64 rng_;
   std::ofstream metrics_;
 
-  int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0;
+  int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0, pretrained_ = 0;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
   int eval_rounds_ = 0;
   double wall_before_s_ = 0.0;  // wall time of earlier sessions (resume)

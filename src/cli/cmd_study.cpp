@@ -1,0 +1,201 @@
+// egads study: configs x seeds trained on one network, sequentially or as
+// parallel `egads train` processes, then the paper's sample-complexity tables
+// and one chart of all runs (train/study.h).
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <fcntl.h>
+
+#include <atomic>
+#include <cstring>
+#include <csignal>
+#include <filesystem>
+#include <iostream>
+#include <map>
+#include <memory>
+
+#include "egads/cli/commands.h"
+#include "egads/common/error.h"
+#include "egads/train/study.h"
+
+extern char** environ;
+
+namespace egads::cli {
+namespace {
+
+namespace fs = std::filesystem;
+
+struct StudyArgs {
+  std::string net, routes, mode, configs = "configs/nfrl_sc.json,configs/nfrl.json,configs/dreamer.json", seeds = "1,2",
+                                 out;
+  std::vector<std::string> sets;
+  int64_t steps = 0, eval_every = 2500;
+  int eval_episodes = 10, parallel = 1, threads = 0;
+  bool resume = false, report_only = false;
+};
+
+std::atomic<bool> g_study_stop{false};
+void OnStudySignal(int) { g_study_stop = true; }
+
+std::string Stem(const std::string& path) {
+  std::string name = fs::path(path).filename().string();
+  const size_t dot = name.rfind(".json");
+  return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
+std::string SelfExe() {
+  std::error_code ec;
+  fs::path p = fs::read_symlink("/proc/self/exe", ec);
+  if (ec) throw IoError("/proc/self/exe", "the path of the running egads binary", ec.message());
+  return p.string();
+}
+
+// Starts `egads train` for one run with its output in DIR/train.log.
+pid_t Launch(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+  posix_spawn_file_actions_t actions;
+  posix_spawn_file_actions_init(&actions);
+  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  std::vector<char*> argv;
+  argv.push_back(const_cast<char*>(exe.c_str()));
+  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
+  argv.push_back(nullptr);
+  pid_t pid = 0;
+  const int rc = posix_spawn(&pid, exe.c_str(), &actions, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&actions);
+  if (rc != 0) throw IoError(exe, "an executable egads binary", std::strerror(rc));
+  return pid;
+}
+
+void RunStudy(const StudyArgs& a) {
+  if (a.out.empty()) throw ConfigError("--out", "", "a study directory");
+  std::vector<std::string> configs = SplitList(a.configs);
+  std::vector<uint64_t> seeds;
+  for (const std::string& s : SplitList(a.seeds)) {
+    try {
+      size_t used = 0;
+      seeds.push_back(std::stoull(s, &used));
+      if (used != s.size()) throw std::invalid_argument(s);
+    } catch (const std::exception&) {
+      throw ConfigError("--seeds", s, "comma-separated non-negative integers");
+    }
+  }
+  if (configs.empty()) throw ConfigError("--configs", a.configs, "one or more config files");
+  if (seeds.empty()) throw ConfigError("--seeds", a.seeds, "one or more seeds");
+  for (const std::string& c : configs)
+    if (!fs::exists(c)) throw IoError(c, "a config file (configs/*.json)");
+  std::vector<StudyRun> runs;
+  for (const std::string& c : configs)
+    for (uint64_t s : seeds) runs.push_back({Stem(c), s, a.out + "/" + Stem(c) + "_s" + std::to_string(s)});
+  const std::vector<double> thresholds = {50.0, 100.0, 200.0};
+  auto report = [&] {
+    std::vector<RunCurve> curves;
+    for (const StudyRun& r : runs) curves.push_back(ReadRunCurve(r));
+    WriteStudyReport(a.out, curves, thresholds);
+    std::cout << StudyMarkdown(curves, thresholds);
+    std::cerr << "wrote " << a.out << "/study.json, study.md, study.png\n";
+  };
+  if (a.report_only) return report();
+  if (a.net.empty()) throw ConfigError("--net", "", "a SUMO network (.net.xml)");
+  fs::create_directories(a.out);
+
+  // The argument list of each run: a new run, or --resume of an existing one.
+  const std::string exe = SelfExe();
+  struct Job {
+    size_t run;
+    std::vector<std::string> args;
+  };
+  std::vector<Job> jobs;
+  for (size_t i = 0; i < runs.size(); ++i) {
+    const StudyRun& r = runs[i];
+    const bool started = fs::exists(r.dir + "/checkpoint/state.json");
+    if (started && !a.resume)
+      throw ConfigError("--out", a.out, "a new study directory, or --resume to continue its runs (" + r.dir + " exists)");
+    RunCurve curve = ReadRunCurve(r);
+    if (started && curve.finished() && (a.steps == 0 || curve.env_steps >= a.steps)) continue;
+    std::vector<std::string> args = {"train", "--out", r.dir, "--quiet"};
+    if (a.steps > 0) args.insert(args.end(), {"--steps", std::to_string(a.steps)});
+    if (started) {
+      args.push_back("--resume");
+    } else {
+      if (fs::exists(r.dir)) fs::remove_all(r.dir);  // a run that never reached its first checkpoint
+      args.insert(args.end(), {"--config", configs[i / seeds.size()], "--net", a.net, "--seed", std::to_string(r.seed),
+                               "--set", "train.eval_every=" + std::to_string(a.eval_every), "--set",
+                               "train.eval_episodes=" + std::to_string(a.eval_episodes)});
+      if (!a.routes.empty()) args.insert(args.end(), {"--routes", a.routes});
+      if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
+      if (a.threads > 0) args.insert(args.end(), {"--set", "agent.threads=" + std::to_string(a.threads)});
+      for (const std::string& s : a.sets) args.insert(args.end(), {"--set", s});
+    }
+    jobs.push_back({i, args});
+  }
+  std::cerr << "[study] " << runs.size() << " runs, " << jobs.size() << " to run, " << a.parallel
+            << " at a time; logs in each run's train.log\n";
+  auto previous_int = std::signal(SIGINT, OnStudySignal);
+  auto previous_term = std::signal(SIGTERM, OnStudySignal);
+  std::map<pid_t, size_t> running;
+  size_t next = 0;
+  int failures = 0;
+  while (next < jobs.size() || !running.empty()) {
+    while (!g_study_stop && next < jobs.size() && static_cast<int>(running.size()) < a.parallel) {
+      const Job& j = jobs[next++];
+      fs::create_directories(runs[j.run].dir);
+      running[Launch(exe, j.args, runs[j.run].dir + "/train.log")] = j.run;
+      std::cerr << "[study] started " << runs[j.run].Name() << "\n";
+    }
+    if (running.empty()) break;
+    int status = 0;
+    const pid_t pid = waitpid(-1, &status, 0);
+    if (pid < 0) {
+      if (errno == EINTR) {
+        // Ctrl-C reaches the children too (same process group): they checkpoint and exit.
+        continue;
+      }
+      break;
+    }
+    auto it = running.find(pid);
+    if (it == running.end()) continue;
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    std::cerr << "[study] " << runs[it->second].Name() << (ok ? " finished" : " stopped with an error (see train.log)")
+              << "\n";
+    failures += ok ? 0 : 1;
+    running.erase(it);
+    report();  // a fresh table after every run
+  }
+  std::signal(SIGINT, previous_int);
+  std::signal(SIGTERM, previous_term);
+  report();
+  if (g_study_stop) {
+    std::cerr << "[study] stopped; the same command with --resume continues every unfinished run\n";
+    std::exit(130);
+  }
+  if (failures > 0) throw SimError(std::to_string(failures) + " run(s) of the study failed; see their train.log");
+}
+
+}  // namespace
+
+void AddStudyCommand(CLI::App& app) {
+  auto a = std::make_shared<StudyArgs>();
+  CLI::App* cmd = app.add_subcommand(
+      "study", "Train configs x seeds on one network and tabulate episodes / steps / hours to eval ASD 50, 100, 200 m");
+  cmd->add_option("--net", a->net, "SUMO network (.net.xml)");
+  cmd->add_option("--routes", a->routes, "Routes file");
+  cmd->add_option("--mode", a->mode, "Ego route mode: random | roundabout");
+  cmd->add_option("--configs", a->configs, "Config files, comma-separated")->capture_default_str();
+  cmd->add_option("--seeds", a->seeds, "Seeds, comma-separated")->capture_default_str();
+  cmd->add_option("--steps", a->steps, "Environment steps per run (default: each config's train.total_steps)");
+  cmd->add_option("--eval-every", a->eval_every, "Environment steps between evaluations")->capture_default_str();
+  cmd->add_option("--eval-episodes", a->eval_episodes, "Episodes per evaluation (deterministic actions)")
+      ->capture_default_str();
+  cmd->add_option("--parallel", a->parallel, "Runs at a time, each its own process")->capture_default_str();
+  cmd->add_option("--threads", a->threads, "Threads per run (agent.threads; default: the config's)");
+  cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");
+  cmd->add_option("--out", a->out, "Study directory: one run directory per config and seed")->required();
+  cmd->add_flag("--resume", a->resume, "Continue every unfinished run in --out");
+  cmd->add_flag("--report", a->report_only, "Only rewrite study.json, study.md and study.png from the runs");
+  cmd->callback([a] { RunStudy(*a); });
+}
+
+}  // namespace egads::cli

@@ -1,0 +1,188 @@
+#include "egads/train/study.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
+#include <sstream>
+
+#include "egads/common/error.h"
+#include "egads/train/plot.h"
+
+namespace egads {
+namespace {
+
+namespace fs = std::filesystem;
+
+void WriteAtomically(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp";
+  {
+    std::ofstream out(tmp, std::ios::trunc);
+    if (!out) throw IoError(tmp, "a writable file");
+    out << text;
+    if (!out) throw IoError(tmp, "a complete write");
+  }
+  fs::rename(tmp, path);
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+double Median(std::vector<double> v) {
+  std::sort(v.begin(), v.end());
+  const size_t n = v.size();
+  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+}  // namespace
+
+RunCurve ReadRunCurve(const StudyRun& run) {
+  RunCurve c;
+  c.run = run;
+  const std::string config_path = run.dir + "/config.json";
+  if (std::ifstream cfg(config_path); cfg) {
+    try {
+      nlohmann::json j = nlohmann::json::parse(cfg);
+      c.total_steps = j.at("train").at("total_steps").get<int64_t>();
+    } catch (const nlohmann::json::exception& e) {
+      throw IoError(config_path, "the config.json of a training run", e.what());
+    }
+  }
+  const std::string path = run.dir + "/metrics.jsonl";
+  std::ifstream in(path);
+  if (!in) return c;
+  int line_no = 0;
+  for (std::string line; std::getline(in, line);) {
+    ++line_no;
+    if (line.empty()) continue;
+    nlohmann::json j;
+    try {
+      j = nlohmann::json::parse(line);
+    } catch (const nlohmann::json::parse_error&) {
+      // A run killed mid-write leaves a partial last line: tolerated there only.
+      if (in.peek() == std::char_traits<char>::eof()) break;
+      throw IoError(path, "one JSON object per line", "line " + std::to_string(line_no));
+    }
+    c.env_steps = std::max(c.env_steps, j.value("env_steps", int64_t{0}));
+    if (j.value("kind", "") != "eval" || !j.contains("summary")) continue;
+    const nlohmann::json& s = j["summary"];
+    EvalPoint p;
+    p.env_steps = j.value("env_steps", int64_t{0});
+    p.episodes = j.value("episodes", int64_t{0});
+    p.wall_s = j.value("wall_s", 0.0);
+    p.asd_m = s.value("ASD", 0.0);
+    p.ds = s.value("DS", 0.0);
+    p.ar = s.value("AR", 0.0);
+    p.off_road_rate = s.value("OR", 0.0);
+    p.collision_rate = s.value("collision_rate", 0.0);
+    p.route_completion = s.value("route_completion", 0.0);
+    c.evals.push_back(p);
+  }
+  return c;
+}
+
+std::optional<Milestone> FirstReach(const std::vector<EvalPoint>& evals, double asd_m) {
+  for (const EvalPoint& p : evals)
+    if (p.asd_m >= asd_m) return Milestone{p.episodes, p.env_steps, p.wall_s / 3600.0};
+  return std::nullopt;
+}
+
+nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds) {
+  nlohmann::json runs = nlohmann::json::array();
+  for (const RunCurve& c : curves) {
+    nlohmann::json r = {{"name", c.run.Name()},         {"config", c.run.config},   {"seed", c.run.seed},
+                        {"dir", c.run.dir},             {"env_steps", c.env_steps}, {"total_steps", c.total_steps},
+                        {"finished", c.finished()},     {"evals", nlohmann::json::array()}};
+    for (const EvalPoint& p : c.evals)
+      r["evals"].push_back({{"env_steps", p.env_steps}, {"episodes", p.episodes}, {"wall_s", p.wall_s},
+                            {"ASD", p.asd_m}, {"DS", p.ds}, {"AR", p.ar}, {"OR", p.off_road_rate},
+                            {"collision_rate", p.collision_rate}, {"route_completion", p.route_completion}});
+    nlohmann::json reach = nlohmann::json::object();
+    for (double t : thresholds) {
+      std::optional<Milestone> m = FirstReach(c.evals, t);
+      reach[Fixed(t, 0)] = m ? nlohmann::json{{"episodes", m->episodes}, {"env_steps", m->env_steps},
+                                              {"wall_h", m->wall_h}}
+                             : nlohmann::json(nullptr);
+    }
+    r["first_reach_asd_m"] = reach;
+    runs.push_back(r);
+  }
+  return {{"thresholds_m", thresholds}, {"runs", runs}};
+}
+
+std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds) {
+  std::ostringstream md;
+  md << "Episodes / env steps / wall hours to the first evaluation with ASD >= the threshold (\"—\" = not reached).\n\n";
+  md << "| run | env steps |";
+  for (double t : thresholds) md << " ASD " << Fixed(t, 0) << " m |";
+  md << " last ASD (m) | last DS | last OR | last collision rate |\n|---|---:|";
+  for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
+  md << "---:|---:|---:|---:|\n";
+  for (const RunCurve& c : curves) {
+    md << "| " << c.run.Name() << " | " << c.env_steps << (c.finished() ? "" : " (running)") << " |";
+    for (double t : thresholds) {
+      std::optional<Milestone> m = FirstReach(c.evals, t);
+      md << " " << (m ? std::to_string(m->episodes) + " / " + std::to_string(m->env_steps) + " / " + Fixed(m->wall_h, 2)
+                      : std::string("—"))
+         << " |";
+    }
+    if (c.evals.empty()) {
+      md << " — | — | — | — |\n";
+      continue;
+    }
+    const EvalPoint& p = c.evals.back();
+    md << " " << Fixed(p.asd_m, 1) << " | " << Fixed(p.ds, 1) << " | " << Fixed(p.off_road_rate, 2) << " | "
+       << Fixed(p.collision_rate, 2) << " |\n";
+  }
+  // Per config: medians over seeds of the runs that reached each threshold.
+  std::map<std::string, std::vector<const RunCurve*>> by_config;
+  for (const RunCurve& c : curves) by_config[c.run.config].push_back(&c);
+  md << "\nPer config (median over the seeds that reached it; reached/seeds):\n\n| config |";
+  for (double t : thresholds) md << " episodes to ASD " << Fixed(t, 0) << " m |";
+  md << "\n|---|";
+  for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
+  md << "\n";
+  for (const auto& [config, runs] : by_config) {
+    md << "| " << config << " |";
+    for (double t : thresholds) {
+      std::vector<double> eps;
+      for (const RunCurve* c : runs)
+        if (std::optional<Milestone> m = FirstReach(c->evals, t)) eps.push_back(static_cast<double>(m->episodes));
+      md << " " << (eps.empty() ? std::string("—") : Fixed(Median(eps), 0)) << " (" << eps.size() << "/"
+         << runs.size() << ") |";
+    }
+    md << "\n";
+  }
+  return md.str();
+}
+
+void WriteStudyReport(const std::string& dir, const std::vector<RunCurve>& curves,
+                      const std::vector<double>& thresholds) {
+  fs::create_directories(dir);
+  WriteAtomically(dir + "/study.json", StudyToJson(curves, thresholds).dump(2) + "\n");
+  WriteAtomically(dir + "/study.md", StudyMarkdown(curves, thresholds));
+  LineChart asd{.title = "evaluation: average safe distance", .x_label = "environment steps", .y_label = "ASD (m)"};
+  LineChart ds{.title = "evaluation: driving score", .x_label = "environment steps", .y_label = "DS (ER x AR)"};
+  asd.y_marks = thresholds;
+  for (const RunCurve& c : curves) {
+    LineSeries a{c.run.Name(), {}}, d{c.run.Name(), {}};
+    for (const EvalPoint& p : c.evals) {
+      a.points.push_back({static_cast<double>(p.env_steps), p.asd_m});
+      d.points.push_back({static_cast<double>(p.env_steps), p.ds});
+    }
+    asd.series.push_back(a);
+    ds.series.push_back(d);
+  }
+  cv::Mat both;
+  cv::vconcat(DrawLineChart(asd), DrawLineChart(ds), both);
+  const std::string png = dir + "/study.png", tmp = dir + "/study.tmp.png";
+  if (!cv::imwrite(tmp, both)) throw IoError(tmp, "a writable PNG file");
+  fs::rename(tmp, png);
+}
+
+}  // namespace egads

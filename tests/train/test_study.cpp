@@ -1,0 +1,86 @@
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <opencv2/imgcodecs.hpp>
+
+#include "egads/common/error.h"
+#include "egads/train/plot.h"
+#include "egads/train/study.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+// A run directory whose eval rounds have the given ASDs, 10 episodes and
+// 1000 steps (900 s) apart.
+std::string FakeRun(const std::string& name, const std::vector<double>& asds, int64_t total_steps,
+                    const std::string& tail = "") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/study/" + name;
+  fs::remove_all(dir);
+  fs::create_directories(dir);
+  std::ofstream(dir + "/config.json") << nlohmann::json{{"train", {{"total_steps", total_steps}}}}.dump();
+  std::ofstream m(dir + "/metrics.jsonl");
+  for (size_t i = 0; i < asds.size(); ++i) {
+    const int64_t steps = 1000 * static_cast<int64_t>(i + 1), episodes = 10 * static_cast<int64_t>(i + 1);
+    m << nlohmann::json{{"kind", "episode"}, {"env_steps", steps - 1}, {"episodes", episodes}}.dump() << "\n";
+    m << nlohmann::json{{"kind", "eval"}, {"env_steps", steps}, {"episodes", episodes}, {"wall_s", 900.0 * (i + 1)},
+                        {"summary", {{"ASD", asds[i]}, {"DS", asds[i] / 2}, {"OR", 0.1}, {"collision_rate", 0.2}}}}
+                .dump()
+      << "\n";
+  }
+  m << tail;
+  return dir;
+}
+
+}  // namespace
+
+TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
+  egads::StudyRun a{"nfrl_sc", 1, FakeRun("a", {10, 60, 40, 120}, 4000)};
+  egads::StudyRun b{"nfrl_sc", 2, FakeRun("b", {5, 20}, 4000, "{\"kind\": \"ev")};  // killed mid-line
+  std::vector<egads::RunCurve> curves = {egads::ReadRunCurve(a), egads::ReadRunCurve(b)};
+  REQUIRE(curves[0].evals.size() == 4);
+  CHECK(curves[0].finished());
+  CHECK_FALSE(curves[1].finished());
+  CHECK(curves[1].evals.size() == 2);  // the partial last line is ignored
+
+  std::optional<egads::Milestone> m50 = egads::FirstReach(curves[0].evals, 50.0);
+  REQUIRE(m50);
+  CHECK(m50->episodes == 20);
+  CHECK(m50->env_steps == 2000);
+  CHECK(m50->wall_h == Approx(0.5));
+  CHECK(egads::FirstReach(curves[0].evals, 100.0)->env_steps == 4000);  // not fooled by the dip to 40
+  CHECK_FALSE(egads::FirstReach(curves[0].evals, 200.0));
+  CHECK_FALSE(egads::FirstReach(curves[1].evals, 50.0));
+
+  const std::string md = egads::StudyMarkdown(curves, {50, 100, 200});
+  CHECK_THAT(md, Catch::Contains("| nfrl_sc_s1 | 4000 | 20 / 2000 / 0.50 | 40 / 4000 / 1.00 | — |"));
+  CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (running) | — | — | — |"));
+  CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) |"));
+
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/study";
+  egads::WriteStudyReport(out, curves, {50, 100, 200});
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(out + "/study.json"));
+  CHECK(j["runs"][0]["first_reach_asd_m"]["50"]["episodes"] == 20);
+  CHECK(j["runs"][1]["first_reach_asd_m"]["50"].is_null());
+  cv::Mat png = cv::imread(out + "/study.png");
+  CHECK(png.cols == 640);
+  CHECK(png.rows == 800);
+  CHECK_FALSE(fs::exists(out + "/study.tmp.png"));
+
+  // A malformed line that is not the last names the file and the line.
+  egads::StudyRun bad{"x", 1, FakeRun("bad", {10}, 100, "not json\n{}\n")};
+  CHECK_THROWS_WITH(egads::ReadRunCurve(bad), Catch::Contains("metrics.jsonl") && Catch::Contains("line 3"));
+}
+
+TEST_CASE("plot: round tick steps that cover the range") {
+  CHECK(egads::NiceTicks(0, 100) == std::vector<double>{0, 20, 40, 60, 80, 100});
+  CHECK(egads::NiceTicks(0, 60000) == std::vector<double>{0, 20000, 40000, 60000});  // 12000 rounds up to 20000
+  std::vector<double> t = egads::NiceTicks(-3.2, 7.9);
+  CHECK(t.front() >= -3.2);
+  CHECK(t.back() <= 7.9);
+  CHECK(t[1] - t[0] == Approx(5.0));  // 2.2 rounds up to 5
+  CHECK(t == std::vector<double>{0, 5});
+  cv::Mat empty = egads::DrawLineChart({.title = "nothing"});
+  CHECK(empty.cols == 640);
+}
