@@ -240,6 +240,35 @@ std::vector<std::vector<uint8_t>> Agent::Imagine(const std::vector<uint8_t>& con
   return world_model_->ToFrames(images.data(), future);
 }
 
+PlanRollout Agent::ImaginePlan(const ActState& state, const std::vector<float>& action, int horizon) {
+  const int64_t a_dim = config_.action_dim;
+  EGADS_CHECK(action.empty() || static_cast<int64_t>(action.size()) == a_dim,
+              "a plan's action needs " << a_dim << " values, got " << action.size());
+  EGADS_CHECK(state.belief.size() == static_cast<size_t>(config_.belief) &&
+                  state.stoch.size() == static_cast<size_t>(config_.stoch),
+              "ActState does not match the agent (use InitialState() and Act())");
+  ad::NoGradGuard no_grad;
+  ad::Tape& tape = eval_tape_;
+  tape.Reset();
+  Var h = tape.Constant({1, config_.belief}, state.belief.data());
+  Var s = tape.Constant({1, config_.stoch}, state.stoch.data());
+  PlanRollout out;
+  double w = 1.0;
+  for (int t = 0; t < horizon; ++t) {
+    Var a = action.empty() ? actor_->Forward(ad::Concat({h, s}, 1)).Mode() : tape.Constant({1, a_dim}, action.data());
+    h = world_model_->Transition(h, s, a);
+    s = world_model_->SamplePrior(h, tape.Zeros({1, config_.stoch}));
+    Var f = ad::Concat({h, s}, 1);
+    const double r = world_model_->Reward(f).item();
+    const double d = config_.gamma * (config_.continuation ? ad::Sigmoid(world_model_->ContinueLogit(f)).item() : 1.0);
+    out.rewards.push_back(r);
+    out.discounts.push_back(d);
+    out.ret += w * r;
+    w *= d;
+  }
+  return out;
+}
+
 std::vector<std::vector<uint8_t>> Agent::Reconstruct(const SequenceBatch& batch) {
   SequenceBatch one;
   one.chunk = batch.chunk;

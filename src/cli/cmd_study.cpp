@@ -92,7 +92,10 @@ void RunStudy(const StudyArgs& a) {
   const std::vector<double> thresholds = {50.0, 100.0, 200.0};
   auto report = [&] {
     std::vector<RunCurve> curves;
-    for (const StudyRun& r : runs) curves.push_back(ReadRunCurve(r));
+    for (const StudyRun& r : runs) {
+      curves.push_back(ReadRunCurve(r));
+      if (a.steps > 0) curves.back().total_steps = a.steps;  // the study's budget, whatever the run was started with
+    }
     WriteStudyReport(a.out, curves, thresholds);
     std::cout << StudyMarkdown(curves, thresholds);
     std::cerr << "wrote " << a.out << "/study.json, study.md, study.png\n";

@@ -10,6 +10,7 @@
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
 #include "egads/env/route_follower.h"
+#include "egads/train/probe.h"
 #include "egads/train/trainer.h"
 
 namespace egads::cli {
@@ -183,6 +184,36 @@ void RunImagine(const ImagineArgs& a) {
   std::cerr << "wrote " << out << ": context (row 1), real future (row 2), imagined future (row 3)\n";
 }
 
+struct ProbeArgs {
+  std::string checkpoint, net, prefix = "policy";
+  ProbeOptions options;
+  bool json = false;
+};
+
+void RunProbe(const ProbeArgs& a) {
+  if (a.prefix != "policy" && a.prefix != "follower")
+    throw egads::ConfigError("--prefix", a.prefix, "policy or follower");
+  RunConfig config = LoadRunDirConfig(a.checkpoint);
+  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  EnvOptions env_opts = config.env;
+  if (!a.net.empty()) {
+    if (!fs::exists(a.net)) throw egads::IoError(a.net, "an existing SUMO .net.xml file");
+    env_opts.net_file = a.net;
+    env_opts.routes_file = "";
+  }
+  ProbeOptions o = a.options;
+  o.follower_prefix = a.prefix == "follower";
+  o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
+  DrivingEnv env(env_opts);
+  ProbeReport r = ProbePlans(env, *agent, config.train, o);
+  if (a.json) {
+    std::cout << r.ToJson().dump(2) << "\n";
+    std::cerr << r.Table();
+  } else {
+    std::cout << r.Table();
+  }
+}
+
 }  // namespace
 
 void AddTrainCommands(CLI::App& app) {
@@ -220,6 +251,21 @@ void AddTrainCommands(CLI::App& app) {
   imagine->add_option("--horizon", im->horizon, "Frames it imagines")->capture_default_str();
   imagine->add_option("--seed", im->seed, "Seed")->capture_default_str();
   imagine->callback([im] { RunImagine(*im); });
+
+  auto pr = std::make_shared<ProbeArgs>();
+  pr->options.horizon = 0;
+  CLI::App* probe = app.add_subcommand(
+      "probe", "Imagined vs real (SUMO) return of fixed plans and of the policy, from states the car reaches");
+  probe->add_option("--checkpoint", pr->checkpoint, "Run directory written by egads train")->required();
+  probe->add_option("--net", pr->net, "Network to drive on (default: the training network and routes)");
+  probe->add_option("--states", pr->options.states, "Probe states")->capture_default_str();
+  probe->add_option("--horizon", pr->options.horizon, "Steps per plan (default: the agent's imagination horizon)");
+  probe->add_option("--prefix", pr->prefix, "Who drives to the probe states: policy | follower")->capture_default_str();
+  probe->add_option("--prefix-min", pr->options.prefix_min, "Fewest steps before a probe state")->capture_default_str();
+  probe->add_option("--prefix-max", pr->options.prefix_max, "Most steps before a probe state")->capture_default_str();
+  probe->add_option("--seed", pr->options.seed, "Seed")->capture_default_str();
+  probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
+  probe->callback([pr] { RunProbe(*pr); });
 }
 
 }  // namespace egads::cli

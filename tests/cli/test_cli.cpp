@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 #include <array>
 #include <cstdio>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -70,6 +71,9 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
       {"drive --net " + Town("town03") + " --episodes 0", "--episodes"},
       {"drive", "--net"},
       {"fly", "fly"},
+      {"study --out " + dir + "/s --seeds 1,x", "--seeds"},
+      {"study --out " + dir + "/s --configs /no/such.json", "/no/such.json"},
+      {"probe --checkpoint /no/such/run", "/no/such/run"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
@@ -137,6 +141,12 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(imagine.out);
   CHECK(imagine.exit_code == 0);
   CHECK(std::filesystem::file_size(dir + "/im.png") > 0);
+  RunResult probe = RunEgads("probe --checkpoint " + dir + " --states 1 --horizon 3 --prefix follower --prefix-min 3 --prefix-max 8 --json",
+                              true);
+  INFO(probe.out);
+  REQUIRE(probe.exit_code == 0);
+  CHECK(nlohmann::json::parse(probe.out)["plans"].size() == 5);
+  CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
   RunResult report = RunEgads("report --run " + dir);
   CHECK(report.exit_code == 0);
   CHECK(std::filesystem::exists(dir + "/report.png"));
@@ -146,4 +156,34 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(again.exit_code == 2);
   CHECK_THAT(again.out, Catch::Contains("--resume"));
   CHECK(RunEgads("eval --checkpoint /no/such/run").exit_code == 2);
+}
+
+TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, and --resume skips finished runs") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/cli_study";
+  std::filesystem::remove_all(dir);
+  const std::string args =
+      "study --net " + Town("town05") + " --configs " + std::string(EGADS_SOURCE_DIR) + "/configs/smoke.json" +
+      " --seeds 3,4 --steps 120 --eval-every 120 --eval-episodes 1 --parallel 2 --threads 1 --out " + dir +
+      " --set agent.belief=16 --set agent.stoch=4 --set agent.hidden=16 --set agent.cnn_depth=4"
+      " --set agent.batch=2 --set agent.chunk=4 --set agent.horizon=3 --set env.vehicles=20"
+      " --set train.prefill_steps=60 --set train.train_every=30 --set train.train_iters=1"
+      " --set train.checkpoint_every=60";
+  RunResult first = RunEgads(args);
+  INFO(first.out);
+  REQUIRE(first.exit_code == 0);
+  for (const char* f : {"study.json", "study.md", "study.png", "smoke_s3/metrics.jsonl", "smoke_s4/train.log"})
+    CHECK(std::filesystem::exists(dir + "/" + f));
+  nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/study.json"));
+  REQUIRE(j["runs"].size() == 2);
+  CHECK(j["runs"][1]["seed"] == 4);
+  CHECK(j["runs"][0]["finished"] == true);
+  CHECK(j["runs"][0]["evals"].size() >= 1);
+  CHECK_THAT(first.out, Catch::Contains("| smoke_s3 |") && Catch::Contains("ASD 50 m"));
+  // Again without --resume: refused; with it: nothing left to run.
+  RunResult again = RunEgads(args);
+  CHECK(again.exit_code == 2);
+  CHECK_THAT(again.out, Catch::Contains("--resume"));
+  RunResult resumed = RunEgads(args + " --resume");
+  CHECK(resumed.exit_code == 0);
+  CHECK_THAT(resumed.out, Catch::Contains("0 to run"));
 }

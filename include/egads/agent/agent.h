@@ -37,6 +37,13 @@ struct ActState {
   std::vector<float> belief, stoch, prev_action;  // batch 1: (belief), (stoch), (action_dim)
 };
 
+// An open-loop plan played in the world model (Agent::ImaginePlan).
+struct PlanRollout {
+  std::vector<double> rewards;    // (H) r_hat(s_{tau+1})
+  std::vector<double> discounts;  // (H) gamma p(continue | s_{tau+1})
+  double ret = 0.0;               // sum_tau w_tau r_tau, w_0 = 1, w_{tau+1} = w_tau d_tau
+};
+
 class Agent {
  public:
   Agent(const AgentConfig& config, uint64_t seed);
@@ -73,6 +80,10 @@ class Agent {
   std::vector<std::vector<uint8_t>> Imagine(const std::vector<uint8_t>& context_images,
                                             const std::vector<float>& context_actions, int context_steps,
                                             const std::vector<float>& actions_future);
+  // From the posterior of `state` (as Act left it), `horizon` steps in the
+  // model with the fixed action `action` (A values), or with the policy's
+  // mode when `action` is empty; prior means, so the result is deterministic.
+  PlanRollout ImaginePlan(const ActState& state, const std::vector<float>& action, int horizon);
   // Decoded posterior (mode) states of the batch's first sequence: T frames.
   std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
   // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state)

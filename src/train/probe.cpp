@@ -1,0 +1,175 @@
+#include "egads/train/probe.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <numeric>
+#include <random>
+#include <sstream>
+
+#include "egads/common/error.h"
+#include "egads/common/seed.h"
+#include "egads/env/route_follower.h"
+
+namespace egads {
+namespace {
+
+// Ranks with ties averaged.
+std::vector<double> Ranks(const std::vector<double>& v) {
+  std::vector<size_t> idx(v.size());
+  std::iota(idx.begin(), idx.end(), 0);
+  std::sort(idx.begin(), idx.end(), [&](size_t a, size_t b) { return v[a] < v[b]; });
+  std::vector<double> r(v.size());
+  for (size_t i = 0; i < idx.size();) {
+    size_t j = i;
+    while (j + 1 < idx.size() && v[idx[j + 1]] == v[idx[i]]) ++j;
+    for (size_t k = i; k <= j; ++k) r[idx[k]] = 0.5 * (i + j);
+    i = j + 1;
+  }
+  return r;
+}
+
+double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  const std::vector<double> ra = Ranks(a), rb = Ranks(b);
+  const double n = static_cast<double>(a.size()), mean = (n - 1) / 2;
+  double cov = 0, va = 0, vb = 0;
+  for (size_t i = 0; i < a.size(); ++i) {
+    cov += (ra[i] - mean) * (rb[i] - mean);
+    va += (ra[i] - mean) * (ra[i] - mean);
+    vb += (rb[i] - mean) * (rb[i] - mean);
+  }
+  return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
+}
+
+std::string Fixed(double v, int digits) {
+  char buf[32];
+  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
+  return buf;
+}
+
+}  // namespace
+
+std::vector<PlanProbe> StandardPlans() {
+  return {{"straight", {0.3f, 0.0f}, {}, {}},
+          {"left", {0.3f, 1.0f}, {}, {}},
+          {"right", {0.3f, -1.0f}, {}, {}},
+          {"brake", {-1.0f, 0.0f}, {}, {}},
+          {"policy", {}, {}, {}}};
+}
+
+ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
+                       const ProbeOptions& o) {
+  if (o.states < 1) throw ConfigError("--states", std::to_string(o.states), "an integer >= 1");
+  if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
+  if (o.prefix_min < 1 || o.prefix_max < o.prefix_min)
+    throw ConfigError("--prefix-min/--prefix-max", std::to_string(o.prefix_min) + ".." + std::to_string(o.prefix_max),
+                      "1 <= min <= max");
+  const std::string type = env.options().obs.types.at(0);
+  const double gamma = agent.config().gamma;
+  ProbeReport report;
+  report.plans = StandardPlans();
+  report.horizon = o.horizon;
+  std::mt19937_64 rng(MixSeed(o.seed));
+  RouteFollower follower;
+  int sign_match = 0, sign_total = 0;
+  uint64_t attempt = 0;
+  for (int i = 0; i < o.states; ++i) {
+    // Drive to the probe point; an episode that ends first is replaced.
+    uint64_t seed = 0;
+    std::vector<std::vector<float>> prefix;
+    agent::ActState state;
+    for (;; ++attempt) {
+      if (attempt > static_cast<uint64_t>(20 * o.states))
+        throw SimError("egads probe: episodes keep ending within " + std::to_string(o.prefix_max) +
+                       " steps; try a smaller --prefix-max or --prefix follower");
+      seed = MixSeed(o.seed * 7919ULL + attempt);
+      const int k = std::uniform_int_distribution<int>(o.prefix_min, o.prefix_max)(rng);
+      const Observation* obs = &env.Reset(seed);
+      state = agent.InitialState();
+      prefix.clear();
+      bool ended = false;
+      for (int t = 0; t < k && !ended; ++t) {
+        std::vector<float> a = agent.Act(obs->Get(type).data, &state, false);
+        if (o.follower_prefix) {
+          Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+          a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+          state.prev_action = a;  // the model is fed the action taken
+        }
+        prefix.push_back(a);
+        const StepResult& r = env.Step(a[0], a[1]);
+        obs = r.obs;
+        ended = r.done;
+      }
+      if (ended) continue;
+      agent.Act(obs->Get(type).data, &state, false);  // the posterior of the probe state
+      ++attempt;
+      break;
+    }
+    std::vector<double> imagined, real;
+    for (PlanProbe& plan : report.plans) {
+      plan.imagined.push_back(agent.ImaginePlan(state, plan.action, o.horizon).ret);
+      // The same state again, then the plan in SUMO.
+      const Observation* obs = &env.Reset(seed);
+      agent::ActState replay_state = agent.InitialState();
+      for (const auto& a : prefix) {
+        if (plan.action.empty()) {
+          agent.Act(obs->Get(type).data, &replay_state, false);
+          replay_state.prev_action = a;
+        }
+        obs = env.Step(a[0], a[1]).obs;
+      }
+      double ret = 0.0, discount = 1.0;
+      for (int t = 0; t < o.horizon; ++t) {
+        std::vector<float> a = plan.action.empty() ? agent.Act(obs->Get(type).data, &replay_state, false) : plan.action;
+        const StepResult& r = env.Step(a[0], a[1]);
+        ret += discount * TrainingReward(r.reward, schedule);
+        discount *= gamma;
+        obs = r.obs;
+        if (r.done) break;
+      }
+      plan.real.push_back(ret);
+      imagined.push_back(plan.imagined.back());
+      real.push_back(ret);
+      sign_match += (plan.imagined.back() >= 0) == (ret >= 0) ? 1 : 0;
+      ++sign_total;
+    }
+    report.rank_correlation += Spearman(imagined, real) / o.states;
+  }
+  report.sign_agreement = static_cast<double>(sign_match) / std::max(1, sign_total);
+  return report;
+}
+
+std::string ProbeReport::Table() const {
+  std::ostringstream md;
+  md << "Return over " << horizon << " steps from " << (plans.empty() ? 0 : plans[0].real.size())
+     << " probe states (training reward, discounted), imagined by the world model vs driven in SUMO:\n\n";
+  md << "| plan | imagined (mean) | real (mean) | imagined - real (RMS) | same sign |\n|---|---:|---:|---:|---:|\n";
+  for (const PlanProbe& p : plans) {
+    double mi = 0, mr = 0, se = 0;
+    int same = 0;
+    const size_t n = p.real.size();
+    for (size_t i = 0; i < n; ++i) {
+      mi += p.imagined[i] / n;
+      mr += p.real[i] / n;
+      se += (p.imagined[i] - p.real[i]) * (p.imagined[i] - p.real[i]) / n;
+      same += (p.imagined[i] >= 0) == (p.real[i] >= 0) ? 1 : 0;
+    }
+    md << "| " << p.name << " | " << Fixed(mi, 1) << " | " << Fixed(mr, 1) << " | " << Fixed(std::sqrt(se), 1) << " | "
+       << same << "/" << n << " |\n";
+  }
+  md << "\nSign agreement " << Fixed(sign_agreement, 2) << "; mean rank correlation of the plans (Spearman) "
+     << Fixed(rank_correlation, 2) << ".\n";
+  return md.str();
+}
+
+nlohmann::json ProbeReport::ToJson() const {
+  nlohmann::json plans_json = nlohmann::json::array();
+  for (const PlanProbe& p : plans)
+    plans_json.push_back({{"name", p.name}, {"action", p.action}, {"imagined", p.imagined}, {"real", p.real}});
+  return {{"horizon", horizon},
+          {"plans", plans_json},
+          {"sign_agreement", sign_agreement},
+          {"rank_correlation", rank_correlation}};
+}
+
+}  // namespace egads

@@ -1,0 +1,46 @@
+#include <catch2/catch.hpp>
+#include <cmath>
+
+#include "egads/common/error.h"
+#include "egads/train/probe.h"
+#include "egads/train/run_config.h"
+
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(EGADS_SOURCE_DIR) + "/" + rel; }
+
+}  // namespace
+
+TEST_CASE("probe: every plan imagined and driven from the same states, reproducibly") {
+  egads::RunConfig config = egads::LoadRunConfig(Source("configs/smoke.json"), {"env.vehicles=30"});
+  config.env.net_file = Source("networks/town05/town05.net.xml");
+  config.agent.belief = 16;
+  config.agent.stoch = 4;
+  config.agent.hidden = 16;
+  config.agent.cnn_depth = 4;
+  config.agent.threads = 1;
+  egads::agent::Agent agent(config.agent, 3);
+  egads::DrivingEnv env(config.env);
+  const egads::ProbeOptions options{.states = 2, .prefix_min = 5, .prefix_max = 10, .horizon = 6, .seed = 4,
+                                    .follower_prefix = true};
+  egads::ProbeReport a = egads::ProbePlans(env, agent, config.train, options);
+  REQUIRE(a.plans.size() == 5);
+  for (const auto& p : a.plans) {
+    INFO(p.name);
+    REQUIRE(p.imagined.size() == 2);
+    REQUIRE(p.real.size() == 2);
+    for (double v : p.imagined) CHECK(std::isfinite(v));
+    for (double v : p.real) CHECK(std::isfinite(v));
+  }
+  // Braking from a moving start earns less than driving on, in SUMO.
+  CHECK(a.plans[3].real[0] + a.plans[3].real[1] < a.plans[0].real[0] + a.plans[0].real[1]);
+  CHECK(a.sign_agreement >= 0.0);
+  CHECK(a.sign_agreement <= 1.0);
+  CHECK(std::abs(a.rank_correlation) <= 1.0 + 1e-9);
+  // Same options, same states, same real returns: the replayed prefix reaches the same state.
+  egads::ProbeReport b = egads::ProbePlans(env, agent, config.train, options);
+  for (size_t i = 0; i < a.plans.size(); ++i) CHECK(a.plans[i].real == b.plans[i].real);
+  CHECK_THAT(a.Table(), Catch::Contains("| straight |") && Catch::Contains("Sign agreement"));
+  CHECK(a.ToJson()["plans"][4]["name"] == "policy");
+  CHECK_THROWS_AS(egads::ProbePlans(env, agent, config.train, {.states = 0}), egads::ConfigError);
+}
