@@ -18,6 +18,7 @@
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
+#include "egads/train/checkpoint_dir.h"
 #include "egads/train/study.h"
 
 extern char** environ;
@@ -113,7 +114,7 @@ void RunStudy(const StudyArgs& a) {
   std::vector<Job> jobs;
   for (size_t i = 0; i < runs.size(); ++i) {
     const StudyRun& r = runs[i];
-    const bool started = fs::exists(r.dir + "/checkpoint/state.json");
+    const bool started = CheckpointDir(r.dir).HasAny();
     if (started && !a.resume)
       throw ConfigError("--out", a.out, "a new study directory, or --resume to continue its runs (" + r.dir + " exists)");
     RunCurve curve = ReadRunCurve(r);

@@ -1,5 +1,9 @@
 #include "egads/train/trainer.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
+#include <unistd.h>
+
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -9,6 +13,7 @@
 
 #include "egads/common/error.h"
 #include "egads/common/seed.h"
+#include "egads/train/checkpoint_dir.h"
 
 namespace egads {
 
@@ -116,11 +121,12 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
     : config_(std::move(config)), out_dir_(std::move(out_dir)), options_(options), rng_(MixSeed(config_.seed)) {
   if (out_dir_.empty()) throw ConfigError("--out", "", "an output directory");
   fs::create_directories(out_dir_);
-  const std::string ckpt = out_dir_ + "/checkpoint";
-  if (!options_.resume && fs::exists(ckpt + "/state.json"))
+  LockOutDir();
+  CheckpointDir slots(out_dir_);
+  if (!options_.resume && slots.HasAny())
     throw ConfigError("--out", out_dir_, "a new directory, or --resume to continue the run in it");
-  if (options_.resume && !fs::exists(ckpt + "/state.json"))
-    throw IoError(ckpt + "/state.json", "a checkpoint to resume from");
+  if (options_.resume && !slots.Recover())
+    throw IoError(slots.path() + "/state.json", "a checkpoint to resume from");
   config_.env.seed = config_.seed;
   env_ = std::make_unique<DrivingEnv>(config_.env);
   agent_ = std::make_unique<agent::Agent>(config_.agent, config_.seed);
@@ -137,6 +143,18 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
 }
 
 Trainer::~Trainer() = default;
+
+Trainer::DirLock::~DirLock() {
+  if (fd >= 0) ::close(fd);  // releases the flock
+}
+
+void Trainer::LockOutDir() {
+  const std::string path = out_dir_ + "/.lock";
+  lock_.fd = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (lock_.fd < 0) throw IoError(path, "a writable lock file in the run directory");
+  if (::flock(lock_.fd, LOCK_EX | LOCK_NB) != 0)
+    throw ConfigError("--out", out_dir_, "a run directory that no other egads train is using");
+}
 
 double Trainer::WallSeconds() const { return wall_before_s_ + Since(start_); }
 
@@ -318,9 +336,13 @@ void Trainer::Evaluate() {
 }
 
 void Trainer::SaveCheckpoint() {
-  const std::string final_dir = out_dir_ + "/checkpoint", tmp = out_dir_ + "/checkpoint.tmp",
-                    old = out_dir_ + "/checkpoint.old";
-  fs::remove_all(tmp);
+  // Every line logged so far belongs to this checkpoint's history; resuming
+  // cuts the file back to this size.
+  metrics_.flush();
+  if (!metrics_) throw IoError(out_dir_ + "/metrics.jsonl", "a writable file", "write failed");
+  const int64_t metrics_bytes = static_cast<int64_t>(fs::file_size(out_dir_ + "/metrics.jsonl"));
+  CheckpointDir slots(out_dir_);
+  const std::string tmp = slots.BeginSave(env_steps_);
   fs::create_directories(tmp + "/agent");
   agent_->Save(tmp + "/agent");
   replay_->Save(tmp + "/replay.bin");
@@ -328,17 +350,13 @@ void Trainer::SaveCheckpoint() {
   rng_state << rng_;
   nlohmann::json state = {{"env_steps", env_steps_},   {"episodes", episodes_},
                           {"updates", updates_},       {"eval_rounds", eval_rounds_},
-                          {"pretrained", pretrained_},
+                          {"pretrained", pretrained_}, {"metrics_bytes", metrics_bytes},
                           {"next_eval", next_eval_},   {"next_checkpoint", next_checkpoint_},
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
                           {"act_s", act_s_},           {"update_s", update_s_}};
-  WriteTextAtomically(tmp + "/state.json", state.dump(2));
-  // Swap in the new checkpoint; the old one is removed only after.
-  fs::remove_all(old);
-  if (fs::exists(final_dir)) fs::rename(final_dir, old);
-  fs::rename(tmp, final_dir);
-  fs::remove_all(old);
+  WriteTextAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
+  slots.Commit(tmp, env_steps_);
 }
 
 void Trainer::LoadCheckpoint() {
@@ -358,6 +376,12 @@ void Trainer::LoadCheckpoint() {
   env_s_ = state.at("env_s");
   act_s_ = state.at("act_s");
   update_s_ = state.at("update_s");
+  // Lines logged after this checkpoint (before a kill) are history that
+  // will be lived again: cut them.
+  const std::string metrics = out_dir_ + "/metrics.jsonl";
+  if (state.contains("metrics_bytes") && fs::exists(metrics) &&
+      static_cast<int64_t>(fs::file_size(metrics)) > state["metrics_bytes"].get<int64_t>())
+    fs::resize_file(metrics, state["metrics_bytes"].get<uintmax_t>());
   std::istringstream rng_state(state.at("rng").get<std::string>());
   rng_state >> rng_;
 }

@@ -137,3 +137,63 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
   CHECK(after.size() > lines.size());
   CHECK(after.back()["env_steps"].get<int64_t>() >= last_steps + 150);
 }
+
+TEST_CASE("trainer: resume recovers from whatever a kill leaves, cuts metrics back, and the run dir is locked") {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/crash_run";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.train.total_steps = 150;
+  config.train.checkpoint_every = 100;
+  int64_t saved_steps = 0;
+  {
+    egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
+    // A second trainer on the same directory is refused while the first holds it.
+    CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = true, .quiet = true}),
+                      Catch::Contains("--out") && Catch::Contains("no other egads train"));
+    trainer.Run();
+    saved_steps = trainer.env_steps();
+  }
+  REQUIRE(fs::is_symlink(out + "/checkpoint"));
+  const std::string slot = fs::read_symlink(out + "/checkpoint").string();
+  CHECK(slot.rfind("checkpoint-", 0) == 0);
+  const std::vector<nlohmann::json> logged = ReadLines(out + "/metrics.jsonl");
+
+  auto resume_and_check = [&](const std::string& what) {
+    INFO(what);
+    egads::RunConfig again = egads::LoadRunDirConfig(out);
+    again.train.total_steps = saved_steps;  // nothing more to do: only the recovery is tested
+    egads::Trainer trainer(again, out, {.resume = true, .quiet = true});
+    CHECK(trainer.env_steps() == saved_steps);
+    CHECK(fs::is_symlink(out + "/checkpoint"));
+  };
+  // (1) Killed after the new slot was renamed but before the link moved to it:
+  //     here, the link is gone altogether.
+  fs::remove(out + "/checkpoint");
+  resume_and_check("no link");
+  // (2) A half-written save is ignored and removed.
+  fs::create_directories(out + "/checkpoint-999999999.tmp/agent");
+  resume_and_check("half-written save");
+  CHECK_FALSE(fs::exists(out + "/checkpoint-999999999.tmp"));
+  // (3) The earlier layout, killed between its two renames: checkpoint.old/
+  //     and checkpoint.tmp/ (both complete), no checkpoint/.
+  {
+    const std::string target = out + "/" + fs::read_symlink(out + "/checkpoint").string();
+    fs::remove(out + "/checkpoint");
+    fs::copy(target, out + "/checkpoint.old", fs::copy_options::recursive);
+    fs::rename(target, out + "/checkpoint.tmp");
+    resume_and_check("legacy pair");
+    CHECK_FALSE(fs::exists(out + "/checkpoint.old"));
+    CHECK_FALSE(fs::exists(out + "/checkpoint.tmp"));
+  }
+  // (4) Lines logged after the checkpoint are cut on resume: one history, no step twice.
+  {
+    std::ofstream(out + "/metrics.jsonl", std::ios::app) << "{\"kind\": \"episode\", \"env_steps\": 999999}\n";
+    resume_and_check("extra metrics lines");
+    const std::vector<nlohmann::json> after = ReadLines(out + "/metrics.jsonl");
+    CHECK(after.size() == logged.size());
+    CHECK(after.back()["env_steps"].get<int64_t>() <= saved_steps);
+  }
+  // A new run into a directory that holds only a recoverable checkpoint is still refused.
+  fs::remove(out + "/checkpoint");
+  CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = false, .quiet = true}), Catch::Contains("--resume"));
+}

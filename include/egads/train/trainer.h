@@ -9,9 +9,11 @@
 // The output directory holds config.json (as resolved), metrics.jsonl (one
 // JSON object per line, kind = "episode" | "train" | "eval"), previews/
 // (reconstructions) and checkpoint/ (agent weights and optimiser states,
-// replay contents, RNG states and counters), replaced atomically: the new
-// checkpoint is written to checkpoint.tmp/ and renamed into place. With
-// resume, the run continues from the last checkpoint.
+// replay contents, RNG states and counters; a link to the newest complete
+// checkpoint-<step>/, see checkpoint_dir.h). With resume, the run continues
+// from the last checkpoint, and metrics.jsonl is cut back to what had been
+// logged when it was written. A run directory is locked (flock on OUT/.lock)
+// while a Trainer uses it: a second one is refused.
 #pragma once
 
 #include <atomic>
@@ -71,6 +73,7 @@ class Trainer {
   void CountAction(const std::vector<float>& action);
   void TrainUpdates();
   void Evaluate();
+  void LockOutDir();
   void SaveCheckpoint();
   void LoadCheckpoint();
   void Log(nlohmann::json line);
@@ -86,6 +89,12 @@ class Trainer {
   std::unique_ptr<agent::ReplayBuffer> replay_;
   std::mt19937_64 rng_;
   std::ofstream metrics_;
+  // The flock on OUT/.lock; a member, so that it is released also when the
+  // constructor throws.
+  struct DirLock {
+    int fd = -1;
+    ~DirLock();
+  } lock_;
 
   int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0, pretrained_ = 0;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
