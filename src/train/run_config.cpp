@@ -22,14 +22,29 @@ template <typename T>
 void Read(const nlohmann::json& section, const std::string& prefix, const char* key, T* out) {
   auto it = section.find(key);
   if (it == section.end()) return;
-  try {
-    *out = it->template get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw ConfigError(prefix + "." + key, it->dump(), std::string("a value of type ") +
-                                                          (std::is_same_v<T, std::string> ? "string"
-                                                           : std::is_same_v<T, bool>      ? "bool"
-                                                                                          : "number"));
+  const std::string name = prefix + "." + key;
+  // No silent conversions: 2.7 is not an integer, true is not a number.
+  if constexpr (std::is_same_v<T, std::string>) {
+    if (!it->is_string()) throw ConfigError(name, it->dump(), "a string");
+  } else if constexpr (std::is_same_v<T, bool>) {
+    if (!it->is_boolean()) throw ConfigError(name, it->dump(), "true or false");
+  } else if constexpr (std::is_integral_v<T>) {
+    if (!it->is_number_integer()) throw ConfigError(name, it->dump(), "an integer");
+    bool fits;
+    if (it->is_number_unsigned()) {
+      fits = it->template get<uint64_t>() <= static_cast<uint64_t>(std::numeric_limits<T>::max());
+    } else {
+      const int64_t v = it->template get<int64_t>();
+      fits = v >= static_cast<int64_t>(std::numeric_limits<T>::min()) &&
+             (v < 0 || static_cast<uint64_t>(v) <= static_cast<uint64_t>(std::numeric_limits<T>::max()));
+    }
+    if (!fits)
+      throw ConfigError(name, it->dump(), "an integer in [" + std::to_string(std::numeric_limits<T>::min()) + ", " +
+                                              std::to_string(std::numeric_limits<T>::max()) + "]");
+  } else {
+    if (!it->is_number()) throw ConfigError(name, it->dump(), "a number");
   }
+  *out = it->template get<T>();
 }
 
 void RejectUnknown(const nlohmann::json& section, const std::string& prefix, const nlohmann::json& known) {
@@ -112,8 +127,14 @@ void ApplyOverride(nlohmann::json* j, const std::string& assignment) {
   std::stringstream parts(key);
   std::vector<std::string> path;
   for (std::string p; std::getline(parts, p, '.');) path.push_back(p);
+  if (path.size() == 1 && path[0] == "seed") {
+    (*node)["seed"] = value;
+    return;
+  }
   if (path.size() != 2 || path[0].empty() || path[1].empty())
-    throw ConfigError("--set", assignment, "a key of the form section.key (env., agent. or train.)");
+    throw ConfigError("--set", assignment, "a key of the form section.key (env., agent. or train.), or seed");
+  if (node->contains(path[0]) && !(*node)[path[0]].is_object())
+    throw ConfigError("--set", assignment, "a key inside a section (env., agent. or train.); " + path[0] + " is a value");
   (*node)[path[0]][path[1]] = value;
 }
 

@@ -164,6 +164,8 @@ void Trainer::Log(nlohmann::json line) {
   line["wall_s"] = WallSeconds();
   metrics_ << line.dump() << "\n";
   metrics_.flush();
+  // A lost line is lost history: stop the run (its checkpoint is intact) rather than go on without it.
+  if (!metrics_) throw IoError(out_dir_ + "/metrics.jsonl", "a writable file", "write failed (disk full?)");
 }
 
 const uint8_t* Trainer::ObsImage(const Observation& obs) const { return obs.Get(config_.obs_type).data; }

@@ -64,6 +64,18 @@ TEST_CASE("run config: --set overrides and bad keys or values are named") {
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.mode=loop"}), Catch::Contains("env.mode") && Catch::Contains("loop"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"nodot=1"}), Catch::Contains("--set"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.vehicles=\"many\""}), Catch::Contains("env.vehicles"));
+  // No silent conversions: a fraction is not a step count, true is not a vehicle count, 1e10 does not fit.
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.total_steps=2.7"}),
+                    Catch::Contains("train.total_steps") && Catch::Contains("2.7") && Catch::Contains("integer"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.vehicles=true"}), Catch::Contains("env.vehicles") && Catch::Contains("true"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.vehicles=10000000000"}),
+                    Catch::Contains("env.vehicles") && Catch::Contains("10000000000"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"seed=-1"}), Catch::Contains("seed") && Catch::Contains("-1"));
+  CHECK(egads::LoadRunConfig(smoke, {"seed=7"}).seed == 7u);
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"seed.x=1"}), Catch::Contains("seed.x=1"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.prefill_policy=wild"}), Catch::Contains("train.prefill_policy"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.lane_centre_weight=-1"}), Catch::Contains("train.lane_centre_weight"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.max_lateral_offset_m=-2"}), Catch::Contains("env.max_lateral_offset_m"));
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
   fs::create_directories(dir);
   std::ofstream(dir + "/broken_config.json") << "{ \"env\": { \"mode\": } }";
