@@ -7,6 +7,7 @@
 #include <fstream>
 #include <sstream>
 
+#include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
 
 namespace egads::agent {
@@ -17,19 +18,6 @@ namespace {
 
 optim::AdamOptions Options(double lr, const AgentConfig& c) {
   return {.lr = static_cast<float>(lr), .eps = static_cast<float>(c.adam_eps), .clip_norm = static_cast<float>(c.grad_clip)};
-}
-
-void WriteTextAtomic(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw IoError(tmp, "a writable file");
-    out << text;
-    if (!out) throw IoError(tmp, "a writable file", "write failed");
-  }
-  std::error_code ec;
-  std::filesystem::rename(tmp, path, ec);
-  if (ec) throw IoError(path, "a writable file", ec.message());
 }
 
 // Posterior-sequence features of a demo batch with the actions aligned to
@@ -305,7 +293,7 @@ void Agent::Save(const std::string& dir) const {
   std::ostringstream rng_state;
   rng_state << engine_;
   nlohmann::json meta = {{"config", config_.ToJson()}, {"rng", rng_state.str()}, {"train_steps", train_steps_}};
-  WriteTextAtomic(dir + "/agent.json", meta.dump(2));
+  WriteFileAtomically(dir + "/agent.json", meta.dump(2));
 }
 
 void Agent::Load(const std::string& dir) {

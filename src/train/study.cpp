@@ -8,6 +8,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
 
+#include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
 #include "egads/train/plot.h"
 
@@ -16,16 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-void WriteAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::trunc);
-    if (!out) throw IoError(tmp, "a writable file");
-    out << text;
-    if (!out) throw IoError(tmp, "a complete write");
-  }
-  fs::rename(tmp, path);
-}
 
 std::string Fixed(double v, int digits) {
   char buf[32];
@@ -164,8 +155,8 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
 void WriteStudyReport(const std::string& dir, const std::vector<RunCurve>& curves,
                       const std::vector<double>& thresholds) {
   fs::create_directories(dir);
-  WriteAtomically(dir + "/study.json", StudyToJson(curves, thresholds).dump(2) + "\n");
-  WriteAtomically(dir + "/study.md", StudyMarkdown(curves, thresholds));
+  WriteFileAtomically(dir + "/study.json", StudyToJson(curves, thresholds).dump(2) + "\n");
+  WriteFileAtomically(dir + "/study.md", StudyMarkdown(curves, thresholds));
   LineChart asd{.title = "evaluation: average safe distance", .x_label = "environment steps", .y_label = "ASD (m)"};
   LineChart ds{.title = "evaluation: driving score", .x_label = "environment steps", .y_label = "DS (ER x AR)"};
   asd.y_marks = thresholds;

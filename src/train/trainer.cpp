@@ -11,6 +11,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 
+#include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
 #include "egads/common/seed.h"
 #include "egads/train/checkpoint_dir.h"
@@ -26,16 +27,6 @@ using Clock = std::chrono::steady_clock;
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
-void WriteTextAtomically(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(tmp, "a writable file");
-    out << text;
-    if (!out) throw IoError(tmp, "a complete write");
-  }
-  fs::rename(tmp, path);
-}
 
 std::string FormatDuration(double s) {
   char buf[32];
@@ -133,7 +124,7 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   const int s = config_.agent.image_size;
   replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
                                                   config_.agent.action_dim);
-  if (!options_.resume) WriteTextAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
+  if (!options_.resume) WriteFileAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
   next_preview_ = config_.train.prefill_steps + config_.train.train_every;
@@ -357,7 +348,7 @@ void Trainer::SaveCheckpoint() {
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
                           {"act_s", act_s_},           {"update_s", update_s_}};
-  WriteTextAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
+  WriteFileAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
   slots.Commit(tmp, env_steps_);
 }
 
