@@ -306,8 +306,25 @@ void Agent::Load(const std::string& dir) {
   } catch (const nlohmann::json::exception& e) {
     throw IoError(meta_path, "an agent checkpoint (agent.json)", e.what());
   }
-  if (!meta.contains("rng") || !meta["rng"].is_string() || !meta.contains("train_steps"))
+  if (!meta.contains("rng") || !meta["rng"].is_string() || !meta.contains("train_steps") ||
+      !meta["train_steps"].is_number_integer())
     throw IoError(meta_path, "an agent checkpoint (agent.json)", "missing rng or train_steps");
+  // The checkpoint's model must be this model: same observation and sizes
+  // (learning rates, threads and the like may differ).
+  if (meta.contains("config") && meta["config"].is_object()) {
+    const nlohmann::json mine = config_.ToJson();
+    for (const char* key : {"image_size", "channels", "action_dim", "belief", "stoch", "hidden", "cnn_depth",
+                            "flow_steps", "flow_hidden", "actor_layers", "actor_units", "value_layers", "value_units",
+                            "reward_layers", "reward_units", "continuation", "reward_symlog"}) {
+      const nlohmann::json theirs = meta["config"].value(key, nlohmann::json());
+      if (theirs.is_null() && (std::string(key) == "continuation" || std::string(key) == "reward_symlog"))
+        throw IoError(meta_path, "a checkpoint with agent." + std::string(key) + " = " + mine[key].dump(),
+                      "written before that setting existed: train anew");
+      if (theirs != mine[key])
+        throw IoError(meta_path, "a checkpoint of this model (agent." + std::string(key) + " = " + mine[key].dump() + ")",
+                      "it has " + theirs.dump());
+    }
+  }
   optim::LoadCheckpoint(dir + "/world_model.ckpt", *world_model_, model_adam_.get());
   optim::LoadCheckpoint(dir + "/actor.ckpt", *actor_, actor_adam_.get());
   optim::LoadCheckpoint(dir + "/value.ckpt", *critic_, value_adam_.get());

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
+#include <fstream>
 #include <iostream>
 
 #include "egads/agent/agent.h"
@@ -74,13 +75,37 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
     lb.erase(timing);
   }
   CHECK(la.dump() == lb.dump());
-  // A checkpoint of another architecture names the mismatching parameter.
+  // A checkpoint of another architecture names the first differing setting.
   agent::AgentConfig wide = c;
   wide.belief = 20;
   Agent w(wide, 1);
   CHECK_THROWS_AS(w.Load(dir), egads::IoError);
-  CHECK_THROWS_WITH(w.Load(dir), Catch::Contains("world_model.ckpt"));
+  CHECK_THROWS_WITH(w.Load(dir), Catch::Contains("agent.json") && Catch::Contains("agent.belief = 20") &&
+                                     Catch::Contains("16"));
+  agent::AgentConfig lidar = c;
+  lidar.channels = 2;
+  CHECK_THROWS_WITH(Agent(lidar, 1).Load(dir), Catch::Contains("agent.channels"));
   CHECK_THROWS_AS(w.Load(dir + "/missing"), egads::IoError);
+  // Flipped bytes in the weights fail the checksum; NaN weights are refused.
+  {
+    const std::string ckpt = dir + "/actor.ckpt";
+    std::fstream f(ckpt, std::ios::in | std::ios::out | std::ios::binary);
+    f.seekg(0, std::ios::end);
+    const std::streamoff size = f.tellg();
+    for (int i = 0; i < 200; ++i) {
+      f.seekp(size - 1 - 7 * i);
+      f.put(static_cast<char>(0x5a));
+    }
+    f.close();
+    CHECK_THROWS_WITH(other.Load(dir), Catch::Contains("actor.ckpt") && Catch::Contains("checksum"));
+    a.Save(dir);
+    std::fstream g(ckpt, std::ios::in | std::ios::out | std::ios::binary);
+    g.seekp(size - 4);
+    const float nan = std::nanf("");
+    g.write(reinterpret_cast<const char*>(&nan), 4);
+    g.close();
+    CHECK_THROWS_WITH(other.Load(dir), Catch::Contains("actor.ckpt") && Catch::Contains("NaN"));
+  }
   std::filesystem::remove_all(dir);
 }
 

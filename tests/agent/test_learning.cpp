@@ -140,8 +140,8 @@ TEST_CASE("The agent learns the lane task: it stays in a lane whose edges pay mo
     INFO("random: return " << random.ret << ", " << random.steps << " steps; learned: return " << learned.ret << ", "
                            << learned.steps << " steps");
     // Stays in the lane to the step limit, earning more than the 0.2 per step
-    // of the lane centre. (Without terminal states and the continuation head
-    // the same agent leaves the lane within 2-3 steps on both seeds.)
+    // of the lane centre. (Without terminal states and the continuation head,
+    // seed 1 leaves the lane after 2 steps.)
     CHECK(learned.steps >= 27);
     CHECK(learned.ret >= 0.25 * kMaxSteps);
   }

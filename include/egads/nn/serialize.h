@@ -5,8 +5,10 @@
 //   nlohmann::json meta = egads::nn::LoadTensors("ckpt.bin", ts);  // fills w
 //
 // Layout: 8 bytes magic "EGADSTN1", 8 bytes little-endian header length n,
-// n bytes JSON {"tensors": [{"name", "shape", "offset"}...], "meta": {...}},
-// then the float32 data (little endian) at the given float offsets.
+// n bytes JSON {"tensors": [{"name", "shape", "offset"}...], "meta": {...},
+// "checksum": FNV-1a of the data}, then the float32 data (little endian) at
+// the given float offsets. Loading refuses a checksum mismatch and non-finite
+// values before it overwrites any tensor.
 // Writes go to "<path>.tmp" and are renamed into place, so a reader never sees
 // a half-written file. Loading checks the stored names and shapes against the
 // expected list, in order, and throws egads::IoError naming the first mismatch.
