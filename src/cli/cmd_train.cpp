@@ -1,5 +1,6 @@
 // egads train / eval / imagine: train the NFRL agent on a network, evaluate
 // a trained run on several networks, and show what its world model imagines.
+#include <exception>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -81,26 +82,41 @@ void RunEval(const EvalArgs& a) {
   std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
   nlohmann::json out = nlohmann::json::object();
   std::vector<std::pair<std::string, Summary>> rows;
+  // Each network on its own: a failure on one keeps and prints what the
+  // others finished, then fails naming it.
+  std::exception_ptr failed;
   for (const std::string& net : nets) {
-    EnvOptions env_opts = config.env;
-    env_opts.net_file = net;
-    env_opts.routes_file = "";
-    // The bundled towns' route pools go with them.
-    const std::string routes = fs::path(net).parent_path().parent_path().string() + "/../routes/" + NetName(net) + ".rou.xml";
-    if (fs::exists(routes)) env_opts.routes_file = routes;
-    if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
-    env_opts.seed = a.seed;
-    EvalResult r;
-    {
-      DrivingEnv env(env_opts);
-      r = EvaluatePolicy(env, *agent, a.episodes, a.seed, a.frames.empty() ? "" : a.frames + "/" + NetName(net));
+    try {
+      EnvOptions env_opts = config.env;
+      env_opts.net_file = net;
+      env_opts.routes_file = "";
+      // The bundled towns' route pools go with them.
+      const std::string routes = fs::path(net).parent_path().parent_path().string() + "/../routes/" + NetName(net) + ".rou.xml";
+      if (fs::exists(routes)) env_opts.routes_file = routes;
+      if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
+      env_opts.seed = a.seed;
+      EvalResult r;
+      {
+        DrivingEnv env(env_opts);
+        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, a.frames.empty() ? "" : a.frames + "/" + NetName(net),
+                           &config.train);
+      }
+      nlohmann::json episodes = nlohmann::json::array();
+      for (size_t i = 0; i < r.episodes.size(); ++i) {
+        episodes.push_back(r.episodes[i].ToJson());
+        episodes.back()["return_train"] = r.returns_train[i];
+      }
+      nlohmann::json summary = r.summary.ToJson();
+      summary["AR_train"] = r.avg_return_train;
+      // Keyed by the path as given: two nets may share a file name (DRT/osm.net.xml, A10KW/osm.net.xml).
+      out[net] = {{"name", NetName(net)}, {"net", net}, {"summary", summary}, {"episodes", episodes}};
+      rows.push_back({NetName(net), r.summary});
+      std::cerr << "[eval] " << NetName(net) << ": ASD " << r.summary.avg_safe_distance_m << " m, DS "
+                << r.summary.driving_score << "\n";
+    } catch (const egads::Error& e) {
+      std::cerr << "[eval] " << net << ": failed\n";
+      if (!failed) failed = std::current_exception();
     }
-    nlohmann::json episodes = nlohmann::json::array();
-    for (const auto& e : r.episodes) episodes.push_back(e.ToJson());
-    out[NetName(net)] = {{"net", net}, {"summary", r.summary.ToJson()}, {"episodes", episodes}};
-    rows.push_back({NetName(net), r.summary});
-    std::cerr << "[eval] " << NetName(net) << ": ASD " << r.summary.avg_safe_distance_m << " m, DS "
-              << r.summary.driving_score << "\n";
   }
   // The table goes to the terminal either way; with --json, stdout is JSON only.
   if (a.json) {
@@ -109,6 +125,7 @@ void RunEval(const EvalArgs& a) {
   } else {
     std::cout << FormatSummaryTable(rows);
   }
+  if (failed) std::rethrow_exception(failed);  // exit 2 for a bad file, 1 for a simulator failure
 }
 
 struct ImagineArgs {

@@ -133,10 +133,19 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(eval.out);
   REQUIRE(eval.exit_code == 0);
   nlohmann::json j = nlohmann::json::parse(eval.out);
-  CHECK(j.contains("town03"));
-  CHECK(j.contains("town06"));
-  CHECK(j["town03"]["summary"].contains("DS"));
-  CHECK(j["town06"]["episodes"].size() == 1);
+  CHECK(j.contains(Town("town03")));  // keyed by the path as given
+  CHECK(j.contains(Town("town06")));
+  CHECK(j[Town("town03")]["name"] == "town03");
+  CHECK(j[Town("town03")]["summary"].contains("DS"));
+  CHECK(j[Town("town03")]["summary"].contains("AR_train"));
+  CHECK(j[Town("town06")]["episodes"].size() == 1);
+  // A bad network keeps the good one's results, then fails naming the bad file.
+  const std::string broken = dir + "/broken.net.xml";
+  std::ofstream(broken) << "<net><edge id=\"a\"><lane id=\"a_0\" shape=\"0,0 ten,0\"/></edge></net>";
+  RunResult mixed = RunEgads("eval --checkpoint " + dir + " --nets " + Town("town05") + "," + broken + " --episodes 1");
+  INFO(mixed.out);
+  CHECK(mixed.exit_code == 2);
+  CHECK_THAT(mixed.out, Catch::Contains("| town05 |") && Catch::Contains("broken.net.xml"));
   RunResult imagine = RunEgads("imagine --checkpoint " + dir + " --context 5 --horizon 5 --out " + dir + "/im.png");
   INFO(imagine.out);
   CHECK(imagine.exit_code == 0);
