@@ -168,7 +168,7 @@ void Trainer::Progress(bool force) {
   last_progress_ = Clock::now();
   const double elapsed = Since(start_);
   const double rate = (env_steps_ - steps_at_start_) / std::max(elapsed, 1e-9);
-  const double eta = rate > 0 ? (config_.train.total_steps - env_steps_) / rate : 0.0;
+  const double eta = rate > 0 ? std::max<double>(0.0, config_.train.total_steps - env_steps_) / rate : 0.0;
   std::fprintf(stderr, "[train] %lld/%lld steps | %lld episodes | %lld updates | %.1f steps/s | ETA %s | last return %.1f",
                static_cast<long long>(env_steps_), static_cast<long long>(config_.train.total_steps),
                static_cast<long long>(episodes_), static_cast<long long>(updates_), rate, FormatDuration(eta).c_str(),
@@ -283,16 +283,18 @@ void Trainer::RunEpisode() {
     ret += reward;
     ++env_steps_;
     obs = r.obs;
-    if (r.done) {
+    if (r.done || env_steps_ >= sched.total_steps) {
       // The state the episode ended in: the last reward is regressed from it,
-      // and it is a terminal example unless the step limit cut the episode.
+      // and it is a terminal example unless a step limit (the episode's or
+      // the run's) cut the episode.
       const cv::Mat& last = obs->Get(config_.obs_type);
       const std::vector<float> no_action(a.size(), 0.0f);
-      replay_->Add(last.data, no_action.data(), 0.0f, false, r.reason != TerminationReason::kMaxSteps);
+      replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps);
     }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
     Progress(false);
-    if (r.done || g_stop_requested) break;
+    // The step budget ends a run on the step, not at the end of an episode.
+    if (r.done || g_stop_requested || env_steps_ >= sched.total_steps) break;
   }
   ++episodes_;
   last_return_ = ret;

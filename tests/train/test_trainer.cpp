@@ -90,7 +90,7 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
   {
     egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
     trainer.Run();
-    CHECK(trainer.env_steps() >= 300);
+    CHECK(trainer.env_steps() == 300);  // on the step, not at the end of the episode
   }
   REQUIRE(fs::exists(out + "/config.json"));
   REQUIRE(fs::exists(out + "/checkpoint/state.json"));
@@ -124,7 +124,7 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
     egads::agent::SequenceBatch b = replay.Sample(1, static_cast<int>(replay.size()), rng);  // all of it, in order
     int terminal = 0, ended = 0;
     for (const auto& l : lines)
-      if (l["kind"] == "episode") ended += l["termination"] != "max_steps" ? 1 : 0;
+      if (l["kind"] == "episode") ended += l["termination"] != "max_steps" && l["termination"] != "none" ? 1 : 0;
     for (uint8_t t : b.terminal) terminal += t;
     CHECK(terminal == ended);
     for (size_t i = 0; i + 1 < b.terminal.size(); ++i)
@@ -143,7 +143,7 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
     egads::Trainer trainer(resumed, out, {.resume = true, .quiet = true});
     CHECK(trainer.env_steps() == last_steps);  // starts at the checkpoint's count
     trainer.Run();
-    CHECK(trainer.env_steps() >= last_steps + 150);
+    CHECK(trainer.env_steps() == last_steps + 150);
   }
   std::vector<nlohmann::json> after = ReadLines(out + "/metrics.jsonl");
   CHECK(after.size() > lines.size());
