@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: install what is missing, build, train
 # NFRL+SC on the Town03 analogue with the default config (configs/nfrl_sc.json,
-# 6000 environment steps), then evaluate the trained policy on Town03-06,
+# 9000 environment steps, about 10 minutes on 2 cores), then evaluate the trained policy on Town03-06,
 # print the metrics table, the imagined-vs-real probe and the learning curves.
 # The run lands in runs/quickstart/ (metrics.jsonl, checkpoint/, previews/);
 # run again to start afresh.
@@ -13,7 +13,7 @@ tools/build.sh
 run=runs/quickstart
 rm -rf "$run"
 build/egads train --net networks/town03/town03.net.xml --routes routes/town03.rou.xml \
-  --config configs/nfrl_sc.json --steps 6000 --out "$run"
+  --config configs/nfrl_sc.json --steps 9000 --out "$run"
 nets=networks/town03/town03.net.xml,networks/town04/town04.net.xml,networks/town05/town05.net.xml,networks/town06/town06.net.xml
 build/egads eval --checkpoint "$run" --nets "$nets" --episodes 5
 build/egads imagine --checkpoint "$run" --out "$run/imagine.png"

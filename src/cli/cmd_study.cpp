@@ -112,13 +112,19 @@ void RunStudy(const StudyArgs& a) {
     std::vector<std::string> args;
   };
   std::vector<Job> jobs;
-  for (size_t i = 0; i < runs.size(); ++i) {
+  // Seed-major order: with fewer slots than runs, every config gets its
+  // first seed before any gets its second.
+  std::vector<size_t> order;
+  for (size_t s = 0; s < seeds.size(); ++s)
+    for (size_t c = 0; c < configs.size(); ++c) order.push_back(c * seeds.size() + s);
+  for (size_t i : order) {
     const StudyRun& r = runs[i];
     const bool started = CheckpointDir(r.dir).HasAny();
     if (started && !a.resume)
       throw ConfigError("--out", a.out, "a new study directory, or --resume to continue its runs (" + r.dir + " exists)");
     RunCurve curve = ReadRunCurve(r);
-    if (started && curve.finished() && (a.steps == 0 || curve.env_steps >= a.steps)) continue;
+    if (a.steps > 0) curve.total_steps = a.steps;  // the study's budget decides what is finished
+    if (started && curve.finished()) continue;
     std::vector<std::string> args = {"train", "--out", r.dir, "--quiet"};
     if (a.steps > 0) args.insert(args.end(), {"--steps", std::to_string(a.steps)});
     if (started) {
