@@ -49,7 +49,7 @@ endif()
 
 # One static library per subsystem (src/<name>/*.cpp, headers in
 # include/egads/<name>/) and one test binary per subsystem (tests/<name>/*.cpp).
-# Dependencies on other subsystems that do not exist yet are skipped.
+# A dependency that is not a target is an error, not silently dropped.
 function(egads_subsystem name)
   cmake_parse_arguments(ARG "" "" "DEPS" ${ARGN})
   file(GLOB sources CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/src/${name}/*.cpp)
@@ -60,9 +60,10 @@ function(egads_subsystem name)
   target_include_directories(egads_${name} PUBLIC ${PROJECT_SOURCE_DIR}/include)
   set(links)
   foreach(dep IN LISTS ARG_DEPS)
-    if(TARGET ${dep})
-      list(APPEND links ${dep})
+    if(NOT TARGET ${dep} AND NOT dep MATCHES "^-")
+      message(FATAL_ERROR "egads_${name}: dependency '${dep}' is not a target")
     endif()
+    list(APPEND links ${dep})
   endforeach()
   target_link_libraries(egads_${name} PUBLIC ${links})
   file(GLOB tests CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/tests/${name}/*.cpp)
@@ -78,7 +79,10 @@ function(egads_subsystem name)
   endif()
 endfunction()
 
-egads_subsystem(common DEPS nlohmann_json::nlohmann_json)
+# common is header-only (errors, seeds, atomic file writes).
+add_library(egads_common INTERFACE)
+target_include_directories(egads_common INTERFACE ${PROJECT_SOURCE_DIR}/include)
+target_link_libraries(egads_common INTERFACE nlohmann_json::nlohmann_json)
 egads_subsystem(ad DEPS egads_common Eigen3::Eigen OpenMP::OpenMP_CXX)
 egads_subsystem(nn DEPS egads_ad egads_common)
 egads_subsystem(optim DEPS egads_nn egads_ad)
@@ -87,9 +91,8 @@ egads_subsystem(sense DEPS egads_sim egads_common Eigen3::Eigen ${OpenCV_LIBS} O
 egads_subsystem(env DEPS egads_sense egads_sim egads_common)
 egads_subsystem(agent DEPS egads_env egads_nn egads_optim egads_ad)
 egads_subsystem(train DEPS egads_agent egads_env egads_sense egads_sim egads_common)
-egads_subsystem(demo DEPS egads_env egads_agent Ceres::ceres hdf5::hdf5)
 egads_subsystem(bench DEPS egads_env egads_agent egads_optim egads_nn egads_ad)
-egads_subsystem(cli DEPS egads_train egads_env egads_sense egads_sim egads_agent egads_demo
+egads_subsystem(cli DEPS egads_train egads_env egads_sense egads_sim egads_agent
                 egads_bench egads_nn egads_optim egads_ad CLI11::CLI11)
 
 if(TARGET egads_cli)
