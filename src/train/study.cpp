@@ -115,7 +115,8 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
   md << "---:|---:|---:|---:|\n";
   for (const RunCurve& c : curves) {
-    md << "| " << c.run.Name() << " | " << c.env_steps << (c.finished() ? "" : " (running)") << " |";
+    const char* status = c.finished() ? "" : c.env_steps == 0 ? " (not started)" : " (unfinished)";
+    md << "| " << c.run.Name() << " | " << c.env_steps << status << " |";
     for (double t : thresholds) {
       std::optional<Milestone> m = FirstReach(c.evals, t);
       md << " " << (m ? std::to_string(m->episodes) + " / " + std::to_string(m->env_steps) + " / " + Fixed(m->wall_h, 2)

@@ -55,7 +55,7 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
 
   const std::string md = egads::StudyMarkdown(curves, {50, 100, 200});
   CHECK_THAT(md, Catch::Contains("| nfrl_sc_s1 | 4000 | 20 / 2000 / 0.50 | 40 / 4000 / 1.00 | — |"));
-  CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (running) | — | — | — |"));
+  CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (unfinished) | — | — | — |"));
   CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) |"));
 
   const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/study";
