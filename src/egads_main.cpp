@@ -2,7 +2,7 @@
 #include "egads/cli/commands.h"
 
 int main(int argc, char** argv) {
-  CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety constraints, demos)"};
+  CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety-constrained reward)"};
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
   egads::cli::AddTrainCommands(app);
   egads::cli::AddReportCommand(app);
