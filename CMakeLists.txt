@@ -90,9 +90,10 @@ egads_subsystem(sim DEPS egads_common sumo_libs Eigen3::Eigen nlohmann_json::nlo
 egads_subsystem(sense DEPS egads_sim egads_common Eigen3::Eigen ${OpenCV_LIBS} OpenMP::OpenMP_CXX)
 egads_subsystem(env DEPS egads_sense egads_sim egads_common)
 egads_subsystem(agent DEPS egads_env egads_nn egads_optim egads_ad)
-egads_subsystem(train DEPS egads_agent egads_env egads_sense egads_sim egads_common)
+egads_subsystem(demo DEPS egads_env egads_sense egads_sim egads_common Ceres::ceres HDF5::HDF5)
+egads_subsystem(train DEPS egads_demo egads_agent egads_env egads_sense egads_sim egads_common)
 egads_subsystem(bench DEPS egads_env egads_agent egads_optim egads_nn egads_ad)
-egads_subsystem(cli DEPS egads_train egads_env egads_sense egads_sim egads_agent
+egads_subsystem(cli DEPS egads_demo egads_train egads_env egads_sense egads_sim egads_agent
                 egads_bench egads_nn egads_optim egads_ad CLI11::CLI11)
 
 if(TARGET egads_cli)

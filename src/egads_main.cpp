@@ -8,6 +8,7 @@ int main(int argc, char** argv) {
   egads::cli::AddReportCommand(app);
   egads::cli::AddStudyCommand(app);
   egads::cli::AddDriveCommand(app);
+  egads::cli::AddDemoCommands(app);
   egads::cli::AddRoutesCommand(app);
   egads::cli::AddRenderCommand(app);
   egads::cli::AddBenchCommand(app);

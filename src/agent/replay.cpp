@@ -81,6 +81,38 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   ++total_added_;
 }
 
+SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
+  EGADS_CHECK(a.chunk == b.chunk && a.height == b.height && a.width == b.width && a.channels == b.channels &&
+                  a.action_dim() == b.action_dim(),
+              "batches of different shapes: chunk " << a.chunk << " vs " << b.chunk << ", image " << a.height << "x"
+                                                    << a.width << "x" << a.channels << " vs " << b.height << "x"
+                                                    << b.width << "x" << b.channels);
+  SequenceBatch c = a;
+  c.batch = a.batch + b.batch;
+  const size_t frame = static_cast<size_t>(a.height) * a.width * a.channels;
+  const size_t ad = static_cast<size_t>(a.action_dim());
+  c.images.resize(static_cast<size_t>(a.chunk) * c.batch * frame);
+  c.actions.resize(static_cast<size_t>(a.chunk) * c.batch * ad);
+  c.rewards.resize(static_cast<size_t>(a.chunk) * c.batch);
+  c.first.resize(c.rewards.size());
+  const bool terminal = !a.terminal.empty() || !b.terminal.empty();
+  c.terminal.assign(terminal ? c.rewards.size() : 0, 0);
+  // (T, B) layout: row t holds a's B_a sequences, then b's B_b.
+  for (int t = 0; t < a.chunk; ++t) {
+    for (int j = 0; j < c.batch; ++j) {
+      const SequenceBatch& src = j < a.batch ? a : b;
+      const size_t from = static_cast<size_t>(t) * src.batch + (j < a.batch ? j : j - a.batch);
+      const size_t to = static_cast<size_t>(t) * c.batch + j;
+      std::memcpy(&c.images[to * frame], &src.images[from * frame], frame);
+      std::memcpy(&c.actions[to * ad], &src.actions[from * ad], sizeof(float) * ad);
+      c.rewards[to] = src.rewards[from];
+      c.first[to] = src.first[from];
+      if (terminal) c.terminal[to] = src.terminal.empty() ? 0 : src.terminal[from];
+    }
+  }
+  return c;
+}
+
 SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) const {
   EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
   EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");

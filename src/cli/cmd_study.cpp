@@ -30,7 +30,7 @@ namespace fs = std::filesystem;
 
 struct StudyArgs {
   std::string net, routes, mode, configs = "configs/nfrl_sc.json,configs/nfrl.json,configs/dreamer.json", seeds = "1,2",
-                                 out;
+                                 out, demos;
   std::vector<std::string> sets;
   int64_t steps = 0, eval_every = 2500;
   int eval_episodes = 10, parallel = 1, threads = 0;
@@ -135,6 +135,7 @@ void RunStudy(const StudyArgs& a) {
                                "--set", "train.eval_every=" + std::to_string(a.eval_every), "--set",
                                "train.eval_episodes=" + std::to_string(a.eval_episodes)});
       if (!a.routes.empty()) args.insert(args.end(), {"--routes", a.routes});
+      if (!a.demos.empty()) args.insert(args.end(), {"--demos", a.demos});
       if (!a.mode.empty()) args.insert(args.end(), {"--mode", a.mode});
       if (a.threads > 0) args.insert(args.end(), {"--set", "agent.threads=" + std::to_string(a.threads)});
       for (const std::string& s : a.sets) args.insert(args.end(), {"--set", s});
@@ -143,8 +144,13 @@ void RunStudy(const StudyArgs& a) {
   }
   std::cerr << "[study] " << runs.size() << " runs, " << jobs.size() << " to run, " << a.parallel
             << " at a time; logs in each run's train.log\n";
-  auto previous_int = std::signal(SIGINT, OnStudySignal);
-  auto previous_term = std::signal(SIGTERM, OnStudySignal);
+  // Without SA_RESTART, so that a signal interrupts waitpid below.
+  struct sigaction stop_action {}, previous_int{}, previous_term{};
+  stop_action.sa_handler = OnStudySignal;
+  sigemptyset(&stop_action.sa_mask);
+  sigaction(SIGINT, &stop_action, &previous_int);
+  sigaction(SIGTERM, &stop_action, &previous_term);
+  bool forwarded = false;
   std::map<pid_t, size_t> running;
   size_t next = 0;
   int failures = 0;
@@ -160,7 +166,12 @@ void RunStudy(const StudyArgs& a) {
     const pid_t pid = waitpid(-1, &status, 0);
     if (pid < 0) {
       if (errno == EINTR) {
-        // Ctrl-C reaches the children too (same process group): they checkpoint and exit.
+        // Ctrl-C reaches the children too (same process group); a signal to
+        // the study alone (kill PID) is passed on. They checkpoint and exit.
+        if (g_study_stop && !forwarded) {
+          for (const auto& [child, run] : running) kill(child, SIGTERM);
+          forwarded = true;
+        }
         continue;
       }
       break;
@@ -174,8 +185,8 @@ void RunStudy(const StudyArgs& a) {
     running.erase(it);
     report();  // a fresh table after every run
   }
-  std::signal(SIGINT, previous_int);
-  std::signal(SIGTERM, previous_term);
+  sigaction(SIGINT, &previous_int, nullptr);
+  sigaction(SIGTERM, &previous_term, nullptr);
   report();
   if (g_study_stop) {
     std::cerr << "[study] stopped; the same command with --resume continues every unfinished run\n";
@@ -201,6 +212,7 @@ void AddStudyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--parallel", a->parallel, "Runs at a time, each its own process")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Threads per run (agent.threads; default: the config's)");
+  cmd->add_option("--demos", a->demos, "Demonstration datasets passed to every run (egads train --demos)");
   cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Study directory: one run directory per config and seed")->required();
   cmd->add_flag("--resume", a->resume, "Continue every unfinished run in --out");

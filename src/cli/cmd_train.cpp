@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TrainArgs {
-  std::string net, routes, mode, config = "configs/nfrl_sc.json", out;
+  std::string net, routes, mode, config = "configs/nfrl_sc.json", out, demos;
   std::vector<std::string> sets;
   int64_t steps = 0;
   bool resume = false, quiet = false;
@@ -42,6 +42,10 @@ void RunTrain(const TrainArgs& a) {
   if (!a.routes.empty()) config.env.routes_file = a.routes;
   if (!a.mode.empty()) config.env.mode = ParseRouteMode(a.mode, "--mode");
   if (a.seed_given) config.seed = a.seed;
+  if (!a.demos.empty()) {
+    if (a.resume) throw egads::ConfigError("--demos", a.demos, "no value when resuming: the run keeps its demos");
+    config.train.demos = SplitList(a.demos);
+  }
   if (a.steps > 0) config.train.total_steps = a.steps;
   for (const std::string& s : a.sets)
     if (a.resume) config.train.total_steps = std::stoll(s.substr(s.find('=') + 1));
@@ -243,6 +247,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--set", t->sets, "Override a config key: section.key=value (repeatable)");
   train->add_option("--steps", t->steps, "Environment steps in total (overrides train.total_steps)");
   train->add_option("--out", t->out, "Output directory (config.json, metrics.jsonl, checkpoint/)")->required();
+  train->add_option("--demos", t->demos, "Demonstration datasets (.h5 from `egads demo convert`), comma-separated");
   train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");
   train->add_option("--seed", t->seed, "Seed")->each([t](const std::string&) { t->seed_given = true; });
   train->add_flag("--quiet", t->quiet, "No progress line");

@@ -56,7 +56,7 @@ DrivingEnv::DrivingEnv(EnvOptions options)
       roads_(net_.DrivableLanes()),
       planner_(net_),
       ego_(options_.ego),
-      termination_(options_.termination),
+      scorer_(roads_, options_),
       rng_(options_.seed) {
   if (!options_.routes_file.empty()) routes_file_ = ReadRoutesFile(options_.routes_file, planner_);
   if (options_.mode == RouteMode::kRoundabout && !planner_.HasRoundabout() && routes_file_.ego_roundabout.empty())
@@ -127,7 +127,10 @@ const Observation& DrivingEnv::Reset(std::optional<uint64_t> seed) {
   route_ = PickRoute(rng);
   ego_respawns_ = 0;
   ego_id_ = options_.ego.id;
-  sumo_->AddVehicleType(kEgoType, options_.ego.length_m, options_.ego.width_m, options_.reward.desired_speed_mps);
+  // The expert drives within the bicycle's acceleration limit, so that what
+  // it does is something the agent's actions can do too.
+  sumo_->AddVehicleType(kEgoType, options_.ego.length_m, options_.ego.width_m, options_.reward.desired_speed_mps,
+                        options_.control == EgoControl::kSumoExpert ? options_.ego.max_accel_mps2 : 0.0);
   sumo_->AddRoute("egads_ego_route", route_.edges);
   ego_.Reset(StartPose());
   SpawnEgo();
@@ -138,10 +141,6 @@ const Observation& DrivingEnv::Reset(std::optional<uint64_t> seed) {
   sumo_->Step();
   if (options_.gui) sumo_->TrackInGui(ego_id_);
   rng_.seed(MixSeed(episode_seed));
-  termination_.Reset();
-  recorder_.emplace(options_.termination.max_steps, route_.length_m);
-  progress_segment_ = 0;
-  progress_m_ = 0.0;
   if (raster_) raster_->Reset();
 
   VehicleState sumo_ego;
@@ -151,57 +150,14 @@ const Observation& DrivingEnv::Reset(std::optional<uint64_t> seed) {
   if (options_.control == EgoControl::kSumoExpert) ego_.Reset(ego_state_);
   ego_was_in_sumo_ = ego_in_sumo_;
   SelectNeighbours();
-  AdvanceProgress(ego_state_.center_m);
+  scorer_.Reset(route_, ego_state_);
   result_ = StepResult{};
   Observe();
   return *result_.obs;
 }
 
-double DrivingEnv::AdvanceProgress(const Eigen::Vector2d& p) {
-  // Search a window ahead of the last matched segment: progress never jumps
-  // to a far part of a route that passes close to itself.
-  const auto& pts = route_.polyline_m;
-  const int last = static_cast<int>(pts.size()) - 2;
-  int best = progress_segment_;
-  double best_d = std::numeric_limits<double>::max(), best_t = 0.0;
-  for (int k = std::max(0, progress_segment_ - 5); k <= std::min(last, progress_segment_ + 40); ++k) {
-    Eigen::Vector2d ab = pts[k + 1] - pts[k];
-    double len2 = std::max(ab.squaredNorm(), 1e-12);
-    double t = std::clamp((p - pts[k]).dot(ab) / len2, 0.0, 1.0);
-    double d = (pts[k] + t * ab - p).squaredNorm();
-    if (d < best_d) best_d = d, best = k, best_t = t;
-  }
-  progress_segment_ = best;
-  double s = 0.0;
-  for (int k = 0; k < best; ++k) s += (pts[k + 1] - pts[k]).norm();
-  s += best_t * (pts[best + 1] - pts[best]).norm();
-  progress_m_ = std::max(progress_m_, s);
-  return progress_m_;
-}
-
-double DrivingEnv::LateralOffset(const VehicleState& ego) const {
-  const Eigen::Vector2d r = Eigen::Vector2d::Constant(6.0);
-  double best = std::numeric_limits<double>::max(), signed_best = best;
-  for (int lane : roads_.LanesInBox(ego.center_m - r, ego.center_m + r)) {
-    if (!route_.corridor_lane_ids.count(roads_.lane(lane).id)) continue;
-    double off = roads_.ProjectOnLane(lane, ego.center_m).lateral_m;
-    if (std::abs(off) < best) best = std::abs(off), signed_best = off;
-  }
-  if (best < std::numeric_limits<double>::max()) return signed_best;
-  // Far from every route lane: the distance to the route's centre line.
-  double d = std::numeric_limits<double>::max();
-  for (const Eigen::Vector2d& w : route_.polyline_m) d = std::min(d, (w - ego.center_m).norm());
-  return d;
-}
-
 void DrivingEnv::SelectNeighbours() {
-  // Vehicles within range and on the ego's level: a car on a bridge above
-  // or in a tunnel below crosses the ego's path in plan view only.
-  neighbours_.clear();
-  for (const VehicleState& v : all_vehicles_)
-    if ((v.center_m - ego_state_.center_m).norm() <= options_.neighbour_range_m &&
-        std::abs(v.z_m - ego_state_.z_m) < options_.level_separation_m)
-      neighbours_.push_back(v);
+  SelectNearby(all_vehicles_, ego_state_, options_.neighbour_range_m, options_.level_separation_m, &neighbours_);
 }
 
 void DrivingEnv::Observe() {
@@ -215,8 +171,8 @@ void DrivingEnv::Observe() {
 }
 
 const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
-  EGADS_CHECK(recorder_, "call Reset() before Step()");
-  EGADS_CHECK(!termination_.done(), "episode already ended (" << ToString(termination_.reason())
+  EGADS_CHECK(scorer_.started(), "call Reset() before Step()");
+  EGADS_CHECK(!scorer_.done(), "episode already ended (" << ToString(scorer_.reason())
                                                               << "); call Reset()");
   const VehicleState before = ego_state_;
   const bool expert = options_.control == EgoControl::kSumoExpert;
@@ -235,7 +191,7 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
     sumo_->PlaceVehicle(ego_id_, ego_.State());
   }
   sumo_->Step();
-  if (sumo_->time_s() > 0 && (termination_.steps() + 1) % options_.traffic_topup_interval == 0)
+  if (sumo_->time_s() > 0 && (scorer_.steps() + 1) % options_.traffic_topup_interval == 0)
     traffic_->TopUp(rng_, before.center_m);
   timing_.sim_s += SecondsSince(t0);
 
@@ -255,57 +211,17 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
   timing_.query_s += SecondsSince(t1);
 
   auto t2 = Clock::now();
-  const double dt = options_.ego.dt_s;
+  Actuation actuation;
   if (expert) {
-    // The expert's action, recovered from its motion.
-    double yaw_rate = std::remainder(ego_state_.yaw_rad - before.yaw_rad, 2 * M_PI) / dt;
-    double v = std::max(0.5 * (ego_state_.speed_mps + before.speed_mps), 0.1);
-    r.accel_mps2 = (ego_state_.speed_mps - before.speed_mps) / dt;
-    r.steer_rad = std::atan(options_.ego.wheelbase_m * yaw_rate / v);
-    r.commanded_steer_rad = r.steer_rad;
-    r.action = {std::clamp(r.accel_mps2 / options_.ego.max_accel_mps2, -1.0, 1.0),
-                std::clamp(r.steer_rad / options_.ego.max_steer_rad, -1.0, 1.0)};
+    actuation = ActuationFromMotion(before, ego_state_, options_.ego);
   } else {
-    r.accel_mps2 = ego_.accel_mps2();
-    r.steer_rad = ego_.actual_steer_rad();
-    r.commanded_steer_rad = ego_.commanded_steer_rad();
     PhysicalAction a = ego_.ToPhysical(accel_action, steer_action);
-    r.action = {a.accel_mps2 / options_.ego.max_accel_mps2, a.steer_rad / options_.ego.max_steer_rad};
+    actuation = {.accel_mps2 = ego_.accel_mps2(),
+                 .steer_rad = ego_.actual_steer_rad(),
+                 .commanded_steer_rad = ego_.commanded_steer_rad(),
+                 .action = {a.accel_mps2 / options_.ego.max_accel_mps2, a.steer_rad / options_.ego.max_steer_rad}};
   }
-  r.collided_with = FindCollision(ego_state_, neighbours_);
-  r.safety = ComputeTtc(ego_state_, neighbours_, route_.polyline_m, options_.ttc);
-  r.lateral_offset_m = LateralOffset(ego_state_);
-  r.off_road = !roads_.OnRoad(ego_state_.center_m);
-  r.route_progress_m = AdvanceProgress(ego_state_.center_m);
-  const bool reached =
-      ego_arrived || r.route_progress_m >= route_.length_m - options_.destination_tolerance_m;
-  std::optional<RouteFrame> frame = RouteFrameAt(route_.polyline_m, ego_state_.center_m);
-
-  RewardInputs in;
-  in.collided = r.collided_with.has_value();
-  in.speed_mps = ego_state_.speed_mps;
-  in.v_lon_mps = frame ? LongitudinalSpeed(ego_state_, frame->tangent) : ego_state_.speed_mps;
-  in.lateral_offset_m = r.lateral_offset_m;
-  in.actual_steer_rad = r.steer_rad;
-  in.commanded_steer_rad = r.commanded_steer_rad;
-  in.front_ttc_penalty = r.safety.front_penalty;
-  in.lateral_ttc_penalty = r.safety.lateral_penalty;
-  r.reward = ComputeReward(in, options_.reward);
-
-  const double moved = (ego_state_.center_m - before.center_m).norm();
-  r.reason = termination_.Update({.collided = in.collided,
-                                  .lateral_offset_m = r.lateral_offset_m,
-                                  .distance_moved_m = moved,
-                                  .speed_mps = ego_state_.speed_mps,
-                                  .reached_destination = reached});
-  r.done = r.reason != TerminationReason::kNone;
-  recorder_->AddStep({.f1 = r.reward.f1,
-                      .f2 = r.reward.f2,
-                      .distance_m = moved,
-                      .collided = in.collided,
-                      // The incident is leaving the lane; the episode may go on (cumulative rule).
-                      .off_road = std::abs(r.lateral_offset_m) > options_.termination.lane_departure_offset_m,
-                      .route_progress_m = r.route_progress_m});
+  scorer_.Score(before, ego_state_, neighbours_, actuation, ego_arrived, &r);
   timing_.safety_s += SecondsSince(t2);
   ++timing_.steps;
 
@@ -314,8 +230,7 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
 }
 
 EpisodeRecord DrivingEnv::episode() const {
-  EGADS_CHECK(recorder_, "no episode yet: call Reset()");
-  return recorder_->Finish(termination_.reason());
+  return scorer_.episode();
 }
 
 }  // namespace egads

@@ -29,6 +29,8 @@ class SumoBackend {
   virtual void CopyType(const std::string& from, const std::string& to) = 0;
   virtual void SetTypeShape(const std::string& type, double length_m, double width_m) = 0;
   virtual void SetTypeMaxSpeed(const std::string& type, double speed_mps) = 0;
+  // accel, decel and emergency decel of SUMO's driver model, m/s^2.
+  virtual void SetTypeAccelLimits(const std::string& type, double accel_mps2, double decel_mps2) = 0;
   virtual void AddVehicle(const std::string& id, const std::string& route, const std::string& type,
                           const std::string& depart_lane, const std::string& depart_pos,
                           const std::string& depart_speed) = 0;

@@ -33,6 +33,12 @@ class BACKEND_NAME final : public SumoBackend {
   void SetTypeMaxSpeed(const std::string& type, double speed_mps) override {
     SUMO_API::VehicleType::setMaxSpeed(type, speed_mps);
   }
+  void SetTypeAccelLimits(const std::string& type, double accel_mps2, double decel_mps2) override {
+    SUMO_API::VehicleType::setAccel(type, accel_mps2);
+    SUMO_API::VehicleType::setDecel(type, decel_mps2);
+    SUMO_API::VehicleType::setApparentDecel(type, decel_mps2);
+    SUMO_API::VehicleType::setEmergencyDecel(type, decel_mps2);
+  }
   void AddVehicle(const std::string& id, const std::string& route, const std::string& type,
                   const std::string& depart_lane, const std::string& depart_pos,
                   const std::string& depart_speed) override {

@@ -90,11 +90,12 @@ void SumoSession::AddRoute(const std::string& route_id, const std::vector<std::s
 }
 
 void SumoSession::AddVehicleType(const std::string& type_id, double length_m, double width_m,
-                                 double max_speed_mps) {
+                                 double max_speed_mps, double accel_limit_mps2) {
   Guarded("VehicleType setup of " + type_id, [&] {
     backend_->CopyType("DEFAULT_VEHTYPE", type_id);
     backend_->SetTypeShape(type_id, length_m, width_m);
     backend_->SetTypeMaxSpeed(type_id, max_speed_mps);
+    if (accel_limit_mps2 > 0.0) backend_->SetTypeAccelLimits(type_id, accel_limit_mps2, accel_limit_mps2);
   });
 }
 

@@ -1,5 +1,6 @@
 #include "egads/train/run_config.h"
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -91,6 +92,11 @@ nlohmann::json TrainToJson(const TrainSchedule& t) {
           {"checkpoint_every", t.checkpoint_every},
           {"preview_every", t.preview_every},
           {"log_every_s", t.log_every_s},
+          {"demos", t.demos},
+          {"demo_fraction", t.demo_fraction},
+          {"demo_model_updates", t.demo_model_updates},
+          {"demo_bc_updates", t.demo_bc_updates},
+          {"bc_only", t.bc_only},
           {"comment", t.comment}};
 }
 
@@ -164,6 +170,12 @@ void RunConfig::Validate() const {
   if (t.replay_capacity < agent.chunk * 2)
     throw ConfigError("train.replay_capacity", std::to_string(t.replay_capacity), "at least 2 x agent.chunk steps");
   if (!(t.log_every_s > 0)) throw ConfigError("train.log_every_s", FormatValue(t.log_every_s), "a period > 0");
+  if (!(t.demo_fraction >= 0.0 && t.demo_fraction < 1.0))
+    throw ConfigError("train.demo_fraction", FormatValue(t.demo_fraction), "a share in [0, 1)");
+  if (t.demo_model_updates < 0)
+    throw ConfigError("train.demo_model_updates", std::to_string(t.demo_model_updates), "an integer >= 0");
+  if (t.demo_bc_updates < 0)
+    throw ConfigError("train.demo_bc_updates", std::to_string(t.demo_bc_updates), "an integer >= 0");
   agent.Validate();
   if (agent.image_size != env.obs.image_size_px)
     throw ConfigError("env.image_size", std::to_string(env.obs.image_size_px), "the agent's image size");
@@ -242,6 +254,19 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(train, "train", "preview_every", &c.train.preview_every);
   Read(train, "train", "log_every_s", &c.train.log_every_s);
   Read(train, "train", "comment", &c.train.comment);
+  if (auto it = train.find("demos"); it != train.end()) {
+    if (it->is_string()) {
+      c.train.demos = it->get<std::string>().empty() ? std::vector<std::string>{} : std::vector<std::string>{*it};
+    } else if (it->is_array() && std::all_of(it->begin(), it->end(), [](const auto& v) { return v.is_string(); })) {
+      c.train.demos = it->get<std::vector<std::string>>();
+    } else {
+      throw ConfigError("train.demos", it->dump(), "a list of demo dataset paths (.h5)");
+    }
+  }
+  Read(train, "train", "demo_fraction", &c.train.demo_fraction);
+  Read(train, "train", "demo_model_updates", &c.train.demo_model_updates);
+  Read(train, "train", "demo_bc_updates", &c.train.demo_bc_updates);
+  Read(train, "train", "bc_only", &c.train.bc_only);
   c.Validate();
   return c;
 }

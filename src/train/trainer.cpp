@@ -110,6 +110,13 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
 Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
     : config_(std::move(config)), out_dir_(std::move(out_dir)), options_(options), rng_(MixSeed(config_.seed)) {
   if (out_dir_.empty()) throw ConfigError("--out", "", "an output directory");
+  if (config_.train.demos.empty()) {
+    // Demo settings without demos would silently do nothing.
+    if (config_.agent.bc_weight > 0.0)
+      throw ConfigError("agent.bc_weight", FormatValue(config_.agent.bc_weight),
+                        "0 without demonstrations (--demos D.h5)");
+    if (config_.train.bc_only) throw ConfigError("train.bc_only", "true", "false without demonstrations (--demos D.h5)");
+  }
   fs::create_directories(out_dir_);
   LockOutDir();
   CheckpointDir slots(out_dir_);
@@ -123,6 +130,7 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   const int s = config_.agent.image_size;
   replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
                                                   config_.agent.action_dim);
+  if (!config_.train.demos.empty()) demos_ = LoadDemoReplay(config_.train.demos, config_);
   if (!options_.resume) WriteFileAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
   next_eval_ = config_.train.eval_every;
   next_checkpoint_ = config_.train.checkpoint_every;
@@ -178,6 +186,47 @@ void Trainer::Progress(bool force) {
   std::fprintf(stderr, "\n");
 }
 
+// A world-model batch: with demos, train.demo_fraction of its sequences
+// come from them.
+agent::SequenceBatch Trainer::SampleBatch() {
+  const int batch = config_.agent.batch, chunk = config_.agent.chunk;
+  if (!demos_.buffer) return replay_->Sample(batch, chunk, rng_);
+  const int from_demos = std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1);
+  agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_);
+  if (from_demos == 0) return own;
+  return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
+}
+
+// Before the first environment step: the world model learns the demos, then
+// the actor clones the expert's actions on the model's features of them.
+void Trainer::PretrainOnDemos() {
+  if (!demos_.buffer || demo_pretrained_) return;
+  const int batch = config_.agent.batch, chunk = config_.agent.chunk;
+  auto t0 = Clock::now();
+  std::vector<nlohmann::json> model_losses, bc_losses;
+  for (int i = 0; i < config_.train.demo_model_updates && !g_stop_requested; ++i)
+    model_losses.push_back(agent_->TrainWorldModel(demos_.buffer->Sample(batch, chunk, rng_)));
+  for (int i = 0; i < config_.train.demo_bc_updates && !g_stop_requested; ++i)
+    bc_losses.push_back(agent_->TrainBehaviourCloning(demos_.buffer->Sample(batch, chunk, rng_)));
+  if (g_stop_requested) return;  // done again in full on resume
+  demo_pretrained_ = true;
+  update_s_ += Since(t0);
+  nlohmann::json line = {{"kind", "demo_pretrain"},
+                         {"demo_episodes", demos_.episodes},
+                         {"demo_steps", demos_.steps},
+                         {"demo_mean_return", demos_.mean_return},
+                         {"model_updates", model_losses.size()},
+                         {"bc_updates", bc_losses.size()},
+                         {"seconds", Since(t0)}};
+  if (!model_losses.empty()) line["model"] = MeanLosses(model_losses);
+  if (!bc_losses.empty()) line["bc"] = MeanLosses(bc_losses);
+  Log(line);
+  if (!options_.quiet)
+    std::fprintf(stderr, "[train] demos: %d episodes, %lld steps; %zu world-model and %zu BC updates in %.0f s\n",
+                 demos_.episodes, static_cast<long long>(demos_.steps), model_losses.size(), bc_losses.size(),
+                 Since(t0));
+}
+
 void Trainer::TrainUpdates() {
   if (!replay_->CanSample(config_.agent.chunk)) return;
   auto t0 = Clock::now();
@@ -186,13 +235,25 @@ void Trainer::TrainUpdates() {
   // Once, when the prefill is in: the world model alone, so that the actor's
   // first plans run in a model that has seen where episodes end.
   for (; pretrained_ < config_.train.pretrain_updates && !g_stop_requested; ++pretrained_) {
-    batch = replay_->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+    batch = SampleBatch();
     agent_->TrainWorldModel(batch);
     ++updates_;
   }
   for (int i = 0; i < config_.train.train_iters && !g_stop_requested; ++i) {
-    batch = replay_->Sample(config_.agent.batch, config_.agent.chunk, rng_);
-    losses.push_back(agent_->Train(batch));
+    batch = SampleBatch();
+    if (config_.train.bc_only) {
+      // BC+Demo: the world model as usual, the actor by behaviour cloning only.
+      nlohmann::json l = agent_->Train(batch, nullptr, /*behaviour=*/false);
+      l.update(agent_->TrainBehaviourCloning(
+          demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_)));
+      losses.push_back(l);
+    } else if (demos_.buffer && config_.agent.bc_weight > 0.0) {
+      const agent::SequenceBatch demo_batch =
+          demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+      losses.push_back(agent_->Train(batch, &demo_batch));
+    } else {
+      losses.push_back(agent_->Train(batch));
+    }
     ++updates_;
   }
   update_s_ += Since(t0);
@@ -345,6 +406,7 @@ void Trainer::SaveCheckpoint() {
   nlohmann::json state = {{"env_steps", env_steps_},   {"episodes", episodes_},
                           {"updates", updates_},       {"eval_rounds", eval_rounds_},
                           {"pretrained", pretrained_}, {"metrics_bytes", metrics_bytes},
+                          {"demo_pretrained", demo_pretrained_},
                           {"next_eval", next_eval_},   {"next_checkpoint", next_checkpoint_},
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
@@ -362,6 +424,7 @@ void Trainer::LoadCheckpoint() {
   episodes_ = state.at("episodes");
   updates_ = state.at("updates");
   pretrained_ = state.value("pretrained", config_.train.pretrain_updates);
+  demo_pretrained_ = state.value("demo_pretrained", true);
   eval_rounds_ = state.at("eval_rounds");
   next_eval_ = state.at("next_eval");
   next_checkpoint_ = state.at("next_checkpoint");
@@ -390,6 +453,7 @@ void Trainer::Run() {
                  static_cast<long long>(agent_->NumParameters()),
                  config_.train.reward == RewardKind::kF1 ? "f1" : "f2", config_.env.net_file.c_str(),
                  options_.resume ? (", resumed at step " + std::to_string(env_steps_)).c_str() : "");
+  PretrainOnDemos();
   while (env_steps_ < config_.train.total_steps && !g_stop_requested) {
     RunEpisode();
     if (g_stop_requested) break;

@@ -48,6 +48,10 @@ struct SequenceBatch {
 
 // Ring buffer of steps. Memory: capacity * (H W C + 4 A + 6) bytes, all
 // allocated up front.
+// The sequences of a and then of b in one batch (same chunk, image size and
+// action size): how demonstration sequences join a world-model batch.
+SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
+
 class ReplayBuffer {
  public:
   ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim);

@@ -18,6 +18,7 @@ void AddTrainCommands(CLI::App& app);  // train, eval, imagine
 void AddReportCommand(CLI::App& app);
 void AddRenderCommand(CLI::App& app);
 void AddStudyCommand(CLI::App& app);
+void AddDemoCommands(CLI::App& app);  // demo record, convert, info
 
 // "a,b,,c" -> {"a", "b", "c"}.
 std::vector<std::string> SplitList(const std::string& s);

@@ -37,6 +37,7 @@
 
 #include "egads/env/metrics.h"
 #include "egads/env/reward.h"
+#include "egads/env/step_scorer.h"
 #include "egads/env/termination.h"
 #include "egads/sense/observation.h"
 #include "egads/sense/rasterizer.h"
@@ -83,21 +84,6 @@ struct EnvOptions {
   void Validate() const;
 };
 
-struct StepResult {
-  const Observation* obs = nullptr;  // images of this step (empty when no types were asked)
-  RewardTerms reward;                // every term of f1 and f2
-  SafetyResult safety;
-  bool done = false;
-  TerminationReason reason = TerminationReason::kNone;
-  std::optional<std::string> collided_with;
-  double lateral_offset_m = 0.0;     // from the nearest route lane, signed (+ = left)
-  bool off_road = false;
-  double route_progress_m = 0.0;
-  double accel_mps2 = 0.0;           // applied this step
-  double steer_rad = 0.0;            // actual steer
-  double commanded_steer_rad = 0.0;
-  Eigen::Vector2d action = Eigen::Vector2d::Zero();  // normalized action taken, in [-1, 1]^2
-};
 
 class DrivingEnv {
  public:
@@ -132,8 +118,6 @@ class DrivingEnv {
  private:
   Route PickRoute(std::mt19937_64& rng) const;
   VehicleState StartPose() const;
-  double AdvanceProgress(const Eigen::Vector2d& p);
-  double LateralOffset(const VehicleState& ego) const;
   void Observe();
   void SelectNeighbours();
   void SpawnEgo();
@@ -147,7 +131,7 @@ class DrivingEnv {
   std::unique_ptr<TrafficManager> traffic_;
   std::unique_ptr<Rasterizer> raster_;
   EgoVehicle ego_;
-  TerminationTracker termination_;
+  StepScorer scorer_;
   std::mt19937_64 rng_;
 
   Route route_;
@@ -157,10 +141,7 @@ class DrivingEnv {
   bool ego_was_in_sumo_ = false;
   VehicleState ego_state_;
   std::vector<VehicleState> all_vehicles_, neighbours_;
-  int progress_segment_ = 0;
-  double progress_m_ = 0.0;
   int episodes_started_ = 0;
-  std::optional<EpisodeRecorder> recorder_;
   StepResult result_;
   Observation empty_obs_;
   Timing timing_;

@@ -57,12 +57,17 @@ class SumoSession {
   void Step();
   double time_s() const;
   const SumoOptions& options() const { return options_; }
+  // SUMO arguments appended from the next Reload on (e.g. an FCD output
+  // file per episode).
+  void set_extra_args(std::vector<std::string> args) { options_.extra_args = std::move(args); }
 
   void AddRoute(const std::string& route_id, const std::vector<std::string>& edges);
   // A vehicle type copied from SUMO's default passenger car, with its own
-  // size and speed cap.
+  // size and speed cap, and when accel_limit_mps2 > 0 its driver model's
+  // acceleration and every deceleration (normal, apparent, emergency) capped
+  // at that.
   void AddVehicleType(const std::string& type_id, double length_m, double width_m,
-                      double max_speed_mps);
+                      double max_speed_mps, double accel_limit_mps2 = 0.0);
   void AddVehicle(const std::string& vehicle_id, const std::string& route_id, const VehicleSpawn& spawn);
   void RemoveVehicle(const std::string& vehicle_id);
 

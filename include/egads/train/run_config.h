@@ -48,6 +48,13 @@ struct TrainSchedule {
   int64_t preview_every = 20000;   // reconstructions written to OUT/previews
   double log_every_s = 10.0;       // progress line period
   std::string comment;             // free text, kept in config.json
+  // Demonstrations (`egads train --demos`): HDF5 datasets of `egads demo
+  // convert`, kept in a replay of their own.
+  std::vector<std::string> demos;
+  double demo_fraction = 0.25;     // share of every world-model batch's sequences taken from the demos
+  int demo_model_updates = 0;      // before the first env step: world-model updates on demo batches ...
+  int demo_bc_updates = 0;         // ... then behaviour-cloning updates of the actor on their features
+  bool bc_only = false;            // BC+Demo: the actor learns by behaviour cloning alone (no imagination)
 };
 
 // The reward the agent trains on (see TrainSchedule).

@@ -28,6 +28,7 @@
 #include "egads/agent/agent.h"
 #include "egads/agent/replay.h"
 #include "egads/env/driving_env.h"
+#include "egads/train/demo_replay.h"
 #include "egads/train/run_config.h"
 
 namespace egads {
@@ -72,6 +73,8 @@ class Trainer {
   void RunEpisode();
   void CountAction(const std::vector<float>& action);
   void TrainUpdates();
+  void PretrainOnDemos();
+  agent::SequenceBatch SampleBatch();
   void Evaluate();
   void LockOutDir();
   void SaveCheckpoint();
@@ -87,6 +90,7 @@ class Trainer {
   std::unique_ptr<DrivingEnv> env_;
   std::unique_ptr<agent::Agent> agent_;
   std::unique_ptr<agent::ReplayBuffer> replay_;
+  DemoReplay demos_;  // buffer null without --demos
   std::mt19937_64 rng_;
   std::ofstream metrics_;
   // The flock on OUT/.lock; a member, so that it is released also when the
@@ -97,6 +101,7 @@ class Trainer {
   } lock_;
 
   int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0, pretrained_ = 0;
+  bool demo_pretrained_ = false;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
   int eval_rounds_ = 0;
   double wall_before_s_ = 0.0;  // wall time of earlier sessions (resume)

@@ -1,0 +1,103 @@
+// What one step of driving earned: collision, TTCs, lateral offset, route
+// progress, every reward term of f1/f2 and whether the episode ends. The
+// environment scores its own steps with it, and the demo converter scores
+// recorded (FCD) steps with the same code, so a dataset's rewards and flags
+// are the ones the agent would have seen.
+//
+//   egads::StepScorer scorer(roads, env_options);
+//   scorer.Reset(route);                      // the episode's route
+//   scorer.Start(ego_state);                  // where the ego starts
+//   egads::StepResult r;
+//   scorer.Score(before, after, neighbours, egads::Actuation{...}, /*arrived=*/false, &r);
+//   if (r.done) ... scorer.episode() ...
+#pragma once
+
+#include <optional>
+#include <vector>
+
+#include "egads/env/metrics.h"
+#include "egads/env/reward.h"
+#include "egads/env/termination.h"
+#include "egads/sense/rasterizer.h"
+#include "egads/sense/safety.h"
+#include "egads/sim/ego_vehicle.h"
+#include "egads/sim/road_network.h"
+#include "egads/sim/route_planner.h"
+
+namespace egads {
+
+struct EnvOptions;
+
+struct StepResult {
+  const Observation* obs = nullptr;  // images of this step (empty when no types were asked)
+  RewardTerms reward;                // every term of f1 and f2
+  SafetyResult safety;
+  bool done = false;
+  TerminationReason reason = TerminationReason::kNone;
+  std::optional<std::string> collided_with;
+  double lateral_offset_m = 0.0;     // from the nearest route lane, signed (+ = left)
+  bool off_road = false;
+  double route_progress_m = 0.0;
+  double accel_mps2 = 0.0;           // applied this step
+  double steer_rad = 0.0;            // actual steer
+  double commanded_steer_rad = 0.0;
+  Eigen::Vector2d action = Eigen::Vector2d::Zero();  // normalized action taken, in [-1, 1]^2
+};
+
+// How the ego was actuated in a step.
+struct Actuation {
+  double accel_mps2 = 0.0;
+  double steer_rad = 0.0;            // actual steer
+  double commanded_steer_rad = 0.0;
+  Eigen::Vector2d action = Eigen::Vector2d::Zero();  // normalized, in [-1, 1]^2
+};
+
+// The actuation that explains a move from `before` to `after` in dt_s under
+// the bicycle model (accel from the speed change, steer from the yaw rate):
+// how the environment reports what SUMO's expert did.
+Actuation ActuationFromMotion(const VehicleState& before, const VehicleState& after, const EgoOptions& ego);
+
+// Vehicles of `all` within `range_m` of `ego` and on its level (a car on a
+// bridge above or in a tunnel below crosses the ego's path in plan view
+// only), into *out (cleared first).
+void SelectNearby(const std::vector<VehicleState>& all, const VehicleState& ego, double range_m,
+                  double level_separation_m, std::vector<VehicleState>* out);
+
+class StepScorer {
+ public:
+  // Keeps references to `roads`; copies the options it needs.
+  StepScorer(const RoadNetwork& roads, const EnvOptions& options);
+
+  // A new episode on `route`, starting at `start`.
+  void Reset(const Route& route, const VehicleState& start);
+  // Scores the step from `before` to `after`; `arrived` = SUMO took the
+  // ego out at the end of its route. Fills every field of *r but obs.
+  void Score(const VehicleState& before, const VehicleState& after, const std::vector<VehicleState>& neighbours,
+             const Actuation& actuation, bool arrived, StepResult* r);
+
+  bool done() const { return termination_.done(); }
+  TerminationReason reason() const { return termination_.reason(); }
+  int steps() const { return termination_.steps(); }
+  bool started() const { return recorder_.has_value(); }
+  EpisodeRecord episode() const;
+  const Route& route() const { return route_; }
+  // Signed distance to the nearest lane of the route corridor (+ = left);
+  // far from all of them, the (unsigned) distance to the route's centre line.
+  double LateralOffset(const VehicleState& ego) const;
+
+ private:
+  double AdvanceProgress(const Eigen::Vector2d& p);
+
+  const RoadNetwork& roads_;
+  RewardOptions reward_options_;
+  TtcOptions ttc_options_;
+  double destination_tolerance_m_;
+  double lane_departure_m_;
+  TerminationTracker termination_;
+  Route route_;
+  std::optional<EpisodeRecorder> recorder_;
+  int progress_segment_ = 0;
+  double progress_m_ = 0.0;
+};
+
+}  // namespace egads
