@@ -1,4 +1,6 @@
 // The `egads` binary as a user runs it: exit codes, --help, JSON output.
+#include <unistd.h>
+
 #include <catch2/catch.hpp>
 #include <array>
 #include <cstdio>
@@ -6,6 +8,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 namespace {
 
@@ -195,4 +198,43 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   RunResult resumed = RunEgads(args + " --resume");
   CHECK(resumed.exit_code == 0);
   CHECK_THAT(resumed.out, Catch::Contains("0 to run"));
+}
+
+TEST_CASE("cli: demo record, convert --from, info --json; bad FCD exits 2 naming the file") {
+  const std::string dir = (std::filesystem::temp_directory_path() / ("egads_cli_demo_" + std::to_string(getpid()))).string();
+  std::filesystem::remove_all(dir);
+  const std::string config = std::string(EGADS_SOURCE_DIR) + "/configs/nfrl_sc_demo.json";
+  for (const char* sub : {"demo record --help", "demo convert --help", "demo info --help"}) {
+    RunResult help = RunEgads(sub);
+    CHECK(help.exit_code == 0);
+    CHECK_THAT(help.out, Catch::Contains("--"));
+  }
+  RunResult rec = RunEgads("demo record --net " + Town("town05") + " --episodes 1 --config " + config +
+                           " --set env.vehicles=30 --out " + dir + "/rec");
+  REQUIRE(rec.exit_code == 0);
+  CHECK_THAT(rec.out, Catch::Contains("recorded 1 expert episodes"));
+  RunResult conv = RunEgads("demo convert --from " + dir + "/rec --config " + config + " --obs birdeye,lidar --out " +
+                            dir + "/d.h5 --quiet");
+  REQUIRE(conv.exit_code == 0);
+  CHECK_THAT(conv.out, Catch::Contains("1 episodes"));
+  RunResult info = RunEgads("demo info " + dir + "/d.h5 --json", true);
+  REQUIRE(info.exit_code == 0);
+  nlohmann::json j = nlohmann::json::parse(info.out);
+  CHECK(j["episodes"] == 1);
+  CHECK(j["observations"].size() == 2);
+  long long accel = 0;
+  for (long long n : j["accel_histogram"].get<std::vector<long long>>()) accel += n;
+  CHECK(accel == j["steps"].get<long long>());
+
+  std::ofstream(dir + "/bad.xml") << "<fcd-export>\n<timestep time=\"0.0\">\n<vehicle id=\"ego\" x=\"1\"/>\n";
+  RunResult bad = RunEgads("demo convert --fcd " + dir + "/bad.xml --net " + Town("town05") + " --ego ego --config " +
+                           config + " --out " + dir + "/bad.h5");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Catch::Contains(dir + "/bad.xml:3"));
+  CHECK_FALSE(std::filesystem::exists(dir + "/bad.h5"));
+  RunResult no_demos = RunEgads("train --net " + Town("town05") + " --config " + config + " --steps 10 --out " + dir +
+                                "/run");
+  CHECK(no_demos.exit_code == 2);
+  CHECK_THAT(no_demos.out, Catch::Contains("agent.bc_weight"));
+  std::filesystem::remove_all(dir);
 }

@@ -39,7 +39,8 @@ std::vector<nlohmann::json> ReadLines(const std::string& path) {
 }  // namespace
 
 TEST_CASE("run config: every bundled config loads and round-trips through config.json") {
-  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke", "paper/nfrl_sc", "paper/nfrl", "paper/dreamer"}) {
+  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke", "nfrl_sc_demo", "nfrl_demo", "bc_demo", "paper/nfrl_sc",
+                           "paper/nfrl", "paper/dreamer"}) {
     INFO(name);
     egads::RunConfig c = egads::LoadRunConfig(Source(std::string("configs/") + name + ".json"), {});
     egads::RunConfig back = egads::RunConfigFromJson(c.ToJson());

@@ -1,0 +1,141 @@
+// Training with demonstrations: the demo replay, the pretraining on it, the
+// BC-augmented actor loss and the BC-only mode, on a demo set recorded and
+// converted from a real SUMO expert drive.
+#include <unistd.h>
+
+#include <catch2/catch.hpp>
+#include <filesystem>
+#include <fstream>
+
+#include "egads/common/error.h"
+#include "egads/demo/convert.h"
+#include "egads/demo/record.h"
+#include "egads/train/demo_replay.h"
+#include "egads/train/trainer.h"
+
+namespace fs = std::filesystem;
+
+namespace {
+
+std::string Source(const std::string& rel) { return std::string(EGADS_SOURCE_DIR) + "/" + rel; }
+
+egads::RunConfig TinyDemoRun(const std::string& demos) {
+  nlohmann::json j = egads::ReadJsonWithComments(Source("configs/smoke.json"));
+  j["env"]["vehicles"] = 30;
+  j["agent"] = {{"belief", 16},      {"stoch", 4},         {"hidden", 16},       {"cnn_depth", 4},
+                {"flow_steps", 1},   {"flow_hidden", 8},   {"horizon", 3},       {"actor_layers", 1},
+                {"actor_units", 16}, {"value_layers", 1},  {"value_units", 16},  {"reward_layers", 1},
+                {"reward_units", 16}, {"batch", 4},        {"chunk", 4},         {"bc_weight", 1.5}};
+  j["train"] = {{"total_steps", 200}, {"prefill_steps", 100}, {"train_every", 50},  {"train_iters", 2},
+                {"replay_capacity", 2000}, {"eval_every", 200}, {"eval_episodes", 1}, {"checkpoint_every", 200},
+                {"preview_every", 1000},  {"demos", {demos}},  {"demo_model_updates", 3}, {"demo_bc_updates", 4},
+                {"demo_fraction", 0.5}};
+  egads::RunConfig c = egads::RunConfigFromJson(j);
+  c.env.net_file = Source("networks/town05/town05.net.xml");
+  return c;
+}
+
+// One expert episode of town05, converted for the run's observation.
+std::string MakeDemos(const std::string& dir, const egads::RunConfig& run) {
+  egads::demo::RecordOptions r;
+  r.env = run.env;
+  r.episodes = 1;
+  r.out_dir = dir + "/rec";
+  egads::demo::RecordDemos(r);
+  egads::demo::ConvertOptions c;
+  c.env = run.env;
+  c.sources = egads::demo::SourcesFromRecordDir(r.out_dir);
+  c.out = dir + "/demos.h5";
+  egads::demo::ConvertFcd(c);
+  return c.out;
+}
+
+std::vector<nlohmann::json> Lines(const std::string& path, const std::string& kind) {
+  std::vector<nlohmann::json> out;
+  std::ifstream in(path);
+  for (std::string line; std::getline(in, line);) {
+    nlohmann::json j = nlohmann::json::parse(line);
+    if (j.value("kind", "") == kind) out.push_back(j);
+  }
+  return out;
+}
+
+std::string FreshDir(const std::string& name) {
+  const fs::path d = fs::temp_directory_path() / ("egads_demo_train_" + name + "_" + std::to_string(getpid()));
+  fs::remove_all(d);
+  fs::create_directories(d);
+  return d.string();
+}
+
+}  // namespace
+
+TEST_CASE("train --demos: pretraining, demo rows in the batches and the BC term reach the agent") {
+  const std::string dir = FreshDir("nfrl");
+  const std::string demos = MakeDemos(dir, TinyDemoRun(""));
+  egads::RunConfig run = TinyDemoRun(demos);
+
+  egads::DemoReplay replay = egads::LoadDemoReplay({demos}, run);
+  CHECK(replay.episodes == 1);
+  CHECK(replay.buffer->size() == replay.steps + 1);  // N steps and the final observation
+
+  {
+    egads::Trainer trainer(run, dir + "/run", {.quiet = true});
+    trainer.Run();
+  }
+  auto pre = Lines(dir + "/run/metrics.jsonl", "demo_pretrain");
+  REQUIRE(pre.size() == 1);
+  CHECK(pre[0]["model_updates"] == 3);
+  CHECK(pre[0]["bc_updates"] == 4);
+  CHECK(pre[0]["bc"].contains("loss_bc"));
+  auto train = Lines(dir + "/run/metrics.jsonl", "train");
+  REQUIRE_FALSE(train.empty());
+  CHECK(train.back().contains("loss_bc"));
+  CHECK(train.back().contains("imag_return"));
+
+  // Resuming does not pretrain again.
+  run.train.total_steps = 300;
+  {
+    egads::Trainer trainer(run, dir + "/run", {.resume = true, .quiet = true});
+    trainer.Run();
+  }
+  CHECK(Lines(dir + "/run/metrics.jsonl", "demo_pretrain").size() == 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("train --demos with train.bc_only: the actor learns by cloning alone") {
+  const std::string dir = FreshDir("bc");
+  egads::RunConfig run = TinyDemoRun(MakeDemos(dir, TinyDemoRun("")));
+  run.agent.bc_weight = 0.0;
+  run.train.bc_only = true;
+  {
+    egads::Trainer trainer(run, dir + "/run", {.quiet = true});
+    trainer.Run();
+  }
+  auto train = Lines(dir + "/run/metrics.jsonl", "train");
+  REQUIRE_FALSE(train.empty());
+  CHECK(train.back().contains("loss_bc"));
+  CHECK_FALSE(train.back().contains("imag_return"));  // no imagination
+  CHECK(Lines(dir + "/run/metrics.jsonl", "eval").size() >= 1);
+  fs::remove_all(dir);
+}
+
+TEST_CASE("train: demo settings without demos, and demos of another observation, are errors") {
+  const std::string dir = FreshDir("errors");
+  egads::RunConfig run = TinyDemoRun("");
+  run.train.demos.clear();
+  CHECK_THROWS_WITH(egads::Trainer(run, dir + "/a", {.quiet = true}),
+                    Catch::Contains("agent.bc_weight") && Catch::Contains("--demos"));
+  run.agent.bc_weight = 0.0;
+  run.train.bc_only = true;
+  CHECK_THROWS_WITH(egads::Trainer(run, dir + "/b", {.quiet = true}), Catch::Contains("train.bc_only"));
+  CHECK_FALSE(fs::exists(dir + "/a"));
+
+  // A dataset rendered as lidar cannot feed a birdeye agent.
+  egads::RunConfig lidar_run = TinyDemoRun("");
+  lidar_run.env.obs.types = {"lidar"};
+  const std::string lidar = MakeDemos(dir, lidar_run);
+  egads::RunConfig birdeye = TinyDemoRun(lidar);
+  CHECK_THROWS_WITH(egads::LoadDemoReplay({lidar}, birdeye),
+                    Catch::Contains(lidar) && Catch::Contains("'birdeye'") && Catch::Contains("lidar"));
+  fs::remove_all(dir);
+}
