@@ -41,12 +41,6 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
-std::string Fixed(double v, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 }  // namespace
 
 std::vector<PlanProbe> StandardPlans() {
@@ -154,11 +148,11 @@ std::string ProbeReport::Table() const {
       se += (p.imagined[i] - p.real[i]) * (p.imagined[i] - p.real[i]) / n;
       same += (p.imagined[i] >= 0) == (p.real[i] >= 0) ? 1 : 0;
     }
-    md << "| " << p.name << " | " << Fixed(mi, 1) << " | " << Fixed(mr, 1) << " | " << Fixed(std::sqrt(se), 1) << " | "
+    md << "| " << p.name << " | " << FormatFixed(mi, 1) << " | " << FormatFixed(mr, 1) << " | " << FormatFixed(std::sqrt(se), 1) << " | "
        << same << "/" << n << " |\n";
   }
-  md << "\nSign agreement " << Fixed(sign_agreement, 2) << "; mean rank correlation of the plans (Spearman) "
-     << Fixed(rank_correlation, 2) << ".\n";
+  md << "\nSign agreement " << FormatFixed(sign_agreement, 2) << "; mean rank correlation of the plans (Spearman) "
+     << FormatFixed(rank_correlation, 2) << ".\n";
   return md.str();
 }
 

@@ -242,8 +242,8 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(train, "train", "total_steps", &c.train.total_steps);
   Read(train, "train", "prefill_steps", &c.train.prefill_steps);
   Read(train, "train", "prefill_policy", &c.train.prefill_policy);
-  if (c.train.prefill_policy != "uniform" && c.train.prefill_policy != "smooth")
-    throw ConfigError("train.prefill_policy", c.train.prefill_policy, "uniform or smooth");
+  if (c.train.prefill_policy != "uniform" && c.train.prefill_policy != "smooth" && c.train.prefill_policy != "policy")
+    throw ConfigError("train.prefill_policy", c.train.prefill_policy, "uniform, smooth or policy");
   Read(train, "train", "train_every", &c.train.train_every);
   Read(train, "train", "train_iters", &c.train.train_iters);
   Read(train, "train", "pretrain_updates", &c.train.pretrain_updates);

@@ -17,12 +17,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string Fixed(double v, int digits) {
-  char buf[32];
-  std::snprintf(buf, sizeof(buf), "%.*f", digits, v);
-  return buf;
-}
-
 double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
@@ -95,7 +89,7 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
     nlohmann::json reach = nlohmann::json::object();
     for (double t : thresholds) {
       std::optional<Milestone> m = FirstReach(c.evals, t);
-      reach[Fixed(t, 0)] = m ? nlohmann::json{{"episodes", m->episodes}, {"env_steps", m->env_steps},
+      reach[FormatFixed(t, 0)] = m ? nlohmann::json{{"episodes", m->episodes}, {"env_steps", m->env_steps},
                                               {"wall_h", m->wall_h}}
                              : nlohmann::json(nullptr);
     }
@@ -109,7 +103,7 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   std::ostringstream md;
   md << "Episodes / env steps / wall hours to the first evaluation with ASD >= the threshold (\"—\" = not reached).\n\n";
   md << "| run | env steps |";
-  for (double t : thresholds) md << " ASD " << Fixed(t, 0) << " m |";
+  for (double t : thresholds) md << " ASD " << FormatFixed(t, 0) << " m |";
   md << " last ASD (m) | last DS | last OR | last collision rate |\n|---|---:|";
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
   md << "---:|---:|---:|---:|\n";
@@ -118,7 +112,7 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
     md << "| " << c.run.Name() << " | " << c.env_steps << status << " |";
     for (double t : thresholds) {
       std::optional<Milestone> m = FirstReach(c.evals, t);
-      md << " " << (m ? std::to_string(m->episodes) + " / " + std::to_string(m->env_steps) + " / " + Fixed(m->wall_h, 2)
+      md << " " << (m ? std::to_string(m->episodes) + " / " + std::to_string(m->env_steps) + " / " + FormatFixed(m->wall_h, 2)
                       : std::string("—"))
          << " |";
     }
@@ -127,14 +121,14 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
       continue;
     }
     const EvalPoint& p = c.evals.back();
-    md << " " << Fixed(p.asd_m, 1) << " | " << Fixed(p.ds, 1) << " | " << Fixed(p.off_road_rate, 2) << " | "
-       << Fixed(p.collision_rate, 2) << " |\n";
+    md << " " << FormatFixed(p.asd_m, 1) << " | " << FormatFixed(p.ds, 1) << " | " << FormatFixed(p.off_road_rate, 2) << " | "
+       << FormatFixed(p.collision_rate, 2) << " |\n";
   }
   // Per config: medians over seeds of the runs that reached each threshold.
   std::map<std::string, std::vector<const RunCurve*>> by_config;
   for (const RunCurve& c : curves) by_config[c.run.config].push_back(&c);
   md << "\nPer config (median over the seeds that reached it; reached/seeds):\n\n| config |";
-  for (double t : thresholds) md << " episodes to ASD " << Fixed(t, 0) << " m |";
+  for (double t : thresholds) md << " episodes to ASD " << FormatFixed(t, 0) << " m |";
   md << "\n|---|";
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
   md << "\n";
@@ -144,7 +138,7 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
       std::vector<double> eps;
       for (const RunCurve* c : runs)
         if (std::optional<Milestone> m = FirstReach(c->evals, t)) eps.push_back(static_cast<double>(m->episodes));
-      md << " " << (eps.empty() ? std::string("—") : Fixed(Median(eps), 0)) << " (" << eps.size() << "/"
+      md << " " << (eps.empty() ? std::string("—") : FormatFixed(Median(eps), 0)) << " (" << eps.size() << "/"
          << runs.size() << ") |";
     }
     md << "\n";

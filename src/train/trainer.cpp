@@ -326,7 +326,7 @@ void Trainer::RunEpisode() {
     std::vector<float> a;
     if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "uniform") {
       a = {uniform(rng_), uniform(rng_)};
-    } else if (env_steps_ < sched.prefill_steps) {
+    } else if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "smooth") {
       for (float& x : smooth) x = std::clamp(x - 0.15f * x + 0.2f * normal(rng_), -1.0f, 1.0f);
       a = smooth;
     } else {

@@ -50,6 +50,15 @@ inline std::string FormatValue(double v) {
   return os.str();
 }
 
+// A number with a fixed count of decimals ("3.14"), for tables.
+inline std::string FormatFixed(double v, int digits) {
+  std::ostringstream os;
+  os.setf(std::ios::fixed);
+  os.precision(digits);
+  os << v;
+  return os.str();
+}
+
 }  // namespace egads
 
 // Programmer error: the condition must hold; the message names the bad value.

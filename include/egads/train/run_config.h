@@ -37,6 +37,7 @@ struct TrainSchedule {
   // steps and the data never shows smooth driving). "smooth": an
   // Ornstein-Uhlenbeck process per dimension, a += 0.15 (0 - a) + 0.2 N(0, 1),
   // clipped to [-1, 1] (stationary std 0.37), reset to 0 at episode starts.
+  // "policy": the agent's own policy (after demo pretraining, the cloned one).
   std::string prefill_policy = "smooth";
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
