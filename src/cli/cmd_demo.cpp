@@ -51,6 +51,7 @@ struct ConvertArgs {
   std::vector<std::string> sets;
   int image_size = 0, min_steps = 10;
   double heading_weight = demo::ConvertOptions{}.fit.heading_weight;
+  double max_fit_error = demo::ConvertOptions{}.max_fit_error_m;
   bool all = false, quiet = false, json = false;
 };
 
@@ -65,6 +66,7 @@ void RunConvert(const ConvertArgs& a) {
   opts.training_reward = [schedule](const RewardTerms& r) { return TrainingReward(r, schedule); };
   opts.min_steps = a.min_steps;
   opts.fit.heading_weight = a.heading_weight;
+  opts.max_fit_error_m = a.max_fit_error;
   opts.out = a.out;
   if (!a.from.empty() && !a.fcd.empty()) throw ConfigError("--from", a.from, "either --from or --fcd, not both");
   if (!a.from.empty()) {
@@ -85,10 +87,10 @@ void RunConvert(const ConvertArgs& a) {
   });
   for (const std::string& why : s.skipped) std::cerr << "skipped " << why << "\n";
   std::printf("wrote %s: %d episodes, %lld steps; %lld FCD timesteps (%.1f MB) in %.1f s (%.0f steps/s; fit %.1f s, "
-              "render %.1f s); worst fit RMS %.3f m, max %.3f m; %d cut where the fit lost the track\n",
+              "render %.1f s); worst fit RMS %.3f m, max %.3f m; %d cut where the fit lost the track, %d jumps split at\n",
               a.out.c_str(), s.episodes, s.steps, s.fcd_timesteps, s.fcd_bytes / 1e6, s.seconds,
               s.steps / std::max(s.seconds, 1e-9), s.fit_seconds, s.render_seconds, s.worst_rms_position_m,
-              s.worst_max_position_m, s.cut_episodes);
+              s.worst_max_position_m, s.cut_episodes, s.split_jumps);
 }
 
 struct InfoArgs {
@@ -186,6 +188,9 @@ void AddDemoCommands(CLI::App& app) {
   convert->add_option("--set", c->sets, "Override a config key: section.key=value (repeatable)");
   convert->add_option("--fit-heading-weight", c->heading_weight,
                       "Weight of heading errors in the action fit, per rad (position: 1 per m)")
+      ->capture_default_str();
+  convert->add_option("--max-fit-error", c->max_fit_error,
+                      "Cut an episode where the fitted actions miss the recorded track by more (m)")
       ->capture_default_str();
   convert->add_option("--min-steps", c->min_steps, "Skip ego trajectories shorter than this")->capture_default_str();
   convert->add_option("--out", c->out, "Dataset to write (.h5)")->required();

@@ -19,6 +19,9 @@ namespace {
 using Clock = std::chrono::steady_clock;
 double SecondsSince(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
+// Sideways in one 0.1 s step: a lane change SUMO made at once (a lane is ~3 m).
+constexpr double kMaxLateralStepM = 1.0;
+
 // One ego's trajectory as read so far, with the vehicles near it.
 struct Track {
   std::string id;
@@ -166,7 +169,41 @@ class Converter {
     }
   }
 
+  // SUMO changes lanes in one step unless run with --lanechange.duration,
+  // and teleports stuck vehicles: a jump no car can drive. Each piece
+  // between jumps becomes an episode of its own.
+  bool Jump(const VehicleState& a, const VehicleState& b) const {
+    const Eigen::Vector2d d = b.center_m - a.center_m;
+    const Eigen::Vector2d h = a.Heading();
+    const double lateral = std::abs(h.x() * d.y() - h.y() * d.x());
+    const double reach = std::max(a.speed_mps, b.speed_mps) * options_.env.ego.dt_s + 1.0;
+    return lateral > kMaxLateralStepM || d.norm() > reach;
+  }
+
   void Finish(Track* t) {
+    std::vector<size_t> cuts = {0};  // first state of every piece
+    for (size_t k = 1; k < t->states.size(); ++k)
+      if (Jump(t->states[k - 1], t->states[k])) cuts.push_back(k);
+    stats_->split_jumps += static_cast<int>(cuts.size()) - 1;
+    if (cuts.size() == 1) {
+      FinishPiece(t);
+    } else {
+      cuts.push_back(t->states.size());
+      for (size_t i = 0; i + 1 < cuts.size(); ++i) {
+        Track piece;
+        piece.id = t->id;
+        piece.edges = t->edges;
+        piece.vanished = t->vanished && i + 2 == cuts.size();
+        piece.states.assign(t->states.begin() + cuts[i], t->states.begin() + cuts[i + 1]);
+        piece.neighbours.assign(t->neighbours.begin() + cuts[i], t->neighbours.begin() + cuts[i + 1]);
+        FinishPiece(&piece);
+      }
+    }
+    t->states.clear();
+    t->neighbours.clear();
+  }
+
+  void FinishPiece(Track* t) {
     const std::string where = source_->fcd + ": " + t->id;
     if (static_cast<int>(t->states.size()) - 1 < options_.min_steps) {
       stats_->skipped.push_back(where + ": " + std::to_string(t->states.size()) + " states, fewer than " +
@@ -207,8 +244,6 @@ class Converter {
     if (log_)
       log_("episode " + std::to_string(stats_->episodes - 1) + ": " + where + ", " + std::to_string(e.steps()) +
            " steps, fit RMS " + FormatValue(fit.rms_position_m) + " m (max " + FormatValue(fit.max_position_m) + " m)");
-    t->states.clear();
-    t->neighbours.clear();
   }
 
   // Steps before the first state the fit misses by more than
@@ -341,9 +376,13 @@ ConvertStats ConvertFcd(const ConvertOptions& options, const std::function<void(
                                      {"sources", static_cast<int>(options.sources.size())}});
   Converter converter(options, &writer, &stats, log);
   for (const ConvertSource& s : options.sources) converter.Run(s);
-  if (stats.episodes == 0)
+  if (stats.episodes == 0) {
+    std::string why;
+    for (const std::string& w : stats.skipped) why += (why.empty() ? "" : "; ") + w;
     throw IoError(options.sources.front().fcd, "at least one ego trajectory of " +
-                                                   std::to_string(options.min_steps + 1) + "+ states");
+                                                   std::to_string(options.min_steps + 1) + "+ states to convert",
+                  why);
+  }
   writer.Close();
   stats.seconds = SecondsSince(t0);
   return stats;

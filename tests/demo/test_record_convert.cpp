@@ -211,10 +211,14 @@ TEST_CASE("demo: an FCD written by plain sumo (netgenerate + randomTrips.py) con
   c.sources = {{.fcd = fcd, .ego_ids = {"2", "5"}}};
   c.out = dir + "/plain.h5";
   ConvertStats s = ConvertFcd(c);
-  INFO("worst fit RMS " << s.worst_rms_position_m << " m, max " << s.worst_max_position_m << " m");
-  REQUIRE(s.episodes == 2);
+  INFO("worst fit RMS " << s.worst_rms_position_m << " m, max " << s.worst_max_position_m << " m; "
+                          << s.split_jumps << " jumps split at, " << s.cut_episodes << " cut");
+  // SUMO's default cars change lanes in one step (the trajectory is split
+  // there) and brake at up to 4.5 m/s^2, beyond the bicycle's 3.
+  REQUIRE(s.episodes >= 2);
   CHECK(s.steps > 200);
-  CHECK(s.worst_rms_position_m < 0.5);
+  CHECK(s.worst_rms_position_m < 1.0);
+  CHECK(s.worst_max_position_m <= c.max_fit_error_m);
   DemoEpisode e = ReadDemoEpisode(c.out, 0);
   CHECK((e.ego_id == "2" || e.ego_id == "5"));
   CHECK(e.observations.at("birdeye").size() == static_cast<size_t>(e.steps() + 1) * 64 * 64 * 3);

@@ -14,7 +14,9 @@
 // The FCD is streamed: only the trajectories of the egos being converted
 // (and the vehicles near them) are held, so memory does not grow with the
 // file. An ego's episode is its time in the file (or the window its record
-// manifest names), cut where the environment's termination rules end it.
+// manifest names), split where it jumps (SUMO changes lanes in one step
+// unless run with --lanechange.duration; it teleports stuck vehicles), and
+// cut where the environment's termination rules end it.
 // Any error leaves no dataset behind (written to a temporary name).
 #pragma once
 
@@ -66,6 +68,7 @@ struct ConvertStats {
   double seconds = 0, fit_seconds = 0, render_seconds = 0;
   double worst_rms_position_m = 0, worst_max_position_m = 0;  // over the kept states
   int cut_episodes = 0;              // episodes cut where the fit lost the track
+  int split_jumps = 0;               // jumps (instant lane changes, teleports) a trajectory was split at
   std::vector<std::string> skipped;  // "<fcd>: <ego>: why"
 };
 
