@@ -1,8 +1,11 @@
 // The `egads` binary as a user runs it: exit codes, --help, JSON output.
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include <catch2/catch.hpp>
 #include <array>
+#include <sstream>
+#include <csignal>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -237,4 +240,37 @@ TEST_CASE("cli: demo record, convert --from, info --json; bad FCD exits 2 naming
   CHECK(no_demos.exit_code == 2);
   CHECK_THAT(no_demos.out, Catch::Contains("agent.bc_weight"));
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("cli: a SIGTERM to the study alone stops its runs at a checkpoint, and the study exits") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/cli_study_term";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const std::string cmd =
+      std::string(EGADS_BINARY_DIR) + "/egads study --net " + Town("town05") + " --configs " +
+      std::string(EGADS_SOURCE_DIR) + "/configs/smoke.json --seeds 1 --steps 100000 --eval-every 100000 --threads 1"
+      " --out " + dir + "/study --set agent.belief=16 --set agent.stoch=4 --set agent.hidden=16"
+      " --set agent.cnn_depth=4 --set agent.batch=2 --set agent.chunk=4 --set env.vehicles=20"
+      " --set train.prefill_steps=100000 > " + dir + "/log 2>&1 & echo $! > " + dir + "/pid";
+  REQUIRE(std::system(cmd.c_str()) == 0);
+  pid_t pid = 0;
+  std::ifstream(dir + "/pid") >> pid;
+  REQUIRE(pid > 0);
+  const std::string metrics = dir + "/study/smoke_s1/metrics.jsonl";
+  for (int i = 0; i < 600 && !(std::filesystem::exists(metrics) && std::filesystem::file_size(metrics) > 0); ++i)
+    usleep(100000);  // the run's first episode is logged
+  REQUIRE(std::filesystem::exists(metrics));
+  REQUIRE(kill(pid, SIGTERM) == 0);
+  bool exited = false;
+  for (int i = 0; i < 600 && !exited; ++i) {
+    usleep(100000);
+    exited = waitpid(pid, nullptr, WNOHANG) == pid || kill(pid, 0) != 0;
+  }
+  if (!exited) kill(-pid, SIGKILL), kill(pid, SIGKILL);
+  std::stringstream log;
+  log << std::ifstream(dir + "/log").rdbuf();
+  INFO(log.str());
+  REQUIRE(exited);
+  CHECK_THAT(log.str(), Catch::Contains("--resume continues"));
+  CHECK(std::filesystem::exists(dir + "/study/smoke_s1/checkpoint/state.json"));
 }
