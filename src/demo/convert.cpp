@@ -5,6 +5,7 @@
 #include <cmath>
 #include <filesystem>
 #include <set>
+#include <unordered_map>
 
 #include "egads/common/error.h"
 #include "egads/demo/dataset.h"
@@ -59,6 +60,7 @@ class Converter {
 
   void Run(const ConvertSource& source) {
     source_ = &source;
+    ReadSizes(source.manifest);
     const bool windowed = source.manifest.is_object();
     const double t_begin = windowed ? source.manifest.at("start_time_s").get<double>() - 1e-6 : -1e300;
     const double t_end = windowed ? source.manifest.at("end_time_s").get<double>() + 1e-6 : 1e300;
@@ -128,20 +130,22 @@ class Converter {
   VehicleState StateOf(const FcdVehicle& v) const {
     VehicleState s;
     s.id = v.id;
-    s.length_m = options_.default_length_m;
-    s.width_m = options_.default_width_m;
-    if (source_->manifest.is_object()) {
-      const nlohmann::json& sizes = source_->manifest.value("vehicle_sizes", nlohmann::json::object());
-      if (auto it = sizes.find(v.id); it != sizes.end()) {
-        s.length_m = it->value("length_m", s.length_m);
-        s.width_m = it->value("width_m", s.width_m);
-      }
-    }
+    auto size = sizes_.find(v.id);
+    s.length_m = size == sizes_.end() ? options_.default_length_m : size->second.first;
+    s.width_m = size == sizes_.end() ? options_.default_width_m : size->second.second;
     s.yaw_rad = YawFromSumoAngle(v.angle_deg);
     s.center_m = Eigen::Vector2d(v.x, v.y) - 0.5 * s.length_m * s.Heading();  // FCD gives the front bumper
     s.speed_mps = v.speed_mps;
     s.z_m = v.z;
     return s;
+  }
+
+  // The manifest's vehicle sizes, read once per source rather than per vehicle and step.
+  void ReadSizes(const nlohmann::json& manifest) {
+    sizes_.clear();
+    if (!manifest.is_object() || !manifest.contains("vehicle_sizes")) return;
+    for (const auto& [id, size] : manifest.at("vehicle_sizes").items())
+      sizes_[id] = {size.value("length_m", options_.default_length_m), size.value("width_m", options_.default_width_m)};
   }
 
   void Start(Track* t, const FcdVehicle& v, const VehicleState& s) {
@@ -345,6 +349,7 @@ class Converter {
   ConvertStats* stats_;
   const std::function<void(const std::string&)>& log_;
   const ConvertSource* source_ = nullptr;
+  std::unordered_map<std::string, std::pair<double, double>> sizes_;  // vehicle id -> (length, width)
 };
 
 }  // namespace

@@ -197,17 +197,21 @@ agent::SequenceBatch Trainer::SampleBatch() {
   return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
 }
 
+// A full batch of demo sequences (pretraining and the BC term).
+agent::SequenceBatch Trainer::SampleDemos() {
+  return demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+}
+
 // Before the first environment step: the world model learns the demos, then
 // the actor clones the expert's actions on the model's features of them.
 void Trainer::PretrainOnDemos() {
   if (!demos_.buffer || demo_pretrained_) return;
-  const int batch = config_.agent.batch, chunk = config_.agent.chunk;
   auto t0 = Clock::now();
   std::vector<nlohmann::json> model_losses, bc_losses;
   for (int i = 0; i < config_.train.demo_model_updates && !g_stop_requested; ++i)
-    model_losses.push_back(agent_->TrainWorldModel(demos_.buffer->Sample(batch, chunk, rng_)));
+    model_losses.push_back(agent_->TrainWorldModel(SampleDemos()));
   for (int i = 0; i < config_.train.demo_bc_updates && !g_stop_requested; ++i)
-    bc_losses.push_back(agent_->TrainBehaviourCloning(demos_.buffer->Sample(batch, chunk, rng_)));
+    bc_losses.push_back(agent_->TrainBehaviourCloning(SampleDemos()));
   if (g_stop_requested) return;  // done again in full on resume
   demo_pretrained_ = true;
   update_s_ += Since(t0);
@@ -244,12 +248,10 @@ void Trainer::TrainUpdates() {
     if (config_.train.bc_only) {
       // BC+Demo: the world model as usual, the actor by behaviour cloning only.
       nlohmann::json l = agent_->Train(batch, nullptr, /*behaviour=*/false);
-      l.update(agent_->TrainBehaviourCloning(
-          demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_)));
+      l.update(agent_->TrainBehaviourCloning(SampleDemos()));
       losses.push_back(l);
     } else if (demos_.buffer && config_.agent.bc_weight > 0.0) {
-      const agent::SequenceBatch demo_batch =
-          demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+      const agent::SequenceBatch demo_batch = SampleDemos();
       losses.push_back(agent_->Train(batch, &demo_batch));
     } else {
       losses.push_back(agent_->Train(batch));

@@ -75,6 +75,7 @@ class Trainer {
   void TrainUpdates();
   void PretrainOnDemos();
   agent::SequenceBatch SampleBatch();
+  agent::SequenceBatch SampleDemos();
   void Evaluate();
   void LockOutDir();
   void SaveCheckpoint();
