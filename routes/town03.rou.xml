@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- route pools for networks/town03/town03.net.xml, made by `egads routes --seed 2026` -->
+<!-- route pools for networks/town03/town03.net.xml, made by egads routes (seed 2026) -->
 <routes>
     <route id="bg_0" edges="c2_c1 c1_c0 c0_b0"/>
     <route id="bg_1" edges="five_a5 a5_a6 a6_w6 w6_w5"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- route pools for networks/town04/town04.net.xml, made by `egads routes --seed 2026` -->
+<!-- route pools for networks/town04/town04.net.xml, made by egads routes (seed 2026) -->
 <routes>
     <route id="bg_0" edges="g2_2_g2_3 g2_3_g1_3 g1_3_g0_3"/>
     <route id="bg_1" edges="n_in_on n_in_mrg_n_in_acc"/>

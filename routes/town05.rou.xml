@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- route pools for networks/town05/town05.net.xml, made by `egads routes --seed 2026` -->
+<!-- route pools for networks/town05/town05.net.xml, made by egads routes (seed 2026) -->
 <routes>
     <route id="bg_0" edges="g2_1_g1_1 g1_1_g0_1 g0_1_g0_2"/>
     <route id="bg_1" edges="g4_3_g3_3 g3_3_g3_4 g3_4_g2_4 g2_4_g2_5"/>

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<!-- route pools for networks/town06/town06.net.xml, made by `egads routes --seed 2026` -->
+<!-- route pools for networks/town06/town06.net.xml, made by egads routes (seed 2026) -->
 <routes>
     <route id="bg_0" edges="fn_m2_bn_4 bn_4_bn_3"/>
     <route id="bg_1" edges="hw_w_i1_e_dec i1_e_dec_i1_e_div i1_e_off"/>

@@ -33,7 +33,8 @@ void RunReport(const std::string& run, const std::string& png) {
     }
     const double steps = j.value("env_steps", 0.0);
     const std::string kind = j.value("kind", "");
-    if (kind == "episode") ret.points.push_back({steps, j.value("return", 0.0)});
+    // Runs written before return_train existed named it "return".
+    if (kind == "episode") ret.points.push_back({steps, j.value("return_train", j.value("return", 0.0))});
     if (kind == "train") {
       loss.points.push_back({steps, j.value("loss_model", 0.0)});
     }

@@ -50,7 +50,7 @@ void RunRoutes(const RoutesArgs& a) {
                              "a length range with routes on " + a.net);
   if (planner.HasRoundabout()) file.ego_roundabout = EgoPool(planner, a, true, rng);
   WriteRoutesFile(a.out, file,
-                  "route pools for " + net.path + ", made by `egads routes --seed " + std::to_string(a.seed) + "`");
+                  "route pools for " + net.path + ", made by egads routes (seed " + std::to_string(a.seed) + ")");
   std::cerr << a.out << ": " << file.background.size() << " background, " << file.ego_random.size()
             << " random-mode and " << file.ego_roundabout.size() << " roundabout-mode ego routes\n";
 }

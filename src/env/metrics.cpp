@@ -20,7 +20,8 @@ nlohmann::json EpisodeRecord::ToJson() const {
           {"collided", collided},
           {"off_road", off_road},
           {"termination", ToString(termination)},
-          {"reached_destination", reached_destination}};
+          {"reached_destination", reached_destination},
+          {"reward_terms", reward_terms.ToJson()}};
 }
 
 EpisodeRecorder::EpisodeRecorder(int max_steps, double route_length_m) {
@@ -32,8 +33,9 @@ EpisodeRecorder::EpisodeRecorder(int max_steps, double route_length_m) {
 
 void EpisodeRecorder::AddStep(const StepRecord& step) {
   ++record_.steps;
-  record_.return_f1 += step.f1;
-  record_.return_f2 += step.f2;
+  record_.return_f1 += step.reward.f1;
+  record_.return_f2 += step.reward.f2;
+  record_.reward_terms += step.reward;
   record_.distance_m += step.distance_m;
   if (!incident_) record_.safe_distance_m += step.distance_m;
   if (step.collided || step.off_road) incident_ = true;

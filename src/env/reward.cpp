@@ -32,6 +32,12 @@ nlohmann::json RewardTerms::ToJson() const {
           {"r_sc", r_sc},         {"r_lane", r_lane}, {"f1", f1},     {"f2", f2}};
 }
 
+RewardTerms& RewardTerms::operator+=(const RewardTerms& o) {
+  r_c += o.r_c, v_lon += o.v_lon, r_f += o.r_f, r_o += o.r_o, steer_sq += o.steer_sq, r_lat += o.r_lat;
+  r_ft += o.r_ft, r_lt += o.r_lt, r_sc += o.r_sc, r_lane += o.r_lane, f1 += o.f1, f2 += o.f2;
+  return *this;
+}
+
 double LongitudinalSpeed(const VehicleState& ego, const Eigen::Vector2d& direction) {
   const double norm = direction.norm();
   if (!(norm > 0.0)) return ego.speed_mps;

@@ -124,8 +124,7 @@ void StepScorer::Score(const VehicleState& before, const VehicleState& after,
                                   .speed_mps = after.speed_mps,
                                   .reached_destination = reached});
   r.done = r.reason != TerminationReason::kNone;
-  recorder_->AddStep({.f1 = r.reward.f1,
-                      .f2 = r.reward.f2,
+  recorder_->AddStep({.reward = r.reward,
                       .distance_m = moved,
                       .collided = in.collided,
                       // The incident is leaving the lane; the episode may go on (cumulative rule).

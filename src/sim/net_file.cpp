@@ -1,94 +1,20 @@
 #include "egads/sim/net_file.h"
 
-#include <fstream>
 #include <sstream>
 
 #include "egads/common/error.h"
+#include "xml_load.h"
 
 namespace egads {
 namespace {
 
-// One start tag: name and attributes, entities decoded.
-struct Tag {
-  std::string name;
-  std::vector<std::pair<std::string, std::string>> attrs;
-  const std::string* Get(const std::string& key) const {
-    for (const auto& [k, v] : attrs)
-      if (k == key) return &v;
-    return nullptr;
-  }
-};
+using sim_detail::LoadXml;
+using sim_detail::RequireRoot;
 
-std::string DecodeEntities(std::string_view s) {
-  std::string out;
-  out.reserve(s.size());
-  for (size_t i = 0; i < s.size(); ++i) {
-    if (s[i] != '&') {
-      out += s[i];
-      continue;
-    }
-    size_t end = s.find(';', i);
-    std::string_view ent = s.substr(i + 1, end == std::string_view::npos ? 0 : end - i - 1);
-    if (ent == "amp") out += '&';
-    else if (ent == "lt") out += '<';
-    else if (ent == "gt") out += '>';
-    else if (ent == "quot") out += '"';
-    else if (ent == "apos") out += '\'';
-    else { out += '&'; continue; }
-    i = end;
-  }
-  return out;
-}
-
-// Calls on_tag for every start (or empty-element) tag of the document. Net
-// files are flat enough that nesting only matters for lanes inside edges,
-// which the caller tracks through the order of tags.
-template <typename F>
-void ScanTags(const std::string& text, const std::string& path, F on_tag) {
-  size_t i = 0;
-  Tag tag;
-  while ((i = text.find('<', i)) != std::string::npos) {
-    if (text.compare(i, 4, "<!--") == 0) {
-      size_t end = text.find("-->", i);
-      if (end == std::string::npos) throw IoError(path, "well-formed XML", "unterminated comment");
-      i = end + 3;
-      continue;
-    }
-    if (text[i + 1] == '?' || text[i + 1] == '!' || text[i + 1] == '/') {
-      i = text.find('>', i);
-      if (i == std::string::npos) throw IoError(path, "well-formed XML", "unterminated tag");
-      continue;
-    }
-    size_t j = i + 1;
-    while (j < text.size() && !std::isspace(static_cast<unsigned char>(text[j])) && text[j] != '>' &&
-           text[j] != '/')
-      ++j;
-    tag.name.assign(text, i + 1, j - i - 1);
-    tag.attrs.clear();
-    for (;;) {
-      while (j < text.size() && std::isspace(static_cast<unsigned char>(text[j]))) ++j;
-      if (j >= text.size()) throw IoError(path, "well-formed XML", "unterminated <" + tag.name + ">");
-      if (text[j] == '>' || text[j] == '/') break;
-      size_t eq = text.find('=', j);
-      if (eq == std::string::npos || eq + 1 >= text.size())
-        throw IoError(path, "well-formed XML", "bad attribute in <" + tag.name + ">");
-      std::string key = text.substr(j, eq - j);
-      while (!key.empty() && std::isspace(static_cast<unsigned char>(key.back()))) key.pop_back();
-      size_t q = eq + 1;
-      while (q < text.size() && std::isspace(static_cast<unsigned char>(text[q]))) ++q;
-      char quote = q < text.size() ? text[q] : 0;
-      if (quote != '"' && quote != '\'')
-        throw IoError(path, "well-formed XML", "unquoted attribute " + key + " in <" + tag.name + ">");
-      size_t close = text.find(quote, q + 1);
-      if (close == std::string::npos)
-        throw IoError(path, "well-formed XML", "unterminated attribute " + key);
-      tag.attrs.emplace_back(std::move(key),
-                             DecodeEntities(std::string_view(text).substr(q + 1, close - q - 1)));
-      j = close + 1;
-    }
-    on_tag(tag);
-    i = j;
-  }
+// An attribute's value, or nullptr when the element does not have it.
+const char* Get(const pugi::xml_node& node, const char* key) {
+  const pugi::xml_attribute a = node.attribute(key);
+  return a ? a.value() : nullptr;
 }
 
 double ParseDouble(const std::string& s, const std::string& path, const std::string& what) {
@@ -127,91 +53,74 @@ bool Contains(const std::string& list, const std::string& word) {
   return false;
 }
 
-bool AllowsPassenger(const Tag& lane) {
-  if (const std::string* allow = lane.Get("allow"))
-    return Contains(*allow, "passenger") || Contains(*allow, "all");
-  if (const std::string* disallow = lane.Get("disallow"))
-    return !Contains(*disallow, "passenger") && !Contains(*disallow, "all");
+bool AllowsPassenger(const pugi::xml_node& lane) {
+  if (const char* allow = Get(lane, "allow")) return Contains(allow, "passenger") || Contains(allow, "all");
+  if (const char* disallow = Get(lane, "disallow")) return !Contains(disallow, "passenger") && !Contains(disallow, "all");
   return true;
 }
 
 }  // namespace
 
 NetFile ReadNetFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw IoError(path, "a readable SUMO .net.xml file", "cannot open");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
-  if (text.size() >= 2 && static_cast<unsigned char>(text[0]) == 0x1f &&
-      static_cast<unsigned char>(text[1]) == 0x8b)
-    throw IoError(path, "an uncompressed .net.xml", "the file is gzip-compressed; gunzip it first");
+  const std::string what = "a SUMO .net.xml file";
+  pugi::xml_document doc;
+  LoadXml(path, what, &doc);
+  const pugi::xml_node root = RequireRoot(doc, path, "a SUMO network", "net");
 
   NetFile net;
   net.path = path;
-  bool saw_net = false;
-  int current_edge = -1;
-  ScanTags(text, path, [&](const Tag& tag) {
-    if (tag.name == "net") {
-      saw_net = true;
-    } else if (tag.name == "edge") {
-      const std::string* id = tag.Get("id");
-      if (!id) throw IoError(path, "an id on every <edge>");
-      NetEdge e;
-      e.id = *id;
-      const std::string* fn = tag.Get("function");
-      e.internal = fn && *fn == "internal";
-      if (const std::string* from = tag.Get("from")) e.from_node = *from;
-      if (const std::string* to = tag.Get("to")) e.to_node = *to;
-      current_edge = static_cast<int>(net.edges.size());
-      net.edge_index[e.id] = current_edge;
-      net.edges.push_back(std::move(e));
-    } else if (tag.name == "lane") {
-      if (current_edge < 0) throw IoError(path, "<lane> inside an <edge>");
-      NetEdge& e = net.edges[current_edge];
-      const std::string* id = tag.Get("id");
-      const std::string* shape = tag.Get("shape");
-      if (!id || !shape) throw IoError(path, "id and shape on every <lane> of edge " + e.id);
+  for (const pugi::xml_node& edge : root.children("edge")) {
+    const char* id = Get(edge, "id");
+    if (!id) throw IoError(path, "an id on every <edge>");
+    NetEdge e;
+    e.id = id;
+    const char* fn = Get(edge, "function");
+    e.internal = fn && std::string(fn) == "internal";
+    if (const char* from = Get(edge, "from")) e.from_node = from;
+    if (const char* to = Get(edge, "to")) e.to_node = to;
+    for (const pugi::xml_node& tag : edge.children("lane")) {
+      const char* lane_id = Get(tag, "id");
+      const char* shape = Get(tag, "shape");
+      if (!lane_id || !shape) throw IoError(path, "id and shape on every <lane> of edge " + e.id);
       Lane lane;
-      lane.id = *id;
+      lane.id = lane_id;
       lane.edge_id = e.id;
       lane.internal = e.internal;
-      lane.shape_m = ParseShape(*shape, path, "lane " + *id);
-      if (lane.shape_m.size() < 2) throw IoError(path, "at least 2 shape points on lane " + *id);
-      if (const std::string* w = tag.Get("width")) lane.width_m = ParseDouble(*w, path, "width of lane " + *id);
-      if (const std::string* v = tag.Get("speed")) lane.speed_limit_mps = ParseDouble(*v, path, "speed of lane " + *id);
-      if (e.lanes.empty()) {
-        if (const std::string* len = tag.Get("length")) e.length_m = ParseDouble(*len, path, "length of lane " + *id);
-      }
-      int index = static_cast<int>(net.lanes.size());
+      lane.shape_m = ParseShape(shape, path, "lane " + lane.id);
+      if (lane.shape_m.size() < 2) throw IoError(path, "at least 2 shape points on lane " + lane.id);
+      if (const char* w = Get(tag, "width")) lane.width_m = ParseDouble(w, path, "width of lane " + lane.id);
+      if (const char* v = Get(tag, "speed")) lane.speed_limit_mps = ParseDouble(v, path, "speed of lane " + lane.id);
+      if (e.lanes.empty())
+        if (const char* len = Get(tag, "length")) e.length_m = ParseDouble(len, path, "length of lane " + lane.id);
+      const int index = static_cast<int>(net.lanes.size());
       net.lane_index[lane.id] = index;
       e.lanes.push_back(index);
       net.lanes.push_back(std::move(lane));
       net.lane_passenger.push_back(AllowsPassenger(tag));
-    } else if (tag.name == "connection") {
-      current_edge = -1;
-      NetConnection c;
-      const std::string *from = tag.Get("from"), *to = tag.Get("to");
-      const std::string *fl = tag.Get("fromLane"), *tl = tag.Get("toLane");
-      if (!from || !to || !fl || !tl) throw IoError(path, "from, to, fromLane and toLane on every <connection>");
-      c.from_edge = *from;
-      c.to_edge = *to;
-      c.from_lane = static_cast<int>(ParseDouble(*fl, path, "fromLane"));
-      c.to_lane = static_cast<int>(ParseDouble(*tl, path, "toLane"));
-      if (const std::string* via = tag.Get("via")) c.via_lane = *via;
-      net.connections.push_back(std::move(c));
-    } else if (tag.name == "roundabout") {
-      if (const std::string* edges = tag.Get("edges")) {
-        std::vector<std::string> ids;
-        std::istringstream es(*edges);
-        for (std::string id; es >> id;) ids.push_back(id);
-        net.roundabouts.push_back(std::move(ids));
-      }
-    } else if (tag.name == "junction" || tag.name == "tlLogic" || tag.name == "type") {
-      current_edge = -1;  // lanes only follow their <edge>
     }
-  });
-  if (!saw_net) throw IoError(path, "a SUMO network (<net> root element)");
+    net.edge_index[e.id] = static_cast<int>(net.edges.size());
+    net.edges.push_back(std::move(e));
+  }
+  for (const pugi::xml_node& tag : root.children("connection")) {
+    NetConnection c;
+    const char *from = Get(tag, "from"), *to = Get(tag, "to");
+    const char *fl = Get(tag, "fromLane"), *tl = Get(tag, "toLane");
+    if (!from || !to || !fl || !tl) throw IoError(path, "from, to, fromLane and toLane on every <connection>");
+    c.from_edge = from;
+    c.to_edge = to;
+    c.from_lane = static_cast<int>(ParseDouble(fl, path, "fromLane"));
+    c.to_lane = static_cast<int>(ParseDouble(tl, path, "toLane"));
+    if (const char* via = Get(tag, "via")) c.via_lane = via;
+    net.connections.push_back(std::move(c));
+  }
+  for (const pugi::xml_node& tag : root.children("roundabout")) {
+    if (const char* edges = Get(tag, "edges")) {
+      std::vector<std::string> ids;
+      std::istringstream es(edges);
+      for (std::string id; es >> id;) ids.push_back(id);
+      net.roundabouts.push_back(std::move(ids));
+    }
+  }
   bool any_drivable = false;
   for (size_t i = 0; i < net.lanes.size(); ++i) any_drivable |= net.lane_passenger[i] && !net.lanes[i].internal;
   if (!any_drivable) throw IoError(path, "a SUMO network with at least one lane passenger cars may use");

@@ -1,11 +1,10 @@
 #include "egads/sim/traffic.h"
 
-#include <filesystem>
-#include <fstream>
-#include <regex>
 #include <sstream>
 
+#include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
+#include "xml_load.h"
 
 namespace egads {
 namespace {
@@ -25,29 +24,44 @@ std::string Join(const std::vector<std::string>& v) {
   return out;
 }
 
+// XML forbids "--" inside a comment (and a comment ending in "-").
+std::string SafeXmlComment(std::string text) {
+  for (size_t i; (i = text.find("--")) != std::string::npos;) text.replace(i, 2, "- -");
+  if (!text.empty() && text.back() == '-') text += ' ';
+  return text;
+}
+
+// An attribute value with the characters XML reserves escaped.
+std::string XmlEscape(const std::string& text) {
+  std::string out;
+  for (char c : text) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
 }  // namespace
 
 RoutesFile ReadRoutesFile(const std::string& path, const RoutePlanner& planner) {
-  std::ifstream in(path);
-  if (!in) throw IoError(path, "a readable SUMO routes file (.rou.xml)", "cannot open");
-  std::stringstream buf;
-  buf << in.rdbuf();
-  const std::string text = buf.str();
-  if (text.find("<routes") == std::string::npos)
-    throw IoError(path, "a SUMO routes file with a <routes> root element");
+  pugi::xml_document doc;
+  sim_detail::LoadXml(path, "a SUMO routes file (.rou.xml)", &doc);
+  const pugi::xml_node root = sim_detail::RequireRoot(doc, path, "a SUMO routes file", "routes");
   RoutesFile file;
   file.path = path;
-  // Route files are flat: a regex over <route .../> start tags is enough.
-  static const std::regex route_re(R"(<route\s([^>]*)>)");
-  static const std::regex id_re(R"(\bid\s*=\s*["']([^"']*)["'])");
-  static const std::regex edges_re(R"(\bedges\s*=\s*["']([^"']*)["'])");
-  for (auto it = std::sregex_iterator(text.begin(), text.end(), route_re); it != std::sregex_iterator(); ++it) {
-    std::string attrs = (*it)[1];
-    std::smatch id, edges;
-    if (!std::regex_search(attrs, edges, edges_re)) throw IoError(path, "edges on every <route>");
+  // Named routes are children of <routes>; a vehicle's own nested <route>
+  // belongs to that vehicle (it makes the file one with vehicles).
+  for (const pugi::xml_node& tag : root.children("route")) {
+    const pugi::xml_attribute edges = tag.attribute("edges");
     NamedRoute r;
-    r.id = std::regex_search(attrs, id, id_re) ? id[1].str() : "";
-    r.edges = Split(edges[1]);
+    r.id = tag.attribute("id").value();
+    if (!edges) throw IoError(path, "edges on every <route>", r.id.empty() ? "a <route> without id" : "route '" + r.id + "'");
+    r.edges = Split(edges.value());
     try {
       planner.MakeRoute(r.edges);
     } catch (const ConfigError& e) {
@@ -57,22 +71,18 @@ RoutesFile ReadRoutesFile(const std::string& path, const RoutePlanner& planner) 
     else if (StartsWith(r.id, "ego_random_")) file.ego_random.push_back(std::move(r));
     else if (StartsWith(r.id, "ego_roundabout_")) file.ego_roundabout.push_back(std::move(r));
   }
-  file.has_vehicles = std::regex_search(text, std::regex(R"(<(vehicle|flow|trip)\s)"));
+  for (const char* kind : {"vehicle", "flow", "trip"}) file.has_vehicles |= static_cast<bool>(root.child(kind));
   return file;
 }
 
 void WriteRoutesFile(const std::string& path, const RoutesFile& routes, const std::string& comment) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(tmp, "a writable file");
-    out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- " << comment << " -->\n<routes>\n";
-    for (const auto* pool : {&routes.background, &routes.ego_random, &routes.ego_roundabout})
-      for (const NamedRoute& r : *pool) out << "    <route id=\"" << r.id << "\" edges=\"" << Join(r.edges) << "\"/>\n";
-    out << "</routes>\n";
-    if (!out) throw IoError(tmp, "a complete write");
-  }
-  std::filesystem::rename(tmp, path);
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<!-- " << SafeXmlComment(comment) << " -->\n<routes>\n";
+  for (const auto* pool : {&routes.background, &routes.ego_random, &routes.ego_roundabout})
+    for (const NamedRoute& r : *pool)
+      out << "    <route id=\"" << XmlEscape(r.id) << "\" edges=\"" << XmlEscape(Join(r.edges)) << "\"/>\n";
+  out << "</routes>\n";
+  WriteFileAtomically(path, out.str());
 }
 
 void TrafficOptions::Validate() const {

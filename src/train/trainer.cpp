@@ -363,7 +363,7 @@ void Trainer::RunEpisode() {
   EpisodeRecord e = env_->episode();
   nlohmann::json line = e.ToJson();
   line["kind"] = "episode";
-  line["return"] = ret;
+  line["return_train"] = ret;  // the training reward; return_f1 and return_f2 are the paper's
   line["collided"] = e.collided;
   line["off_road"] = e.off_road;
   Log(line);
@@ -376,7 +376,6 @@ void Trainer::Evaluate() {
     nlohmann::json line = r.episodes[i].ToJson();
     line["kind"] = "eval";
     line["eval_round"] = eval_rounds_;
-    line["return"] = r.episodes[i].return_f1;
     line["return_train"] = r.returns_train[i];
     if (i + 1 == r.episodes.size()) {
       line["summary"] = r.summary.ToJson();

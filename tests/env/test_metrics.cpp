@@ -13,6 +13,13 @@ using egads::TerminationReason;
 
 namespace {
 
+egads::RewardTerms Terms(double f1, double f2) {
+  egads::RewardTerms t;
+  t.f1 = f1;
+  t.f2 = f2;
+  return t;
+}
+
 EpisodeRecord Episode(int steps, int max_steps, double f1, double safe_m, double completion,
                       TerminationReason why) {
   EpisodeRecord e;
@@ -34,11 +41,11 @@ EpisodeRecord Episode(int steps, int max_steps, double f1, double safe_m, double
 
 TEST_CASE("EpisodeRecorder sums returns and distance until the first incident", "[metrics]") {
   EpisodeRecorder rec(/*max_steps=*/100, /*route_length_m=*/200.0);
-  rec.AddStep({.f1 = 1.0, .f2 = 0.5, .distance_m = 10.0, .route_progress_m = 10.0});
+  rec.AddStep({.reward = Terms(1.0, 0.5), .distance_m = 10.0, .route_progress_m = 10.0});
   rec.AddStep(
-      {.f1 = 2.0, .f2 = 1.5, .distance_m = 10.0, .off_road = true, .route_progress_m = 18.0});
-  rec.AddStep({.f1 = -1.0, .f2 = -2.0, .distance_m = 5.0, .route_progress_m = 20.0});
-  rec.AddStep({.f1 = 3.0, .f2 = 3.0, .distance_m = 5.0, .route_progress_m = 50.0});
+      {.reward = Terms(2.0, 1.5), .distance_m = 10.0, .off_road = true, .route_progress_m = 18.0});
+  rec.AddStep({.reward = Terms(-1.0, -2.0), .distance_m = 5.0, .route_progress_m = 20.0});
+  rec.AddStep({.reward = Terms(3.0, 3.0), .distance_m = 5.0, .route_progress_m = 50.0});
   EpisodeRecord e = rec.Finish(TerminationReason::kOutOfLane);
   CHECK(e.steps == 4);
   CHECK(e.max_steps == 100);
@@ -53,7 +60,7 @@ TEST_CASE("EpisodeRecorder sums returns and distance until the first incident", 
   CHECK(e.termination == TerminationReason::kOutOfLane);
 
   EpisodeRecorder ok(100, 50.0);
-  ok.AddStep({.f1 = 1.0, .distance_m = 49.0, .route_progress_m = 48.0});
+  ok.AddStep({.reward = Terms(1.0, 0.0), .distance_m = 49.0, .route_progress_m = 48.0});
   e = ok.Finish(TerminationReason::kDestination);
   CHECK(e.reached_destination);
   CHECK(e.route_completion == 1.0);
@@ -65,6 +72,26 @@ TEST_CASE("EpisodeRecorder sums returns and distance until the first incident", 
   CHECK(e.collided);
   CHECK(e.route_completion == 1.0);  // clamped
   CHECK(e.safe_distance_m == Approx(3.0));
+}
+
+TEST_CASE("EpisodeRecorder sums every reward term, and the record carries the sums", "[metrics]") {
+  EpisodeRecorder rec(100, 200.0);
+  egads::RewardTerms a = Terms(1.0, -4.0), b = Terms(2.0, 1.0);
+  a.v_lon = 5.0, a.r_o = -1.0, a.r_ft = -0.5, a.r_lane = -2.5, a.r_sc = -1.0;
+  b.v_lon = 6.0, b.r_c = -1.0, b.r_lt = -0.25, b.r_lane = -0.5, b.steer_sq = 0.04;
+  rec.AddStep({.reward = a, .distance_m = 1.0});
+  rec.AddStep({.reward = b, .distance_m = 1.0});
+  const nlohmann::json j = rec.Finish(TerminationReason::kCollision).ToJson()["reward_terms"];
+  CHECK(j["v_lon"].get<double>() == Approx(11.0));
+  CHECK(j["r_c"].get<double>() == Approx(-1.0));
+  CHECK(j["r_o"].get<double>() == Approx(-1.0));
+  CHECK(j["r_ft"].get<double>() == Approx(-0.5));
+  CHECK(j["r_lt"].get<double>() == Approx(-0.25));
+  CHECK(j["r_lane"].get<double>() == Approx(-3.0));
+  CHECK(j["r_sc"].get<double>() == Approx(-1.0));
+  CHECK(j["steer_sq"].get<double>() == Approx(0.04));
+  CHECK(j["f1"].get<double>() == Approx(3.0));
+  CHECK(j["f2"].get<double>() == Approx(-3.0));
 }
 
 TEST_CASE("EpisodeRecord::ToJson names every field", "[metrics]") {

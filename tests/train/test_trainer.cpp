@@ -111,7 +111,7 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
                               "actor_std_0", "imag_return0", "imag_discount"})
         CHECK(l.contains(key));
     if (l["kind"] == "episode" || l["kind"] == "eval")
-      for (const char* key : {"return", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));
+      for (const char* key : {"return_train", "return_f1", "return_f2", "reward_terms", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));
   }
   CHECK(kinds["episode"] >= 1);
   CHECK(kinds["train"] >= 1);

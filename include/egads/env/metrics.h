@@ -3,7 +3,7 @@
 //
 //   egads::EpisodeRecorder rec(/*max_steps=*/500, /*route_length_m=*/route_len);
 //   ...each step:
-//   rec.AddStep({.f1 = r.f1, .f2 = r.f2, .distance_m = ego.last_step_distance_m(),
+//   rec.AddStep({.reward = r, .distance_m = ego.last_step_distance_m(),
 //                .collided = hit.has_value(), .off_road = !net.OnRoad(ego_center),
 //                .route_progress_m = progress});
 //   ...at the end:
@@ -36,6 +36,7 @@
 #include <utility>
 #include <vector>
 
+#include "egads/env/reward.h"
 #include "egads/env/termination.h"
 
 namespace egads {
@@ -53,14 +54,16 @@ struct EpisodeRecord {
   bool off_road = false;  // ended off-road
   TerminationReason termination = TerminationReason::kNone;
   bool reached_destination = false;
+  RewardTerms reward_terms;  // every reward term summed over the episode
 
-  nlohmann::json ToJson() const;  // keys are the field names; termination as ToString
+  // Keys are the field names; termination as ToString; "reward_terms" is
+  // RewardTerms::ToJson of the per-term sums (why the return was what it was).
+  nlohmann::json ToJson() const;
 };
 
 // One step as the recorder needs it.
 struct StepRecord {
-  double f1 = 0.0;
-  double f2 = 0.0;
+  RewardTerms reward;  // f1 and f2 are reward.f1 and reward.f2
   double distance_m = 0.0;  // driven in this step
   bool collided = false;
   bool off_road = false;          // an off-road incident this step

@@ -84,6 +84,8 @@ struct RewardTerms {
 
   // {"r_c": ..., "v_lon": ..., ..., "f1": ..., "f2": ...}
   nlohmann::json ToJson() const;
+  // Adds every term of `other` (an episode's per-term sums).
+  RewardTerms& operator+=(const RewardTerms& other);
 };
 
 // Ego velocity projected on a direction (normalized here; returns the speed
