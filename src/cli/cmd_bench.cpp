@@ -112,7 +112,7 @@ void AddBenchCommand(CLI::App& app) {
   env->add_option("--steps", env_args->steps, "Timed steps")->capture_default_str();
   env->add_option("--obs", env_args->obs, "Observation types, comma-separated, or none")->capture_default_str();
   env->add_option("--image-size", env_args->image_size, "Image size in pixels")->capture_default_str();
-  env->add_option("--seed", env_args->seed, "Seed")->capture_default_str();
+  env->add_option("--seed", env_args->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   env->add_flag("--json", env_args->json, "Print JSON");
   env->callback([env_args] {
     nlohmann::json r = BenchEnv(*env_args);
@@ -124,7 +124,7 @@ void AddBenchCommand(CLI::App& app) {
   auto ts_json = std::make_shared<bool>(false);
   CLI::App* train = bench->add_subcommand("train-step", "One world-model training step at the EGADS shapes");
   train->add_option("--image-size", ts->image_size, "64 or 128")->capture_default_str();
-  train->add_option("--threads", ts->threads, "Threads")->capture_default_str();
+  train->add_option("--threads", ts->threads, "Threads")->check(kPositiveInt)->capture_default_str();
   train->add_option("--batch", ts->batch, "Batch")->capture_default_str();
   train->add_option("--seq", ts->seq, "Sequence length")->capture_default_str();
   train->add_option("--repeats", ts->repeats, "Timed steps after one warm-up")->capture_default_str();
@@ -152,7 +152,7 @@ void AddBenchCommand(CLI::App& app) {
   auto gemm_threads = std::make_shared<int>(2);
   auto gemm_json = std::make_shared<bool>(false);
   CLI::App* gemm = bench->add_subcommand("gemm", "GEMM GFLOP/s on im2col shapes against the CPU's peak");
-  gemm->add_option("--threads", *gemm_threads, "Threads")->capture_default_str();
+  gemm->add_option("--threads", *gemm_threads, "Threads")->check(kPositiveInt)->capture_default_str();
   gemm->add_flag("--json", *gemm_json, "Print JSON");
   gemm->callback([gemm_threads, gemm_json] {
     nlohmann::json r = bench::RunGemm(*gemm_threads);

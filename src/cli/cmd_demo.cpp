@@ -17,7 +17,7 @@ namespace egads::cli {
 namespace {
 
 struct RecordArgs {
-  std::string net, routes, mode = "random", config = "configs/nfrl_sc.json", out;
+  std::string net, routes, mode = "random", config = DefaultConfigPath(), out;
   std::vector<std::string> sets;
   int episodes = 20;
   uint64_t seed = 1;
@@ -47,7 +47,7 @@ void RunRecord(const RecordArgs& a) {
 }
 
 struct ConvertArgs {
-  std::string fcd, from, net, ego, ego_type, obs, config = "configs/nfrl_sc.json", out;
+  std::string fcd, from, net, ego, ego_type, obs, config = DefaultConfigPath(), out;
   std::vector<std::string> sets;
   int image_size = 0, min_steps = 10;
   double heading_weight = demo::ConvertOptions{}.fit.heading_weight;
@@ -164,7 +164,7 @@ void AddDemoCommands(CLI::App& app) {
   record->add_option("--routes", r->routes, "Routes file (route pools and/or SUMO traffic)");
   record->add_option("--mode", r->mode, "Ego route mode: random | roundabout")->capture_default_str();
   record->add_option("--episodes", r->episodes, "Episodes to record")->capture_default_str();
-  record->add_option("--seed", r->seed, "Base seed (routes and traffic follow from it)")->capture_default_str();
+  record->add_option("--seed", r->seed, "Base seed (routes and traffic follow from it)")->check(kNonNegativeInt)->capture_default_str();
   record->add_option("--config", r->config, "Training config whose env section (traffic, termination) is used")
       ->capture_default_str();
   record->add_option("--set", r->sets, "Override a config key: section.key=value (repeatable)");

@@ -78,7 +78,7 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--policy", args->policy, "sumo (SUMO's driver model, capped at the desired speed) | random")
       ->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Number of episodes")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
   cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci)");

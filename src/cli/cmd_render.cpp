@@ -9,6 +9,7 @@
 #include <random>
 #include <sstream>
 
+#include "egads/common/atomic_file.h"
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
 #include "egads/env/driving_env.h"
@@ -43,7 +44,7 @@ void RunRender(const RenderArgs& a) {
   opts.obs.image_size_px = a.image_size;
   opts.obs.Validate();
   DrivingEnv env(opts);
-  std::filesystem::create_directories(a.out);
+  CreateDirectories(a.out, "the rendered frames, --out");
   std::mt19937_64 rng(a.seed);
   std::uniform_real_distribution<double> u(-1.0, 1.0);
   std::vector<cv::VideoWriter> videos(opts.obs.types.size());
@@ -53,7 +54,7 @@ void RunRender(const RenderArgs& a) {
     for (size_t i = 0; i < obs->images.size(); ++i) {
       const std::string type = FileName(obs->images[i].name);
       const std::string dir = a.out + "/" + type;
-      std::filesystem::create_directories(dir);
+      CreateDirectories(dir, "the rendered frames, --out");
       char name[32];
       std::snprintf(name, sizeof(name), "/%05d.png", step);
       const std::string png = dir + name;
@@ -91,7 +92,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--policy", args->policy, "sumo | random")->capture_default_str();
   cmd->add_option("--mode", args->mode, "random | roundabout")->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   cmd->callback([args] { RunRender(*args); });
 }
 

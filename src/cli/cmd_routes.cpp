@@ -62,7 +62,7 @@ void AddRoutesCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand("routes", "Write route pools (background, ego random, ego roundabout) for a network");
   cmd->add_option("--net", args->net, "SUMO network (.net.xml)")->required();
   cmd->add_option("--out", args->out, "Routes file to write (.rou.xml)")->required();
-  cmd->add_option("--seed", args->seed, "Seed")->capture_default_str();
+  cmd->add_option("--seed", args->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_option("--background", args->background, "Background routes in the pool")->capture_default_str();
   cmd->add_option("--ego", args->ego, "Ego routes per mode")->capture_default_str();
   cmd->add_option("--min-ego-m", args->min_ego_m, "Shortest ego route (m)")->capture_default_str();

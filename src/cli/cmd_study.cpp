@@ -16,6 +16,7 @@
 #include <map>
 #include <memory>
 
+#include "egads/common/atomic_file.h"
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
 #include "egads/train/checkpoint_dir.h"
@@ -103,7 +104,7 @@ void RunStudy(const StudyArgs& a) {
   };
   if (a.report_only) return report();
   if (a.net.empty()) throw ConfigError("--net", "", "a SUMO network (.net.xml)");
-  fs::create_directories(a.out);
+  CreateDirectories(a.out, "the study directory, --out");
 
   // The argument list of each run: a new run, or --resume of an existing one.
   const std::string exe = SelfExe();
@@ -157,7 +158,7 @@ void RunStudy(const StudyArgs& a) {
   while (next < jobs.size() || !running.empty()) {
     while (!g_study_stop && next < jobs.size() && static_cast<int>(running.size()) < a.parallel) {
       const Job& j = jobs[next++];
-      fs::create_directories(runs[j.run].dir);
+      CreateDirectories(runs[j.run].dir, "a run of the study");
       running[Launch(exe, j.args, runs[j.run].dir + "/train.log")] = j.run;
       std::cerr << "[study] started " << runs[j.run].Name() << "\n";
     }
@@ -211,7 +212,7 @@ void AddStudyCommand(CLI::App& app) {
   cmd->add_option("--eval-episodes", a->eval_episodes, "Episodes per evaluation (deterministic actions)")
       ->capture_default_str();
   cmd->add_option("--parallel", a->parallel, "Runs at a time, each its own process")->capture_default_str();
-  cmd->add_option("--threads", a->threads, "Threads per run (agent.threads; default: the config's)");
+  cmd->add_option("--threads", a->threads, "Threads per run (agent.threads; default: the config's)")->check(kPositiveInt);
   cmd->add_option("--demos", a->demos, "Demonstration datasets passed to every run (egads train --demos)");
   cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Study directory: one run directory per config and seed")->required();

@@ -20,7 +20,7 @@ namespace {
 namespace fs = std::filesystem;
 
 struct TrainArgs {
-  std::string net, routes, mode, config = "configs/nfrl_sc.json", out, demos;
+  std::string net, routes, mode, config = DefaultConfigPath(), out, demos;
   std::vector<std::string> sets;
   int64_t steps = 0;
   bool resume = false, quiet = false;
@@ -47,8 +47,12 @@ void RunTrain(const TrainArgs& a) {
     config.train.demos = SplitList(a.demos);
   }
   if (a.steps > 0) config.train.total_steps = a.steps;
-  for (const std::string& s : a.sets)
-    if (a.resume) config.train.total_steps = std::stoll(s.substr(s.find('=') + 1));
+  if (a.resume && !a.sets.empty()) {
+    // The same grammar and checks as a new run's --set (train.total_steps only).
+    nlohmann::json j = config.ToJson();
+    for (const std::string& s : a.sets) ApplyOverride(&j, s);
+    config.train.total_steps = RunConfigFromJson(j).train.total_steps;
+  }
   if (config.env.net_file.empty()) throw egads::ConfigError("--net", "", "a SUMO network (.net.xml)");
   config.Validate();
   Trainer trainer(config, a.out, {.resume = a.resume, .quiet = a.quiet});
@@ -249,7 +253,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--out", t->out, "Output directory (config.json, metrics.jsonl, checkpoint/)")->required();
   train->add_option("--demos", t->demos, "Demonstration datasets (.h5 from `egads demo convert`), comma-separated");
   train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");
-  train->add_option("--seed", t->seed, "Seed")->each([t](const std::string&) { t->seed_given = true; });
+  train->add_option("--seed", t->seed, "Seed")->check(kNonNegativeInt)->each([t](const std::string&) { t->seed_given = true; });
   train->add_flag("--quiet", t->quiet, "No progress line");
   train->callback([t] { RunTrain(*t); });
 
@@ -259,7 +263,7 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--nets", e->nets, "Networks, comma-separated (default: the training network)");
   eval->add_option("--mode", e->mode, "random | roundabout (default: the run's)");
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
-  eval->add_option("--seed", e->seed, "Seed")->capture_default_str();
+  eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
   eval->callback([e] { RunEval(*e); });
@@ -271,7 +275,7 @@ void AddTrainCommands(CLI::App& app) {
   imagine->add_option("--out", im->out, "PNG to write (default: CHECKPOINT/imagine.png)");
   imagine->add_option("--context", im->context, "Real frames given to the model")->capture_default_str();
   imagine->add_option("--horizon", im->horizon, "Frames it imagines")->capture_default_str();
-  imagine->add_option("--seed", im->seed, "Seed")->capture_default_str();
+  imagine->add_option("--seed", im->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   imagine->callback([im] { RunImagine(*im); });
 
   auto pr = std::make_shared<ProbeArgs>();
@@ -285,7 +289,7 @@ void AddTrainCommands(CLI::App& app) {
   probe->add_option("--prefix", pr->prefix, "Who drives to the probe states: policy | follower")->capture_default_str();
   probe->add_option("--prefix-min", pr->options.prefix_min, "Fewest steps before a probe state")->capture_default_str();
   probe->add_option("--prefix-max", pr->options.prefix_max, "Most steps before a probe state")->capture_default_str();
-  probe->add_option("--seed", pr->options.seed, "Seed")->capture_default_str();
+  probe->add_option("--seed", pr->options.seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
   probe->callback([pr] { RunProbe(*pr); });
 }

@@ -1,3 +1,4 @@
+#include <filesystem>
 #include <iostream>
 #include <sstream>
 #include <string>
@@ -14,6 +15,42 @@ std::vector<std::string> SplitList(const std::string& s) {
     if (!item.empty()) out.push_back(item);
   return out;
 }
+
+namespace {
+
+CLI::Validator IntAtLeast(long long min) {
+  return CLI::Validator(
+      [min](std::string& text) -> std::string {
+        long long v = 0;
+        size_t used = 0;
+        try {
+          v = std::stoll(text, &used);
+        } catch (const std::exception&) {
+          used = 0;
+        }
+        if (used == 0 || used != text.size() || v < min)
+          return "'" + text + "' is invalid: expected an integer >= " + std::to_string(min);
+        return "";
+      },
+      "INT>=" + std::to_string(min));
+}
+
+}  // namespace
+
+std::string DefaultConfigPath() {
+  const std::string relative = "configs/nfrl_sc.json";
+  if (std::filesystem::exists(relative)) return relative;
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const std::filesystem::path beside = exe.parent_path().parent_path() / relative;
+    if (std::filesystem::exists(beside)) return beside.string();
+  }
+  return relative;
+}
+
+const CLI::Validator kNonNegativeInt = IntAtLeast(0);
+const CLI::Validator kPositiveInt = IntAtLeast(1);
 
 int Run(CLI::App& app, int argc, char** argv) {
   app.require_subcommand(1);

@@ -128,6 +128,8 @@ void ApplyOverride(nlohmann::json* j, const std::string& assignment) {
     value = nlohmann::json::parse(text);
   } catch (const nlohmann::json::parse_error&) {
     value = text;  // a bare word is a string
+  } catch (const nlohmann::json::exception&) {
+    throw ConfigError(assignment.substr(0, eq), text, "a number within the range of a double");
   }
   nlohmann::json* node = j;
   std::stringstream parts(key);

@@ -148,7 +148,7 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
 
 void WriteStudyReport(const std::string& dir, const std::vector<RunCurve>& curves,
                       const std::vector<double>& thresholds) {
-  fs::create_directories(dir);
+  CreateDirectories(dir, "the study report");
   WriteFileAtomically(dir + "/study.json", StudyToJson(curves, thresholds).dump(2) + "\n");
   WriteFileAtomically(dir + "/study.md", StudyMarkdown(curves, thresholds));
   LineChart asd{.title = "evaluation: average safe distance", .x_label = "environment steps", .y_label = "ASD (m)"};

@@ -88,7 +88,7 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
       if (!frames_dir.empty()) {
         char name[64];
         std::snprintf(name, sizeof(name), "/ep%02d_%04d.png", e, step);
-        fs::create_directories(frames_dir);
+        if (step == 0) CreateDirectories(frames_dir, "the evaluation frames");
         Rasterizer::WritePng(image, frames_dir + name);
       }
       std::vector<float> a = agent.Act(image.data, &state, /*explore=*/false);
@@ -117,7 +117,7 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
                         "0 without demonstrations (--demos D.h5)");
     if (config_.train.bc_only) throw ConfigError("train.bc_only", "true", "false without demonstrations (--demos D.h5)");
   }
-  fs::create_directories(out_dir_);
+  CreateDirectories(out_dir_, "the run directory, --out");
   LockOutDir();
   CheckpointDir slots(out_dir_);
   if (!options_.resume && slots.HasAny())
@@ -290,9 +290,8 @@ void Trainer::TrainUpdates() {
     recon.resize(t);
     cv::Mat grid;
     cv::vconcat(FrameRow(real, s, c), FrameRow(recon, s, c), grid);
-    cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
-    fs::create_directories(out_dir_ + "/previews");
-    cv::imwrite(out_dir_ + "/previews/recon_" + std::to_string(env_steps_) + ".png", grid);
+    CreateDirectories(out_dir_ + "/previews", "the run's reconstruction previews");
+    Rasterizer::WritePng(grid, out_dir_ + "/previews/recon_" + std::to_string(env_steps_) + ".png");
   }
 }
 
@@ -420,28 +419,36 @@ void Trainer::LoadCheckpoint() {
   const std::string dir = out_dir_ + "/checkpoint";
   agent_->Load(dir + "/agent");
   replay_->Load(dir + "/replay.bin");
-  nlohmann::json state = ReadJsonWithComments(dir + "/state.json");
-  env_steps_ = state.at("env_steps");
-  episodes_ = state.at("episodes");
-  updates_ = state.at("updates");
-  pretrained_ = state.value("pretrained", config_.train.pretrain_updates);
-  demo_pretrained_ = state.value("demo_pretrained", true);
-  eval_rounds_ = state.at("eval_rounds");
-  next_eval_ = state.at("next_eval");
-  next_checkpoint_ = state.at("next_checkpoint");
-  next_preview_ = state.at("next_preview");
-  wall_before_s_ = state.at("wall_s");
-  env_s_ = state.at("env_s");
-  act_s_ = state.at("act_s");
-  update_s_ = state.at("update_s");
-  // Lines logged after this checkpoint (before a kill) are history that
-  // will be lived again: cut them.
-  const std::string metrics = out_dir_ + "/metrics.jsonl";
-  if (state.contains("metrics_bytes") && fs::exists(metrics) &&
-      static_cast<int64_t>(fs::file_size(metrics)) > state["metrics_bytes"].get<int64_t>())
-    fs::resize_file(metrics, state["metrics_bytes"].get<uintmax_t>());
-  std::istringstream rng_state(state.at("rng").get<std::string>());
-  rng_state >> rng_;
+  const std::string state_path = dir + "/state.json";
+  nlohmann::json state = ReadJsonWithComments(state_path);
+  try {
+    env_steps_ = state.at("env_steps");
+    episodes_ = state.at("episodes");
+    updates_ = state.at("updates");
+    pretrained_ = state.value("pretrained", config_.train.pretrain_updates);
+    demo_pretrained_ = state.value("demo_pretrained", true);
+    eval_rounds_ = state.at("eval_rounds");
+    next_eval_ = state.at("next_eval");
+    next_checkpoint_ = state.at("next_checkpoint");
+    next_preview_ = state.at("next_preview");
+    wall_before_s_ = state.at("wall_s");
+    env_s_ = state.at("env_s");
+    act_s_ = state.at("act_s");
+    update_s_ = state.at("update_s");
+    // Lines logged after this checkpoint (before a kill) are history that
+    // will be lived again: cut them.
+    const std::string metrics = out_dir_ + "/metrics.jsonl";
+    if (state.contains("metrics_bytes") && fs::exists(metrics) &&
+        static_cast<int64_t>(fs::file_size(metrics)) > state["metrics_bytes"].get<int64_t>())
+      fs::resize_file(metrics, state["metrics_bytes"].get<uintmax_t>());
+    std::istringstream rng_state(state.at("rng").get<std::string>());
+    rng_state >> rng_;
+    std::string rest;
+    if (rng_state.fail() || (rng_state >> rest))
+      throw IoError(state_path, "the RNG state of a checkpoint (\"rng\": 312 integers)");
+  } catch (const nlohmann::json::exception& e) {
+    throw IoError(state_path, "a checkpoint state with every counter", e.what());
+  }
 }
 
 void Trainer::Run() {

@@ -80,6 +80,11 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
       {"study --out " + dir + "/s --seeds 1,x", "--seeds"},
       {"study --out " + dir + "/s --configs /no/such.json", "/no/such.json"},
       {"probe --checkpoint /no/such/run", "/no/such/run"},
+      {"train --net " + Town("town03") + " --out /proc/egads_no_run", "/proc/egads_no_run"},
+      {"train --net " + Town("town03") + " --seed -1 --out " + dir + "/never", "--seed"},
+      {"train --net " + Town("town03") + " --set env.image_size=1e400 --out " + dir + "/never", "env.image_size"},
+      {"bench gemm --threads -3", "--threads"},
+      {"drive --net " + Town("town03") + " --seed 3x", "--seed"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
@@ -171,6 +176,22 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(again.exit_code == 2);
   CHECK_THAT(again.out, Catch::Contains("--resume"));
   CHECK(RunEgads("eval --checkpoint /no/such/run").exit_code == 2);
+  // A checkpoint whose state lacks a counter, or has a broken RNG state, is
+  // named, not a crash or a hang.
+  for (const std::string& edit : {std::string("episodes"), std::string("rng")}) {
+    const std::string copy = dir + "_" + edit;
+    std::filesystem::remove_all(copy);
+    std::filesystem::copy(dir, copy, std::filesystem::copy_options::recursive | std::filesystem::copy_options::copy_symlinks);
+    const std::string state_path = copy + "/checkpoint/state.json";
+    nlohmann::json state = nlohmann::json::parse(std::ifstream(state_path));
+    if (edit == "rng") state["rng"] = "12 garbage";
+    else state.erase(edit);
+    std::ofstream(state_path) << state.dump();
+    RunResult resumed = RunEgads("train --out " + copy + " --resume --quiet");
+    INFO(resumed.out);
+    CHECK(resumed.exit_code == 2);
+    CHECK_THAT(resumed.out, Catch::Contains("state.json"));
+  }
 }
 
 TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, and --resume skips finished runs") {

@@ -20,6 +20,16 @@ void AddRenderCommand(CLI::App& app);
 void AddStudyCommand(CLI::App& app);
 void AddDemoCommands(CLI::App& app);  // demo record, convert, info
 
+// Option checks with a plain message: an integer >= 0 (seeds), >= 1 (counts,
+// threads).
+extern const CLI::Validator kNonNegativeInt;
+extern const CLI::Validator kPositiveInt;
+
+// The default config, configs/nfrl_sc.json: relative to the working
+// directory when it is there, else beside the binary's source tree (the
+// build directory's parent), so the default works from any directory.
+std::string DefaultConfigPath();
+
 // "a,b,,c" -> {"a", "b", "c"}.
 std::vector<std::string> SplitList(const std::string& s);
 

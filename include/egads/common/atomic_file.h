@@ -28,4 +28,12 @@ inline void WriteFileAtomically(const std::string& path, const std::string& text
   if (ec) throw IoError(path, "a writable file", ec.message());
 }
 
+// create_directories with an IoError that names the directory and what it
+// is for (a run directory, the frames of an evaluation, ...).
+inline void CreateDirectories(const std::string& path, const std::string& what) {
+  std::error_code ec;
+  std::filesystem::create_directories(path, ec);
+  if (ec) throw IoError(path, "a directory that can be created (" + what + ")", ec.message());
+}
+
 }  // namespace egads
