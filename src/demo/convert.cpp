@@ -42,7 +42,7 @@ std::string EdgeOfLane(const std::string& lane) {
 nlohmann::json ObsOptionsJson(const ObservationOptions& o) {
   return {{"types", o.types},   {"image_size", o.image_size_px}, {"obs_range_m", o.range_m},
           {"d_behind_m", o.d_behind_m}, {"history", o.history},   {"lidar_rays", o.lidar_rays},
-          {"lidar_range_m", o.lidar_range_m}};
+          {"lidar_range_m", o.lidar_range_m}, {"speed_gauge_mps", o.speed_gauge_mps}};
 }
 
 class Converter {

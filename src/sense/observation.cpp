@@ -111,6 +111,10 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.history", std::to_string(history),
                       "a number of frames in [1, 32] (1 = current frame only)");
   }
+  if (!(speed_gauge_mps >= 0.0 && speed_gauge_mps <= 1000.0)) {
+    throw ConfigError("obs.speed_gauge_mps", FormatValue(speed_gauge_mps),
+                      "a speed in [0, 1000] m/s shown as a full gauge (0 = no gauge)");
+  }
   if (lidar_rays < 8 || lidar_rays > 8192) {
     throw ConfigError("obs.lidar_rays", std::to_string(lidar_rays), "an integer in [8, 8192]");
   }
@@ -175,6 +179,8 @@ ObservationOptions ObservationOptions::FromJson(const nlohmann::json& root) {
       get_double("d_behind_m", o.d_behind_m);
     } else if (key == "history") {
       get_int("history", o.history);
+    } else if (key == "speed_gauge_mps") {
+      get_double("speed_gauge_mps", o.speed_gauge_mps);
     } else if (key == "lidar_rays") {
       get_int("lidar_rays", o.lidar_rays);
     } else if (key == "lidar_range_m") {

@@ -95,6 +95,14 @@ std::string FileName(const std::string& name) {
   return s;
 }
 
+// The speed gauge (ObservationOptions::speed_gauge_mps): a white bar up the
+// left edge, every channel 255, `fraction` (clamped to [0, 1]) of the height.
+void DrawSpeedGauge(cv::Mat& image, double fraction) {
+  const int S = image.rows, width = std::max(2, S / 32);
+  const int height = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * S));
+  if (height > 0) image(cv::Rect(0, S - height, width, height)).setTo(cv::Scalar::all(255));
+}
+
 }  // namespace
 
 const cv::Mat* Observation::Find(const std::string& name) const {
@@ -296,6 +304,9 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
     CastRays(view);
     RenderLidar(view, route, need_[kLidar]);
   }
+  if (options_.speed_gauge_mps > 0.0)
+    for (int b = 0; b < 4; ++b)
+      if (need_[b]) DrawSpeedGauge(base_[b], ego.speed_mps / options_.speed_gauge_mps);
 
   // Fusions: stack the channels of the base images.
   for (std::size_t o = 0; o < outputs_.size(); ++o) {

@@ -49,6 +49,19 @@ DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig
                               " --image-size " + std::to_string(size) + ")",
                     "episode_" + std::to_string(index) + " has " + (has.empty() ? "none" : has));
     }
+    // The frame the images were drawn in must be the run's, or the demos show
+    // a different world from the one the agent drives in.
+    const ObservationOptions& want = config.env.obs;
+    for (const auto& [key, value] : {std::pair<const char*, double>{"obs_range_m", want.range_m},
+                                     {"d_behind_m", want.d_behind_m},
+                                     {"history", want.history},
+                                     {"speed_gauge_mps", want.speed_gauge_mps}}) {
+      const double has = e.obs_options.value(key, key == std::string("speed_gauge_mps") ? 0.0 : value);
+      if (has != value)
+        throw IoError(path, "observations drawn with env." + std::string(key) + " = " + FormatValue(value) +
+                                " (convert with --config of this run)",
+                      "episode_" + std::to_string(index) + " has " + FormatValue(has));
+    }
     const int n = e.steps();
     double ret = 0.0;
     for (int k = 0; k < n; ++k) {

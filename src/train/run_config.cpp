@@ -73,7 +73,8 @@ nlohmann::json EnvToJson(const RunConfig& c) {
           {"image_size", c.env.obs.image_size_px},
           {"obs_range_m", c.env.obs.range_m},
           {"d_behind_m", c.env.obs.d_behind_m},
-          {"history", c.env.obs.history}};
+          {"history", c.env.obs.history},
+          {"speed_gauge_mps", c.env.obs.speed_gauge_mps}};
 }
 
 nlohmann::json TrainToJson(const TrainSchedule& t) {
@@ -213,6 +214,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(env, "env", "obs_range_m", &c.env.obs.range_m);
   Read(env, "env", "d_behind_m", &c.env.obs.d_behind_m);
   Read(env, "env", "history", &c.env.obs.history);
+  Read(env, "env", "speed_gauge_mps", &c.env.obs.speed_gauge_mps);
   c.env.obs.types = {c.obs_type};
   c.env.obs.Validate();
   c.env.traffic.Validate();

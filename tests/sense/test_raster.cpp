@@ -416,3 +416,28 @@ TEST_CASE("raster: other image sizes keep the frame", "[sense][raster]") {
     CHECK(IsRgb(bev, v - 1, u - 1, 255, 0, 0));
   }
 }
+
+TEST_CASE("raster: the speed gauge is a white bar up the left edge, its height the speed", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  for (const char* type : {"birdeye", "lidar", "semantic"}) {
+    INFO(type);
+    ObservationOptions o = Opts({type}, 64);
+    o.speed_gauge_mps = 20.0;
+    Rasterizer r(net, o);
+    VehicleState ego = Car({0, -1.6}, 0.0);
+    ego.speed_mps = 5.0;  // a quarter: 16 of 64 rows, 2 px wide
+    cv::Mat quarter = r.Render(ego, {}, kNoRoute).Get(type).clone();
+    CHECK(BoundsOf(quarter, 255, 255, 255) == cv::Rect(0, 48, 2, 16));
+    ego.speed_mps = 30.0;  // beyond the full scale: the whole edge
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute).Get(type), 255, 255, 255) == cv::Rect(0, 0, 2, 64));
+    ego.speed_mps = 0.0;
+    CHECK(CountRgb(r.Render(ego, {}, kNoRoute).Get(type), 255, 255, 255) == 0);
+  }
+  ObservationOptions off = Opts({"birdeye"}, 64);
+  VehicleState fast = Car({0, -1.6}, 0.0);
+  fast.speed_mps = 10.0;
+  Rasterizer plain(net, off);
+  CHECK(CountRgb(plain.Render(fast, {}, kNoRoute).Get("birdeye"), 255, 255, 255) == 0);
+  off.speed_gauge_mps = -1.0;
+  CHECK_THROWS_WITH(off.Validate(), Catch::Contains("obs.speed_gauge_mps"));
+}

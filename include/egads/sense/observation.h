@@ -30,7 +30,7 @@
 //                   "fusion:lidar.obstacle+lidar.route+birdeye.r" (3).
 //
 // JSON keys (section "obs"): types (array or comma-separated string),
-// image_size, range_m, d_behind_m, history, lidar_rays, lidar_range_m,
+// image_size, range_m, d_behind_m, history, speed_gauge_mps, lidar_rays, lidar_range_m,
 // road_layer ("direct" | "tiles"), tile_px, tile_cache_mb.
 #pragma once
 
@@ -63,6 +63,11 @@ struct ObservationOptions {
   double range_m = 32.0;           // side of the square view
   double d_behind_m = 12.0;        // ego centre to the bottom edge
   int history = 4;                 // birdeye frames drawn, current one included (1 = no fading)
+  // The ego's speed as a gauge: a white bar up the left edge of every image,
+  // its height speed / speed_gauge_mps of the image (full at or above). The
+  // faded history shows speed only as a few pixels of trail; with the gauge
+  // the world model can tell 8 from 12 m/s. 0 = no gauge.
+  double speed_gauge_mps = 0.0;
   int lidar_rays = 360;            // rays over the full circle
   double lidar_range_m = 32.0;     // maximum ray length
   RoadLayerStrategy road_layer = RoadLayerStrategy::kDirect;
