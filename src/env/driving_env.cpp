@@ -61,16 +61,24 @@ DrivingEnv::DrivingEnv(EnvOptions options)
   if (!options_.routes_file.empty()) routes_file_ = ReadRoutesFile(options_.routes_file, planner_);
   if (options_.mode == RouteMode::kRoundabout && !planner_.HasRoundabout() && routes_file_.ego_roundabout.empty())
     throw ConfigError("mode", "roundabout", "a network with a roundabout, and " + options_.net_file + " has none");
-  SumoOptions sumo;
-  sumo.net_file = options_.net_file;
-  if (routes_file_.has_vehicles) sumo.route_files = {options_.routes_file};
-  sumo.seed = options_.seed;
-  sumo.step_length_s = options_.ego.dt_s;
-  sumo.gui = options_.gui;
-  sumo_ = std::make_unique<SumoSession>(sumo);
+  sumo_options_.net_file = options_.net_file;
+  if (routes_file_.has_vehicles) sumo_options_.route_files = {options_.routes_file};
+  sumo_options_.seed = options_.seed;
+  sumo_options_.step_length_s = options_.ego.dt_s;
+  sumo_options_.gui = options_.gui;
+  sumo_ = std::make_unique<SumoSession>(sumo_options_);
   traffic_ = std::make_unique<TrafficManager>(*sumo_, planner_, options_.traffic, routes_file_.background,
                                               MixSeed(options_.seed));
   if (!options_.obs.types.empty()) raster_ = std::make_unique<Rasterizer>(roads_, options_.obs);
+}
+
+void DrivingEnv::RestartSimulation() {
+  traffic_.reset();
+  sumo_.reset();  // libsumo allows one simulation per process: close the old one first
+  sumo_ = std::make_unique<SumoSession>(sumo_options_);
+  traffic_ = std::make_unique<TrafficManager>(*sumo_, planner_, options_.traffic, routes_file_.background,
+                                              MixSeed(options_.seed));
+  episodes_started_ = std::max(episodes_started_, 1);  // the next Reset reloads with its episode seed
 }
 
 DrivingEnv::~DrivingEnv() = default;

@@ -81,7 +81,18 @@ void SumoSession::Reload(uint64_t seed) {
   Guarded("reload of " + options_.net_file, [&] { backend_->Load(CommandLine(seed)); });
 }
 
-void SumoSession::Step() { Guarded("step", [&] { backend_->Step(); }); }
+void SumoSession::Step() {
+  // Fault injection for tests: EGADS_FAULT_SIM_STEP=N makes the N-th Step of
+  // the process fail once, as a libsumo error would.
+  static const long fault_at = [] {
+    const char* v = std::getenv("EGADS_FAULT_SIM_STEP");
+    return v ? std::atol(v) : 0L;
+  }();
+  static long steps = 0;
+  if (fault_at > 0 && ++steps == fault_at)
+    throw SimError("SUMO step failed: injected fault (EGADS_FAULT_SIM_STEP=" + std::to_string(fault_at) + ")");
+  Guarded("step", [&] { backend_->Step(); });
+}
 
 double SumoSession::time_s() const { return backend_->Time(); }
 

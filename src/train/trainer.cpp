@@ -274,6 +274,7 @@ void Trainer::TrainUpdates() {
   }
   line["kind"] = "train";
   line["updates"] = updates_;
+  line["sim_errors"] = sim_errors_;
   const double total = env_s_ + act_s_ + update_s_;
   line["time_share"] = {{"env", env_s_ / total}, {"act", act_s_ / total}, {"update", update_s_ / total}};
   Log(line);
@@ -308,10 +309,25 @@ void Trainer::CountAction(const std::vector<float>& a) {
   ++action_count_;
 }
 
+void Trainer::RecoverFromSimError(const SimError& error, const char* during) {
+  ++sim_errors_;
+  ++episodes_;  // the next episode gets a seed of its own
+  if (!options_.quiet) std::fprintf(stderr, "[train] %s; restarting SUMO\n", error.what());
+  Log({{"kind", "sim_error"}, {"during", during}, {"error", error.what()}, {"sim_errors", sim_errors_}});
+  if (++sim_errors_in_a_row_ > kMaxSimErrorsInARow) throw;
+  env_->RestartSimulation();
+}
+
 void Trainer::RunEpisode() {
   const TrainSchedule& sched = config_.train;
   auto t0 = Clock::now();
-  const Observation* obs = &env_->Reset(MixSeed(config_.seed * 1000003ULL + episodes_));
+  const Observation* obs = nullptr;
+  try {
+    obs = &env_->Reset(MixSeed(config_.seed * 1000003ULL + episodes_));
+  } catch (const SimError& e) {
+    RecoverFromSimError(e, "reset");
+    return;
+  }
   env_s_ += Since(t0);
   agent::ActState state = agent_->InitialState();
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
@@ -335,7 +351,16 @@ void Trainer::RunEpisode() {
     }
     act_s_ += Since(t1);
     auto t2 = Clock::now();
-    const StepResult& r = env_->Step(a[0], a[1]);
+    const StepResult* step = nullptr;
+    try {
+      step = &env_->Step(a[0], a[1]);
+    } catch (const SimError& e) {
+      // The step's outcome is unknown: what the replay holds of this episode
+      // ends at the last observed step, neither terminal nor a target.
+      RecoverFromSimError(e, "step");
+      return;
+    }
+    const StepResult& r = *step;
     env_s_ += Since(t2);
     const float reward = static_cast<float>(TrainingReward(r.reward, sched));
     replay_->Add(image.data(), a.data(), reward, first);
@@ -358,6 +383,7 @@ void Trainer::RunEpisode() {
     if (r.done || g_stop_requested || env_steps_ >= sched.total_steps) break;
   }
   ++episodes_;
+  sim_errors_in_a_row_ = 0;
   last_return_ = ret;
   EpisodeRecord e = env_->episode();
   nlohmann::json line = e.ToJson();
@@ -410,7 +436,8 @@ void Trainer::SaveCheckpoint() {
                           {"next_eval", next_eval_},   {"next_checkpoint", next_checkpoint_},
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
-                          {"act_s", act_s_},           {"update_s", update_s_}};
+                          {"act_s", act_s_},           {"update_s", update_s_},
+                          {"sim_errors", sim_errors_}};
   WriteFileAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
   slots.Commit(tmp, env_steps_);
 }
@@ -435,6 +462,7 @@ void Trainer::LoadCheckpoint() {
     env_s_ = state.at("env_s");
     act_s_ = state.at("act_s");
     update_s_ = state.at("update_s");
+    sim_errors_ = state.value("sim_errors", int64_t{0});
     // Lines logged after this checkpoint (before a kill) are history that
     // will be lived again: cut them.
     const std::string metrics = out_dir_ + "/metrics.jsonl";

@@ -1,5 +1,6 @@
 // Run configs and the training loop end to end (tiny agent, short run).
 #include <catch2/catch.hpp>
+#include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <random>
@@ -209,4 +210,31 @@ TEST_CASE("trainer: resume recovers from whatever a kill leaves, cuts metrics ba
   // A new run into a directory that holds only a recoverable checkpoint is still refused.
   fs::remove(out + "/checkpoint");
   CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = false, .quiet = true}), Catch::Contains("--resume"));
+}
+
+TEST_CASE("trainer: a SUMO failure mid-episode ends that episode, SUMO restarts and the run goes on") {
+  // The 150th SUMO step of this process fails once (see sim/sumo_session.h).
+  setenv("EGADS_FAULT_SIM_STEP", "150", 1);
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/sim_error_run";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.train.eval_every = 1000;  // no evaluation: the fault is the training's
+  egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
+  trainer.Run();
+  CHECK(trainer.env_steps() == 300);
+  int sim_errors = 0, episodes_after = 0;
+  int64_t last_train_count = -1;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl")) {
+    if (l["kind"] == "sim_error") {
+      ++sim_errors;
+      CHECK_THAT(l["error"].get<std::string>(), Catch::Contains("injected fault"));
+      CHECK(l["during"] == "step");
+    }
+    if (l["kind"] == "episode" && sim_errors > 0) ++episodes_after;
+    if (l["kind"] == "train") last_train_count = l["sim_errors"];
+  }
+  CHECK(sim_errors == 1);
+  CHECK(episodes_after >= 1);  // episodes finish normally after the restart
+  CHECK(last_train_count == 1);
+  CHECK(egads::ReadJsonWithComments(out + "/checkpoint/state.json")["sim_errors"] == 1);
 }

@@ -97,6 +97,11 @@ class DrivingEnv {
   // EgoControl::kSumoExpert. Calling Step after done is a programmer error.
   const StepResult& Step(double accel_action, double steer_action);
 
+  // Replaces a simulation that failed (a SimError from Reset or Step) with a
+  // new one on the same options; the next Reset starts a clean episode. The
+  // rasterizer's history and every other piece of state outside SUMO stay.
+  void RestartSimulation();
+
   // The episode so far; final once a step returned done.
   EpisodeRecord episode() const;
   const Route& route() const { return route_; }
@@ -127,6 +132,7 @@ class DrivingEnv {
   RoadNetwork roads_;
   RoutePlanner planner_;
   RoutesFile routes_file_;
+  SumoOptions sumo_options_;
   std::unique_ptr<SumoSession> sumo_;
   std::unique_ptr<TrafficManager> traffic_;
   std::unique_ptr<Rasterizer> raster_;

@@ -12,7 +12,9 @@
 //   sumo.QueryVehicles(&cars);
 //
 // Every libsumo failure surfaces as egads::SimError naming the call and the
-// object (vehicle, route) involved.
+// object (vehicle, route) involved. For fault-injection tests, the
+// environment variable EGADS_FAULT_SIM_STEP=N makes the N-th Step() of the
+// process throw SimError once.
 #pragma once
 
 #include <cstdint>

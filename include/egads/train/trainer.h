@@ -25,6 +25,7 @@
 #include <string>
 #include <vector>
 
+#include "egads/common/error.h"
 #include "egads/agent/agent.h"
 #include "egads/agent/replay.h"
 #include "egads/env/driving_env.h"
@@ -71,6 +72,10 @@ class Trainer {
 
  private:
   void RunEpisode();
+  // A SUMO failure ends the episode: logged as a "sim_error" line, the
+  // simulation restarted, training goes on. Rethrows after
+  // kMaxSimErrorsInARow failures without a finished episode between them.
+  void RecoverFromSimError(const SimError& error, const char* during);
   void CountAction(const std::vector<float>& action);
   void TrainUpdates();
   void PretrainOnDemos();
@@ -102,6 +107,9 @@ class Trainer {
   } lock_;
 
   int64_t env_steps_ = 0, episodes_ = 0, updates_ = 0, pretrained_ = 0;
+  int64_t sim_errors_ = 0;  // SUMO failures survived in the whole run
+  int sim_errors_in_a_row_ = 0;
+  static constexpr int kMaxSimErrorsInARow = 5;
   bool demo_pretrained_ = false;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
   int eval_rounds_ = 0;
