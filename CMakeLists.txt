@@ -107,3 +107,13 @@ endif()
 if(TARGET test_cli AND TARGET egads)
   add_dependencies(test_cli egads)
 endif()
+
+# Fault injection: SIGKILL at every checkpoint rename and at metrics writes
+# (strace), then resume; the history must stay one. Skipped without strace.
+if(EGADS_BUILD_TESTS AND TARGET egads)
+  add_test(NAME "faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/faults/kill_during_checkpoint.sh $<TARGET_FILE:egads>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_data/faults)
+  set_tests_properties("faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
+                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+endif()

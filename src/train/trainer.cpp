@@ -136,7 +136,9 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   next_checkpoint_ = config_.train.checkpoint_every;
   next_preview_ = config_.train.prefill_steps + config_.train.train_every;
   if (options_.resume) LoadCheckpoint();
-  metrics_.open(out_dir_ + "/metrics.jsonl", std::ios::app);
+  // A new run starts a new history: lines left by a run killed before its
+  // first checkpoint are not this run's.
+  metrics_.open(out_dir_ + "/metrics.jsonl", options_.resume ? std::ios::app : std::ios::trunc);
   if (!metrics_) throw IoError(out_dir_ + "/metrics.jsonl", "a writable file");
 }
 
