@@ -9,6 +9,8 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <opencv2/imgcodecs.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -222,6 +224,37 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   RunResult resumed = RunEgads(args + " --resume");
   CHECK(resumed.exit_code == 0);
   CHECK_THAT(resumed.out, Catch::Contains("0 to run"));
+
+  // Both runs in one report: a PNG of six charts, and a CSV with one row per
+  // evaluation round and training episode of each run.
+  const std::string png = dir + "/compare.png", csv = dir + "/compare.csv";
+  RunResult report = RunEgads("report --run " + dir + "/smoke_s3 --run " + dir + "/smoke_s4 --png " + png + " --csv " + csv);
+  INFO(report.out);
+  REQUIRE(report.exit_code == 0);
+  CHECK_THAT(report.out, Catch::Contains("smoke_s3 (") && Catch::Contains("smoke_s4 ("));
+  const cv::Mat chart = cv::imread(png);
+  CHECK(chart.cols == 2 * 560);
+  CHECK(chart.rows == 3 * 340);
+  std::map<std::string, int> rows, expected;
+  std::ifstream in(csv);
+  std::string line;
+  std::getline(in, line);
+  CHECK(line.rfind("run,kind,env_steps,wall_h,episodes,ASD", 0) == 0);
+  while (std::getline(in, line)) {
+    const std::string run = line.substr(0, line.find(','));
+    const std::string kind = line.substr(run.size() + 1, line.find(',', run.size() + 1) - run.size() - 1);
+    ++rows[std::filesystem::path(run).filename().string() + "/" + kind];
+  }
+  for (const char* run : {"smoke_s3", "smoke_s4"}) {
+    std::ifstream metrics(dir + "/" + run + "/metrics.jsonl");
+    for (std::string l; std::getline(metrics, l);) {
+      const nlohmann::json j = nlohmann::json::parse(l);
+      if (j["kind"] == "episode" || (j["kind"] == "eval" && j.contains("summary")))
+        ++expected[std::string(run) + "/" + j["kind"].get<std::string>()];
+    }
+  }
+  CHECK(rows == expected);
+  CHECK(expected["smoke_s3/eval"] >= 1);
 }
 
 TEST_CASE("cli: demo record, convert --from, info --json; bad FCD exits 2 naming the file") {
