@@ -117,3 +117,13 @@ if(EGADS_BUILD_TESTS AND TARGET egads)
   set_tests_properties("faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
                        PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
 endif()
+
+# Damaged inputs for every reader (net, routes, config, weights, state,
+# replay): truncations, byte flips, oversized tags; exit 0 or 2, never 1 or a signal.
+if(EGADS_BUILD_TESTS AND TARGET egads)
+  add_test(NAME "faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/faults/fuzz_readers.sh $<TARGET_FILE:egads>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_data/fuzz)
+  set_tests_properties("faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
+                       PROPERTIES TIMEOUT 900 ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+endif()
