@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(egads LANGUAGES C CXX)
+project(egads VERSION 0.4.0 LANGUAGES C CXX)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -100,6 +100,7 @@ egads_subsystem(cli DEPS egads_demo egads_train egads_env egads_sense egads_sim 
 if(TARGET egads_cli)
   add_executable(egads src/egads_main.cpp)
   target_link_libraries(egads PRIVATE egads_cli)
+  target_compile_definitions(egads PRIVATE EGADS_VERSION="${PROJECT_VERSION}")
   set_target_properties(egads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 endif()
 

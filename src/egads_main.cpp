@@ -4,6 +4,7 @@
 int main(int argc, char** argv) {
   CLI::App app{"egads: end-to-end driving agents in SUMO traffic (NFRL world model, safety-constrained reward)"};
   app.set_help_all_flag("--help-all", "Print help for every subcommand");
+  app.set_version_flag("--version", std::string("egads ") + EGADS_VERSION);
   egads::cli::AddTrainCommands(app);
   egads::cli::AddReportCommand(app);
   egads::cli::AddStudyCommand(app);

@@ -250,7 +250,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--config", t->config, "Config file (configs/*.json)")->capture_default_str();
   train->add_option("--set", t->sets, "Override a config key: section.key=value (repeatable)");
   train->add_option("--steps", t->steps, "Environment steps in total (overrides train.total_steps)");
-  train->add_option("--out", t->out, "Output directory (config.json, metrics.jsonl, checkpoint/)")->required();
+  train->add_option("--run,--out", t->out, "Run directory to write (config.json, metrics.jsonl, checkpoint/); --out is the older name")->required();
   train->add_option("--demos", t->demos, "Demonstration datasets (.h5 from `egads demo convert`), comma-separated");
   train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");
   train->add_option("--seed", t->seed, "Seed")->check(kNonNegativeInt)->each([t](const std::string&) { t->seed_given = true; });
@@ -259,7 +259,7 @@ void AddTrainCommands(CLI::App& app) {
 
   auto e = std::make_shared<EvalArgs>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a trained run on one or more networks (OR, ER, ASD, AR, DS)");
-  eval->add_option("--checkpoint", e->checkpoint, "Run directory written by egads train")->required();
+  eval->add_option("--run,--checkpoint", e->checkpoint, "Run directory written by egads train")->required();
   eval->add_option("--nets", e->nets, "Networks, comma-separated (default: the training network)");
   eval->add_option("--mode", e->mode, "random | roundabout (default: the run's)");
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
@@ -270,7 +270,7 @@ void AddTrainCommands(CLI::App& app) {
 
   auto im = std::make_shared<ImagineArgs>();
   CLI::App* imagine = app.add_subcommand("imagine", "PNG grid of real and imagined frames (the paper's Figure 3)");
-  imagine->add_option("--checkpoint", im->checkpoint, "Run directory written by egads train")->required();
+  imagine->add_option("--run,--checkpoint", im->checkpoint, "Run directory written by egads train")->required();
   imagine->add_option("--net", im->net, "Network to drive on (default: the training network)");
   imagine->add_option("--out", im->out, "PNG to write (default: CHECKPOINT/imagine.png)");
   imagine->add_option("--context", im->context, "Real frames given to the model")->capture_default_str();
@@ -282,7 +282,7 @@ void AddTrainCommands(CLI::App& app) {
   pr->options.horizon = 0;
   CLI::App* probe = app.add_subcommand(
       "probe", "Imagined vs real (SUMO) return of fixed plans and of the policy, from states the car reaches");
-  probe->add_option("--checkpoint", pr->checkpoint, "Run directory written by egads train")->required();
+  probe->add_option("--run,--checkpoint", pr->checkpoint, "Run directory written by egads train")->required();
   probe->add_option("--net", pr->net, "Network to drive on (default: the training network and routes)");
   probe->add_option("--states", pr->options.states, "Probe states")->capture_default_str();
   probe->add_option("--horizon", pr->options.horizon, "Steps per plan (default: the agent's imagination horizon)");

@@ -42,6 +42,9 @@ TEST_CASE("cli: --help works for the binary and for drive") {
   RunResult top = RunEgads("--help");
   CHECK(top.exit_code == 0);
   CHECK_THAT(top.out, Catch::Contains("drive"));
+  RunResult version = RunEgads("--version");
+  CHECK(version.exit_code == 0);
+  CHECK_THAT(version.out, Catch::StartsWith("egads 0."));
   RunResult drive = RunEgads("drive --help");
   CHECK(drive.exit_code == 0);
   CHECK_THAT(drive.out, Catch::Contains("--policy") && Catch::Contains("--mode") && Catch::Contains("--json"));
@@ -159,7 +162,7 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(mixed.out);
   CHECK(mixed.exit_code == 2);
   CHECK_THAT(mixed.out, Catch::Contains("| town05 |") && Catch::Contains("broken.net.xml"));
-  RunResult imagine = RunEgads("imagine --checkpoint " + dir + " --context 5 --horizon 5 --out " + dir + "/im.png");
+  RunResult imagine = RunEgads("imagine --run " + dir + " --context 5 --horizon 5 --out " + dir + "/im.png");
   INFO(imagine.out);
   CHECK(imagine.exit_code == 0);
   CHECK(std::filesystem::file_size(dir + "/im.png") > 0);
