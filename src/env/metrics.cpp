@@ -38,7 +38,7 @@ void EpisodeRecorder::AddStep(const StepRecord& step) {
   record_.reward_terms += step.reward;
   record_.distance_m += step.distance_m;
   if (!incident_) record_.safe_distance_m += step.distance_m;
-  if (step.collided || step.off_road) incident_ = true;
+  if (step.collided || step.out_of_lane) incident_ = true;
   if (step.collided) record_.collided = true;
   progress_m_ = step.route_progress_m;
 }

@@ -128,7 +128,7 @@ void StepScorer::Score(const VehicleState& before, const VehicleState& after,
                       .distance_m = moved,
                       .collided = in.collided,
                       // The incident is leaving the lane; the episode may go on (cumulative rule).
-                      .off_road = std::abs(r.lateral_offset_m) > lane_departure_m_,
+                      .out_of_lane = std::abs(r.lateral_offset_m) > lane_departure_m_,
                       .route_progress_m = r.route_progress_m});
 }
 

@@ -43,7 +43,7 @@ TEST_CASE("EpisodeRecorder sums returns and distance until the first incident", 
   EpisodeRecorder rec(/*max_steps=*/100, /*route_length_m=*/200.0);
   rec.AddStep({.reward = Terms(1.0, 0.5), .distance_m = 10.0, .route_progress_m = 10.0});
   rec.AddStep(
-      {.reward = Terms(2.0, 1.5), .distance_m = 10.0, .off_road = true, .route_progress_m = 18.0});
+      {.reward = Terms(2.0, 1.5), .distance_m = 10.0, .out_of_lane = true, .route_progress_m = 18.0});
   rec.AddStep({.reward = Terms(-1.0, -2.0), .distance_m = 5.0, .route_progress_m = 20.0});
   rec.AddStep({.reward = Terms(3.0, 3.0), .distance_m = 5.0, .route_progress_m = 50.0});
   EpisodeRecord e = rec.Finish(TerminationReason::kOutOfLane);

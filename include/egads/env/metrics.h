@@ -4,7 +4,7 @@
 //   egads::EpisodeRecorder rec(/*max_steps=*/500, /*route_length_m=*/route_len);
 //   ...each step:
 //   rec.AddStep({.reward = r, .distance_m = ego.last_step_distance_m(),
-//                .collided = hit.has_value(), .off_road = !net.OnRoad(ego_center),
+//                .collided = hit.has_value(), .out_of_lane = std::abs(offset) > 2.0,
 //                .route_progress_m = progress});
 //   ...at the end:
 //   egads::EpisodeRecord ep = rec.Finish(tracker.reason());
@@ -66,7 +66,7 @@ struct StepRecord {
   RewardTerms reward;  // f1 and f2 are reward.f1 and reward.f2
   double distance_m = 0.0;  // driven in this step
   bool collided = false;
-  bool off_road = false;          // an off-road incident this step
+  bool out_of_lane = false;       // an out-of-lane incident this step (beyond the lane-departure offset)
   double route_progress_m = 0.0;  // distance covered along the route so far
 };
 

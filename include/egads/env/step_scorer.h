@@ -36,7 +36,7 @@ struct StepResult {
   TerminationReason reason = TerminationReason::kNone;
   std::optional<std::string> collided_with;
   double lateral_offset_m = 0.0;     // from the nearest route lane, signed (+ = left)
-  bool off_road = false;
+  bool off_road = false;             // the ego's centre is off every drivable lane (not the lane rule)
   double route_progress_m = 0.0;
   double accel_mps2 = 0.0;           // applied this step
   double steer_rad = 0.0;            // actual steer
