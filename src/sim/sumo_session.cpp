@@ -39,7 +39,17 @@ SumoSession::SumoSession(SumoOptions options) : options_(std::move(options)) {
     throw ConfigError("sim.step_length_s", FormatValue(options_.step_length_s), "a value in (0, 1]");
   EnsureSumoHome();
   backend_ = options_.gui ? detail::MakeLibtraciBackend() : detail::MakeLibsumoBackend();
-  Guarded("start of " + options_.net_file, [&] { backend_->Start(CommandLine(options_.seed)); });
+  try {
+    Guarded("start of " + options_.net_file, [&] { backend_->Start(CommandLine(options_.seed)); });
+  } catch (const SimError& e) {
+    // Our readers accepted the network, so what SUMO refuses at its start is
+    // the input: the routes files (trips to missing edges, unknown vTypes)
+    // or a network SUMO itself cannot load.
+    std::string files;
+    for (const std::string& f : options_.route_files) files += (files.empty() ? "" : ",") + f;
+    if (!files.empty()) throw IoError(files, "routes SUMO can load (with " + options_.net_file + ")", e.what());
+    throw IoError(options_.net_file, "a network SUMO can load", e.what());
+  }
   g_session_alive = true;
 }
 

@@ -68,6 +68,11 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
   std::ofstream(malformed) << "<net><edge id=\"a\"><lane id=\"a_0\" shape=\"0,0 ten,0\"/></edge></net>";
   const std::string bad_routes = dir + "/cli_bad.rou.xml";
   std::ofstream(bad_routes) << "<routes><route id=\"ego_random_0\" edges=\"no_such_edge\"/></routes>";
+  const std::string bad_trip = dir + "/cli_bad_trip.rou.xml";
+  std::ofstream(bad_trip) << "<routes><trip id=\"t0\" depart=\"0\" from=\"no_such_edge\" to=\"gone\"/></routes>";
+  const std::string bad_vtype = dir + "/cli_bad_vtype.rou.xml";
+  std::ofstream(bad_vtype) << "<routes><vehicle id=\"v0\" depart=\"0\" type=\"ghost_type\"><route edges=\"a b\"/>"
+                              "</vehicle></routes>";
   struct Case {
     std::string args, expect;
   };
@@ -90,6 +95,8 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
       {"train --net " + Town("town03") + " --set env.image_size=1e400 --out " + dir + "/never", "env.image_size"},
       {"bench gemm --threads -3", "--threads"},
       {"drive --net " + Town("town03") + " --seed 3x", "--seed"},
+      {"drive --net " + Town("town03") + " --routes " + bad_trip + " --episodes 1", "cli_bad_trip.rou.xml"},
+      {"drive --net " + Town("town03") + " --routes " + bad_vtype + " --episodes 1", "cli_bad_vtype.rou.xml"},
   };
   for (const Case& c : cases) {
     INFO(c.args);
