@@ -80,6 +80,10 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
   EvalResult result;
   const std::string type = env.options().obs.types.at(0);
   for (int e = 0; e < episodes; ++e) {
+    if (g_stop_requested) {
+      result.stopped = true;
+      return result;
+    }
     const Observation* obs = &env.Reset(MixSeed(seed + 7919ULL * e));
     agent::ActState state = agent.InitialState();
     double ret_train = 0.0;
@@ -96,6 +100,10 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
       if (schedule) ret_train += TrainingReward(r.reward, *schedule);
       obs = r.obs;
       if (r.done) break;
+      if (g_stop_requested) {
+        result.stopped = true;
+        return result;
+      }
     }
     result.episodes.push_back(env.episode());
     if (schedule) {
@@ -396,9 +404,10 @@ void Trainer::RunEpisode() {
   Log(line);
 }
 
-void Trainer::Evaluate() {
+bool Trainer::Evaluate() {
   const uint64_t seed = MixSeed(config_.seed ^ 0xe7a1ULL) + eval_rounds_;
   EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed, "", &config_.train);
+  if (r.stopped) return false;
   for (size_t i = 0; i < r.episodes.size(); ++i) {
     nlohmann::json line = r.episodes[i].ToJson();
     line["kind"] = "eval";
@@ -416,6 +425,7 @@ void Trainer::Evaluate() {
                  static_cast<long long>(env_steps_), r.summary.avg_safe_distance_m, r.summary.driving_score,
                  r.summary.avg_return, r.summary.off_road_rate, r.summary.collision_rate,
                  100 * r.summary.route_completion);
+  return true;
 }
 
 void Trainer::SaveCheckpoint() {
@@ -492,13 +502,20 @@ void Trainer::Run() {
                  config_.train.reward == RewardKind::kF1 ? "f1" : "f2", config_.env.net_file.c_str(),
                  options_.resume ? (", resumed at step " + std::to_string(env_steps_)).c_str() : "");
   PretrainOnDemos();
+  auto evaluate_if_due = [&] {
+    if ((env_steps_ >= next_eval_ || env_steps_ >= config_.train.total_steps) && Evaluate())
+      while (next_eval_ <= env_steps_) next_eval_ += config_.train.eval_every;
+  };
+  // A round a stop cut short (it logged nothing) is done first on resume.
+  if (options_.resume && env_steps_ >= next_eval_ && !g_stop_requested) {
+    evaluate_if_due();
+    if (!g_stop_requested) SaveCheckpoint();  // the round is now part of the checkpoint's history
+  }
   while (env_steps_ < config_.train.total_steps && !g_stop_requested) {
     RunEpisode();
     if (g_stop_requested) break;
-    if (env_steps_ >= next_eval_ || env_steps_ >= config_.train.total_steps) {
-      Evaluate();
-      while (next_eval_ <= env_steps_) next_eval_ += config_.train.eval_every;
-    }
+    evaluate_if_due();
+    if (g_stop_requested) break;
     if (env_steps_ >= next_checkpoint_ || env_steps_ >= config_.train.total_steps) {
       SaveCheckpoint();
       while (next_checkpoint_ <= env_steps_) next_checkpoint_ += config_.train.checkpoint_every;

@@ -47,7 +47,9 @@ struct EvalResult {
   std::vector<double> returns_train;  // per episode, when a schedule was given
   double avg_return_train = 0.0;
   Summary summary;
+  bool stopped = false;  // g_stop_requested cut the round short: episodes are incomplete
 };
+// Stops early (stopped = true) when g_stop_requested is set.
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
                           const std::string& frames_dir = "", const TrainSchedule* schedule = nullptr);
 
@@ -81,7 +83,9 @@ class Trainer {
   void PretrainOnDemos();
   agent::SequenceBatch SampleBatch();
   agent::SequenceBatch SampleDemos();
-  void Evaluate();
+  // One evaluation round; false (nothing logged) when a stop request cut it
+  // short, so that the resumed run does the round again.
+  bool Evaluate();
   void LockOutDir();
   void SaveCheckpoint();
   void LoadCheckpoint();
