@@ -109,22 +109,22 @@ if(TARGET test_cli AND TARGET egads)
   add_dependencies(test_cli egads)
 endif()
 
-# Fault injection: SIGKILL at every checkpoint rename and at metrics writes
-# (strace), then resume; the history must stay one. Skipped without strace.
+# The fault tests: scripts run on the built binary (egads, source dir, work
+# dir); exit 77 means skipped.
+function(egads_fault_test name script timeout)
+  add_test(NAME "${name}"
+           COMMAND ${PROJECT_SOURCE_DIR}/tests/faults/${script} $<TARGET_FILE:egads>
+                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_data/${script}.d)
+  set_tests_properties("${name}" PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT ${timeout}
+                       ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+endfunction()
 if(EGADS_BUILD_TESTS AND TARGET egads)
-  add_test(NAME "faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
-           COMMAND ${PROJECT_SOURCE_DIR}/tests/faults/kill_during_checkpoint.sh $<TARGET_FILE:egads>
-                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_data/faults)
-  set_tests_properties("faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
-                       PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600 ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
-endif()
-
-# Damaged inputs for every reader (net, routes, config, weights, state,
-# replay): truncations, byte flips, oversized tags; exit 0 or 2, never 1 or a signal.
-if(EGADS_BUILD_TESTS AND TARGET egads)
-  add_test(NAME "faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
-           COMMAND ${PROJECT_SOURCE_DIR}/tests/faults/fuzz_readers.sh $<TARGET_FILE:egads>
-                   ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR}/test_data/fuzz)
-  set_tests_properties("faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
-                       PROPERTIES TIMEOUT 900 ENVIRONMENT "SUMO_HOME=/usr/share/sumo")
+  # SIGKILL at every checkpoint rename and at metrics writes (strace), then
+  # resume; the history must stay one. Skipped without strace.
+  egads_fault_test("faults: a kill at any checkpoint rename or metrics write leaves a run that resumes to one history"
+                   kill_during_checkpoint.sh 600)
+  # Damaged inputs for every reader (net, routes, config, weights, state,
+  # replay): truncations, byte flips, oversized tags; exit 0 or 2, never 1 or a signal.
+  egads_fault_test("faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
+                   fuzz_readers.sh 900)
 endif()
