@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 #include "egads/common/error.h"
 
@@ -114,8 +115,20 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
   return im;
 }
 
-Var ActorLoss(const Imagination& im, float entropy_scale) {
-  Var objective = ad::MeanAll(im.weights * im.returns);
+float ReturnSpread(const Imagination& im) {
+  std::vector<float> r(im.returns.data(), im.returns.data() + im.returns.numel());
+  if (r.empty()) return 1.0f;
+  auto at = [&](double q) {
+    auto k = r.begin() + static_cast<std::ptrdiff_t>(q * static_cast<double>(r.size() - 1));
+    std::nth_element(r.begin(), k, r.end());
+    return *k;
+  };
+  const float p5 = at(0.05), p95 = at(0.95);
+  return std::max(1.0f, p95 - p5);
+}
+
+Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale) {
+  Var objective = ad::MeanAll(im.weights * im.returns) * (1.0f / return_scale);
   return -objective - im.entropy * entropy_scale;
 }
 

@@ -145,7 +145,9 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
         !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] ? 0.0f : 1.0f;
   Var w0 = actor_tape_.Constant({n}, start_weight.data());
   Imagination im = agent::Imagine(*world_model_, *actor_, *critic_, h0, s0, config_, rng, w0);
-  Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale));
+  const float return_scale = config_.return_norm ? ReturnSpread(im) : 1.0f;
+  Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale), return_scale);
+  out["return_scale"] = return_scale;
   if (demos != nullptr && config_.bc_weight > 0.0) {
     DemoInputs d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);
     Var log_pi = BcLogProb(*actor_, d.features, d.actions);

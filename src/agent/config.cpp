@@ -44,6 +44,7 @@ const std::vector<Field>& Fields() {
       {"gamma", nullptr, &C::gamma, 0, 1},
       {"lambda", nullptr, &C::lambda, 0, 1},
       {"entropy_scale", nullptr, &C::entropy_scale, 0, 1e3},
+      {"return_norm", &C::return_norm, nullptr, 0, 1},
       {"actor_layers", &C::actor_layers, nullptr, 0, 64},
       {"actor_units", &C::actor_units, nullptr, 1, 8192},
       {"value_layers", &C::value_layers, nullptr, 0, 64},

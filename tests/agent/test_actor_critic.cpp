@@ -122,3 +122,24 @@ TEST_CASE("Imagination shapes, and the actor loss reaches the actor through the 
   CHECK(actor_norm > 0.0);
   CHECK(gru_norm > 0.0);  // the gradient went through the transition
 }
+
+TEST_CASE("Return normalization divides the returns by their P5-P95 spread, never by less than 1",
+          "[agent][actor_critic]") {
+  ad::Tape tape;
+  agent::Imagination im;
+  // 101 returns 0, 2, ..., 200: P5 = 10, P95 = 190, spread 180.
+  std::vector<float> r(101), w(101, 1.0f);
+  for (int i = 0; i <= 100; ++i) r[static_cast<size_t>(i)] = 2.0f * i;
+  im.returns = tape.Constant({1, 101}, r.data());
+  im.weights = tape.Constant({1, 101}, w.data());
+  im.entropy = ad::MeanAll(tape.Full({1}, 0.5f));
+  CHECK(agent::ReturnSpread(im) == Approx(180.0f));
+  CHECK(agent::ActorLoss(im, 0.0f).item() == Approx(-100.0f));
+  CHECK(agent::ActorLoss(im, 0.0f, agent::ReturnSpread(im)).item() == Approx(-100.0f / 180.0f));
+  // The entropy term is not scaled: it now weighs against returns of order 1.
+  CHECK(agent::ActorLoss(im, 0.1f, 180.0f).item() == Approx(-100.0f / 180.0f - 0.05f));
+  // A flat batch is not blown up.
+  std::vector<float> flat(101, 3.0f);
+  im.returns = tape.Constant({1, 101}, flat.data());
+  CHECK(agent::ReturnSpread(im) == 1.0f);
+}

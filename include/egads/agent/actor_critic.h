@@ -81,8 +81,12 @@ Imagination Imagine(WorldModel& world_model, Actor& actor, Critic& critic, ad::V
                     ad::Var start_stoch, const AgentConfig& config, ad::Rng& rng,
                     ad::Var start_weight = ad::Var());
 
-// () = -mean(weights * returns) - entropy_scale * entropy.
-ad::Var ActorLoss(const Imagination& imagination, float entropy_scale);
+// max(1, P95 - P5) of the imagined lambda-returns: the spread ActorLoss
+// divides the returns by when the config asks for return_norm.
+float ReturnSpread(const Imagination& imagination);
+
+// () = -mean(weights * returns) / return_scale - entropy_scale * entropy.
+ad::Var ActorLoss(const Imagination& imagination, float entropy_scale, float return_scale = 1.0f);
 
 // features: (M, F), targets: (M), weights: (M), all constants -> () =
 // 0.5 mean(weights * (v(features) - targets)^2).

@@ -34,6 +34,11 @@ struct AgentConfig {
   int horizon = 15;
   double gamma = 0.99, lambda = 0.95;
   double entropy_scale = 1e-3;
+  // return_norm = 1 divides the actor's return objective by max(1, P95 - P5)
+  // of the batch's imagined lambda-returns, so entropy_scale is measured
+  // against returns of order 1 whatever the reward's scale (f2's returns
+  // span hundreds, where 1e-3 of entropy is nothing and the std collapses).
+  int return_norm = 0;
   int actor_layers = 4, actor_units = 400, value_layers = 3, value_units = 400, reward_layers = 2,
       reward_units = 400;
   // Actor std = softplus(raw + c) + actor_min_std, c such that std = actor_init_std
