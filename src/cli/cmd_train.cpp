@@ -59,27 +59,12 @@ void RunTrain(const TrainArgs& a) {
   trainer.Run();
 }
 
-std::string NetName(const std::string& path) {
-  std::string name = fs::path(path).filename().string();
-  const size_t dot = name.find('.');
-  return dot == std::string::npos ? name : name.substr(0, dot);
-}
-
 struct EvalArgs {
   std::string checkpoint, nets, mode, frames;
-  int episodes = 10;
+  int episodes = 10, delay_ms = 50;
   uint64_t seed = 1;
-  bool json = false;
+  bool json = false, gui = false;
 };
-
-// The run's config with the network swapped; its agent restored.
-std::unique_ptr<agent::Agent> LoadAgent(const std::string& run_dir, const RunConfig& config) {
-  auto agent = std::make_unique<agent::Agent>(config.agent, config.seed);
-  const std::string dir = run_dir + "/checkpoint/agent";
-  if (!fs::exists(dir)) throw egads::IoError(dir, "a checkpoint written by egads train");
-  agent->Load(dir);
-  return agent;
-}
 
 void RunEval(const EvalArgs& a) {
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
@@ -87,7 +72,7 @@ void RunEval(const EvalArgs& a) {
   std::vector<std::string> nets = a.nets.empty() ? std::vector<std::string>{config.env.net_file} : SplitList(a.nets);
   for (const std::string& n : nets)
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
-  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
   nlohmann::json out = nlohmann::json::object();
   std::vector<std::pair<std::string, Summary>> rows;
   // Each network on its own: a failure on one keeps and prints what the
@@ -97,17 +82,16 @@ void RunEval(const EvalArgs& a) {
     try {
       EnvOptions env_opts = config.env;
       env_opts.net_file = net;
-      env_opts.routes_file = "";
-      // The bundled towns' route pools go with them.
-      const std::string routes = fs::path(net).parent_path().parent_path().string() + "/../routes/" + NetName(net) + ".rou.xml";
-      if (fs::exists(routes)) env_opts.routes_file = routes;
+      env_opts.routes_file = BundledRoutesFor(net);
       if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
       env_opts.seed = a.seed;
+      env_opts.gui = a.gui;
+      env_opts.gui_delay_ms = a.delay_ms;
       EvalResult r;
       {
         DrivingEnv env(env_opts);
-        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, a.frames.empty() ? "" : a.frames + "/" + NetName(net),
-                           &config.train);
+        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train,
+                           a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + NetName(net)));
       }
       nlohmann::json episodes = nlohmann::json::array();
       for (size_t i = 0; i < r.episodes.size(); ++i) {
@@ -145,10 +129,12 @@ struct ImagineArgs {
 void RunImagine(const ImagineArgs& a) {
   if (a.context < 1 || a.horizon < 1) throw egads::ConfigError("--context/--horizon", "", "integers >= 1");
   RunConfig config = LoadRunDirConfig(a.checkpoint);
-  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
   EnvOptions env_opts = config.env;
-  if (!a.net.empty()) env_opts.net_file = a.net;
-  env_opts.routes_file = "";
+  if (!a.net.empty()) {
+    env_opts.net_file = a.net;
+    env_opts.routes_file = BundledRoutesFor(a.net);
+  }
   DrivingEnv env(env_opts);
   const int s = config.agent.image_size, c = config.agent.channels, total = a.context + a.horizon;
   const size_t frame = static_cast<size_t>(s) * s * c;
@@ -210,7 +196,7 @@ void RunImagine(const ImagineArgs& a) {
 }
 
 struct ProbeArgs {
-  std::string checkpoint, net, prefix = "policy";
+  std::string checkpoint, net, prefix = "policy", at = "anywhere";
   ProbeOptions options;
   bool json = false;
 };
@@ -219,15 +205,17 @@ void RunProbe(const ProbeArgs& a) {
   if (a.prefix != "policy" && a.prefix != "follower")
     throw egads::ConfigError("--prefix", a.prefix, "policy or follower");
   RunConfig config = LoadRunDirConfig(a.checkpoint);
-  std::unique_ptr<agent::Agent> agent = LoadAgent(a.checkpoint, config);
+  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
   EnvOptions env_opts = config.env;
   if (!a.net.empty()) {
     if (!fs::exists(a.net)) throw egads::IoError(a.net, "an existing SUMO .net.xml file");
     env_opts.net_file = a.net;
-    env_opts.routes_file = "";
+    env_opts.routes_file = BundledRoutesFor(a.net);
   }
+  if (a.at != "anywhere" && a.at != "corners") throw egads::ConfigError("--at", a.at, "anywhere or corners");
   ProbeOptions o = a.options;
   o.follower_prefix = a.prefix == "follower";
+  o.at_corners = a.at == "corners";
   o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
   DrivingEnv env(env_opts);
   ProbeReport r = ProbePlans(env, *agent, config.train, o);
@@ -266,6 +254,8 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
+  eval->add_flag("--gui", e->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
+  eval->add_option("--delay", e->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
   eval->callback([e] { RunEval(*e); });
 
   auto im = std::make_shared<ImagineArgs>();
@@ -289,6 +279,9 @@ void AddTrainCommands(CLI::App& app) {
   probe->add_option("--prefix", pr->prefix, "Who drives to the probe states: policy | follower")->capture_default_str();
   probe->add_option("--prefix-min", pr->options.prefix_min, "Fewest steps before a probe state")->capture_default_str();
   probe->add_option("--prefix-max", pr->options.prefix_max, "Most steps before a probe state")->capture_default_str();
+  probe->add_option("--at", pr->at,
+                    "anywhere | corners (each probe state just before the route turns >= 45 deg within 20 m)")
+      ->capture_default_str();
   probe->add_option("--seed", pr->options.seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
   probe->callback([pr] { RunProbe(*pr); });

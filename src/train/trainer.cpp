@@ -47,74 +47,6 @@ nlohmann::json MeanLosses(const std::vector<nlohmann::json>& all) {
 
 }  // namespace
 
-cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int channels, int border_px) {
-  std::vector<cv::Mat> tiles;
-  for (const auto& f : frames) {
-    cv::Mat m(size, size, CV_8UC(channels), const_cast<uint8_t*>(f.data()));
-    std::vector<cv::Mat> ch;
-    cv::split(m, ch);
-    if (channels == 1) ch = {ch[0], ch[0], ch[0]};
-    while (ch.size() < 3) ch.push_back(cv::Mat::zeros(size, size, CV_8U));
-    ch.resize(3);  // more than 3 channels: the first three as RGB
-    cv::Mat rgb;
-    cv::merge(ch, rgb);
-    if (border_px > 0)
-      cv::copyMakeBorder(rgb, rgb, border_px, border_px, border_px, border_px, cv::BORDER_CONSTANT,
-                         cv::Scalar(255, 255, 255));
-    tiles.push_back(rgb);
-  }
-  cv::Mat row;
-  cv::hconcat(tiles, row);
-  return row;
-}
-
-RunConfig LoadRunDirConfig(const std::string& run_dir) {
-  const std::string path = run_dir + "/config.json";
-  if (!fs::exists(path)) throw IoError(path, "the config.json of a training run (egads train --out DIR)");
-  RunConfig c = RunConfigFromJson(ReadJsonWithComments(path));
-  return c;
-}
-
-EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const std::string& frames_dir, const TrainSchedule* schedule) {
-  EvalResult result;
-  const std::string type = env.options().obs.types.at(0);
-  for (int e = 0; e < episodes; ++e) {
-    if (g_stop_requested) {
-      result.stopped = true;
-      return result;
-    }
-    const Observation* obs = &env.Reset(MixSeed(seed + 7919ULL * e));
-    agent::ActState state = agent.InitialState();
-    double ret_train = 0.0;
-    for (int step = 0;; ++step) {
-      const cv::Mat& image = obs->Get(type);
-      if (!frames_dir.empty()) {
-        char name[64];
-        std::snprintf(name, sizeof(name), "/ep%02d_%04d.png", e, step);
-        if (step == 0) CreateDirectories(frames_dir, "the evaluation frames");
-        Rasterizer::WritePng(image, frames_dir + name);
-      }
-      std::vector<float> a = agent.Act(image.data, &state, /*explore=*/false);
-      const StepResult& r = env.Step(a[0], a[1]);
-      if (schedule) ret_train += TrainingReward(r.reward, *schedule);
-      obs = r.obs;
-      if (r.done) break;
-      if (g_stop_requested) {
-        result.stopped = true;
-        return result;
-      }
-    }
-    result.episodes.push_back(env.episode());
-    if (schedule) {
-      result.returns_train.push_back(ret_train);
-      result.avg_return_train += ret_train / episodes;
-    }
-  }
-  result.summary = Summarize(result.episodes);
-  return result;
-}
-
 Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
     : config_(std::move(config)), out_dir_(std::move(out_dir)), options_(options), rng_(MixSeed(config_.seed)) {
   if (out_dir_.empty()) throw ConfigError("--out", "", "an output directory");
@@ -406,7 +338,7 @@ void Trainer::RunEpisode() {
 
 bool Trainer::Evaluate() {
   const uint64_t seed = MixSeed(config_.seed ^ 0xe7a1ULL) + eval_rounds_;
-  EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed, "", &config_.train);
+  EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed, &config_.train);
   if (r.stopped) return false;
   for (size_t i = 0; i < r.episodes.size(); ++i) {
     nlohmann::json line = r.episodes[i].ToJson();

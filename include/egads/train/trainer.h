@@ -30,6 +30,7 @@
 #include "egads/agent/replay.h"
 #include "egads/env/driving_env.h"
 #include "egads/train/demo_replay.h"
+#include "egads/train/evaluate.h"
 #include "egads/train/run_config.h"
 
 namespace egads {
@@ -38,27 +39,6 @@ struct TrainerOptions {
   bool resume = false;
   bool quiet = false;  // no progress line on stderr
 };
-
-// Evaluation of a policy on one network: deterministic actions.
-// With a schedule, each episode's return of the training reward too (f1/f2
-// plus the lane terms, TrainingReward); the summary's AR stays the paper's f1.
-struct EvalResult {
-  std::vector<EpisodeRecord> episodes;
-  std::vector<double> returns_train;  // per episode, when a schedule was given
-  double avg_return_train = 0.0;
-  Summary summary;
-  bool stopped = false;  // g_stop_requested cut the round short: episodes are incomplete
-};
-// Stops early (stopped = true) when g_stop_requested is set.
-EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const std::string& frames_dir = "", const TrainSchedule* schedule = nullptr);
-
-// Frames (uint8 HWC, size x size x channels) side by side as one RGB image;
-// one channel is shown grey, more than three by their first three.
-cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int channels, int border_px = 0);
-
-// Reads OUT/config.json and OUT/checkpoint/agent of a run.
-RunConfig LoadRunDirConfig(const std::string& run_dir);
 
 // Set by SIGINT/SIGTERM: the loop checkpoints and returns.
 extern std::atomic<bool> g_stop_requested;
