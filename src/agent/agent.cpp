@@ -231,9 +231,21 @@ std::vector<std::vector<uint8_t>> Agent::Imagine(const std::vector<uint8_t>& con
 }
 
 PlanRollout Agent::ImaginePlan(const ActState& state, const std::vector<float>& action, int horizon) {
+  EGADS_CHECK(action.empty() || static_cast<int64_t>(action.size()) == config_.action_dim,
+              "a plan's action needs " << config_.action_dim << " values, got " << action.size());
+  return Rollout(state, horizon, [&](int) { return action; });
+}
+
+PlanRollout Agent::ImagineActions(const ActState& state, const std::vector<std::vector<float>>& actions) {
+  for (const auto& a : actions)
+    EGADS_CHECK(static_cast<int64_t>(a.size()) == config_.action_dim,
+                "a plan's action needs " << config_.action_dim << " values, got " << a.size());
+  return Rollout(state, static_cast<int>(actions.size()), [&](int t) { return actions[static_cast<size_t>(t)]; });
+}
+
+PlanRollout Agent::Rollout(const ActState& state, int horizon,
+                           const std::function<std::vector<float>(int)>& action_at) {
   const int64_t a_dim = config_.action_dim;
-  EGADS_CHECK(action.empty() || static_cast<int64_t>(action.size()) == a_dim,
-              "a plan's action needs " << a_dim << " values, got " << action.size());
   EGADS_CHECK(state.belief.size() == static_cast<size_t>(config_.belief) &&
                   state.stoch.size() == static_cast<size_t>(config_.stoch),
               "ActState does not match the agent (use InitialState() and Act())");
@@ -245,7 +257,8 @@ PlanRollout Agent::ImaginePlan(const ActState& state, const std::vector<float>& 
   PlanRollout out;
   double w = 1.0;
   for (int t = 0; t < horizon; ++t) {
-    Var a = action.empty() ? actor_->Forward(ad::Concat({h, s}, 1)).Mode() : tape.Constant({1, a_dim}, action.data());
+    const std::vector<float> fixed = action_at(t);  // empty: the policy's mode
+    Var a = fixed.empty() ? actor_->Forward(ad::Concat({h, s}, 1)).Mode() : tape.Constant({1, a_dim}, fixed.data());
     h = world_model_->Transition(h, s, a);
     s = world_model_->SamplePrior(h, tape.Zeros({1, config_.stoch}));
     Var f = ad::Concat({h, s}, 1);

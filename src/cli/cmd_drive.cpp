@@ -1,5 +1,6 @@
-// egads drive: drive episodes with a fixed policy (SUMO's expert driver or
-// random actions) and print the paper's metrics.
+// egads drive: drive episodes with a fixed policy (SUMO's expert driver,
+// the pure-pursuit route follower on the ego's own dynamics, or random
+// actions) and print the paper's metrics.
 #include <iostream>
 #include <memory>
 #include <random>
@@ -8,6 +9,7 @@
 #include "egads/common/error.h"
 #include "egads/env/driving_env.h"
 #include "egads/env/metrics.h"
+#include "egads/env/route_follower.h"
 
 namespace egads::cli {
 namespace {
@@ -18,6 +20,7 @@ struct DriveArgs {
   uint64_t seed = 1;
   int vehicles = TrafficOptions{}.vehicles;
   int max_steps = TerminationOptions{}.max_steps;
+  int delay_ms = 50;
   bool gui = false, json = false;
 };
 
@@ -26,23 +29,30 @@ void RunDrive(const DriveArgs& a) {
   opts.net_file = a.net;
   opts.routes_file = a.routes;
   opts.mode = ParseRouteMode(a.mode, "--mode");
-  if (a.policy != "sumo" && a.policy != "random")
-    throw egads::ConfigError("--policy", a.policy, "one of: sumo, random");
+  if (a.policy != "sumo" && a.policy != "random" && a.policy != "follower")
+    throw egads::ConfigError("--policy", a.policy, "one of: sumo, follower, random");
   opts.control = a.policy == "sumo" ? EgoControl::kSumoExpert : EgoControl::kAgent;
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
   opts.seed = a.seed;
   opts.gui = a.gui;
+  opts.gui_delay_ms = a.delay_ms;
   opts.traffic.vehicles = a.vehicles;
   opts.termination.max_steps = a.max_steps;
   DrivingEnv env(opts);
   std::mt19937_64 policy_rng(a.seed ^ 0x5eedULL);
   std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  const RouteFollower follower;
   std::vector<EpisodeRecord> episodes;
   for (int e = 0; e < a.episodes; ++e) {
     env.Reset();
     const StepResult* r = nullptr;
     do {
-      r = &env.Step(uniform(policy_rng), uniform(policy_rng));
+      if (a.policy == "follower") {
+        const Eigen::Vector2d act = follower.Action(env.ego(), env.route().polyline_m, opts.ego);
+        r = &env.Step(act.x(), act.y());
+      } else {
+        r = &env.Step(uniform(policy_rng), uniform(policy_rng));
+      }
     } while (!r->done);
     episodes.push_back(env.episode());
     const EpisodeRecord& m = episodes.back();
@@ -75,13 +85,15 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--net", args->net, "SUMO network (.net.xml)")->required();
   cmd->add_option("--routes", args->routes, "Routes file (route pools bg_*, ego_random_*, ego_roundabout_*, or SUMO traffic)");
   cmd->add_option("--mode", args->mode, "Ego route mode: random | roundabout")->capture_default_str();
-  cmd->add_option("--policy", args->policy, "sumo (SUMO's driver model, capped at the desired speed) | random")
+  cmd->add_option("--policy", args->policy, "sumo (SUMO's driver model, capped at the desired speed) | follower (pure pursuit at 7 m/s on the "
+                  "ego's own bicycle model, as the agent drives) | random")
       ->capture_default_str();
   cmd->add_option("--episodes", args->episodes, "Number of episodes")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
-  cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci)");
+  cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
+  cmd->add_option("--delay", args->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");
   cmd->callback([args] { RunDrive(*args); });
 }

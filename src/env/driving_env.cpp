@@ -66,6 +66,7 @@ DrivingEnv::DrivingEnv(EnvOptions options)
   sumo_options_.seed = options_.seed;
   sumo_options_.step_length_s = options_.ego.dt_s;
   sumo_options_.gui = options_.gui;
+  sumo_options_.gui_delay_ms = options_.gui_delay_ms;
   sumo_ = std::make_unique<SumoSession>(sumo_options_);
   traffic_ = std::make_unique<TrafficManager>(*sumo_, planner_, options_.traffic, routes_file_.background,
                                               MixSeed(options_.seed));

@@ -440,11 +440,11 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
   }
 }
 
-void Rasterizer::WritePng(const cv::Mat& image, const std::string& path) {
+cv::Mat Rasterizer::ToBgr(const cv::Mat& image) {
   cv::Mat out;
   const int c = image.channels();
   if (c == 1) {
-    out = image;
+    cv::cvtColor(image, out, cv::COLOR_GRAY2BGR);
   } else if (c == 3) {
     cv::cvtColor(image, out, cv::COLOR_RGB2BGR);
   } else {
@@ -465,6 +465,11 @@ void Rasterizer::WritePng(const cv::Mat& image, const std::string& path) {
     }
     out = row;
   }
+  return out;
+}
+
+void Rasterizer::WritePng(const cv::Mat& image, const std::string& path) {
+  const cv::Mat out = image.channels() == 1 ? image : ToBgr(image);
   bool ok = false;
   try {
     ok = cv::imwrite(path, out);

@@ -81,7 +81,7 @@ std::vector<std::string> SumoSession::CommandLine(uint64_t seed) const {
     for (const std::string& f : options_.route_files) joined += (joined.empty() ? "" : ",") + f;
     args.insert(args.end(), {"--route-files", joined});
   }
-  if (options_.gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true", "--delay", "50"});
+  if (options_.gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true", "--delay", std::to_string(options_.gui_delay_ms)});
   args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
   return args;
 }

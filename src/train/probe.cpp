@@ -41,6 +41,27 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
+// How far the route turns (degrees, unsigned) within ahead_m of the point
+// of route nearest to p.
+double TurnAhead(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p, double ahead_m) {
+  if (route.size() < 3) return 0.0;
+  size_t k = 0;
+  for (size_t i = 1; i < route.size(); ++i)
+    if ((route[i] - p).squaredNorm() < (route[k] - p).squaredNorm()) k = i;
+  k = std::min(k, route.size() - 2);
+  const Eigen::Vector2d d0 = route[k + 1] - route[k];
+  double heading = std::atan2(d0.y(), d0.x()), most = 0.0, turned = 0.0, s = 0.0;
+  for (size_t i = k + 1; i + 1 < route.size() && s < ahead_m; ++i) {
+    const Eigen::Vector2d d = route[i + 1] - route[i];
+    const double h = std::atan2(d.y(), d.x());
+    turned += std::remainder(h - heading, 2 * M_PI);
+    heading = h;
+    most = std::max(most, std::abs(turned));
+    s += d.norm();
+  }
+  return most * 180.0 / M_PI;
+}
+
 }  // namespace
 
 std::vector<PlanProbe> StandardPlans() {
@@ -48,6 +69,7 @@ std::vector<PlanProbe> StandardPlans() {
           {"left", {0.3f, 1.0f}, {}, {}},
           {"right", {0.3f, -1.0f}, {}, {}},
           {"brake", {-1.0f, 0.0f}, {}, {}},
+          {"follower", {}, {}, {}},
           {"policy", {}, {}, {}}};
 }
 
@@ -74,15 +96,21 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
     agent::ActState state;
     for (;; ++attempt) {
       if (attempt > static_cast<uint64_t>(20 * o.states))
-        throw SimError("egads probe: episodes keep ending within " + std::to_string(o.prefix_max) +
-                       " steps; try a smaller --prefix-max or --prefix follower");
+        throw SimError(o.at_corners ? "egads probe: the episodes keep ending before the route turns; try --prefix follower"
+                                    : "egads probe: episodes keep ending within " + std::to_string(o.prefix_max) +
+                                          " steps; try a smaller --prefix-max or --prefix follower");
       seed = MixSeed(o.seed * 7919ULL + attempt);
-      const int k = std::uniform_int_distribution<int>(o.prefix_min, o.prefix_max)(rng);
+      const int k = o.at_corners ? 400 : std::uniform_int_distribution<int>(o.prefix_min, o.prefix_max)(rng);
       const Observation* obs = &env.Reset(seed);
       state = agent.InitialState();
       prefix.clear();
-      bool ended = false;
+      bool ended = false, at_corner = false;
       for (int t = 0; t < k && !ended; ++t) {
+        if (o.at_corners && t >= o.prefix_min &&
+            TurnAhead(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >= o.corner_turn_deg) {
+          at_corner = true;
+          break;
+        }
         std::vector<float> a = agent.Act(obs->Get(type).data, &state, false);
         if (o.follower_prefix) {
           Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
@@ -94,33 +122,46 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         obs = r.obs;
         ended = r.done;
       }
-      if (ended) continue;
+      if (ended || (o.at_corners && !at_corner)) continue;
       agent.Act(obs->Get(type).data, &state, false);  // the posterior of the probe state
       ++attempt;
       break;
     }
     std::vector<double> imagined, real;
     for (PlanProbe& plan : report.plans) {
-      plan.imagined.push_back(agent.ImaginePlan(state, plan.action, o.horizon).ret);
+      const bool follow = plan.name == "follower", policy = plan.action.empty() && !follow;
       // The same state again, then the plan in SUMO.
       const Observation* obs = &env.Reset(seed);
       agent::ActState replay_state = agent.InitialState();
       for (const auto& a : prefix) {
-        if (plan.action.empty()) {
+        if (policy) {
           agent.Act(obs->Get(type).data, &replay_state, false);
           replay_state.prev_action = a;
         }
         obs = env.Step(a[0], a[1]).obs;
       }
       double ret = 0.0, discount = 1.0;
+      std::vector<std::vector<float>> driven;
       for (int t = 0; t < o.horizon; ++t) {
-        std::vector<float> a = plan.action.empty() ? agent.Act(obs->Get(type).data, &replay_state, false) : plan.action;
+        std::vector<float> a = plan.action;
+        if (policy) {
+          a = agent.Act(obs->Get(type).data, &replay_state, false);
+        } else if (follow) {
+          const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+          a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+        }
+        driven.push_back(a);
         const StepResult& r = env.Step(a[0], a[1]);
         ret += discount * TrainingReward(r.reward, schedule);
         discount *= gamma;
         obs = r.obs;
         if (r.done) break;
       }
+      // The follower's plan in the model is the actions it took (the model
+      // cannot run pure pursuit); an episode that ended holds its last action.
+      while (follow && static_cast<int>(driven.size()) < o.horizon) driven.push_back(driven.back());
+      plan.imagined.push_back(follow ? agent.ImagineActions(state, driven).ret
+                                     : agent.ImaginePlan(state, plan.action, o.horizon).ret);
       plan.real.push_back(ret);
       imagined.push_back(plan.imagined.back());
       real.push_back(ret);

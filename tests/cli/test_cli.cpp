@@ -11,6 +11,7 @@
 #include <fstream>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
+#include <opencv2/videoio.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -32,6 +33,18 @@ RunResult RunEgads(const std::string& args, bool stdout_only = false) {
   while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
   int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+
+// The codec (FourCC) and the frame count of a video file, as OpenCV reads it.
+std::pair<std::string, int> VideoCodecAndFrames(const std::string& path) {
+  cv::VideoCapture video(path);
+  if (!video.isOpened()) return {"", 0};
+  const int fourcc = static_cast<int>(video.get(cv::CAP_PROP_FOURCC));
+  std::string codec;
+  for (int i = 0; i < 4; ++i) codec += static_cast<char>((fourcc >> (8 * i)) & 0xff);
+  int frames = 0;
+  for (cv::Mat m; video.read(m);) ++frames;
+  return {codec, frames};
 }
 
 std::string Town(const std::string& t) { return std::string(EGADS_SOURCE_DIR) + "/networks/" + t + "/" + t + ".net.xml"; }
@@ -107,20 +120,23 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
   }
 }
 
-TEST_CASE("cli: render writes PNG frames and an MP4 per type on a network it has never seen") {
+TEST_CASE("cli: render writes PNG frames and an H.264 video per type on a network it has never seen") {
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/cli_render";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   const std::string net = dir + "/rand.net.xml";
   REQUIRE(std::system(("netgenerate --rand --rand.iterations 60 --seed 5 --output-file " + net + " > /dev/null 2>&1").c_str()) == 0);
-  RunResult r = RunEgads("render --net " + net + " --steps 12 --image-size 64 --vehicles 20 --out " + dir + "/out");
+  RunResult r = RunEgads("render --net " + net + " --steps 12 --episodes 3 --image-size 64 --vehicles 20 --video-size 256 --out " +
+                         dir + "/out");
   INFO(r.out);
   REQUIRE(r.exit_code == 0);
   for (const char* type : {"birdeye", "lidar", "lidar_noground", "semantic"}) {
     INFO(type);
-    CHECK(std::filesystem::exists(dir + "/out/" + type + "/00000.png"));
-    CHECK(std::filesystem::exists(dir + "/out/" + type + "/00011.png"));
-    CHECK(std::filesystem::file_size(dir + "/out/" + type + ".mp4") > 0);
+    CHECK(std::filesystem::exists(dir + "/out/" + type + "/ep00_0000.png"));
+    const auto [codec, frames] = VideoCodecAndFrames(dir + "/out/" + type + ".mp4");
+    CHECK(codec == "avc1");
+    CHECK(frames == 12);
+    CHECK_FALSE(std::filesystem::exists(dir + "/out/" + type + ".tmp.mp4"));
   }
   RunResult bad = RunEgads("render --net " + net + " --obs radar --out " + dir + "/bad");
   CHECK(bad.exit_code == 2);
@@ -177,8 +193,21 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
                               true);
   INFO(probe.out);
   REQUIRE(probe.exit_code == 0);
-  CHECK(nlohmann::json::parse(probe.out)["plans"].size() == 5);
+  CHECK(nlohmann::json::parse(probe.out)["plans"].size() == 6);  // straight, left, right, brake, follower, policy
+  RunResult corners = RunEgads("probe --checkpoint " + dir + " --states 1 --horizon 3 --prefix follower --at corners --json", true);
+  INFO(corners.out);
+  REQUIRE(corners.exit_code == 0);
+  CHECK(nlohmann::json::parse(corners.out)["plans"][4]["name"] == "follower");
+  CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
+  // The policy drives a render: one frame per step, H.264, HUD beside the view.
+  RunResult render = RunEgads("render --run " + dir + " --steps 9 --episodes 20 --no-png --video-size 128 --out " + dir + "/watch");
+  INFO(render.out);
+  REQUIRE(render.exit_code == 0);
+  const auto [codec, frames] = VideoCodecAndFrames(dir + "/watch/birdeye.mp4");
+  CHECK(codec == "avc1");
+  CHECK(frames == 9);
+  CHECK(RunEgads("render --run " + dir + " --obs lidar --out " + dir + "/watch2").exit_code == 2);
   RunResult report = RunEgads("report --run " + dir);
   CHECK(report.exit_code == 0);
   CHECK(std::filesystem::exists(dir + "/report.png"));

@@ -18,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <functional>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -84,6 +85,9 @@ class Agent {
   // model with the fixed action `action` (A values), or with the policy's
   // mode when `action` is empty; prior means, so the result is deterministic.
   PlanRollout ImaginePlan(const ActState& state, const std::vector<float>& action, int horizon);
+  // The same with one action per step (actions.size() steps): an
+  // open-loop replay of what a closed-loop driver did.
+  PlanRollout ImagineActions(const ActState& state, const std::vector<std::vector<float>>& actions);
   // Decoded posterior (mode) states of the batch's first sequence: T frames.
   std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
   // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state)
@@ -99,6 +103,10 @@ class Agent {
   Critic& critic() { return *critic_; }
 
  private:
+  // horizon steps in the model from state's posterior; action_at(t) gives
+  // step t's action, empty for the policy's mode.
+  PlanRollout Rollout(const ActState& state, int horizon, const std::function<std::vector<float>(int)>& action_at);
+
   AgentConfig config_;
   std::mt19937_64 engine_;  // the agent's only RNG state; each call draws a seed from it
   std::unique_ptr<WorldModel> world_model_;

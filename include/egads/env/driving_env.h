@@ -64,7 +64,8 @@ struct EnvOptions {
   RouteMode mode = RouteMode::kRandom;
   EgoControl control = EgoControl::kAgent;
   uint64_t seed = 1;
-  bool gui = false;
+  bool gui = false;        // sumo-gui through libtraci, following the ego (needs a display)
+  int gui_delay_ms = 50;   // sumo-gui's delay per 0.1 s step (100 = real time)
   // Generated ego routes: at the desired 8 m/s the longest takes 35 s, which
   // leaves time for a red light within the 50 s of a 500-step episode.
   double min_route_m = 150.0;

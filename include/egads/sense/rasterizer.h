@@ -92,7 +92,12 @@ class Rasterizer {
   // 1 or 3 channels are written as a row of RGB panels (3 channels each,
   // zero-padded). Throws IoError when a file cannot be written.
   void WritePngs(const std::string& path_prefix) const;
+  // PNG of an observation image: 1 channel grey, 3 as RGB, more as a row of
+  // RGB panels (ToBgr). Throws IoError naming the path.
   static void WritePng(const cv::Mat& image, const std::string& path);
+  // An observation image as OpenCV's BGR for display: 1 channel grey, 3
+  // channels RGB -> BGR, more as a row of RGB panels (the last zero-padded).
+  static cv::Mat ToBgr(const cv::Mat& image);
 
   const ObservationOptions& options() const { return options_; }
   const Observation& last() const { return obs_; }

@@ -37,6 +37,7 @@ struct SumoOptions {
   uint64_t seed = 1;
   double step_length_s = 0.1;
   bool gui = false;                      // sumo-gui through libtraci
+  int gui_delay_ms = 50;                 // sumo-gui's delay per simulation step
   std::vector<std::string> extra_args;   // appended to SUMO's command line
 };
 

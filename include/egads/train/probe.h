@@ -16,6 +16,8 @@
 // deterministic for a seed and an action sequence), then driving the plan:
 // sum_{tau < H} gamma^tau r_tau of the training reward, up to the end of the
 // episode. Neither side bootstraps a value, so the two are comparable.
+// With at_corners the probe states sit just before the route turns, where
+// the follower's plan (turning with the route) is what a good policy does.
 #pragma once
 
 #include <cstdint>
@@ -35,11 +37,15 @@ struct ProbeOptions {
   int horizon = 15;                    // H
   uint64_t seed = 1;
   bool follower_prefix = false;        // reach the states with the route follower, not the policy
+  // Probe only where the route turns: the prefix goes on (up to 400 steps)
+  // until the route ahead turns by >= corner_turn_deg within corner_ahead_m.
+  bool at_corners = false;
+  double corner_turn_deg = 45.0, corner_ahead_m = 20.0;
 };
 
 struct PlanProbe {
-  std::string name;                    // "straight", "left", "right", "brake", "policy"
-  std::vector<float> action;           // the fixed action; empty = the policy
+  std::string name;                    // "straight", "left", "right", "brake", "follower", "policy"
+  std::vector<float> action;           // the fixed action; empty = a closed-loop driver (follower, policy)
   std::vector<double> imagined, real;  // per probe state
 };
 
@@ -57,7 +63,9 @@ struct ProbeReport {
 };
 
 // The plans probed: straight (accel 0.3, steer 0), left (0.3, +1), right
-// (0.3, -1), brake (-1, 0) and the policy.
+// (0.3, -1), brake (-1, 0), the route follower (pure pursuit at 7 m/s: in
+// SUMO closed loop, in the model the actions it took, open loop) and the
+// policy.
 std::vector<PlanProbe> StandardPlans();
 
 ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
