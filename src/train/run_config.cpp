@@ -84,6 +84,8 @@ nlohmann::json TrainToJson(const TrainSchedule& t) {
           {"total_steps", t.total_steps},
           {"prefill_steps", t.prefill_steps},
           {"prefill_policy", t.prefill_policy},
+          {"explore_noise", t.explore_noise},
+          {"explore_noise_time_s", t.explore_noise_time_s},
           {"train_every", t.train_every},
           {"train_iters", t.train_iters},
           {"pretrain_updates", t.pretrain_updates},
@@ -248,6 +250,13 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   Read(train, "train", "prefill_policy", &c.train.prefill_policy);
   if (c.train.prefill_policy != "uniform" && c.train.prefill_policy != "smooth" && c.train.prefill_policy != "policy")
     throw ConfigError("train.prefill_policy", c.train.prefill_policy, "uniform, smooth or policy");
+  Read(train, "train", "explore_noise", &c.train.explore_noise);
+  if (!(c.train.explore_noise >= 0.0 && c.train.explore_noise <= 10.0))
+    throw ConfigError("train.explore_noise", FormatValue(c.train.explore_noise), "a std in [0, 10]");
+  Read(train, "train", "explore_noise_time_s", &c.train.explore_noise_time_s);
+  if (!(c.train.explore_noise_time_s >= 0.1 && c.train.explore_noise_time_s <= 100.0))
+    throw ConfigError("train.explore_noise_time_s", FormatValue(c.train.explore_noise_time_s),
+                      "a correlation time in [0.1, 100] s (at least one 0.1 s step)");
   Read(train, "train", "train_every", &c.train.train_every);
   Read(train, "train", "train_iters", &c.train.train_iters);
   Read(train, "train", "pretrain_updates", &c.train.pretrain_updates);

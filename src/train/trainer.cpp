@@ -4,6 +4,8 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <cmath>
 #include <csignal>
 #include <filesystem>
 #include <iostream>
@@ -275,6 +277,10 @@ void Trainer::RunEpisode() {
   std::uniform_real_distribution<float> uniform(-1.0f, 1.0f);
   std::normal_distribution<float> normal(0.0f, 1.0f);
   std::vector<float> smooth(2, 0.0f);  // the prefill's Ornstein-Uhlenbeck state
+  std::vector<float> noise(2, 0.0f);   // the exploration noise's (train.explore_noise)
+  // x += -theta x + sigma N(0, 1): stationary std sigma / sqrt(1 - (1 - theta)^2).
+  const float theta = static_cast<float>(std::min(1.0, config_.env.ego.dt_s / sched.explore_noise_time_s));
+  const float sigma = static_cast<float>(sched.explore_noise * std::sqrt(1.0 - (1.0 - theta) * (1.0 - theta)));
   std::vector<uint8_t> image;
   bool first = true;
   double ret = 0.0;
@@ -290,6 +296,13 @@ void Trainer::RunEpisode() {
       a = smooth;
     } else {
       a = agent_->Act(image.data(), &state, /*explore=*/true);
+      if (sched.explore_noise > 0.0) {
+        for (size_t k = 0; k < a.size(); ++k) {
+          noise[k] += -theta * noise[k] + sigma * normal(rng_);
+          a[k] = std::tanh(std::atanh(std::clamp(a[k], -0.999999f, 0.999999f)) + noise[k]);
+        }
+        state.prev_action = a;  // the model is fed the action taken
+      }
     }
     act_s_ += Since(t1);
     auto t2 = Clock::now();

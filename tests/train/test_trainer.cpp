@@ -76,6 +76,9 @@ TEST_CASE("run config: --set overrides and bad keys or values are named") {
   CHECK(egads::LoadRunConfig(smoke, {"seed=7"}).seed == 7u);
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"seed.x=1"}), Catch::Contains("seed.x=1"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.prefill_policy=wild"}), Catch::Contains("train.prefill_policy"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.explore_noise=-0.5"}), Catch::Contains("train.explore_noise"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.explore_noise_time_s=0.01"}),
+                    Catch::Contains("train.explore_noise_time_s") && Catch::Contains("0.01"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.lane_centre_weight=-1"}), Catch::Contains("train.lane_centre_weight"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.max_lateral_offset_m=-2"}), Catch::Contains("env.max_lateral_offset_m"));
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
@@ -237,4 +240,38 @@ TEST_CASE("trainer: a SUMO failure mid-episode ends that episode, SUMO restarts 
   CHECK(episodes_after >= 1);  // episodes finish normally after the restart
   CHECK(last_train_count == 1);
   CHECK(egads::ReadJsonWithComments(out + "/checkpoint/state.json")["sim_errors"] == 1);
+}
+
+TEST_CASE("trainer: train.explore_noise holds the policy's training actions away from it for a while") {
+  // The share of policy steps whose steer sits beyond 0.9, and how often the
+  // steer's sign flips between steps, with and without the noise.
+  auto steer_stats = [](double noise) {
+    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/explore_" + std::to_string(noise);
+    fs::remove_all(out);
+    egads::RunConfig config = TinyRun();
+    config.train.total_steps = 250;
+    config.train.prefill_steps = 50;
+    config.train.train_iters = 1;
+    config.train.checkpoint_every = 250;
+    config.train.eval_every = 1000;
+    config.train.explore_noise = noise;
+    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+    egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2);
+    replay.Load(out + "/checkpoint/replay.bin");
+    std::mt19937_64 rng(3);
+    egads::agent::SequenceBatch b = replay.Sample(1, static_cast<int>(replay.size()), rng);  // all of it, in order
+    int wide = 0, flips = 0, n = 0;
+    for (int64_t t = 60; t + 1 < replay.size(); ++t) {
+      const float s0 = b.actions[static_cast<size_t>(2 * t + 1)], s1 = b.actions[static_cast<size_t>(2 * t + 3)];
+      wide += std::abs(s0) > 0.9f;
+      flips += (s0 > 0) != (s1 > 0);
+      ++n;
+    }
+    return std::pair<double, double>{static_cast<double>(wide) / n, static_cast<double>(flips) / n};
+  };
+  const auto [wide_quiet, flips_quiet] = steer_stats(0.0);
+  const auto [wide_noisy, flips_noisy] = steer_stats(2.0);
+  INFO("beyond 0.9: " << wide_quiet << " -> " << wide_noisy << "; sign flips per step: " << flips_quiet << " -> " << flips_noisy);
+  CHECK(wide_noisy > wide_quiet + 0.1);
+  CHECK(flips_noisy < flips_quiet);  // correlated over ~1 s: fewer flips, not more
 }

@@ -39,6 +39,14 @@ struct TrainSchedule {
   // clipped to [-1, 1] (stationary std 0.37), reset to 0 at episode starts.
   // "policy": the agent's own policy (after demo pretraining, the cloned one).
   std::string prefill_policy = "smooth";
+  // Exploration noise on the policy's training actions: an Ornstein-Uhlenbeck
+  // process per dimension, added before the tanh (a = tanh(atanh(a_pi) + n)),
+  // with stationary std explore_noise and correlation time
+  // explore_noise_time_s, reset to 0 at episode starts. Unlike i.i.d. noise,
+  // which the steering-rate limit averages away, it holds a steer for about
+  // that long: enough to take (or miss) a turn. 0 = off.
+  double explore_noise = 0.0;
+  double explore_noise_time_s = 1.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
