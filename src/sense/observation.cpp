@@ -2,8 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <nlohmann/json.hpp>
-#include <sstream>
+#include <string>
 
 #include "egads/common/error.h"
 
@@ -121,91 +120,6 @@ void ObservationOptions::Validate() const {
   if (!(lidar_range_m > 0.0) || !std::isfinite(lidar_range_m)) {
     throw ConfigError("obs.lidar_range_m", FormatValue(lidar_range_m), "a length > 0 in metres");
   }
-  if (tile_px < 32 || tile_px > 4096) {
-    throw ConfigError("obs.tile_px", std::to_string(tile_px), "an integer in [32, 4096]");
-  }
-  if (!(tile_cache_mb > 0.0) || !std::isfinite(tile_cache_mb)) {
-    throw ConfigError("obs.tile_cache_mb", FormatValue(tile_cache_mb), "a memory budget > 0 in MB");
-  }
-}
-
-ObservationOptions ObservationOptions::FromJson(const nlohmann::json& root) {
-  const nlohmann::json& j = (root.is_object() && root.contains("obs")) ? root.at("obs") : root;
-  if (!j.is_object()) throw ConfigError("obs", j.dump(), "an object");
-  ObservationOptions o;
-
-  auto get_int = [&](const char* key, int& out) {
-    const auto& v = j.at(key);
-    if (!v.is_number_integer()) {
-      throw ConfigError(std::string("obs.") + key, v.dump(), "an integer");
-    }
-    out = v.get<int>();
-  };
-  auto get_double = [&](const char* key, double& out) {
-    const auto& v = j.at(key);
-    if (!v.is_number()) throw ConfigError(std::string("obs.") + key, v.dump(), "a number");
-    out = v.get<double>();
-  };
-
-  for (const auto& [key, value] : j.items()) {
-    if (key == "types") {
-      o.types.clear();
-      if (value.is_string()) {
-        // "birdeye,lidar"
-        std::string s = value.get<std::string>();
-        std::size_t start = 0;
-        while (start <= s.size()) {
-          std::size_t comma = s.find(',', start);
-          std::string t = s.substr(start, comma == std::string::npos ? comma : comma - start);
-          t.erase(0, t.find_first_not_of(" \t"));
-          t.erase(t.find_last_not_of(" \t") + 1);
-          if (!t.empty()) o.types.push_back(t);
-          if (comma == std::string::npos) break;
-          start = comma + 1;
-        }
-      } else if (value.is_array()) {
-        for (const auto& t : value) {
-          if (!t.is_string()) throw ConfigError("obs.types", t.dump(), "type names as strings");
-          o.types.push_back(t.get<std::string>());
-        }
-      } else {
-        throw ConfigError("obs.types", value.dump(), "an array of type names or a comma-separated string");
-      }
-    } else if (key == "image_size") {
-      get_int("image_size", o.image_size_px);
-    } else if (key == "range_m") {
-      get_double("range_m", o.range_m);
-    } else if (key == "d_behind_m") {
-      get_double("d_behind_m", o.d_behind_m);
-    } else if (key == "history") {
-      get_int("history", o.history);
-    } else if (key == "speed_gauge_mps") {
-      get_double("speed_gauge_mps", o.speed_gauge_mps);
-    } else if (key == "lidar_rays") {
-      get_int("lidar_rays", o.lidar_rays);
-    } else if (key == "lidar_range_m") {
-      get_double("lidar_range_m", o.lidar_range_m);
-    } else if (key == "tile_px") {
-      get_int("tile_px", o.tile_px);
-    } else if (key == "tile_cache_mb") {
-      get_double("tile_cache_mb", o.tile_cache_mb);
-    } else if (key == "road_layer") {
-      const std::string s = value.is_string() ? value.get<std::string>() : value.dump();
-      if (s == "direct") {
-        o.road_layer = RoadLayerStrategy::kDirect;
-      } else if (s == "tiles") {
-        o.road_layer = RoadLayerStrategy::kTiles;
-      } else {
-        throw ConfigError("obs.road_layer", s, "\"direct\" or \"tiles\"");
-      }
-    } else {
-      throw ConfigError("obs." + key, value.dump(),
-                        "no such key; known keys: types, image_size, range_m, d_behind_m, history, "
-                        "lidar_rays, lidar_range_m, road_layer, tile_px, tile_cache_mb");
-    }
-  }
-  o.Validate();
-  return o;
 }
 
 }  // namespace egads

@@ -163,12 +163,7 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
     obs_.images.push_back({out.name, img});
   }
   markings_ = std::make_unique<LaneMarkings>(net_);
-  if (options_.road_layer == RoadLayerStrategy::kTiles) {
-    road_ = std::make_unique<TiledRoadLayer>(net_, *markings_, options_.pixels_per_m(),
-                                             options_.tile_px, options_.tile_cache_mb);
-  } else {
-    road_ = std::make_unique<DirectRoadLayer>(net_, *markings_);
-  }
+  road_ = std::make_unique<DirectRoadLayer>(net_, *markings_);
   classes_ = cv::Mat::zeros(S, S, CV_8UC1);
   canvas_ = cv::Mat::zeros(S, S, CV_8UC1);
   const Rgb bev[6] = {kBevOffRoad, kBevRoad, kBevMarking, kBevRoute, kBevVehicle, kBevEgo};
@@ -204,11 +199,6 @@ void Rasterizer::Reset() {
   head_ = -1;
   filled_ = 0;
   for (auto& f : frames_) f.others.clear();
-}
-
-TileStats Rasterizer::tile_stats() const {
-  if (const auto* tiled = dynamic_cast<const TiledRoadLayer*>(road_.get())) return tiled->stats();
-  return {};
 }
 
 Rasterizer::Box Rasterizer::MakeBox(const VehicleState& v) {

@@ -5,13 +5,14 @@
 // (64 - 4 l, 80 - 4 f); pixel (col, row) spans [col, col+1) x [row, row+1).
 #include <catch2/catch.hpp>
 #include <cmath>
-#include <filesystem>
+#include <cstdio>
 #include <cstring>
-#include <nlohmann/json.hpp>
+#include <filesystem>
 #include <opencv2/imgcodecs.hpp>
 
 #include "egads/common/error.h"
 #include "egads/sense/rasterizer.h"
+#include "egads/sense/road_layer.h"
 
 namespace {
 
@@ -76,6 +77,39 @@ cv::Rect BoundsOf(const cv::Mat& img, int r, int g, int b) {
 }
 
 const std::vector<Vec> kNoRoute;
+
+// A ring road (radius 60 m, two lanes, 72-point shapes), a straight road
+// through it, and a junction lane joining them: curves, bends and lanes of
+// different widths.
+RoadNetwork CurvyNetwork() {
+  std::vector<Lane> lanes;
+  for (int k = 0; k < 2; ++k) {
+    Lane ring;
+    ring.id = "ring_" + std::to_string(k);
+    ring.edge_id = "ring";
+    ring.width_m = 3.5;
+    const double r = 60.0 - 3.5 * k;  // lane 0 (rightmost, driving CCW) is outside
+    for (int i = 0; i <= 72; ++i) {
+      const double a = 2.0 * M_PI * i / 72;
+      ring.shape_m.push_back({r * std::cos(a), r * std::sin(a)});
+    }
+    lanes.push_back(ring);
+  }
+  Lane cross{.id = "x_0", .edge_id = "x", .shape_m = {{-150, 3}, {-20, 3}, {20, 10}, {150, 10}},
+             .width_m = 3.0};
+  lanes.push_back(cross);
+  Lane link;
+  link.id = ":j_0_0";
+  link.edge_id = ":j_0";
+  link.width_m = 3.2;
+  link.internal = true;
+  for (int i = 0; i <= 10; ++i) {
+    const double t = i / 10.0;
+    link.shape_m.push_back({20 + 40 * t, 10 + 30 * t * t});
+  }
+  lanes.push_back(link);
+  return RoadNetwork(lanes);
+}
 
 }  // namespace
 
@@ -347,31 +381,6 @@ TEST_CASE("raster: options validate and name the bad key", "[sense][raster]") {
   CHECK_THROWS_AS(Rasterizer(StraightRoad(), Opts({"bird"})), egads::ConfigError);
 }
 
-TEST_CASE("raster: options from JSON", "[sense][raster]") {
-  const auto j = nlohmann::json::parse(R"({"obs": {"types": ["birdeye", "fusion:birdeye+lidar"],
-      "image_size": 64, "range_m": 32, "d_behind_m": 12, "history": 2, "road_layer": "tiles"}})");
-  const ObservationOptions o = ObservationOptions::FromJson(j);
-  CHECK(o.types.size() == 2);
-  CHECK(o.image_size_px == 64);
-  CHECK(o.history == 2);
-  CHECK(o.road_layer == egads::RoadLayerStrategy::kTiles);
-  CHECK(ObservationOptions::FromJson(nlohmann::json::parse(R"({"types": "lidar, semantic"})")).types ==
-        std::vector<std::string>{"lidar", "semantic"});
-  auto message = [](const char* text) -> std::string {
-    try {
-      ObservationOptions::FromJson(nlohmann::json::parse(text));
-    } catch (const egads::ConfigError& e) {
-      return e.what();
-    }
-    return "";
-  };
-  CHECK_THAT(message(R"({"obs": {"image_size": 60}})"), Catch::Contains("obs.image_size") && Catch::Contains("60"));
-  CHECK_THAT(message(R"({"obs": {"image_size": "big"}})"), Catch::Contains("obs.image_size") && Catch::Contains("big"));
-  CHECK_THAT(message(R"({"obs": {"typs": ["birdeye"]}})"), Catch::Contains("obs.typs") && Catch::Contains("types"));
-  CHECK_THAT(message(R"({"obs": {"types": ["radar"]}})"), Catch::Contains("radar") && Catch::Contains("lidar"));
-  CHECK_THAT(message(R"({"obs": {"road_layer": "cached"}})"), Catch::Contains("obs.road_layer") && Catch::Contains("cached"));
-}
-
 TEST_CASE("raster: PNGs are written", "[sense][raster]") {
   RoadNetwork net = StraightRoad();
   Rasterizer r(net, Opts({"birdeye", "fusion:birdeye+lidar"}, 64));
@@ -440,4 +449,35 @@ TEST_CASE("raster: the speed gauge is a white bar up the left edge, its height t
   CHECK(CountRgb(plain.Render(fast, {}, kNoRoute).Get("birdeye"), 255, 255, 255) == 0);
   off.speed_gauge_mps = -1.0;
   CHECK_THROWS_WITH(off.Validate(), Catch::Contains("obs.speed_gauge_mps"));
+}
+
+TEST_CASE("raster: network overview PNG", "[sense][raster]") {
+  RoadNetwork net = CurvyNetwork();
+  const std::string path = "/tmp/egads_test_overview.png";
+  egads::WriteNetworkOverview(net, path, 2.0);
+  cv::Mat img = cv::imread(path);
+  REQUIRE(!img.empty());
+  CHECK(img.cols > 500);  // 300 m + margins at 2 px/m
+  CHECK(cv::countNonZero(img.reshape(1)) > 0);
+  std::remove(path.c_str());
+}
+
+TEST_CASE("raster: convex fill covers pixel centres inside, clipped", "[sense][raster]") {
+  cv::Mat img = cv::Mat::zeros(8, 8, CV_8UC1);
+  // Centres (2..4, 2..3) lie inside [1.5, 4.2] x [1.5, 3.0]; 3.0 is on the edge.
+  const cv::Point2d rect[4] = {{1.5, 1.5}, {4.2, 1.5}, {4.2, 3.0}, {1.5, 3.0}};
+  egads::FillConvex(img, rect, 4, 7);
+  CHECK(cv::countNonZero(img) == 6);
+  CHECK(img.at<unsigned char>(2, 2) == 7);
+  CHECK(img.at<unsigned char>(3, 4) == 7);
+  CHECK(img.at<unsigned char>(1, 2) == 0);
+  CHECK(img.at<unsigned char>(2, 5) == 0);
+  // Far outside, and partly outside: no writes out of bounds.
+  const cv::Point2d far[4] = {{-1e6, -1e6}, {-1e6 + 5, -1e6}, {-1e6 + 5, -1e6 + 5}, {-1e6, -1e6 + 5}};
+  egads::FillConvex(img, far, 4, 9);
+  const cv::Point2d big[3] = {{-100, -100}, {100, -100}, {-100, 100}};
+  egads::FillConvex(img, big, 3, 1);
+  CHECK(img.at<unsigned char>(0, 0) == 1);
+  CHECK(img.at<unsigned char>(7, 7) == 0);  // beyond the diagonal x + y = 0
+  CHECK(cv::countNonZero(img == 9) == 0);
 }

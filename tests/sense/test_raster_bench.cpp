@@ -1,4 +1,5 @@
 // Rasterizer timings on the Town03-06 networks; hidden from the normal run.
+// Recorded figures: docs/benchmarks.md.
 //
 //   build/test_sense "[.bench]"            # prints one table per network
 //   EGADS_RASTER_PNG_DIR=/tmp/png build/test_sense "[.bench]"   # also writes sample frames
@@ -99,7 +100,7 @@ double MicrosPerFrame(egads::Rasterizer& r, const std::vector<Step>& steps, int 
 
 }  // namespace
 
-TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][.raster_bench]") {
+TEST_CASE("raster bench: per-frame cost of each type", "[.bench][.raster_bench]") {
   const char* png_dir = std::getenv("EGADS_RASTER_PNG_DIR");
   const char* only = std::getenv("EGADS_BENCH_TOWN");  // e.g. town03: just that one
   for (const char* town : {"town03", "town04", "town05", "town06"}) {
@@ -116,24 +117,18 @@ TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][.r
     const std::vector<std::vector<std::string>> type_sets = {
         {"birdeye"}, {"lidar"}, {"lidar_noground"}, {"semantic"}, {"fusion:birdeye+lidar"},
         {"birdeye", "lidar", "lidar_noground", "semantic"}};
-    std::printf("  %-44s %9s %9s %9s %9s\n", "types (us/frame)", "64 direct", "64 tiles", "128 direct",
-                "128 tiles");
+    std::printf("  %-44s %9s %9s\n", "types (us/frame)", "64 direct", "128 direct");
     for (const auto& types : type_sets) {
       std::string name;
       for (const auto& t : types) name += (name.empty() ? "" : ",") + t;
       std::printf("  %-44s", name.c_str());
       for (int size : {64, 128}) {
-        for (auto strategy : {egads::RoadLayerStrategy::kDirect, egads::RoadLayerStrategy::kTiles}) {
-          egads::ObservationOptions o;
-          o.types = types;
-          o.image_size_px = size;
-          o.road_layer = strategy;
-          egads::Rasterizer r(net, o);
-          std::printf(" %9.1f", MicrosPerFrame(r, steps));
-          if (png_dir && size == 128 && strategy == egads::RoadLayerStrategy::kDirect) {
-            r.WritePngs(std::string(png_dir) + "/" + town + "_");
-          }
-        }
+        egads::ObservationOptions o;
+        o.types = types;
+        o.image_size_px = size;
+        egads::Rasterizer r(net, o);
+        std::printf(" %9.1f", MicrosPerFrame(r, steps));
+        if (png_dir && size == 128) r.WritePngs(std::string(png_dir) + "/" + town + "_");
       }
       std::printf("\n");
     }
@@ -144,47 +139,18 @@ TEST_CASE("raster bench: per-frame cost of each type and strategy", "[.bench][.r
       o.image_size_px = size;
       const egads::LaneMarkings marks(net);
       egads::DirectRoadLayer direct(net, marks);
-      egads::TiledRoadLayer tiled(net, marks, o.pixels_per_m(), o.tile_px, o.tile_cache_mb);
-      for (egads::RoadLayer* layer : {static_cast<egads::RoadLayer*>(&direct), static_cast<egads::RoadLayer*>(&tiled)}) {
-        cv::Mat out;
-        for (int i = 0; i < 100; ++i) layer->Render(egads::ViewFrame(steps[i].ego, o), out);
-        double best = 1e30;
-        for (int k = 0; k < 5; ++k) {
-          const auto t0 = std::chrono::steady_clock::now();
-          for (const Step& s : steps) layer->Render(egads::ViewFrame(s.ego, o), out);
-          const auto t1 = std::chrono::steady_clock::now();
-          best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size());
-        }
-        std::printf(" %9.1f", best);
+      cv::Mat out;
+      for (int i = 0; i < 100; ++i) direct.Render(egads::ViewFrame(steps[i].ego, o), out);
+      double best = 1e30;
+      for (int k = 0; k < 5; ++k) {
+        const auto t0 = std::chrono::steady_clock::now();
+        for (const Step& s : steps) direct.Render(egads::ViewFrame(s.ego, o), out);
+        const auto t1 = std::chrono::steady_clock::now();
+        best = std::min(best, std::chrono::duration<double, std::micro>(t1 - t0).count() / steps.size());
       }
+      std::printf(" %9.1f", best);
     }
     std::printf("\n");
-    // Tile memory: after the drive, and for the whole network (every tile drawn).
-    for (int size : {64, 128}) {
-      egads::ObservationOptions o;
-      o.image_size_px = size;
-      const egads::LaneMarkings marks(net);
-      egads::TiledRoadLayer tiled(net, marks, o.pixels_per_m(), o.tile_px, 1e6);
-      cv::Mat out;
-      for (const Step& s : steps) tiled.Render(egads::ViewFrame(s.ego, o), out);
-      const egads::TileStats drive = tiled.stats();
-      const auto t0 = std::chrono::steady_clock::now();
-      const double side = drive.tile_side_m;
-      for (double y = net.min_corner().y(); y <= net.max_corner().y() + side; y += side / 2) {
-        for (double x = net.min_corner().x(); x <= net.max_corner().x() + side; x += side / 2) {
-          tiled.Render(egads::ViewFrame(Vec(x, y), 0.0, o), out);
-        }
-      }
-      const auto t1 = std::chrono::steady_clock::now();
-      const egads::TileStats all = tiled.stats();
-      std::printf("  tiles at %3d px (%d px = %.0f m a side): drive %zu tiles %.1f MiB; whole network %zu tiles "
-                  "%.1f MiB (+%zu empty), drawn in %.1f ms (%.0f us/tile)\n",
-                  size, o.tile_px, side, drive.resident_tiles, drive.resident_bytes / 1048576.0,
-                  all.resident_tiles, all.resident_bytes / 1048576.0, all.empty_tiles,
-                  std::chrono::duration<double, std::milli>(t1 - t0).count(),
-                  std::chrono::duration<double, std::micro>(t1 - t0).count() /
-                      std::max<std::size_t>(1, all.created - drive.created));
-    }
     if (png_dir) egads::WriteNetworkOverview(net, std::string(png_dir) + "/" + town + "_overview.png", 2.0);
   }
 }

@@ -1,8 +1,6 @@
 // What the agent sees: which images, how large, and the frame they live in.
 //
-//   egads::ObservationOptions opts =
-//       egads::ObservationOptions::FromJson(config);   // reads config["obs"]
-//   // or by hand:
+//   egads::ObservationOptions opts;
 //   opts.types = {"birdeye", "lidar_noground", "fusion:birdeye+lidar.obstacle"};
 //   opts.image_size_px = 64;
 //   opts.Validate();                                  // throws egads::ConfigError
@@ -29,23 +27,15 @@
 //                   "fusion:birdeye+lidar" (6 channels) or
 //                   "fusion:lidar.obstacle+lidar.route+birdeye.r" (3).
 //
-// JSON keys (section "obs"): types (array or comma-separated string),
-// image_size, range_m, d_behind_m, history, speed_gauge_mps, lidar_rays, lidar_range_m,
-// road_layer ("direct" | "tiles"), tile_px, tile_cache_mb.
+// Run configs set some of these in their "env" section
+// (src/train/run_config.cpp): obs (one type), image_size, obs_range_m,
+// d_behind_m, history, speed_gauge_mps; the rest keep their defaults.
 #pragma once
 
-#include <nlohmann/json_fwd.hpp>
 #include <string>
 #include <vector>
 
 namespace egads {
-
-// How the static road layer reaches each frame (see rasterizer.h for the
-// measured costs of each).
-enum class RoadLayerStrategy {
-  kDirect,  // draw the lanes LanesInBox returns straight into the ego frame
-  kTiles,   // draw world-aligned tiles once, then crop + rotate (warpAffine)
-};
 
 // Classes of the semantic image, and their colours (RGB).
 enum class SemanticClass : unsigned char {
@@ -70,20 +60,12 @@ struct ObservationOptions {
   double speed_gauge_mps = 0.0;
   int lidar_rays = 360;            // rays over the full circle
   double lidar_range_m = 32.0;     // maximum ray length
-  RoadLayerStrategy road_layer = RoadLayerStrategy::kDirect;
-  int tile_px = 256;               // side of one road tile (kTiles), pixels
-  double tile_cache_mb = 64.0;     // bound on the memory all road tiles may hold
 
   double pixels_per_m() const { return image_size_px / range_m; }
 
   // Throws egads::ConfigError naming the key ("obs.image_size", ...), the
   // bad value and what is allowed.
   void Validate() const;
-
-  // Reads j["obs"] when j has that key, else j itself as the "obs" section.
-  // Missing keys keep their defaults; unknown keys and wrong value types are
-  // ConfigErrors. Validates the result.
-  static ObservationOptions FromJson(const nlohmann::json& j);
 };
 
 // The plain types, without fusions.

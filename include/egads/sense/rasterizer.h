@@ -14,33 +14,7 @@
 // the next Render (clone them to keep them). With no types requested Render
 // returns an empty Observation and does nothing else.
 //
-// Road layer strategies (ObservationOptions::road_layer; road_layer.h):
-// kDirect (default) draws the lanes RoadNetwork::LanesInBox returns for the
-// view straight into the ego frame; kTiles draws world-aligned 256 px tiles
-// once (LRU cache bounded by tile_cache_mb) and crops + rotates them with
-// cv::warpAffine. Measured with tests/sense/test_raster_bench.cpp ("[.bench]")
-// on Town03: ego driving along the lanes, 30 vehicles within 25 m, history 4,
-// 60 m route, best of 5 x 3000 frames, -O3 -march=native, one thread, on a
-// 2-core machine shared with other builds (load 3-4, so upper bounds: quiet
-// runs gave ~60 % of these, e.g. birdeye 128 px direct 25-32 us).
-// Microseconds per frame:
-//
-//   types                          64 direct  64 tiles  128 direct  128 tiles
-//   birdeye                             16.5      19.9        30.8       51.4
-//   lidar                               23.3      26.6        29.6       52.0
-//   lidar_noground                      14.0      17.2        25.7       38.6
-//   semantic                            13.5      18.8        26.3       59.7
-//   road layer only                      5.5      11.0         9.7       41.1
-//   (Town04: birdeye 26.3 / 29.6 / 34.2 / 52.4; road 5.9 / 7.5 / 8.1 / 27.6)
-//
-// fusion:birdeye+lidar costs about birdeye + lidar + 5-10 us (channel
-// interleave). Direct wins at both sizes: the tile path's cost is mostly
-// warpAffine, more than drawing a view's few dozen lane quads. Tile memory
-// (1 byte per pixel, 64 KiB per tile): a whole network at 128 px (64 m tiles)
-// Town03 150 tiles 9.4 MiB, Town04 350 tiles 21.9 MiB, Town06 303 tiles
-// 18.9 MiB; at 64 px (128 m tiles) 3.2 / 8.4 / 6.8 MiB; a 3000-frame drive
-// touches 1-5 MiB. Drawing one tile: 0.15-0.9 ms. More in
-// tools/bench/raster_layer_strategies.md.
+// Measured costs: docs/benchmarks.md
 #pragma once
 
 #include <Eigen/Core>
@@ -103,8 +77,6 @@ class Rasterizer {
   const Observation& last() const { return obs_; }
   // The last frame's road layer (SemanticClass per pixel, S x S CV_8UC1).
   const cv::Mat& road_classes() const { return classes_; }
-  // Only meaningful with RoadLayerStrategy::kTiles; zeros otherwise.
-  TileStats tile_stats() const;
 
  private:
   struct Box {  // one vehicle's footprint in world coordinates

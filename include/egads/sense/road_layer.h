@@ -1,21 +1,17 @@
 // The static part of every image: which pixels of the ego's view are road,
-// lane marking or off-road. Two interchangeable strategies (see
-// rasterizer.h for their measured costs):
+// lane marking or off-road. DirectRoadLayer draws the lanes
+// RoadNetwork::LanesInBox returns for the view straight into the ego frame
+// (measured costs: docs/benchmarks.md):
 //
 //   egads::ViewFrame view(ego, opts);                  // ego pose -> pixel frame
 //   egads::DirectRoadLayer direct(net, markings);
 //   direct.Render(view, classes);                       // classes: S x S CV_8UC1
-//   egads::TiledRoadLayer tiled(net, markings, view.pixels_per_m, 256, 64.0);
-//   tiled.Render(view, classes);                        // same picture, crop + rotate
 //
 // `classes` holds SemanticClass values: kOffRoad, kRoad or kMarking.
 #pragma once
 
 #include <Eigen/Core>
-#include <cstddef>
-#include <cstdint>
 #include <opencv2/core.hpp>
-#include <unordered_map>
 #include <utility>
 #include <vector>
 
@@ -94,48 +90,6 @@ class DirectRoadLayer : public RoadLayer {
  private:
   const RoadNetwork& net_;
   const LaneMarkings& markings_;
-};
-
-struct TileStats {
-  std::size_t resident_tiles = 0;   // tiles holding pixels now
-  std::size_t resident_bytes = 0;   // their pixel memory
-  std::size_t empty_tiles = 0;      // tiles known to hold no road (no pixels kept)
-  std::size_t created = 0;          // tiles drawn so far
-  std::size_t evicted = 0;          // tiles dropped to stay within the budget
-  std::size_t budget_bytes = 0;
-  double tile_side_m = 0.0;
-};
-
-class TiledRoadLayer : public RoadLayer {
- public:
-  // Tiles are tile_px x tile_px at pixels_per_m, aligned with the world
-  // axes (north up), drawn on first use and kept while the total stays within
-  // cache_mb (least recently used ones go first).
-  TiledRoadLayer(const RoadNetwork& net, const LaneMarkings& markings, double pixels_per_m,
-                 int tile_px, double cache_mb);
-  void Render(const ViewFrame& view, cv::Mat& classes) override;
-  TileStats stats() const;
-
- private:
-  struct Tile {
-    cv::Mat pixels;       // empty when the tile holds no road
-    std::uint64_t last_used = 0;
-  };
-  const Tile& GetTile(int tx, int ty);
-  static std::int64_t Key(int tx, int ty) {
-    return (std::int64_t(tx) << 32) ^ std::int64_t(std::uint32_t(ty));
-  }
-
-  const RoadNetwork& net_;
-  const LaneMarkings& markings_;
-  double ppm_;
-  int tile_px_;
-  std::size_t budget_bytes_;
-  Eigen::Vector2d origin_m_;  // world position of the global pixel grid's top-left corner
-  std::unordered_map<std::int64_t, Tile> tiles_;
-  std::uint64_t clock_ = 0;
-  std::size_t resident_bytes_ = 0, created_ = 0, evicted_ = 0;
-  cv::Mat mosaic_;            // scratch: the tiles' pixels under the view's bounding box
 };
 
 }  // namespace egads
