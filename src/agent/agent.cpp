@@ -196,7 +196,7 @@ nlohmann::json Agent::TrainBehaviourCloning(const SequenceBatch& demos) {
   return {{"loss_bc", loss.item()}, {"grad_norm_actor", norm}};
 }
 
-std::vector<std::vector<uint8_t>> Agent::Imagine(const std::vector<uint8_t>& context_images,
+std::vector<std::vector<uint8_t>> Agent::PredictOpenLoop(const std::vector<uint8_t>& context_images,
                                                  const std::vector<float>& context_actions, int context_steps,
                                                  const std::vector<float>& actions_future) {
   const int64_t a_dim = config_.action_dim, px = static_cast<int64_t>(config_.image_size) * config_.image_size;

@@ -139,10 +139,10 @@ TEST_CASE("Imagine and Reconstruct return uint8 frames of the image size", "[age
   std::vector<uint8_t> ctx(b.images.begin(), b.images.begin() + 2 * 64 * 64 * 3);
   std::vector<float> ctx_a(b.actions.begin(), b.actions.begin() + 4);
   std::vector<float> fut(b.actions.begin() + 4, b.actions.end());
-  auto frames = a.Imagine(ctx, ctx_a, 2, fut);
+  auto frames = a.PredictOpenLoop(ctx, ctx_a, 2, fut);
   REQUIRE(frames.size() == 2u);
   CHECK(frames[0].size() == 64u * 64 * 3);
-  CHECK(a.Imagine(ctx, ctx_a, 2, fut) == frames);  // deterministic
+  CHECK(a.PredictOpenLoop(ctx, ctx_a, 2, fut) == frames);  // deterministic
   auto rec = a.Reconstruct(b);
   REQUIRE(rec.size() == 4u);
   CHECK(rec[3].size() == 64u * 64 * 3);

@@ -78,7 +78,7 @@ class Agent {
   // follows actions_future[k - 1] (so callers pass the replay's actions of the
   // same steps they predict; actions_future[F - 1] is not needed). Uses the
   // posterior and prior means (deterministic).
-  std::vector<std::vector<uint8_t>> Imagine(const std::vector<uint8_t>& context_images,
+  std::vector<std::vector<uint8_t>> PredictOpenLoop(const std::vector<uint8_t>& context_images,
                                             const std::vector<float>& context_actions, int context_steps,
                                             const std::vector<float>& actions_future);
   // From the posterior of `state` (as Act left it), `horizon` steps in the
