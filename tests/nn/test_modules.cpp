@@ -199,7 +199,7 @@ TEST_CASE("flow inverses pass gradcheck", "[nn][flows][gradcheck]") {
         {.eps = 1e-3f});
 }
 
-TEST_CASE("parameters save and load; mismatches raise IoError", "[nn][io]") {
+TEST_CASE("parameters save and load, mismatches raise IoError", "[nn][io]") {
   ad::Rng rng(7);
   const std::string path = (std::filesystem::temp_directory_path() / "egads_test_params.bin").string();
   nn::Mlp a(3, {4}, 2, nn::Activation::kRelu, rng);

@@ -92,7 +92,7 @@ TEST_CASE("routes reader: a 48 KB <route> tag is read (no recursion on its lengt
   CHECK(egads::ReadRoutesFile(fine, planner).background.size() == 1);
 }
 
-TEST_CASE("routes reader: vehicles, flows and trips make a file one with vehicles; nested routes are theirs") {
+TEST_CASE("routes reader: vehicles, flows and trips make a file one with vehicles, nested routes are theirs") {
   egads::RoutePlanner planner(Town03());
   const std::string path =
       Write("vehicles.rou.xml", "<routes>\n<vehicle id=\"v\" depart=\"0\">\n<route edges=\"" + SomeRoute() +
