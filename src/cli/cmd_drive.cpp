@@ -22,11 +22,14 @@ struct DriveArgs {
   int max_steps = TerminationOptions{}.max_steps;
   int delay_ms = 50;
   bool gui = false, json = false;
+  ScenarioFlags scenario;
 };
 
 void RunDrive(const DriveArgs& a) {
   EnvOptions opts;
   opts.net_file = a.net;
+  ApplyScenarioFlags(a.scenario, a.net, &opts);
+  if (opts.net_file.empty()) throw egads::ConfigError("--net", "", "a SUMO network (.net.xml), or --sumocfg FILE");
   opts.routes_file = a.routes;
   opts.mode = ParseRouteMode(a.mode, "--mode");
   if (a.policy != "sumo" && a.policy != "random" && a.policy != "follower")
@@ -64,7 +67,7 @@ void RunDrive(const DriveArgs& a) {
   Summary summary = Summarize(episodes);
   if (a.json) {
     nlohmann::json out;
-    out["net"] = a.net;
+    out["net"] = opts.net_file;
     out["policy"] = a.policy;
     out["mode"] = a.mode;
     out["seed"] = a.seed;
@@ -73,7 +76,7 @@ void RunDrive(const DriveArgs& a) {
     out["summary"] = summary.ToJson();
     std::cout << out.dump(2) << "\n";
   } else {
-    std::cout << FormatSummaryTable({{a.policy + " on " + a.net, summary}});
+    std::cout << FormatSummaryTable({{a.policy + " on " + opts.net_file, summary}});
   }
 }
 
@@ -82,7 +85,8 @@ void RunDrive(const DriveArgs& a) {
 void AddDriveCommand(CLI::App& app) {
   auto args = std::make_shared<DriveArgs>();
   CLI::App* cmd = app.add_subcommand("drive", "Drive episodes with SUMO's expert or random actions; print OR, ER, ASD, AR, DS");
-  cmd->add_option("--net", args->net, "SUMO network (.net.xml)")->required();
+  cmd->add_option("--net", args->net, "SUMO network (.net.xml)");
+  AddScenarioFlags(cmd, &args->scenario);
   cmd->add_option("--routes", args->routes, "Routes file (route pools bg_*, ego_random_*, ego_roundabout_*, or SUMO traffic)");
   cmd->add_option("--mode", args->mode, "Ego route mode: random | roundabout")->capture_default_str();
   cmd->add_option("--policy", args->policy, "sumo (SUMO's driver model, capped at the desired speed) | follower (pure pursuit at 7 m/s on the "

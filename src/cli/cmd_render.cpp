@@ -22,6 +22,7 @@ struct RenderArgs {
       delay_ms = 50;
   uint64_t seed = 1;
   bool no_png = false, gui = false;
+  ScenarioFlags scenario;
 };
 
 std::string FileName(std::string type) {
@@ -48,7 +49,8 @@ void RunRender(const RenderArgs& a) {
     if (!a.obs.empty()) throw egads::ConfigError("--obs", a.obs, "no value with --run: the policy sees its own type");
     reward_name = config.train.reward == RewardKind::kF1 ? "f1" : "f2";
   } else {
-    if (a.net.empty()) throw egads::ConfigError("--net", "", "a SUMO network (.net.xml), or --run DIR to watch a policy");
+    if (a.net.empty() && a.scenario.sumocfg.empty())
+      throw egads::ConfigError("--net", "", "a SUMO network (.net.xml) or --sumocfg FILE, or --run DIR to watch a policy");
     if (a.policy != "sumo" && a.policy != "random")
       throw egads::ConfigError("--policy", a.policy, "one of: sumo, random (or --run DIR for a trained policy)");
     opts.net_file = a.net;
@@ -58,6 +60,8 @@ void RunRender(const RenderArgs& a) {
     opts.obs.image_size_px = a.image_size;
     opts.obs.Validate();
   }
+  if (!a.scenario.sumocfg.empty() && use_policy) opts.routes_file = "";  // the run's routes belong to its network
+  ApplyScenarioFlags(a.scenario, a.net, &opts);
   if (!a.routes.empty()) opts.routes_file = a.routes;
   if (!a.mode.empty()) opts.mode = ParseRouteMode(a.mode, "--mode");
   opts.seed = a.seed;
@@ -125,6 +129,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--run,--checkpoint", args->run, "Run directory of egads train: its policy drives (deterministic)");
   cmd->add_option("--net", args->net, "SUMO network (.net.xml); with --run, default the training network");
   cmd->add_option("--routes", args->routes, "Routes file");
+  AddScenarioFlags(cmd, &args->scenario);
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--obs", args->obs,
                   "Observation types, comma-separated (birdeye, lidar, lidar_noground, semantic, fusion:a+b); "

@@ -26,6 +26,7 @@ struct TrainArgs {
   bool resume = false, quiet = false;
   uint64_t seed = 0;
   bool seed_given = false;
+  ScenarioFlags scenario;
 };
 
 void RunTrain(const TrainArgs& a) {
@@ -39,6 +40,10 @@ void RunTrain(const TrainArgs& a) {
     config = LoadRunConfig(a.config, a.sets);
   }
   if (!a.net.empty()) config.env.net_file = a.net;
+  if (a.resume && (!a.scenario.sumocfg.empty() || !a.scenario.additional.empty()))
+    throw egads::ConfigError("--sumocfg/--additional", a.scenario.sumocfg + a.scenario.additional,
+                             "no value when resuming: the run keeps its scenario");
+  ApplyScenarioFlags(a.scenario, a.net, &config.env);
   if (!a.routes.empty()) config.env.routes_file = a.routes;
   if (!a.mode.empty()) config.env.mode = ParseRouteMode(a.mode, "--mode");
   if (a.seed_given) config.seed = a.seed;
@@ -64,12 +69,17 @@ struct EvalArgs {
   int episodes = 10, delay_ms = 50;
   uint64_t seed = 1;
   bool json = false, gui = false;
+  ScenarioFlags scenario;
 };
 
 void RunEval(const EvalArgs& a) {
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
   RunConfig config = LoadRunDirConfig(a.checkpoint);
-  std::vector<std::string> nets = a.nets.empty() ? std::vector<std::string>{config.env.net_file} : SplitList(a.nets);
+  EnvOptions scenario_env;
+  ApplyScenarioFlags(a.scenario, a.nets, &scenario_env);
+  std::vector<std::string> nets = !a.scenario.sumocfg.empty() ? std::vector<std::string>{scenario_env.net_file}
+                                  : a.nets.empty()            ? std::vector<std::string>{config.env.net_file}
+                                                              : SplitList(a.nets);
   for (const std::string& n : nets)
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
   std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
@@ -83,6 +93,8 @@ void RunEval(const EvalArgs& a) {
       EnvOptions env_opts = config.env;
       env_opts.net_file = net;
       env_opts.routes_file = BundledRoutesFor(net);
+      env_opts.sumo_route_files = scenario_env.sumo_route_files;
+      env_opts.additional_files = scenario_env.additional_files;
       if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
       env_opts.seed = a.seed;
       env_opts.gui = a.gui;
@@ -176,7 +188,7 @@ void RunImagine(const ImagineArgs& a) {
   std::vector<uint8_t> context(images.begin(), images.begin() + a.context * frame);
   std::vector<float> context_actions(actions.begin(), actions.begin() + 2 * a.context);
   std::vector<float> future(actions.begin() + 2 * a.context, actions.end());
-  std::vector<std::vector<uint8_t>> imagined = agent->Imagine(context, context_actions, a.context, future);
+  std::vector<std::vector<uint8_t>> imagined = agent->PredictOpenLoop(context, context_actions, a.context, future);
   auto frames = [&](int from, int count) {
     std::vector<std::vector<uint8_t>> out;
     for (int t = from; t < from + count; ++t)
@@ -234,6 +246,7 @@ void AddTrainCommands(CLI::App& app) {
   CLI::App* train = app.add_subcommand("train", "Train the NFRL agent on a SUMO network");
   train->add_option("--net", t->net, "SUMO network (.net.xml)");
   train->add_option("--routes", t->routes, "Routes file");
+  AddScenarioFlags(train, &t->scenario);
   train->add_option("--mode", t->mode, "Ego route mode: random | roundabout (default: the config's)");
   train->add_option("--config", t->config, "Config file (configs/*.json)")->capture_default_str();
   train->add_option("--set", t->sets, "Override a config key: section.key=value (repeatable)");
@@ -249,6 +262,7 @@ void AddTrainCommands(CLI::App& app) {
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a trained run on one or more networks (OR, ER, ASD, AR, DS)");
   eval->add_option("--run,--checkpoint", e->checkpoint, "Run directory written by egads train")->required();
   eval->add_option("--nets", e->nets, "Networks, comma-separated (default: the training network)");
+  AddScenarioFlags(eval, &e->scenario);
   eval->add_option("--mode", e->mode, "random | roundabout (default: the run's)");
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();

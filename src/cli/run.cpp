@@ -5,15 +5,32 @@
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
+#include "egads/env/driving_env.h"
+#include "egads/sim/sumo_config.h"
 
 namespace egads::cli {
 
-std::vector<std::string> SplitList(const std::string& s) {
-  std::vector<std::string> out;
-  std::stringstream in(s);
-  for (std::string item; std::getline(in, item, ',');)
-    if (!item.empty()) out.push_back(item);
-  return out;
+void AddScenarioFlags(CLI::App* command, ScenarioFlags* flags) {
+  command->add_option("--sumocfg", flags->sumocfg,
+                      "A SUMO scenario (.sumocfg): its network, its route files as SUMO traffic (beside the "
+                      "generated background vehicles) and its additional files");
+  command->add_option("--additional", flags->additional,
+                      "SUMO additional files (bus stops, vType distributions, ...), comma-separated");
+}
+
+void ApplyScenarioFlags(const ScenarioFlags& flags, const std::string& net_flag, EnvOptions* env) {
+  if (!flags.sumocfg.empty()) {
+    if (!net_flag.empty())
+      throw ConfigError("--net / --sumocfg", net_flag + " / " + flags.sumocfg, "one of them: the scenario names its network");
+    const SumoScenario s = ReadSumoConfig(flags.sumocfg);
+    env->net_file = s.net_file;
+    env->sumo_route_files = s.route_files;
+    env->additional_files = s.additional_files;
+  }
+  for (const std::string& f : SplitList(flags.additional)) {
+    if (!std::filesystem::is_regular_file(f)) throw IoError(f, "an existing SUMO additional file (--additional)");
+    env->additional_files.push_back(f);
+  }
 }
 
 namespace {

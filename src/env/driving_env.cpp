@@ -62,7 +62,10 @@ DrivingEnv::DrivingEnv(EnvOptions options)
   if (options_.mode == RouteMode::kRoundabout && !planner_.HasRoundabout() && routes_file_.ego_roundabout.empty())
     throw ConfigError("mode", "roundabout", "a network with a roundabout, and " + options_.net_file + " has none");
   sumo_options_.net_file = options_.net_file;
+  // Additional files first: SUMO reads them before the routes, which may stop at their bus stops.
+  sumo_options_.additional_files = options_.additional_files;
   if (routes_file_.has_vehicles) sumo_options_.route_files = {options_.routes_file};
+  for (const std::string& f : options_.sumo_route_files) sumo_options_.route_files.push_back(f);
   sumo_options_.seed = options_.seed;
   sumo_options_.step_length_s = options_.ego.dt_s;
   sumo_options_.gui = options_.gui;

@@ -4,6 +4,7 @@
 #include <filesystem>
 
 #include "egads/common/error.h"
+#include "egads/common/list.h"
 #include "sumo_backend.h"
 
 namespace egads {
@@ -35,6 +36,8 @@ SumoSession::SumoSession(SumoOptions options) : options_(std::move(options)) {
     throw IoError(options_.net_file, "an existing SUMO .net.xml file", "no such file");
   for (const std::string& f : options_.route_files)
     if (!std::filesystem::is_regular_file(f)) throw IoError(f, "an existing SUMO routes file", "no such file");
+  for (const std::string& f : options_.additional_files)
+    if (!std::filesystem::is_regular_file(f)) throw IoError(f, "an existing SUMO additional file", "no such file");
   if (!(options_.step_length_s > 0.0 && options_.step_length_s <= 1.0))
     throw ConfigError("sim.step_length_s", FormatValue(options_.step_length_s), "a value in (0, 1]");
   EnsureSumoHome();
@@ -43,11 +46,13 @@ SumoSession::SumoSession(SumoOptions options) : options_(std::move(options)) {
     Guarded("start of " + options_.net_file, [&] { backend_->Start(CommandLine(options_.seed)); });
   } catch (const SimError& e) {
     // Our readers accepted the network, so what SUMO refuses at its start is
-    // the input: the routes files (trips to missing edges, unknown vTypes)
-    // or a network SUMO itself cannot load.
-    std::string files;
-    for (const std::string& f : options_.route_files) files += (files.empty() ? "" : ",") + f;
-    if (!files.empty()) throw IoError(files, "routes SUMO can load (with " + options_.net_file + ")", e.what());
+    // the input: the routes and additional files (trips to missing edges,
+    // unknown vTypes or bus stops) or a network SUMO itself cannot load.
+    std::vector<std::string> inputs = options_.additional_files;
+    inputs.insert(inputs.end(), options_.route_files.begin(), options_.route_files.end());
+    if (!inputs.empty())
+      throw IoError(JoinList(inputs), "routes and additional files SUMO can load (with " + options_.net_file + ")",
+                    e.what());
     throw IoError(options_.net_file, "a network SUMO can load", e.what());
   }
   g_session_alive = true;
@@ -76,11 +81,9 @@ std::vector<std::string> SumoSession::CommandLine(uint64_t seed) const {
                                    "--no-step-log", "true", "--no-warnings", "true",
                                    "--xml-validation", "never",
                                    "--duration-log.disable", "true"};
-  if (!options_.route_files.empty()) {
-    std::string joined;
-    for (const std::string& f : options_.route_files) joined += (joined.empty() ? "" : ",") + f;
-    args.insert(args.end(), {"--route-files", joined});
-  }
+  if (!options_.route_files.empty()) args.insert(args.end(), {"--route-files", JoinList(options_.route_files)});
+  if (!options_.additional_files.empty())
+    args.insert(args.end(), {"--additional-files", JoinList(options_.additional_files)});
   if (options_.gui) args.insert(args.end(), {"--start", "true", "--quit-on-end", "true", "--delay", std::to_string(options_.gui_delay_ms)});
   args.insert(args.end(), options_.extra_args.begin(), options_.extra_args.end());
   return args;

@@ -1,3 +1,4 @@
+#include "egads/common/list.h"
 #include "egads/train/run_config.h"
 
 #include <algorithm>
@@ -58,6 +59,8 @@ void RejectUnknown(const nlohmann::json& section, const std::string& prefix, con
 nlohmann::json EnvToJson(const RunConfig& c) {
   return {{"net", c.env.net_file},
           {"routes", c.env.routes_file},
+          {"sumo_routes", JoinList(c.env.sumo_route_files)},
+          {"additional", JoinList(c.env.additional_files)},
           {"mode", ToString(c.env.mode)},
           {"vehicles", c.env.traffic.vehicles},
           {"min_route_m", c.env.min_route_m},
@@ -196,6 +199,11 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   RejectUnknown(env, "env", EnvToJson(defaults));
   Read(env, "env", "net", &c.env.net_file);
   Read(env, "env", "routes", &c.env.routes_file);
+  std::string sumo_routes, additional;
+  Read(env, "env", "sumo_routes", &sumo_routes);
+  Read(env, "env", "additional", &additional);
+  c.env.sumo_route_files = SplitList(sumo_routes);
+  c.env.additional_files = SplitList(additional);
   std::string mode = ToString(c.env.mode);
   Read(env, "env", "mode", &mode);
   c.env.mode = ParseRouteMode(mode, "env.mode");

@@ -9,6 +9,12 @@
 #include <string>
 #include <vector>
 
+#include "egads/common/list.h"
+
+namespace egads {
+struct EnvOptions;
+}
+
 namespace egads::cli {
 
 void AddDriveCommand(CLI::App& app);
@@ -30,8 +36,18 @@ extern const CLI::Validator kPositiveInt;
 // build directory's parent), so the default works from any directory.
 std::string DefaultConfigPath();
 
-// "a,b,,c" -> {"a", "b", "c"}.
-std::vector<std::string> SplitList(const std::string& s);
+using egads::SplitList;  // common/list.h
+
+// A whole SUMO scenario on drive, render, train and eval: --sumocfg FILE
+// (its network, its route files as SUMO demand beside the generated
+// background traffic, its additional files) and --additional A[,B].
+struct ScenarioFlags {
+  std::string sumocfg, additional;
+};
+void AddScenarioFlags(CLI::App* command, ScenarioFlags* flags);
+// Applies the flags to env. --sumocfg sets env->net_file; with a --net too
+// (net_flag non-empty) that is a ConfigError naming both.
+void ApplyScenarioFlags(const ScenarioFlags& flags, const std::string& net_flag, EnvOptions* env);
 
 // Parses and runs; maps --help to 0, bad flags, bad files and bad config
 // values to 2 (with the message on stderr), simulator failures to 1.

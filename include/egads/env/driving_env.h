@@ -61,6 +61,11 @@ std::string ToString(RouteMode mode);
 struct EnvOptions {
   std::string net_file;
   std::string routes_file;              // optional: route pools and/or SUMO traffic
+  // A whole scenario's other files (egads --sumocfg, --additional): more SUMO
+  // demand, run beside the generated background traffic, and additional
+  // files (bus stops, vType distributions, ...) SUMO loads with them.
+  std::vector<std::string> sumo_route_files;
+  std::vector<std::string> additional_files;
   RouteMode mode = RouteMode::kRandom;
   EgoControl control = EgoControl::kAgent;
   uint64_t seed = 1;

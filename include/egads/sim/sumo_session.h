@@ -34,6 +34,7 @@ class SumoBackend;
 struct SumoOptions {
   std::string net_file;
   std::vector<std::string> route_files;  // passed to SUMO with -r (vehicles, flows, routes)
+  std::vector<std::string> additional_files;  // --additional-files (bus stops, vType distributions, ...)
   uint64_t seed = 1;
   double step_length_s = 0.1;
   bool gui = false;                      // sumo-gui through libtraci
