@@ -4,7 +4,7 @@
 //   throw egads::IoError(path, "a SUMO .net.xml file");
 //   throw egads::ConfigError("env.max_steps", "-3", "an integer >= 1");
 //
-// Three channels, as DESIGN.md asks: programmer errors (EGADS_CHECK, with
+// Three channels (docs/architecture.md, "Conventions"): programmer errors (EGADS_CHECK, with
 // file:line), I/O errors (path + what was expected) and config errors
 // (key, bad value, allowed range). The CLI maps IoError and ConfigError to
 // exit code 2.
