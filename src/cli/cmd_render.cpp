@@ -18,6 +18,7 @@ namespace {
 
 struct RenderArgs {
   std::string run, net, routes, out, obs, mode, policy = "sumo";
+  std::vector<std::string> sets;
   int image_size = 128, steps = 1000, episodes = 1, video_px = 512, vehicles = TrafficOptions{}.vehicles,
       delay_ms = 50;
   uint64_t seed = 1;
@@ -39,7 +40,7 @@ void RunRender(const RenderArgs& a) {
   std::unique_ptr<agent::Agent> agent;
   std::string reward_name = "f2";
   if (use_policy) {
-    const RunConfig config = LoadRunDirConfig(a.run);
+    const RunConfig config = WithEnvOverrides(LoadRunDirConfig(a.run), a.sets);
     agent = LoadRunAgent(a.run, config);
     opts = config.env;
     if (!a.net.empty()) {
@@ -49,6 +50,7 @@ void RunRender(const RenderArgs& a) {
     if (!a.obs.empty()) throw egads::ConfigError("--obs", a.obs, "no value with --run: the policy sees its own type");
     reward_name = config.train.reward == RewardKind::kF1 ? "f1" : "f2";
   } else {
+    if (!a.sets.empty()) throw egads::ConfigError("--set", a.sets[0], "no value without --run (use the flags)");
     if (a.net.empty() && a.scenario.sumocfg.empty())
       throw egads::ConfigError("--net", "", "a SUMO network (.net.xml) or --sumocfg FILE, or --run DIR to watch a policy");
     if (a.policy != "sumo" && a.policy != "random")
@@ -129,6 +131,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--run,--checkpoint", args->run, "Run directory of egads train: its policy drives (deterministic)");
   cmd->add_option("--net", args->net, "SUMO network (.net.xml); with --run, default the training network");
   cmd->add_option("--routes", args->routes, "Routes file");
+  cmd->add_option("--set", args->sets, "With --run: override an env key of the run's config, env.key=value (repeatable)");
   AddScenarioFlags(cmd, &args->scenario);
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--obs", args->obs,

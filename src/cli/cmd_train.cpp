@@ -27,6 +27,7 @@ struct TrainArgs {
   uint64_t seed = 0;
   bool seed_given = false;
   ScenarioFlags scenario;
+  int threads = 0;
 };
 
 void RunTrain(const TrainArgs& a) {
@@ -47,6 +48,7 @@ void RunTrain(const TrainArgs& a) {
   if (!a.routes.empty()) config.env.routes_file = a.routes;
   if (!a.mode.empty()) config.env.mode = ParseRouteMode(a.mode, "--mode");
   if (a.seed_given) config.seed = a.seed;
+  if (a.threads > 0) config.agent.threads = a.threads;
   if (!a.demos.empty()) {
     if (a.resume) throw egads::ConfigError("--demos", a.demos, "no value when resuming: the run keeps its demos");
     config.train.demos = SplitList(a.demos);
@@ -65,8 +67,9 @@ void RunTrain(const TrainArgs& a) {
 }
 
 struct EvalArgs {
-  std::string checkpoint, nets, mode, frames;
-  int episodes = 10, delay_ms = 50;
+  std::string checkpoint, mode, frames;
+  std::vector<std::string> nets, sets;
+  int episodes = 10, delay_ms = 50, threads = 0;
   uint64_t seed = 1;
   bool json = false, gui = false;
   ScenarioFlags scenario;
@@ -74,12 +77,13 @@ struct EvalArgs {
 
 void RunEval(const EvalArgs& a) {
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
-  RunConfig config = LoadRunDirConfig(a.checkpoint);
+  RunConfig config = WithEnvOverrides(LoadRunDirConfig(a.checkpoint), a.sets);
+  if (a.threads > 0) config.agent.threads = a.threads;
   EnvOptions scenario_env;
-  ApplyScenarioFlags(a.scenario, a.nets, &scenario_env);
+  ApplyScenarioFlags(a.scenario, JoinList(a.nets), &scenario_env);
   std::vector<std::string> nets = !a.scenario.sumocfg.empty() ? std::vector<std::string>{scenario_env.net_file}
                                   : a.nets.empty()            ? std::vector<std::string>{config.env.net_file}
-                                                              : SplitList(a.nets);
+                                                              : a.nets;
   for (const std::string& n : nets)
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
   std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
@@ -256,12 +260,16 @@ void AddTrainCommands(CLI::App& app) {
   train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");
   train->add_option("--seed", t->seed, "Seed")->check(kNonNegativeInt)->each([t](const std::string&) { t->seed_given = true; });
   train->add_flag("--quiet", t->quiet, "No progress line");
+  train->add_option("--threads", t->threads, "Threads for the agent (overrides agent.threads)")->check(kPositiveInt);
   train->callback([t] { RunTrain(*t); });
 
   auto e = std::make_shared<EvalArgs>();
   CLI::App* eval = app.add_subcommand("eval", "Evaluate a trained run on one or more networks (OR, ER, ASD, AR, DS)");
   eval->add_option("--run,--checkpoint", e->checkpoint, "Run directory written by egads train")->required();
-  eval->add_option("--nets", e->nets, "Networks, comma-separated (default: the training network)");
+  eval->add_option("--net,--nets", e->nets, "Networks: repeat --net, or a comma list (default: the training network)")
+      ->delimiter(',');
+  eval->add_option("--set", e->sets, "Override an env key of the run's config: env.key=value (repeatable)");
+  eval->add_option("--threads", e->threads, "Threads for the agent (default: the run's agent.threads)")->check(kPositiveInt);
   AddScenarioFlags(eval, &e->scenario);
   eval->add_option("--mode", e->mode, "random | roundabout (default: the run's)");
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();

@@ -124,6 +124,21 @@ nlohmann::json ReadJsonWithComments(const std::string& path) {
   }
 }
 
+RunConfig WithEnvOverrides(const RunConfig& config, const std::vector<std::string>& assignments) {
+  if (assignments.empty()) return config;
+  nlohmann::json j = config.ToJson();
+  for (const std::string& a : assignments) {
+    if (a.rfind("env.", 0) != 0)
+      throw ConfigError("--set", a, "an env.<key>=value override (the agent and schedule are the run's)");
+    ApplyOverride(&j, a);
+  }
+  RunConfig out = RunConfigFromJson(j);
+  out.agent = config.agent;  // derived fields (image size, channels) stay the checkpoint's
+  if (out.obs_type != config.obs_type || out.env.obs.image_size_px != config.env.obs.image_size_px)
+    throw ConfigError("--set", "env.obs / env.image_size", "the run's own (the policy was trained on them)");
+  return out;
+}
+
 void ApplyOverride(nlohmann::json* j, const std::string& assignment) {
   const size_t eq = assignment.find('=');
   if (eq == std::string::npos || eq == 0)

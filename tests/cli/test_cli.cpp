@@ -249,13 +249,27 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(nlohmann::json::parse(corners.out)["plans"][4]["name"] == "follower");
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
+  // --net repeats, --set overrides env keys of the run's config, --threads the agent's.
+  RunResult repeated = RunEgads("eval --run " + dir + " --net " + Town("town03") + " --net " + Town("town06") +
+                                    " --episodes 1 --set env.vehicles=10 env.max_steps=40 --threads 1 --json",
+                                true);
+  INFO(repeated.out);
+  REQUIRE(repeated.exit_code == 0);
+  nlohmann::json rj = nlohmann::json::parse(repeated.out);
+  CHECK(rj.size() == 2);
+  CHECK(rj[Town("town06")]["episodes"][0]["steps"].get<int>() <= 40);
+  RunResult agent_key = RunEgads("eval --run " + dir + " --set agent.batch=3");
+  CHECK(agent_key.exit_code == 2);
+  CHECK_THAT(agent_key.out, Catch::Contains("--set") && Catch::Contains("agent.batch=3"));
   // The policy drives a render: one frame per step, H.264, HUD beside the view.
-  RunResult render = RunEgads("render --run " + dir + " --steps 9 --episodes 20 --no-png --video-size 128 --out " + dir + "/watch");
+  RunResult render = RunEgads("render --run " + dir + " --steps 9 --episodes 20 --no-png --video-size 128 --set env.max_steps=4 --out " +
+                              dir + "/watch");
   INFO(render.out);
   REQUIRE(render.exit_code == 0);
   const auto [codec, frames] = VideoCodecAndFrames(dir + "/watch/birdeye.mp4");
   CHECK(codec == "avc1");
   CHECK(frames == 9);
+  CHECK_THAT(render.out, Catch::Contains("3 episode(s)") && Catch::Contains("episode 2: max_steps after 4 steps"));  // 4 + 4 + 1 frames
   CHECK(RunEgads("render --run " + dir + " --obs lidar --out " + dir + "/watch2").exit_code == 2);
   RunResult report = RunEgads("report --run " + dir);
   CHECK(report.exit_code == 0);

@@ -24,7 +24,7 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   const egads::ProbeOptions options{.states = 2, .prefix_min = 5, .prefix_max = 10, .horizon = 6, .seed = 4,
                                     .follower_prefix = true};
   egads::ProbeReport a = egads::ProbePlans(env, agent, config.train, options);
-  REQUIRE(a.plans.size() == 5);
+  REQUIRE(a.plans.size() == 6);
   for (const auto& p : a.plans) {
     INFO(p.name);
     REQUIRE(p.imagined.size() == 2);
@@ -41,6 +41,15 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   egads::ProbeReport b = egads::ProbePlans(env, agent, config.train, options);
   for (size_t i = 0; i < a.plans.size(); ++i) CHECK(a.plans[i].real == b.plans[i].real);
   CHECK_THAT(a.Table(), Catch::Contains("| straight |") && Catch::Contains("Sign agreement"));
-  CHECK(a.ToJson()["plans"][4]["name"] == "policy");
+  CHECK(a.ToJson()["plans"][4]["name"] == "follower");
+  CHECK(a.ToJson()["plans"][5]["name"] == "policy");
+  // The route follower keeps to the route: in SUMO it earns more than full steering either way.
+  CHECK(a.plans[4].real[0] + a.plans[4].real[1] > a.plans[1].real[0] + a.plans[1].real[1]);
+  CHECK(a.plans[4].real[0] + a.plans[4].real[1] > a.plans[2].real[0] + a.plans[2].real[1]);
+  // At corners: each probe state sits just before the route turns.
+  egads::ProbeOptions corners = options;
+  corners.at_corners = true;
+  egads::ProbeReport c = egads::ProbePlans(env, agent, config.train, corners);
+  CHECK(c.plans[4].real.size() == 2);
   CHECK_THROWS_AS(egads::ProbePlans(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }

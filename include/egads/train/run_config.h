@@ -87,6 +87,10 @@ nlohmann::json ReadJsonWithComments(const std::string& path);
 // Applies "a.b=value" (value parsed as JSON, else taken as a string) to j.
 // ConfigError when the key is malformed.
 void ApplyOverride(nlohmann::json* j, const std::string& assignment);
+// The config with --set overrides of env keys only (eval and render of a
+// trained run: the agent's keys are the checkpoint's). A key outside env is
+// a ConfigError naming it; values are checked as a new run's would be.
+RunConfig WithEnvOverrides(const RunConfig& config, const std::vector<std::string>& assignments);
 
 // Builds a RunConfig from a config JSON (see the layout above). Unknown
 // keys are ConfigErrors naming the key and listing the known ones.
