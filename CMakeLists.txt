@@ -12,6 +12,11 @@ endif()
 # the default; turn it off to build a portable binary.
 option(EGADS_NATIVE "Compile with -march=native" ON)
 option(EGADS_BUILD_TESTS "Build the Catch2 test suite" ON)
+option(EGADS_BUILD_PYTHON "Build the Python binding (pybind11): build/python/egads" ON)
+if(EGADS_BUILD_PYTHON)
+  # The static libraries go into a shared Python module too.
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 # OpenCV 4.6 headers mix enum types, which C++20 flags on every include.
 # Designated initializers that leave members at their defaults are intended;
@@ -102,6 +107,33 @@ if(TARGET egads_cli)
   target_link_libraries(egads PRIVATE egads_cli)
   target_compile_definitions(egads PRIVATE EGADS_VERSION="${PROJECT_VERSION}")
   set_target_properties(egads PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+endif()
+
+# The Python binding: build/python/egads (the package and its native
+# module); PYTHONPATH=build/python python3 -c "import egads".
+if(EGADS_BUILD_PYTHON AND TARGET egads_train)
+  # The Debian interpreter, whose numpy (python3-numpy) install_deps.sh
+  # installs, before any other python3 on PATH; -DPython3_EXECUTABLE=... picks another.
+  if(NOT DEFINED Python3_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python3_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  find_package(pybind11 CONFIG REQUIRED)
+  pybind11_add_module(egads_python python/egads_module.cpp)
+  target_link_libraries(egads_python PRIVATE egads_train)
+  set_target_properties(egads_python PROPERTIES OUTPUT_NAME _egads
+                        LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR}/python/egads)
+  add_custom_command(TARGET egads_python POST_BUILD
+                     COMMAND ${CMAKE_COMMAND} -E copy ${PROJECT_SOURCE_DIR}/python/egads/__init__.py
+                             ${PROJECT_BINARY_DIR}/python/egads/__init__.py)
+  if(EGADS_BUILD_TESTS AND TARGET egads)
+    add_test(NAME "python: Gymnasium API, the same returns as egads drive, spaces, errors that name the argument"
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/python/test_env.py $<TARGET_FILE:egads>
+                     ${PROJECT_SOURCE_DIR})
+    set_tests_properties("python: Gymnasium API, the same returns as egads drive, spaces, errors that name the argument"
+                         PROPERTIES TIMEOUT 300
+                         ENVIRONMENT "SUMO_HOME=/usr/share/sumo;PYTHONPATH=${PROJECT_BINARY_DIR}/python")
+  endif()
 endif()
 
 # The CLI tests run the binary.

@@ -9,6 +9,7 @@
 #include "egads/common/error.h"
 #include "egads/env/driving_env.h"
 #include "egads/env/metrics.h"
+#include "egads/env/random_policy.h"
 #include "egads/env/route_follower.h"
 
 namespace egads::cli {
@@ -42,8 +43,7 @@ void RunDrive(const DriveArgs& a) {
   opts.traffic.vehicles = a.vehicles;
   opts.termination.max_steps = a.max_steps;
   DrivingEnv env(opts);
-  std::mt19937_64 policy_rng(a.seed ^ 0x5eedULL);
-  std::uniform_real_distribution<double> uniform(-1.0, 1.0);
+  RandomPolicy random_policy(a.seed);
   const RouteFollower follower;
   std::vector<EpisodeRecord> episodes;
   for (int e = 0; e < a.episodes; ++e) {
@@ -54,7 +54,8 @@ void RunDrive(const DriveArgs& a) {
         const Eigen::Vector2d act = follower.Action(env.ego(), env.route().polyline_m, opts.ego);
         r = &env.Step(act.x(), act.y());
       } else {
-        r = &env.Step(uniform(policy_rng), uniform(policy_rng));
+        const Eigen::Vector2d act = random_policy.Action();
+        r = &env.Step(act.x(), act.y());
       }
     } while (!r->done);
     episodes.push_back(env.episode());
