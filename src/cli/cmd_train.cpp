@@ -202,9 +202,9 @@ void RunImagine(const ImagineArgs& a) {
   imagined.resize(a.horizon);
   cv::Mat grid;
   // Row 1: the context; row 2: what really came next; row 3: what the model imagined.
-  cv::vconcat(std::vector<cv::Mat>{FrameRow(frames(0, a.context), s, c, 1), FrameRow(frames(a.context, a.horizon), s, c, 1),
-                               FrameRow(imagined, s, c, 1)},
-              grid);
+  grid = LabelledRows({FrameRow(frames(0, a.context), s, c, 1), FrameRow(frames(a.context, a.horizon), s, c, 1),
+                       FrameRow(imagined, s, c, 1)},
+                      {"context", "real", "imagined"});
   cv::cvtColor(grid, grid, cv::COLOR_RGB2BGR);
   const std::string out = a.out.empty() ? a.checkpoint + "/imagine.png" : a.out;
   if (!cv::imwrite(out, grid)) throw egads::IoError(out, "a writable PNG file");

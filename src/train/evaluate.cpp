@@ -1,5 +1,6 @@
 #include "egads/train/evaluate.h"
 
+#include <algorithm>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
 
@@ -79,6 +80,25 @@ cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int 
   cv::Mat row;
   cv::hconcat(tiles, row);
   return row;
+}
+
+cv::Mat LabelledRows(const std::vector<cv::Mat>& rows, const std::vector<std::string>& labels) {
+  EGADS_CHECK(rows.size() == labels.size() && !rows.empty(), "one label per row");
+  int width = 0;
+  for (const cv::Mat& r : rows) width = std::max(width, r.cols);
+  const int label_px = 96;
+  std::vector<cv::Mat> out;
+  for (size_t i = 0; i < rows.size(); ++i) {
+    cv::Mat row(rows[i].rows, label_px + width, CV_8UC3, cv::Scalar(0, 0, 0));
+    rows[i].copyTo(row(cv::Rect(label_px, 0, rows[i].cols, rows[i].rows)));
+    const double font = std::clamp(rows[i].rows / 80.0, 0.35, 0.6);
+    cv::putText(row, labels[i], cv::Point(6, rows[i].rows / 2 + 5), cv::FONT_HERSHEY_SIMPLEX, font,
+                cv::Scalar(255, 255, 255), 1, cv::LINE_AA);
+    out.push_back(row);
+  }
+  cv::Mat grid;
+  cv::vconcat(out, grid);
+  return grid;
 }
 
 RunConfig LoadRunDirConfig(const std::string& run_dir) {

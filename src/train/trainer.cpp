@@ -234,7 +234,7 @@ void Trainer::TrainUpdates() {
     }
     recon.resize(t);
     cv::Mat grid;
-    cv::vconcat(FrameRow(real, s, c), FrameRow(recon, s, c), grid);
+    grid = LabelledRows({FrameRow(real, s, c), FrameRow(recon, s, c)}, {"real", "decoded"});
     CreateDirectories(out_dir_ + "/previews", "the run's reconstruction previews");
     Rasterizer::WritePng(grid, out_dir_ + "/previews/recon_" + std::to_string(env_steps_) + ".png");
   }

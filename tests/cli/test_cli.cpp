@@ -234,10 +234,14 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(mixed.out);
   CHECK(mixed.exit_code == 2);
   CHECK_THAT(mixed.out, Catch::Contains("| town05 |") && Catch::Contains("broken.net.xml"));
-  RunResult imagine = RunEgads("imagine --run " + dir + " --context 5 --horizon 5 --out " + dir + "/im.png");
+  RunResult imagine = RunEgads("imagine --run " + dir + " --context 4 --horizon 6 --out " + dir + "/im.png");
   INFO(imagine.out);
   CHECK(imagine.exit_code == 0);
-  CHECK(std::filesystem::file_size(dir + "/im.png") > 0);
+  // Three labelled rows (context, real, imagined) of (size + 2 px border) tiles, the shorter context row padded.
+  const cv::Mat grid = cv::imread(dir + "/im.png");
+  REQUIRE_FALSE(grid.empty());
+  CHECK(grid.rows % 3 == 0);
+  CHECK(grid.cols == 96 + 6 * (grid.rows / 3));
   RunResult probe = RunEgads("probe --checkpoint " + dir + " --states 1 --horizon 3 --prefix follower --prefix-min 3 --prefix-max 8 --json",
                               true);
   INFO(probe.out);

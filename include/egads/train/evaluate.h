@@ -56,6 +56,11 @@ EvalObserver WriteFramesTo(const std::string& dir);
 // one channel is shown grey, more than three by their first three.
 cv::Mat FrameRow(const std::vector<std::vector<uint8_t>>& frames, int size, int channels, int border_px = 0);
 
+// RGB rows (FrameRow results) stacked with a label to the left of each
+// ("context", "real", "imagined"); rows of different widths are padded on
+// the right with black.
+cv::Mat LabelledRows(const std::vector<cv::Mat>& rows, const std::vector<std::string>& labels);
+
 // Reads RUN/config.json of a training run.
 RunConfig LoadRunDirConfig(const std::string& run_dir);
 // The agent of RUN/checkpoint/agent, built from the run's config.
