@@ -36,6 +36,7 @@ nlohmann::json BenchEnv(const BenchEnvArgs& a) {
   opts.seed = a.seed;
   opts.traffic.vehicles = a.vehicles;
   opts.obs.types = a.obs == "none" ? std::vector<std::string>{} : SplitList(a.obs);
+  for (const std::string& t : opts.obs.types) ObservationChannels(t, "--obs");  // errors name the flag
   opts.obs.image_size_px = a.image_size;
   DrivingEnv env(opts);
   RouteFollower follow;

@@ -61,7 +61,7 @@ void RunConvert(const ConvertArgs& a) {
   opts.env = config.env;
   opts.env.obs.types = a.obs.empty() ? std::vector<std::string>{config.obs_type} : SplitList(a.obs);
   if (a.image_size) opts.env.obs.image_size_px = a.image_size;
-  for (const std::string& t : opts.env.obs.types) ObservationChannels(t);  // names a bad type
+  for (const std::string& t : opts.env.obs.types) ObservationChannels(t, "--obs");  // names a bad type and the flag
   const TrainSchedule schedule = config.train;
   opts.training_reward = [schedule](const RewardTerms& r) { return TrainingReward(r, schedule); };
   opts.min_steps = a.min_steps;

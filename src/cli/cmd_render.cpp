@@ -59,6 +59,7 @@ void RunRender(const RenderArgs& a) {
     opts.control = a.policy == "sumo" ? EgoControl::kSumoExpert : EgoControl::kAgent;
     opts.traffic.vehicles = a.vehicles;
     opts.obs.types = a.obs.empty() ? BaseObservationTypes() : SplitList(a.obs);
+    for (const std::string& t : opts.obs.types) ObservationChannels(t, "--obs");  // errors name the flag
     opts.obs.image_size_px = a.image_size;
     opts.obs.Validate();
   }

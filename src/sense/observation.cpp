@@ -28,18 +28,18 @@ int BaseIndex(const std::string& name) {
 }
 
 // Channels of one fusion part ("lidar" or "lidar.obstacle"); throws for a bad one.
-int PartChannels(const std::string& type, const std::string& part) {
+int PartChannels(const std::string& type, const std::string& part, const std::string& key) {
   const std::size_t dot = part.find('.');
   const std::string base = part.substr(0, dot);
   if (BaseIndex(base) < 0) {
-    throw ConfigError("obs.types", type,
+    throw ConfigError(key, type,
                       "fusion parts among " + Join(BaseObservationTypes()) + " (got '" + base + "')");
   }
   if (dot == std::string::npos) return int(ChannelNames(base).size());
   const std::string ch = part.substr(dot + 1);
   const auto& names = ChannelNames(base);
   if (std::find(names.begin(), names.end(), ch) == names.end()) {
-    throw ConfigError("obs.types", type,
+    throw ConfigError(key, type,
                       "channels of " + base + " among " + Join(names) + " (got '" + ch + "')");
   }
   return 1;
@@ -67,19 +67,19 @@ const std::vector<std::string>& ChannelNames(const std::string& base_type) {
   }
 }
 
-int ObservationChannels(const std::string& type) {
+int ObservationChannels(const std::string& type, const std::string& key) {
   if (BaseIndex(type) >= 0) return int(ChannelNames(type).size());
   const std::string prefix = "fusion:";
-  if (type.rfind(prefix, 0) != 0) throw ConfigError("obs.types", type, AllowedTypes());
+  if (type.rfind(prefix, 0) != 0) throw ConfigError(key, type, AllowedTypes());
   const std::string spec = type.substr(prefix.size());
-  if (spec.empty()) throw ConfigError("obs.types", type, AllowedTypes());
+  if (spec.empty()) throw ConfigError(key, type, AllowedTypes());
   int channels = 0;
   std::size_t start = 0;
   while (true) {
     const std::size_t plus = spec.find('+', start);
     const std::string part = spec.substr(start, plus == std::string::npos ? plus : plus - start);
-    if (part.empty()) throw ConfigError("obs.types", type, AllowedTypes());
-    channels += PartChannels(type, part);
+    if (part.empty()) throw ConfigError(key, type, AllowedTypes());
+    channels += PartChannels(type, part, key);
     if (plus == std::string::npos) break;
     start = plus + 1;
   }

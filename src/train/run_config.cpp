@@ -235,6 +235,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
   c.env.termination.max_lateral_offset_m = max_lateral > 0.0 ? max_lateral : std::numeric_limits<double>::infinity();
   Read(env, "env", "desired_speed_mps", &c.env.reward.desired_speed_mps);
   Read(env, "env", "obs", &c.obs_type);
+  ObservationChannels(c.obs_type, "env.obs");  // a bad type is named as the config spells it
   Read(env, "env", "image_size", &c.env.obs.image_size_px);
   Read(env, "env", "obs_range_m", &c.env.obs.range_m);
   Read(env, "env", "d_behind_m", &c.env.obs.d_behind_m);
@@ -252,7 +253,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
       throw ConfigError(std::string("agent.") + derived, agent[derived].dump(),
                         "no value here: it follows from env.image_size, env.obs and the action space");
   agent["image_size"] = c.env.obs.image_size_px;
-  agent["channels"] = ObservationChannels(c.obs_type);
+  agent["channels"] = ObservationChannels(c.obs_type, "env.obs");
   agent["action_dim"] = 2;
   c.agent = agent::AgentConfig::FromJson(agent);
 

@@ -140,7 +140,7 @@ TEST_CASE("cli: render writes PNG frames and an H.264 video per type on a networ
   }
   RunResult bad = RunEgads("render --net " + net + " --obs radar --out " + dir + "/bad");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.out, Catch::Contains("radar") && Catch::Contains("birdeye"));
+  CHECK_THAT(bad.out, Catch::Contains("--obs") && Catch::Contains("radar") && Catch::Contains("birdeye"));
 }
 
 TEST_CASE("cli: --sumocfg brings a whole scenario (bus stops, a vType distribution), --additional the stops alone") {

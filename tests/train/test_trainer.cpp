@@ -76,6 +76,7 @@ TEST_CASE("run config: --set overrides and bad keys or values are named") {
   CHECK(egads::LoadRunConfig(smoke, {"seed=7"}).seed == 7u);
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"seed.x=1"}), Catch::Contains("seed.x=1"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.prefill_policy=wild"}), Catch::Contains("train.prefill_policy"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.obs=radar"}), Catch::Contains("env.obs") && Catch::Contains("radar"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.explore_noise=-0.5"}), Catch::Contains("train.explore_noise"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.explore_noise_time_s=0.01"}),
                     Catch::Contains("train.explore_noise_time_s") && Catch::Contains("0.01"));

@@ -73,7 +73,7 @@ const std::vector<std::string>& BaseObservationTypes();  // birdeye, lidar, lida
 // Channel names of a base type ("lidar" -> ground, obstacle, route).
 const std::vector<std::string>& ChannelNames(const std::string& base_type);
 // Number of channels of any valid type, fusions included; throws ConfigError
-// (key "obs.types") for an invalid one.
-int ObservationChannels(const std::string& type);
+// naming `key` (the flag or config key the type came from) for an invalid one.
+int ObservationChannels(const std::string& type, const std::string& key = "obs.types");
 
 }  // namespace egads
