@@ -29,18 +29,7 @@ py::object JsonToPython(const nlohmann::json& j) { return py::module_::import("j
 // more than the step's rasterization.
 py::dict TermsDict(const RewardTerms& t) {
   py::dict d;
-  d["r_c"] = t.r_c;
-  d["v_lon"] = t.v_lon;
-  d["r_f"] = t.r_f;
-  d["r_o"] = t.r_o;
-  d["steer_sq"] = t.steer_sq;
-  d["r_lat"] = t.r_lat;
-  d["r_ft"] = t.r_ft;
-  d["r_lt"] = t.r_lt;
-  d["r_sc"] = t.r_sc;
-  d["r_lane"] = t.r_lane;
-  d["f1"] = t.f1;
-  d["f2"] = t.f2;
+  for (const auto& [name, value] : t.Named()) d[name] = value;
   return d;
 }
 

@@ -26,10 +26,25 @@ void RewardOptions::Validate() const {
   RequirePositiveFinite("reward.lane_centre_cap_m", lane_centre_cap_m);
 }
 
+std::array<std::pair<const char*, double>, 12> RewardTerms::Named() const {
+  return {{{"r_c", r_c},
+           {"v_lon", v_lon},
+           {"r_f", r_f},
+           {"r_o", r_o},
+           {"steer_sq", steer_sq},
+           {"r_lat", r_lat},
+           {"r_ft", r_ft},
+           {"r_lt", r_lt},
+           {"r_sc", r_sc},
+           {"r_lane", r_lane},
+           {"f1", f1},
+           {"f2", f2}}};
+}
+
 nlohmann::json RewardTerms::ToJson() const {
-  return {{"r_c", r_c},           {"v_lon", v_lon}, {"r_f", r_f},   {"r_o", r_o},
-          {"steer_sq", steer_sq}, {"r_lat", r_lat}, {"r_ft", r_ft}, {"r_lt", r_lt},
-          {"r_sc", r_sc},         {"r_lane", r_lane}, {"f1", f1},     {"f2", f2}};
+  nlohmann::json j = nlohmann::json::object();
+  for (const auto& [name, value] : Named()) j[name] = value;
+  return j;
 }
 
 RewardTerms& RewardTerms::operator+=(const RewardTerms& o) {

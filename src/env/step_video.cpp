@@ -31,14 +31,15 @@ cv::Mat HudFrame(const cv::Mat& observation, const StepResult& r, const HudConte
   cv::Mat frame(view.rows, view.cols + hud_width_px, CV_8UC3, cv::Scalar(24, 24, 24));
   view.copyTo(frame(cv::Rect(0, 0, view.cols, view.rows)));
 
-  const RewardTerms& t = r.reward;
   struct Line {
     std::string text;
     cv::Scalar colour = cv::Scalar(230, 230, 230);
   };
   const cv::Scalar dim(150, 150, 150), bad(90, 90, 255);
   auto term = [&](const char* name, double v) {
-    return Line{Fmt((std::string(name) + " %+8.2f").c_str(), v), v < 0 ? bad : cv::Scalar(230, 230, 230)};
+    char label[16];
+    std::snprintf(label, sizeof(label), "%-8s", name);
+    return Line{label + Fmt("%+8.2f", v), v < 0 ? bad : cv::Scalar(230, 230, 230)};
   };
   std::vector<Line> lines = {
       {"episode " + std::to_string(c.episode + 1) + "  step " + std::to_string(c.step + 1)},
@@ -50,20 +51,9 @@ cv::Mat HudFrame(const cv::Mat& observation, const StepResult& r, const HudConte
       {"front TTC   " + Ttc(r.safety.front_ttc_s)},
       {"lateral TTC " + Ttc(r.safety.lateral_ttc_s)},
       {"reward terms of this step", dim},
-      term("r_c    ", t.r_c),
-      term("v_lon  ", t.v_lon),
-      term("r_f    ", t.r_f),
-      term("r_o    ", t.r_o),
-      term("steer^2", t.steer_sq),
-      term("r_lat  ", t.r_lat),
-      term("r_ft   ", t.r_ft),
-      term("r_lt   ", t.r_lt),
-      term("r_sc   ", t.r_sc),
-      term("r_lane ", t.r_lane),
-      term("f1     ", t.f1),
-      term("f2     ", t.f2),
-      {"return (" + c.return_name + ") " + Fmt("%.1f", c.return_so_far)},
   };
+  for (const auto& [name, value] : r.reward.Named()) lines.push_back(term(name, value));
+  lines.push_back({"return (" + c.return_name + ") " + Fmt("%.1f", c.return_so_far)});
   if (r.done) lines.push_back({"ended: " + ToString(r.reason), bad});
   const double font = 0.45 * view_px / 512.0 + 0.05;
   const int line_px = static_cast<int>(std::max(10.0, view_px / 24.0));

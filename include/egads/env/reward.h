@@ -41,6 +41,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
+#include <utility>
 #include <nlohmann/json.hpp>
 
 #include "egads/sim/vehicle_state.h"
@@ -82,6 +84,9 @@ struct RewardTerms {
   double f1 = 0.0;
   double f2 = 0.0;
 
+  // Every term with its name ("r_c", "v_lon", ..., "f1", "f2"), in this
+  // order: what ToJson, the HUD and the Python binding show.
+  std::array<std::pair<const char*, double>, 12> Named() const;
   // {"r_c": ..., "v_lon": ..., ..., "f1": ..., "f2": ...}
   nlohmann::json ToJson() const;
   // Adds every term of `other` (an episode's per-term sums).
