@@ -217,7 +217,8 @@ WorldModel::PosteriorStep WorldModel::Posterior(Var belief, Var embed, Var eps, 
   return out;
 }
 
-FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl, KlMode mode) {
+FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl, KlMode mode,
+                               const ad::Tensor* posterior_noise) {
   const int64_t t_len = batch.chunk, b = batch.batch, a_dim = c_.action_dim;
   EGADS_CHECK(batch.height == c_.image_size && batch.width == c_.image_size && batch.channels == c_.channels,
               "batch images " << batch.height << "x" << batch.width << "x" << batch.channels << " vs model "
@@ -225,6 +226,8 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
   EGADS_CHECK(static_cast<int64_t>(batch.actions.size()) == t_len * b * a_dim &&
                   static_cast<int64_t>(batch.first.size()) == t_len * b,
               "batch arrays do not match (T, B, A) = (" << t_len << ", " << b << ", " << a_dim << ")");
+  EGADS_CHECK(!posterior_noise || posterior_noise->shape() == ad::Shape({t_len, b, c_.stoch}),
+              "posterior noise must be (T, B, stoch) = (" << t_len << ", " << b << ", " << c_.stoch << ")");
   Var images = ImagesToVar(tape, batch.images.data(), t_len * b);  // (T*B, C, S, S)
   Var embed = Encode(images);                                       // (T*B, E)
   Var h = tape.Zeros({b, c_.belief});
@@ -249,7 +252,9 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
     }
     h = Transition(h, s, a);                                 // (B, D)
     Var e_t = ad::Slice(embed, 0, t * b, (t + 1) * b);       // (B, E)
-    PosteriorStep post = Posterior(h, e_t, tape.Randn({b, c_.stoch}, rng), want_kl, mode);
+    Var eps = posterior_noise ? tape.Constant({b, c_.stoch}, posterior_noise->data() + t * b * c_.stoch)
+                              : tape.Randn({b, c_.stoch}, rng);
+    PosteriorStep post = Posterior(h, e_t, eps, want_kl, mode);
     s = post.stoch;
     if (want_kl) kls.push_back(post.kl);
     hs.push_back(h);
@@ -265,9 +270,10 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
   return r;
 }
 
-WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng) {
+WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng,
+                                const ad::Tensor* posterior_noise) {
   const int64_t t_len = batch.chunk, b = batch.batch, n = t_len * b;
-  FilterResult f = Filter(tape, batch, rng, /*want_kl=*/true);
+  FilterResult f = Filter(tape, batch, rng, /*want_kl=*/true, KlMode::kAuto, posterior_noise);
   WorldModelLoss out;
   out.beliefs = f.beliefs;
   out.stochs = f.stochs;

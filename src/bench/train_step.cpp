@@ -5,6 +5,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "egads/agent/world_model.h"
 #include "egads/common/error.h"
 #include "egads/optim/adam.h"
 
@@ -34,25 +35,57 @@ double MeasureClockGhz() {
   return best;
 }
 
+// A random batch shaped like a replay batch: every column starts an episode
+// at t = 0, and the odd columns end one (terminal) at T/2 - 1 and start the
+// next at T/2, so the resets and the continuation targets are exercised
+// (tools/bench/train_step_torch.py's random_batch has the same layout).
+agent::SequenceBatch RandomBatch(const agent::AgentConfig& c, int t_len, int batch, ad::Rng& rng) {
+  agent::SequenceBatch b;
+  b.chunk = t_len;
+  b.batch = batch;
+  b.height = b.width = c.image_size;
+  b.channels = c.channels;
+  const ad::Tensor pixels = ad::Tensor::Uniform({int64_t(t_len) * batch * c.image_size * c.image_size * c.channels}, rng, 0.0f, 255.0f);
+  b.images.resize(static_cast<size_t>(pixels.numel()));
+  for (int64_t i = 0; i < pixels.numel(); ++i) b.images[static_cast<size_t>(i)] = static_cast<uint8_t>(pixels[i]);
+  const ad::Tensor actions = ad::Tensor::Uniform({int64_t(t_len) * batch * c.action_dim}, rng, -1.0f, 1.0f);
+  b.actions.assign(actions.data(), actions.data() + actions.numel());
+  const ad::Tensor rewards = ad::Tensor::Randn({int64_t(t_len) * batch}, rng, 3.0f);
+  b.rewards.assign(rewards.data(), rewards.data() + rewards.numel());
+  b.first.assign(static_cast<size_t>(t_len * batch), 0);
+  b.terminal.assign(static_cast<size_t>(t_len * batch), 0);
+  for (int j = 0; j < batch; ++j) {
+    b.first[static_cast<size_t>(j)] = 1;
+    if (j % 2 == 1) {
+      b.first[static_cast<size_t>((t_len / 2) * batch + j)] = 1;
+      b.terminal[static_cast<size_t>((t_len / 2 - 1) * batch + j)] = 1;
+    }
+  }
+  return b;
+}
+
 }  // namespace
 
 nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
   if (options.image_size != 64 && options.image_size != 128)
     throw ConfigError("image_size", std::to_string(options.image_size), "64 or 128");
   if (options.threads < 1) throw ConfigError("threads", std::to_string(options.threads), "an integer >= 1");
+  if (options.seq < 2) throw ConfigError("seq", std::to_string(options.seq), "an integer >= 2");
   ad::SetNumThreads(options.threads);
-  const WorldModelConfig config = WorldModelConfig::Egads(options.image_size);
+  agent::AgentConfig config;  // the paper-sized agent
+  config.image_size = options.image_size;
+  config.batch = options.batch;
+  config.chunk = options.seq;
   ad::Rng rng(options.seed);
-  BenchWorldModel model(config, rng);
-  optim::Adam adam(model.Parameters(), {.lr = 1e-3f, .eps = 1e-7f, .clip_norm = 100.0f});
-  const int64_t t_len = options.seq, batch = options.batch, px = options.image_size;
-  const ad::Tensor images = ad::Tensor::Uniform({t_len * batch, config.channels, px, px}, rng, -0.5f, 0.5f);
-  const ad::Tensor actions = ad::Tensor::Uniform({t_len, batch, config.action_dim}, rng, -1.0f, 1.0f);
-  const ad::Tensor rewards = ad::Tensor::Randn({t_len, batch}, rng);
-  const ad::Tensor noise = ad::Tensor::Randn({t_len, batch, config.stoch}, rng);
+  agent::WorldModel model(config, rng);
+  optim::Adam adam(model.Parameters(),
+                   {.lr = static_cast<float>(config.model_lr), .eps = static_cast<float>(config.adam_eps),
+                    .clip_norm = static_cast<float>(config.grad_clip)});
+  const agent::SequenceBatch batch = RandomBatch(config, options.seq, options.batch, rng);
+  const ad::Tensor noise = ad::Tensor::Randn({options.seq, options.batch, config.stoch}, rng);
 
   ad::Tape tape;
-  double parts[5] = {0, 0, 0, 0, 0};
+  double parts[3] = {0, 0, 0};
   std::vector<double> steps_ms;
   double flop_per_step = 0.0;
   float loss_value = 0.0f;
@@ -60,26 +93,18 @@ nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
     const auto t0 = Clock::now();
     tape.Reset();
     tape.ResetFlops();
-    ad::Var x = tape.Constant(images);
-    ad::Var embed = model.Encode(x);
+    agent::WorldModelLoss out = model.Loss(tape, batch, rng, &noise);
     const auto t1 = Clock::now();
-    ad::Var kl;
-    WorldModelLosses out;
-    out.embed = embed;
-    out.features = model.Rssm(embed, tape.Constant(actions), tape.Constant(noise), &kl);
-    const auto t2 = Clock::now();
-    model.Heads(out.features, x, tape.Constant(rewards), kl, &out);
-    const auto t3 = Clock::now();
     adam.ZeroGrad();
     tape.Backward(out.loss);
-    const auto t4 = Clock::now();
+    const auto t2 = Clock::now();
     adam.Step();
-    const auto t5 = Clock::now();
+    const auto t3 = Clock::now();
     loss_value = out.loss.item();
     if (step == 0) continue;  // warm-up: first-touch of the arena and scratch
-    const double p[5] = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3), Ms(t3, t4), Ms(t4, t5)};
-    for (int i = 0; i < 5; ++i) parts[i] += p[i];
-    steps_ms.push_back(Ms(t0, t5));
+    const double p[3] = {Ms(t0, t1), Ms(t1, t2), Ms(t2, t3)};
+    for (int i = 0; i < 3; ++i) parts[i] += p[i];
+    steps_ms.push_back(Ms(t0, t3));
     flop_per_step = tape.flops();
   }
   const double n = options.repeats;
@@ -96,12 +121,7 @@ nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
           {"gflops", flop_per_step / 1e9 / (ms / 1e3)},
           {"loss", loss_value},
           {"steps_ms", steps_ms},
-          {"parts_ms",
-           {{"encoder", parts[0] / n},
-            {"rssm", parts[1] / n},
-            {"decoder_and_losses", parts[2] / n},
-            {"backward", parts[3] / n},
-            {"adam", parts[4] / n}}}};
+          {"parts_ms", {{"forward", parts[0] / n}, {"backward", parts[1] / n}, {"adam", parts[2] / n}}}};
 }
 
 nlohmann::json RunTapeOverhead(int ops, int repeats) {

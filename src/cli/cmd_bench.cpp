@@ -123,7 +123,7 @@ void AddBenchCommand(CLI::App& app) {
 
   auto ts = std::make_shared<bench::TrainStepBenchOptions>();
   auto ts_json = std::make_shared<bool>(false);
-  CLI::App* train = bench->add_subcommand("train-step", "One world-model training step at the EGADS shapes");
+  CLI::App* train = bench->add_subcommand("train-step", "One training step (loss, backward, Adam) of the paper-sized agent's world model");
   train->add_option("--image-size", ts->image_size, "64 or 128")->capture_default_str();
   train->add_option("--threads", ts->threads, "Threads")->check(kPositiveInt)->capture_default_str();
   train->add_option("--batch", ts->batch, "Batch")->capture_default_str();

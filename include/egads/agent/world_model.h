@@ -87,6 +87,9 @@ class WorldModel : public nn::Module {
   const AgentConfig& config() const { return c_; }
   int64_t feature_dim() const { return c_.belief + c_.stoch; }
   int64_t embed_dim() const { return embed_dim_; }
+  // The flows, for tests that set their permutations (buffers, not parameters).
+  nn::FlowStack& prior_flow() { return prior_flow_; }
+  nn::FlowStack& post_flow() { return post_flow_; }
 
   // uint8 HWC images (n of them, contiguous) -> a tape constant (n, C, S, S)
   // in [-0.5, 0.5], written straight into the arena.
@@ -117,11 +120,14 @@ class WorldModel : public nn::Module {
   // f_psi(mu_q)); with want_kl, the KL term per `mode` (see the file comment).
   PosteriorStep Posterior(ad::Var belief, ad::Var embed, ad::Var eps, bool want_kl, KlMode mode = KlMode::kAuto);
 
-  // Filters a whole batch with posterior samples drawn from rng.
+  // Filters a whole batch with posterior samples drawn from rng, or, when
+  // posterior_noise (T, B, stoch) is given, with that fixed noise (the
+  // benchmark and the PyTorch parity test feed both models the same draws).
   FilterResult Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl,
-                      KlMode mode = KlMode::kAuto);
-  // The ELBO loss of a batch (filter + decoder + reward + KL).
-  WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng);
+                      KlMode mode = KlMode::kAuto, const ad::Tensor* posterior_noise = nullptr);
+  // The ELBO loss of a batch (filter + decoder + reward + KL + continuation).
+  WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng,
+                      const ad::Tensor* posterior_noise = nullptr);
 
   // NCHW float images in [-0.5, 0.5] (n, C, S, S) -> n uint8 HWC frames.
   std::vector<std::vector<uint8_t>> ToFrames(const float* nchw, int64_t n) const;
