@@ -11,6 +11,7 @@
 #include "egads/env/metrics.h"
 #include "egads/env/random_policy.h"
 #include "egads/env/route_follower.h"
+#include "egads/train/run_config.h"
 
 namespace egads::cli {
 namespace {
@@ -24,6 +25,7 @@ struct DriveArgs {
   int delay_ms = 50;
   bool gui = false, json = false;
   ScenarioFlags scenario;
+  std::vector<std::string> sets;
 };
 
 void RunDrive(const DriveArgs& a) {
@@ -42,6 +44,7 @@ void RunDrive(const DriveArgs& a) {
   opts.gui_delay_ms = a.delay_ms;
   opts.traffic.vehicles = a.vehicles;
   opts.termination.max_steps = a.max_steps;
+  ApplyEnvOverrides(a.sets, &opts);
   DrivingEnv env(opts);
   RandomPolicy random_policy(a.seed);
   const RouteFollower follower;
@@ -98,6 +101,7 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
   cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
+  cmd->add_option("--set", args->sets, "Override an env key as a config file would: env.key=value (repeatable)");
   cmd->add_option("--delay", args->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");
   cmd->callback([args] { RunDrive(*args); });

@@ -50,7 +50,6 @@ void RunRender(const RenderArgs& a) {
     if (!a.obs.empty()) throw egads::ConfigError("--obs", a.obs, "no value with --run: the policy sees its own type");
     reward_name = config.train.reward == RewardKind::kF1 ? "f1" : "f2";
   } else {
-    if (!a.sets.empty()) throw egads::ConfigError("--set", a.sets[0], "no value without --run (use the flags)");
     if (a.net.empty() && a.scenario.sumocfg.empty())
       throw egads::ConfigError("--net", "", "a SUMO network (.net.xml) or --sumocfg FILE, or --run DIR to watch a policy");
     if (a.policy != "sumo" && a.policy != "random")
@@ -62,6 +61,7 @@ void RunRender(const RenderArgs& a) {
     for (const std::string& t : opts.obs.types) ObservationChannels(t, "--obs");  // errors name the flag
     opts.obs.image_size_px = a.image_size;
     opts.obs.Validate();
+    ApplyEnvOverrides(a.sets, &opts);
   }
   if (!a.scenario.sumocfg.empty() && use_policy) opts.routes_file = "";  // the run's routes belong to its network
   ApplyScenarioFlags(a.scenario, a.net, &opts);
@@ -132,7 +132,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--run,--checkpoint", args->run, "Run directory of egads train: its policy drives (deterministic)");
   cmd->add_option("--net", args->net, "SUMO network (.net.xml); with --run, default the training network");
   cmd->add_option("--routes", args->routes, "Routes file");
-  cmd->add_option("--set", args->sets, "With --run: override an env key of the run's config, env.key=value (repeatable)");
+  cmd->add_option("--set", args->sets, "Override an env key as a config file would (with --run: of the run's config), env.key=value (repeatable)");
   AddScenarioFlags(cmd, &args->scenario);
   cmd->add_option("--out", args->out, "Output directory")->required();
   cmd->add_option("--obs", args->obs,

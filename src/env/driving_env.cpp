@@ -99,7 +99,9 @@ Route DrivingEnv::PickRoute(std::mt19937_64& rng) const {
     throw ConfigError("env.min_route_m/max_route_m",
                       FormatValue(options_.min_route_m) + ".." + FormatValue(options_.max_route_m),
                       "a length range for which " + options_.net_file + " has " +
-                          (roundabout ? "roundabout " : "") + "routes");
+                          (roundabout ? "roundabout " : "") +
+                          "routes (for shorter ones: --set env.min_route_m=50 --set env.max_route_m=150, or those keys "
+                          "of a config)");
   return *route;
 }
 

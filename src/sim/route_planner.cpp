@@ -1,6 +1,7 @@
 #include "egads/sim/route_planner.h"
 
 #include <algorithm>
+#include <cmath>
 #include <limits>
 #include <queue>
 
@@ -37,6 +38,26 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& pts, do
 }
 
 }  // namespace
+
+double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p, double ahead_m) {
+  if (route.size() < 3) return 0.0;
+  size_t k = 0;
+  for (size_t i = 1; i < route.size(); ++i)
+    if ((route[i] - p).squaredNorm() < (route[k] - p).squaredNorm()) k = i;
+  k = std::min(k, route.size() - 2);
+  const Eigen::Vector2d d0 = route[k + 1] - route[k];
+  double heading = std::atan2(d0.y(), d0.x()), most = 0.0, turned = 0.0, s = 0.0;
+  for (size_t i = k + 1; i + 1 < route.size() && s < ahead_m; ++i) {
+    const Eigen::Vector2d d = route[i + 1] - route[i];
+    const double h = std::atan2(d.y(), d.x());
+    turned += std::remainder(h - heading, 2 * M_PI);
+    heading = h;
+    most = std::max(most, std::abs(turned));
+    s += d.norm();
+  }
+  return most * 180.0 / M_PI;
+}
+
 
 RoutePlanner::RoutePlanner(const NetFile& net) : net_(net), links_(net.edges.size()) {
   auto lane_ok = [&](const NetEdge& e, int lane) {

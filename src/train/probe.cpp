@@ -41,27 +41,6 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
-// How far the route turns (degrees, unsigned) within ahead_m of the point
-// of route nearest to p.
-double TurnAhead(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p, double ahead_m) {
-  if (route.size() < 3) return 0.0;
-  size_t k = 0;
-  for (size_t i = 1; i < route.size(); ++i)
-    if ((route[i] - p).squaredNorm() < (route[k] - p).squaredNorm()) k = i;
-  k = std::min(k, route.size() - 2);
-  const Eigen::Vector2d d0 = route[k + 1] - route[k];
-  double heading = std::atan2(d0.y(), d0.x()), most = 0.0, turned = 0.0, s = 0.0;
-  for (size_t i = k + 1; i + 1 < route.size() && s < ahead_m; ++i) {
-    const Eigen::Vector2d d = route[i + 1] - route[i];
-    const double h = std::atan2(d.y(), d.x());
-    turned += std::remainder(h - heading, 2 * M_PI);
-    heading = h;
-    most = std::max(most, std::abs(turned));
-    s += d.norm();
-  }
-  return most * 180.0 / M_PI;
-}
-
 }  // namespace
 
 std::vector<PlanProbe> StandardPlans() {
@@ -107,7 +86,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
       bool ended = false, at_corner = false;
       for (int t = 0; t < k && !ended; ++t) {
         if (o.at_corners && t >= o.prefix_min &&
-            TurnAhead(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >= o.corner_turn_deg) {
+            RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >= o.corner_turn_deg) {
           at_corner = true;
           break;
         }

@@ -16,6 +16,7 @@
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
 #include "egads/common/seed.h"
+#include "egads/sim/route_planner.h"
 #include "egads/train/checkpoint_dir.h"
 
 namespace egads {
@@ -26,6 +27,8 @@ namespace {
 
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
+
+constexpr double kTurnAheadM = 20.0;  // how far along the route train.explore_turn_deg looks
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -297,11 +300,15 @@ void Trainer::RunEpisode() {
     } else {
       a = agent_->Act(image.data(), &state, /*explore=*/true);
       if (sched.explore_noise > 0.0) {
-        for (size_t k = 0; k < a.size(); ++k) {
-          noise[k] += -theta * noise[k] + sigma * normal(rng_);
-          a[k] = std::tanh(std::atanh(std::clamp(a[k], -0.999999f, 0.999999f)) + noise[k]);
+        for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
+        const bool aimed = sched.explore_turn_deg <= 0.0 ||
+                           RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kTurnAheadM) >=
+                               sched.explore_turn_deg;
+        if (aimed) {
+          for (size_t k = 0; k < a.size(); ++k)
+            a[k] = std::tanh(std::atanh(std::clamp(a[k], -0.999999f, 0.999999f)) + noise[k]);
+          state.prev_action = a;  // the model is fed the action taken
         }
-        state.prev_action = a;  // the model is fed the action taken
       }
     }
     act_s_ += Since(t1);

@@ -74,6 +74,20 @@ TEST_CASE("cli: drive --json prints episodes and the summary") {
   CHECK(j["summary"]["collision_rate"] == 0.0);
 }
 
+TEST_CASE("cli: drive --set env.key=value changes the environment as a config would") {
+  RunResult r = RunEgads("drive --net " + Town("town03") + " --episodes 1 --policy random --set env.max_steps=7 --json", true);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  CHECK(j["episodes"][0]["steps"].get<int>() <= 7);
+  RunResult bad = RunEgads("drive --net " + Town("town03") + " --set env.history=0");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("env.history") && Catch::Contains("[1, 32]"));
+  // A route range the network cannot give names the keys and the flag that fixes it.
+  RunResult far = RunEgads("drive --net " + Town("town03") + " --set env.min_route_m=20000 --set env.max_route_m=30000");
+  CHECK(far.exit_code == 2);
+  CHECK_THAT(far.out, Catch::Contains("env.min_route_m") && Catch::Contains("--set env.min_route_m="));
+}
+
 TEST_CASE("cli: bad input gets a clear error and exit code 2") {
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
   std::filesystem::create_directories(dir);

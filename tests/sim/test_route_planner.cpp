@@ -91,3 +91,22 @@ TEST_CASE("route planner: a route through a missing or unconnected edge is named
   std::vector<std::string> broken{a->edges.front(), a->edges.front()};
   CHECK_THROWS_AS(planner.MakeRoute(broken), egads::ConfigError);
 }
+
+TEST_CASE("RouteTurnAheadDeg: how far the route turns within a distance ahead") {
+  // 30 m east, then a quarter circle of radius 10 m to the north, then 30 m north.
+  std::vector<Eigen::Vector2d> route;
+  for (int i = 0; i <= 30; ++i) route.emplace_back(i, 0.0);
+  for (int k = 1; k <= 16; ++k) {
+    const double a = k * (M_PI / 2) / 16;
+    route.emplace_back(30.0 + 10.0 * std::sin(a), 10.0 - 10.0 * std::cos(a));
+  }
+  for (int i = 1; i <= 30; ++i) route.emplace_back(40.0, 10.0 + i);
+  CHECK(egads::RouteTurnAheadDeg(route, {0.0, 0.3}, 20.0) == Approx(0.0).margin(1e-9));  // straight for 30 m
+  CHECK(egads::RouteTurnAheadDeg(route, {25.0, -0.5}, 20.0) == Approx(90.0).margin(1.0));  // the whole turn ahead
+  // The first ~5 m of the 15.7 m arc (29 deg), counted per waypoint segment.
+  const double part = egads::RouteTurnAheadDeg(route, {15.0, 0.0}, 20.0);
+  CHECK(part > 25.0);
+  CHECK(part < 40.0);
+  CHECK(egads::RouteTurnAheadDeg(route, {40.0, 20.0}, 20.0) == Approx(0.0).margin(1e-9));  // past it
+  CHECK(egads::RouteTurnAheadDeg({{0, 0}, {1, 0}}, {0, 0}, 20.0) == 0.0);
+}

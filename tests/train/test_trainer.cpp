@@ -60,7 +60,7 @@ TEST_CASE("run config: --set overrides and bad keys or values are named") {
   CHECK(egads::LoadRunConfig(smoke, {"agent.batch=4", "env.mode=roundabout"}).agent.batch == 4);
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"agent.batchsize=4"}), Catch::Contains("agent.batchsize"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.reward=f3"}), Catch::Contains("train.reward") && Catch::Contains("f3"));
-  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.image_size=60"}), Catch::Contains("image_size") && Catch::Contains("60"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.image_size=60"}), Catch::Contains("env.image_size") && Catch::Contains("60"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.total_steps=-5"}), Catch::Contains("train.total_steps"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"agent.image_size=64"}), Catch::Contains("agent.image_size"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.mode=loop"}), Catch::Contains("env.mode") && Catch::Contains("loop"));

@@ -35,6 +35,11 @@ struct Route {
   bool through_roundabout = false;
 };
 
+// How far the route turns (degrees, unsigned; the largest heading change
+// accumulated) within ahead_m along it from the waypoint nearest to p.
+// Used to find corners: the probe's corner states and turn-aimed exploration.
+double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p, double ahead_m);
+
 struct RouteRequest {
   double min_length_m = 200.0;
   double max_length_m = 350.0;

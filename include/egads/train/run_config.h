@@ -47,6 +47,10 @@ struct TrainSchedule {
   // that long: enough to take (or miss) a turn. 0 = off.
   double explore_noise = 0.0;
   double explore_noise_time_s = 1.0;
+  // Turn-aimed exploration: > 0 applies that noise only while the route turns
+  // at least this many degrees within the next 20 m, so the replay gets turns
+  // taken both ways without noise on the straights. 0 = everywhere.
+  double explore_turn_deg = 0.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
@@ -71,7 +75,11 @@ double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
 
 struct RunConfig {
   EnvOptions env;             // env.net_file etc. come from the command line
-  agent::AgentConfig agent;
+  agent::AgentConfig agent = [this] {  // its image size follows the observation's, as in a config file
+    agent::AgentConfig a;
+    a.image_size = env.obs.image_size_px;
+    return a;
+  }();
   TrainSchedule train;
   std::string obs_type = "birdeye";
   uint64_t seed = 1;
@@ -91,6 +99,13 @@ void ApplyOverride(nlohmann::json* j, const std::string& assignment);
 // trained run: the agent's keys are the checkpoint's). A key outside env is
 // a ConfigError naming it; values are checked as a new run's would be.
 RunConfig WithEnvOverrides(const RunConfig& config, const std::vector<std::string>& assignments);
+
+// --set env.key=value on commands that build their environment from flags
+// (drive, render without a run): each key is read into *env as a config
+// file's env section would be, with the same names and checks; the keys not
+// set keep their values. env.obs and env.image_size are the commands' own
+// flags (--obs, --image-size) and are refused here.
+void ApplyEnvOverrides(const std::vector<std::string>& assignments, EnvOptions* env);
 
 // Builds a RunConfig from a config JSON (see the layout above). Unknown
 // keys are ConfigErrors naming the key and listing the known ones.
