@@ -84,8 +84,12 @@ double StepScorer::LateralOffset(const VehicleState& ego) const {
     if (std::abs(off) < best) best = std::abs(off), signed_best = off;
   }
   if (best < std::numeric_limits<double>::max()) return signed_best;
+  // Far from every corridor lane: the distance to the route's centre line,
+  // signed by the side of it the ego is on (+ = left of the route direction).
   double d = std::numeric_limits<double>::max();
   for (const Eigen::Vector2d& w : route_.polyline_m) d = std::min(d, (w - ego.center_m).norm());
+  const std::optional<RouteFrame> frame = RouteFrameAt(route_.polyline_m, ego.center_m);
+  if (frame && (ego.center_m - route_.polyline_m[static_cast<size_t>(frame->segment)]).dot(frame->normal) < 0.0) return -d;
   return d;
 }
 

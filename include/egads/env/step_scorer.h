@@ -81,8 +81,9 @@ class StepScorer {
   bool started() const { return recorder_.has_value(); }
   EpisodeRecord episode() const;
   const Route& route() const { return route_; }
-  // Signed distance to the nearest lane of the route corridor (+ = left);
-  // far from all of them, the (unsigned) distance to the route's centre line.
+  // Signed distance to the nearest lane of the route corridor (+ = left of
+  // that lane); far from all of them (none within 6 m), the distance to the
+  // route's centre line, signed by the side of the route the ego is on.
   double LateralOffset(const VehicleState& ego) const;
 
  private:
