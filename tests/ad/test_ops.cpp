@@ -14,11 +14,13 @@ Parameter RandParam(const Shape& s, Rng& rng, float lo = -1.0f, float hi = 1.0f)
   return p;
 }
 
-void Check(const std::function<Var(Tape&)>& f, std::vector<Parameter*> ps, GradcheckOptions o = {}) {
+// One gradcheck, reported under the op's expression; CHECK (not REQUIRE), so
+// a failing op does not hide the ones after it.
+void Check(const char* op, const std::function<Var(Tape&)>& f, std::vector<Parameter*> ps, GradcheckOptions o = {}) {
   GradcheckResult r = Gradcheck(f, ps, o);
-  INFO(r.message);
-  REQUIRE(r.ok);
-  REQUIRE(r.checked > 0);
+  INFO("op: " << op << "\n" << r.message);
+  CHECK(r.ok);
+  CHECK(r.checked > 0);
 }
 
 }  // namespace
@@ -29,22 +31,22 @@ TEST_CASE("unary ops pass gradcheck", "[ad][gradcheck]") {
   Parameter pos = RandParam({3, 4}, rng, 0.5f, 2.0f);
   Parameter away = RandParam({3, 4}, rng, 0.2f, 1.0f);  // away from kinks at 0
   for (int i = 0; i < away.value.numel(); i += 2) away.value[i] = -away.value[i];
-  Check([&](Tape& t) { return Neg(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Exp(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Log(t.Param(pos)); }, {&pos});
-  Check([&](Tape& t) { return Tanh(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Sigmoid(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Softplus(t.Param(x) * 3.0f); }, {&x});
-  Check([&](Tape& t) { return Relu(t.Param(away)); }, {&away});
-  Check([&](Tape& t) { return Elu(t.Param(away)); }, {&away});
-  Check([&](Tape& t) { return Square(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Sqrt(t.Param(pos)); }, {&pos});
-  Check([&](Tape& t) { return Abs(t.Param(away)); }, {&away});
-  Check([&](Tape& t) { return LogAbs(t.Param(away)); }, {&away}, {.eps = 1e-3f});
-  Check([&](Tape& t) { return Atanh(t.Param(x) * 0.7f); }, {&x});
-  Check([&](Tape& t) { return Clamp(t.Param(away), -0.5f, 0.5f); }, {&away}, {.eps = 1e-3f});
-  Check([&](Tape& t) { return PowScalar(t.Param(pos), 1.5f); }, {&pos});
-  Check([&](Tape& t) { return 2.0f - t.Param(x) * 3.0f + 1.0f; }, {&x});
+  Check("Neg(t.Param(x))", [&](Tape& t) { return Neg(t.Param(x)); }, {&x});
+  Check("Exp(t.Param(x))", [&](Tape& t) { return Exp(t.Param(x)); }, {&x});
+  Check("Log(t.Param(pos))", [&](Tape& t) { return Log(t.Param(pos)); }, {&pos});
+  Check("Tanh(t.Param(x))", [&](Tape& t) { return Tanh(t.Param(x)); }, {&x});
+  Check("Sigmoid(t.Param(x))", [&](Tape& t) { return Sigmoid(t.Param(x)); }, {&x});
+  Check("Softplus(t.Param(x) * 3.0f)", [&](Tape& t) { return Softplus(t.Param(x) * 3.0f); }, {&x});
+  Check("Relu(t.Param(away))", [&](Tape& t) { return Relu(t.Param(away)); }, {&away});
+  Check("Elu(t.Param(away))", [&](Tape& t) { return Elu(t.Param(away)); }, {&away});
+  Check("Square(t.Param(x))", [&](Tape& t) { return Square(t.Param(x)); }, {&x});
+  Check("Sqrt(t.Param(pos))", [&](Tape& t) { return Sqrt(t.Param(pos)); }, {&pos});
+  Check("Abs(t.Param(away))", [&](Tape& t) { return Abs(t.Param(away)); }, {&away});
+  Check("LogAbs(t.Param(away))", [&](Tape& t) { return LogAbs(t.Param(away)); }, {&away}, {.eps = 1e-3f});
+  Check("Atanh(t.Param(x) * 0.7f)", [&](Tape& t) { return Atanh(t.Param(x) * 0.7f); }, {&x});
+  Check("Clamp(t.Param(away), -0.5f, 0.5f)", [&](Tape& t) { return Clamp(t.Param(away), -0.5f, 0.5f); }, {&away}, {.eps = 1e-3f});
+  Check("PowScalar(t.Param(pos), 1.5f)", [&](Tape& t) { return PowScalar(t.Param(pos), 1.5f); }, {&pos});
+  Check("2.0f - t.Param(x) * 3.0f + 1.0f", [&](Tape& t) { return 2.0f - t.Param(x) * 3.0f + 1.0f; }, {&x});
 }
 
 TEST_CASE("broadcasting binary ops pass gradcheck", "[ad][gradcheck]") {
@@ -53,13 +55,13 @@ TEST_CASE("broadcasting binary ops pass gradcheck", "[ad][gradcheck]") {
   Parameter b = RandParam({3, 1}, rng, 0.5f, 1.5f);
   Parameter c = RandParam({2, 1, 4}, rng, 0.5f, 1.5f);
   Parameter s = RandParam({}, rng, 0.5f, 1.5f);
-  Check([&](Tape& t) { return t.Param(a) + t.Param(b); }, {&a, &b});
-  Check([&](Tape& t) { return t.Param(a) - t.Param(c); }, {&a, &c});
-  Check([&](Tape& t) { return t.Param(b) * t.Param(c); }, {&b, &c});
-  Check([&](Tape& t) { return t.Param(a) / t.Param(c); }, {&a, &c});
-  Check([&](Tape& t) { return t.Param(a) * t.Param(s); }, {&a, &s});
-  Check([&](Tape& t) { return Maximum(t.Param(a), t.Param(b) - 1.0f); }, {&a, &b}, {.eps = 1e-3f});
-  Check([&](Tape& t) { return Minimum(t.Param(a), t.Param(c) - 1.0f); }, {&a, &c}, {.eps = 1e-3f});
+  Check("t.Param(a) + t.Param(b)", [&](Tape& t) { return t.Param(a) + t.Param(b); }, {&a, &b});
+  Check("t.Param(a) - t.Param(c)", [&](Tape& t) { return t.Param(a) - t.Param(c); }, {&a, &c});
+  Check("t.Param(b) * t.Param(c)", [&](Tape& t) { return t.Param(b) * t.Param(c); }, {&b, &c});
+  Check("t.Param(a) / t.Param(c)", [&](Tape& t) { return t.Param(a) / t.Param(c); }, {&a, &c});
+  Check("t.Param(a) * t.Param(s)", [&](Tape& t) { return t.Param(a) * t.Param(s); }, {&a, &s});
+  Check("Maximum(t.Param(a), t.Param(b) - 1.0f)", [&](Tape& t) { return Maximum(t.Param(a), t.Param(b) - 1.0f); }, {&a, &b}, {.eps = 1e-3f});
+  Check("Minimum(t.Param(a), t.Param(c) - 1.0f)", [&](Tape& t) { return Minimum(t.Param(a), t.Param(c) - 1.0f); }, {&a, &c}, {.eps = 1e-3f});
   REQUIRE(BroadcastShape({2, 3, 4}, {3, 1}) == Shape({2, 3, 4}));
   REQUIRE_THROWS(BroadcastShape({2, 3}, {4}));
 }
@@ -68,18 +70,18 @@ TEST_CASE("reductions and shape ops pass gradcheck", "[ad][gradcheck]") {
   Rng rng(3);
   Parameter x = RandParam({2, 3, 4}, rng);
   Parameter y = RandParam({2, 5, 4}, rng);
-  Check([&](Tape& t) { return Sum(t.Param(x), 1); }, {&x});
-  Check([&](Tape& t) { return Mean(t.Param(x), -1, true); }, {&x});
-  Check([&](Tape& t) { return SumAll(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return MeanAll(t.Param(x)); }, {&x});
-  Check([&](Tape& t) { return Reshape(t.Param(x), {4, -1}) * 2.0f; }, {&x});
-  Check([&](Tape& t) { return Slice(t.Param(x), 1, 1, 3); }, {&x});
-  Check([&](Tape& t) { return Concat({t.Param(x), t.Param(y)}, 1); }, {&x, &y});
-  Check([&](Tape& t) { return Stack({t.Param(x), t.Param(x) * 2.0f}, 0); }, {&x});
-  Check([&](Tape& t) { return IndexSelect(t.Param(x), 2, {3, 0, 0, 1}); }, {&x});
-  Check([&](Tape& t) { return Permute(t.Param(x), {2, 0, 1}); }, {&x});
+  Check("Sum(t.Param(x), 1)", [&](Tape& t) { return Sum(t.Param(x), 1); }, {&x});
+  Check("Mean(t.Param(x), -1, true)", [&](Tape& t) { return Mean(t.Param(x), -1, true); }, {&x});
+  Check("SumAll(t.Param(x))", [&](Tape& t) { return SumAll(t.Param(x)); }, {&x});
+  Check("MeanAll(t.Param(x))", [&](Tape& t) { return MeanAll(t.Param(x)); }, {&x});
+  Check("Reshape(t.Param(x), {4, -1}) * 2.0f", [&](Tape& t) { return Reshape(t.Param(x), {4, -1}) * 2.0f; }, {&x});
+  Check("Slice(t.Param(x), 1, 1, 3)", [&](Tape& t) { return Slice(t.Param(x), 1, 1, 3); }, {&x});
+  Check("Concat({t.Param(x), t.Param(y)}, 1)", [&](Tape& t) { return Concat({t.Param(x), t.Param(y)}, 1); }, {&x, &y});
+  Check("Stack({t.Param(x), t.Param(x) * 2.0f}, 0)", [&](Tape& t) { return Stack({t.Param(x), t.Param(x) * 2.0f}, 0); }, {&x});
+  Check("IndexSelect(t.Param(x), 2, {3, 0, 0, 1})", [&](Tape& t) { return IndexSelect(t.Param(x), 2, {3, 0, 0, 1}); }, {&x});
+  Check("Permute(t.Param(x), {2, 0, 1})", [&](Tape& t) { return Permute(t.Param(x), {2, 0, 1}); }, {&x});
   Parameter m = RandParam({3, 5}, rng);
-  Check([&](Tape& t) { return Transpose(t.Param(m)); }, {&m});
+  Check("Transpose(t.Param(m))", [&](Tape& t) { return Transpose(t.Param(m)); }, {&m});
 }
 
 TEST_CASE("shape ops: closed form values and shape asserts", "[ad]") {
@@ -103,12 +105,12 @@ TEST_CASE("matmul, linear and inverse pass gradcheck", "[ad][gradcheck]") {
   Parameter b = RandParam({5, 2}, rng);
   Parameter w = RandParam({4, 5}, rng);
   Parameter bias = RandParam({4}, rng);
-  Check([&](Tape& t) { return MatMul(t.Param(a), t.Param(b)); }, {&a, &b});
-  Check([&](Tape& t) { return Linear(t.Param(a), t.Param(w), t.Param(bias)); }, {&a, &w, &bias});
-  Check([&](Tape& t) { return Linear(t.Param(a), t.Param(w)); }, {&a, &w});
+  Check("MatMul(t.Param(a), t.Param(b))", [&](Tape& t) { return MatMul(t.Param(a), t.Param(b)); }, {&a, &b});
+  Check("Linear(t.Param(a), t.Param(w), t.Param(bias))", [&](Tape& t) { return Linear(t.Param(a), t.Param(w), t.Param(bias)); }, {&a, &w, &bias});
+  Check("Linear(t.Param(a), t.Param(w))", [&](Tape& t) { return Linear(t.Param(a), t.Param(w)); }, {&a, &w});
   Parameter sq = RandParam({4, 4}, rng, -0.3f, 0.3f);
   for (int i = 0; i < 4; ++i) sq.value.at(i, i) += 2.0f;
-  Check([&](Tape& t) { return Inverse(t.Param(sq)); }, {&sq}, {.eps = 1e-3f});
+  Check("Inverse(t.Param(sq))", [&](Tape& t) { return Inverse(t.Param(sq)); }, {&sq}, {.eps = 1e-3f});
   Tape t;
   Var m = MatMul(t.Constant(Tensor({2, 2}, {1, 2, 3, 4})), t.Constant(Tensor({2, 1}, {1, 1})));
   REQUIRE(m.ToTensor().vec() == std::vector<float>{3, 7});
@@ -121,11 +123,11 @@ TEST_CASE("conv2d and conv_transpose2d pass gradcheck with stride and padding", 
     Parameter x = RandParam({2, 2, 7, 6}, rng);
     Parameter w = RandParam({3, 2, k, k}, rng);
     Parameter b = RandParam({3}, rng);
-    Check([&](Tape& t) { return Conv2d(t.Param(x), t.Param(w), t.Param(b), s, p); }, {&x, &w, &b});
+    Check("Conv2d(t.Param(x), t.Param(w), t.Param(b), s, p)", [&](Tape& t) { return Conv2d(t.Param(x), t.Param(w), t.Param(b), s, p); }, {&x, &w, &b});
     Parameter xt = RandParam({2, 3, 3, 4}, rng);
     Parameter wt = RandParam({3, 2, k, k}, rng);
     Parameter bt = RandParam({2}, rng);
-    Check([&](Tape& t) { return ConvTranspose2d(t.Param(xt), t.Param(wt), t.Param(bt), s, p); }, {&xt, &wt, &bt});
+    Check("ConvTranspose2d(t.Param(xt), t.Param(wt), t.Param(bt), s, p)", [&](Tape& t) { return ConvTranspose2d(t.Param(xt), t.Param(wt), t.Param(bt), s, p); }, {&xt, &wt, &bt});
   }
 }
 
