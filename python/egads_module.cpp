@@ -143,14 +143,14 @@ class PyPolicy {
     if (obs.ndim() != 3 || obs.shape(0) != s || obs.shape(1) != s || obs.shape(2) != c)
       throw ConfigError("obs", "an array of shape " + ShapeText(obs),
                         "(" + std::to_string(s) + ", " + std::to_string(s) + ", " + std::to_string(c) +
-                            ") uint8, the run's " + config_.obs_type + " observation");
-    const std::vector<float> a = agent_->Act(obs.data(), &state_, /*explore=*/false);
+                            ") uint8, the run's " + config_.obs_type() + " observation");
+    const std::vector<float> a = agent_->Act({obs.data(), s, s, c}, &state_, /*explore=*/false);
     py::array_t<float> out(static_cast<py::ssize_t>(a.size()));
     std::memcpy(out.mutable_data(), a.data(), a.size() * sizeof(float));
     return out;
   }
   void Reset() { state_ = agent_->InitialState(); }
-  std::string obs_type() const { return config_.obs_type; }
+  std::string obs_type() const { return config_.obs_type(); }
   int image_size() const { return config_.agent.image_size; }
 
  private:

@@ -59,7 +59,11 @@ ActState Agent::InitialState() const {
   return s;
 }
 
-std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool explore) {
+std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
+  EGADS_CHECK(image.data != nullptr && image.height == config_.image_size && image.width == config_.image_size &&
+                  image.channels == config_.channels,
+              "observation " << image.height << "x" << image.width << "x" << image.channels << " vs the agent's "
+                             << config_.image_size << "x" << config_.image_size << "x" << config_.channels);
   EGADS_CHECK(state != nullptr && state->belief.size() == static_cast<size_t>(config_.belief) &&
                   state->stoch.size() == static_cast<size_t>(config_.stoch) &&
                   state->prev_action.size() == static_cast<size_t>(config_.action_dim),
@@ -72,7 +76,7 @@ std::vector<float> Agent::Act(const uint8_t* image_hwc, ActState* state, bool ex
   Var h = tape.Constant({1, config_.belief}, state->belief.data());
   Var s = tape.Constant({1, config_.stoch}, state->stoch.data());
   Var a = tape.Constant({1, a_dim}, state->prev_action.data());
-  Var embed = world_model_->Encode(world_model_->ImagesToVar(tape, image_hwc, 1));
+  Var embed = world_model_->Encode(world_model_->ImagesToVar(tape, image.data, 1));
   h = world_model_->Transition(h, s, a);
   Var eps = explore ? tape.Randn({1, config_.stoch}, rng) : Var();
   s = world_model_->Posterior(h, embed, eps, /*want_kl=*/false).stoch;

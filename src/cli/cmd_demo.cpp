@@ -59,7 +59,7 @@ void RunConvert(const ConvertArgs& a) {
   RunConfig config = LoadRunConfig(a.config, a.sets);
   demo::ConvertOptions opts;
   opts.env = config.env;
-  opts.env.obs.types = a.obs.empty() ? std::vector<std::string>{config.obs_type} : SplitList(a.obs);
+  opts.env.obs.types = a.obs.empty() ? std::vector<std::string>{config.obs_type()} : SplitList(a.obs);
   if (a.image_size) opts.env.obs.image_size_px = a.image_size;
   for (const std::string& t : opts.env.obs.types) ObservationChannels(t, "--obs");  // names a bad type and the flag
   const TrainSchedule schedule = config.train;

@@ -170,11 +170,11 @@ void RunImagine(const ImagineArgs& a) {
     const Observation* obs = &env.Reset(a.seed + attempt);
     agent::ActState state = agent->InitialState();
     for (int t = 0; t < total; ++t) {
-      const cv::Mat& m = obs->Get(config.obs_type);
+      const cv::Mat& m = obs->Get(config.obs_type());
       images.insert(images.end(), m.data, m.data + frame);
       std::vector<float> act;
       if (use_policy) {
-        act = agent->Act(m.data, &state, /*explore=*/false);
+        act = agent->Act({m.data, m.rows, m.cols, m.channels()}, &state, /*explore=*/false);
       } else {
         Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env_opts.ego);
         act = {static_cast<float>(f.x()), static_cast<float>(f.y())};

@@ -25,7 +25,7 @@ double TrainingRewardOf(const demo::DemoEpisode& e, int k, const TrainSchedule& 
 
 DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig& config) {
   const int size = config.agent.image_size, channels = config.agent.channels;
-  const std::string& type = config.obs_type;
+  const std::string& type = config.obs_type();
   std::vector<std::pair<std::string, int>> episodes;  // (path, index)
   int64_t total = 0;
   for (const std::string& path : paths) {

@@ -72,10 +72,9 @@ const ConfigTable<RunConfig>& EnvTable() {
             [](const nlohmann::json& v, C* c) {
               if (!v.is_string()) throw ConfigError("env.obs", v.dump(), "an observation type (e.g. birdeye)");
               ObservationChannels(v.get<std::string>(), "env.obs");  // a bad type is named as the config spells it
-              c->obs_type = v.get<std::string>();
-              c->env.obs.types = {c->obs_type};
+              c->env.obs.types = {v.get<std::string>()};
             },
-            [](const C& c) { return nlohmann::json(c.obs_type); })
+            [](const C& c) { return nlohmann::json(c.obs_type()); })
         .Integer<int>("image_size", [](C& c) -> int& { return c.env.obs.image_size_px; }, {64, 128}, {64, 128})
         .Number("obs_range_m", [](C& c) -> double& { return c.env.obs.range_m; }, kPositive)
         .Number("d_behind_m", [](C& c) -> double& { return c.env.obs.d_behind_m; }, {0, 1e6})
@@ -181,7 +180,7 @@ RunConfig WithEnvOverrides(const RunConfig& config, const std::vector<std::strin
   }
   RunConfig out = RunConfigFromJson(j);
   out.agent = config.agent;  // derived fields (image size, channels) stay the checkpoint's
-  if (out.obs_type != config.obs_type || out.env.obs.image_size_px != config.env.obs.image_size_px)
+  if (out.obs_type() != config.obs_type() || out.env.obs.image_size_px != config.env.obs.image_size_px)
     throw ConfigError("--set", "env.obs / env.image_size", "the run's own (the policy was trained on them)");
   return out;
 }
@@ -197,7 +196,6 @@ void ApplyEnvOverrides(const std::vector<std::string>& assignments, EnvOptions* 
   }
   RunConfig c;
   c.env = *env;
-  if (!env->obs.types.empty()) c.obs_type = env->obs.types.front();
   EnvTable().Read(j["env"], &c);
   c.env.obs.types = env->obs.types;  // the command's types, possibly several
   c.env.traffic.Validate();
@@ -276,7 +274,7 @@ RunConfig RunConfigFromJson(const nlohmann::json& j) {
       throw ConfigError(std::string("agent.") + derived, agent[derived].dump(),
                         "no value here: it follows from env.image_size, env.obs and the action space");
   agent["image_size"] = c.env.obs.image_size_px;
-  agent["channels"] = ObservationChannels(c.obs_type, "env.obs");
+  agent["channels"] = ObservationChannels(c.obs_type(), "env.obs");
   agent["action_dim"] = 2;
   c.agent = agent::AgentConfig::FromJson(agent);
 

@@ -113,7 +113,7 @@ void Trainer::Log(nlohmann::json line) {
   if (!metrics_) throw IoError(out_dir_ + "/metrics.jsonl", "a writable file", "write failed (disk full?)");
 }
 
-const uint8_t* Trainer::ObsImage(const Observation& obs) const { return obs.Get(config_.obs_type).data; }
+const uint8_t* Trainer::ObsImage(const Observation& obs) const { return obs.Get(config_.obs_type()).data; }
 
 void Trainer::Progress(bool force) {
   if (options_.quiet) return;
@@ -288,7 +288,7 @@ void Trainer::RunEpisode() {
   bool first = true;
   double ret = 0.0;
   for (;;) {
-    const cv::Mat& m = obs->Get(config_.obs_type);
+    const cv::Mat& m = obs->Get(config_.obs_type());
     image.assign(m.data, m.data + m.total() * m.elemSize());
     auto t1 = Clock::now();
     std::vector<float> a;
@@ -298,7 +298,7 @@ void Trainer::RunEpisode() {
       for (float& x : smooth) x = std::clamp(x - 0.15f * x + 0.2f * normal(rng_), -1.0f, 1.0f);
       a = smooth;
     } else {
-      a = agent_->Act(image.data(), &state, /*explore=*/true);
+      a = agent_->Act({image.data(), m.rows, m.cols, m.channels()}, &state, /*explore=*/true);
       if (sched.explore_noise > 0.0) {
         for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
         const bool aimed = sched.explore_turn_deg <= 0.0 ||
@@ -335,7 +335,7 @@ void Trainer::RunEpisode() {
       // The state the episode ended in: the last reward is regressed from it,
       // and it is a terminal example unless a step limit (the episode's or
       // the run's) cut the episode.
-      const cv::Mat& last = obs->Get(config_.obs_type);
+      const cv::Mat& last = obs->Get(config_.obs_type());
       const std::vector<float> no_action(a.size(), 0.0f);
       replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps);
     }

@@ -29,7 +29,7 @@ TEST_CASE("Agent acts in [-1, 1] and Train reports every loss term", "[agent]") 
   agent::ActState s = a.InitialState();
   for (int t = 0; t < 3; ++t) {
     for (bool explore : {true, false}) {
-      std::vector<float> act = a.Act(b.images.data(), &s, explore);
+      std::vector<float> act = a.Act({b.images.data(), c.image_size, c.image_size, c.channels}, &s, explore);
       REQUIRE(act.size() == 2u);
       for (float x : act) CHECK((x >= -1.0f && x <= 1.0f));
     }
@@ -65,7 +65,8 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
   agent::ActState sa = a.InitialState(), sb = other.InitialState();
   for (int t = 0; t < 3; ++t) {
     const uint8_t* img = b.images.data() + static_cast<size_t>(t) * 2 * 64 * 64 * 3;
-    CHECK(a.Act(img, &sa, false) == other.Act(img, &sb, false));
+    const agent::ImageView view{img, c.image_size, c.image_size, c.channels};
+    CHECK(a.Act(view, &sa, false) == other.Act(view, &sb, false));
   }
   a.Save(dir);  // same RNG position for both
   other.Load(dir);
@@ -172,4 +173,15 @@ TEST_CASE("Train wall time at the default and a small config", "[agent][.timing]
     std::cout << "Train " << size << "x" << size << " image 64 K=" << c.flow_steps << ": best " << best << " s, mean " << total / reps
               << " s\n";
   }
+}
+
+TEST_CASE("agent: Act refuses an observation of another size or channel count") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  Agent a(c, 1);
+  std::vector<uint8_t> img(static_cast<size_t>(128 * 128 * 3), 0);
+  agent::ActState s = a.InitialState();
+  CHECK_NOTHROW(a.Act({img.data(), c.image_size, c.image_size, c.channels}, &s, false));
+  CHECK_THROWS_WITH(a.Act({img.data(), 128, 128, c.channels}, &s, false), Catch::Contains("128x128"));
+  CHECK_THROWS_WITH(a.Act({img.data(), c.image_size, c.image_size, c.channels + 1}, &s, false),
+                    Catch::Contains("vs the agent's"));
 }

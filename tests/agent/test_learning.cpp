@@ -90,7 +90,7 @@ EpisodeResult RunEpisode(LaneTask& task, Agent& agent, std::mt19937_64& rng, Rep
   bool first = true;
   for (;;) {
     std::vector<uint8_t> obs = task.image;
-    std::vector<float> a = random ? std::vector<float>{u(rng)} : agent.Act(obs.data(), &state, explore);
+    std::vector<float> a = random ? std::vector<float>{u(rng)} : agent.Act({obs.data(), kSize, kSize, 1}, &state, explore);
     LaneTask::Step s = task.Act(a[0]);
     if (replay) replay->Add(obs.data(), a.data(), s.reward, first);
     first = false;

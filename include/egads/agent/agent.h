@@ -4,7 +4,7 @@
 //   egads::agent::AgentConfig config;                  // defaults = EGADS sizes
 //   egads::agent::Agent agent(config, /*seed=*/1);
 //   egads::agent::ActState state = agent.InitialState();   // at every episode start
-//   std::vector<float> a = agent.Act(obs_hwc, &state, /*explore=*/true);
+//   std::vector<float> a = agent.Act({m.data, m.rows, m.cols, m.channels()}, &state, /*explore=*/true);
 //   nlohmann::json losses = agent.Train(replay.Sample(32, 32, rng));   // + &demo_batch with bc_weight > 0
 //   agent.Save("run/agent");  agent.Load("run/agent");
 //
@@ -34,6 +34,14 @@
 
 namespace egads::agent {
 
+// One observation as the agent takes it: uint8 HWC, contiguous rows. Act
+// checks its size and channels against the agent's (a lidar image given to a
+// birdeye agent, or a 128 px frame to a 64 px one, is an error, not noise).
+struct ImageView {
+  const uint8_t* data = nullptr;
+  int height = 0, width = 0, channels = 0;
+};
+
 struct ActState {
   std::vector<float> belief, stoch, prev_action;  // batch 1: (belief), (stoch), (action_dim)
 };
@@ -51,11 +59,12 @@ class Agent {
 
   const AgentConfig& config() const { return config_; }
   ActState InitialState() const;
-  // Filters the observation (uint8 HWC, S x S x C) into the posterior, then
+  // Filters the observation (S x S x C, the agent's image size and channels)
+  // into the posterior, then
   // picks an action in [-1, 1]^A and updates *state. explore: a policy sample
   // plus N(0, expl_noise^2) noise, clipped to [-1, 1] (Dreamer v1), with a
   // posterior sample; otherwise tanh of the policy mean at the posterior mode.
-  std::vector<float> Act(const uint8_t* image_hwc, ActState* state, bool explore);
+  std::vector<float> Act(ImageView image, ActState* state, bool explore);
   // One update (see the file comment). Returns {"loss_model", "loss_actor",
   // "loss_value", "kl", "recon", "reward_loss", "entropy", "grad_norm_model",
   // "grad_norm_actor", "grad_norm_value", "imag_return", "imag_reward",

@@ -74,14 +74,24 @@ struct TrainSchedule {
 double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
 
 struct RunConfig {
-  EnvOptions env;             // env.net_file etc. come from the command line
+  // env.net_file etc. come from the command line; env.obs.types holds the
+  // one observation type the agent sees (env.obs in a config).
+  EnvOptions env = [] {
+    EnvOptions e;
+    e.obs.types = {"birdeye"};
+    return e;
+  }();
   agent::AgentConfig agent = [this] {  // its image size follows the observation's, as in a config file
     agent::AgentConfig a;
     a.image_size = env.obs.image_size_px;
     return a;
   }();
   TrainSchedule train;
-  std::string obs_type = "birdeye";
+  // The agent's observation type: env.obs.types' only entry.
+  const std::string& obs_type() const {
+    static const std::string none;
+    return env.obs.types.empty() ? none : env.obs.types.front();
+  }
   uint64_t seed = 1;
 
   nlohmann::json ToJson() const;
