@@ -68,6 +68,10 @@ std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
                   state->stoch.size() == static_cast<size_t>(config_.stoch) &&
                   state->prev_action.size() == static_cast<size_t>(config_.action_dim),
               "ActState does not match the agent (use InitialState())");
+  if (state->repeat_left > 0) {
+    --state->repeat_left;
+    return state->prev_action;
+  }
   ad::NoGradGuard no_grad;
   ad::Rng rng(engine_());
   ad::Tape& tape = eval_tape_;
@@ -96,6 +100,7 @@ std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
   std::copy(h.data(), h.data() + config_.belief, state->belief.begin());
   std::copy(s.data(), s.data() + config_.stoch, state->stoch.begin());
   state->prev_action = action;
+  state->repeat_left = config_.action_repeat - 1;
   return action;
 }
 

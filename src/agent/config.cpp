@@ -32,6 +32,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Integer("continuation", &C::continuation, {0, 1})
         .Number("cont_scale", &C::cont_scale, {0, 1e3})
         .Number("terminal_weight", &C::terminal_weight, {0, 1e4})
+        .Integer("action_repeat", &C::action_repeat, {1, 8})
         .Integer("horizon", &C::horizon, {1, 1000})
         .Number("gamma", &C::gamma, {0, 1})
         .Number("lambda", &C::lambda, {0, 1})

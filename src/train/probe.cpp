@@ -56,6 +56,9 @@ std::vector<PlanProbe> StandardPlans() {
 
 ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
                        const ProbeOptions& o) {
+  if (agent.config().action_repeat != 1)
+    throw ConfigError("agent.action_repeat", std::to_string(agent.config().action_repeat),
+                      "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
   if (o.states < 1) throw ConfigError("--states", std::to_string(o.states), "an integer >= 1");
   if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
   if (o.prefix_min < 1 || o.prefix_max < o.prefix_min)

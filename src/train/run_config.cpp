@@ -245,6 +245,9 @@ void RunConfig::Validate() const {
   EnvTable().Validate(*this);
   TrainTable().Validate(*this);
   agent.Validate();
+  if (agent.action_repeat > 1 && !train.demos.empty())
+    throw ConfigError("agent.action_repeat", std::to_string(agent.action_repeat),
+                      "1 with train.demos (demonstrations are recorded per 0.1 s step)");
   env.obs.Validate();
   env.traffic.Validate();
   env.termination.Validate();

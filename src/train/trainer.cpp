@@ -287,17 +287,28 @@ void Trainer::RunEpisode() {
   std::vector<uint8_t> image;
   bool first = true;
   double ret = 0.0;
+  // agent.action_repeat = k: an action (the policy's or the prefill's) is
+  // decided every k env steps and held in between; the replay gets one step
+  // per decision, its frame, the action and the k rewards summed.
+  const int repeat = config_.agent.action_repeat;
+  int hold_left = 0;
+  std::vector<float> a;
+  float held_reward = 0.0f;
   for (;;) {
     const cv::Mat& m = obs->Get(config_.obs_type());
-    image.assign(m.data, m.data + m.total() * m.elemSize());
+    const bool decision = hold_left == 0;
+    if (decision) image.assign(m.data, m.data + m.total() * m.elemSize());
+    hold_left = decision ? repeat - 1 : hold_left - 1;
     auto t1 = Clock::now();
-    std::vector<float> a;
-    if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "uniform") {
+    if (!decision) {
+      // a is held
+    } else if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "uniform") {
       a = {uniform(rng_), uniform(rng_)};
     } else if (env_steps_ < sched.prefill_steps && sched.prefill_policy == "smooth") {
       for (float& x : smooth) x = std::clamp(x - 0.15f * x + 0.2f * normal(rng_), -1.0f, 1.0f);
       a = smooth;
     } else {
+      state.repeat_left = 0;  // the loop holds the action itself
       a = agent_->Act({image.data(), m.rows, m.cols, m.channels()}, &state, /*explore=*/true);
       if (sched.explore_noise > 0.0) {
         for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
@@ -325,9 +336,13 @@ void Trainer::RunEpisode() {
     const StepResult& r = *step;
     env_s_ += Since(t2);
     const float reward = static_cast<float>(TrainingReward(r.reward, sched));
-    replay_->Add(image.data(), a.data(), reward, first);
+    held_reward += reward;
+    if (hold_left == 0 || r.done || env_steps_ + 1 >= sched.total_steps) {
+      replay_->Add(image.data(), a.data(), held_reward, first);
+      first = false;
+      held_reward = 0.0f;
+    }
     CountAction(a);
-    first = false;
     ret += reward;
     ++env_steps_;
     obs = r.obs;

@@ -185,3 +185,20 @@ TEST_CASE("agent: Act refuses an observation of another size or channel count") 
   CHECK_THROWS_WITH(a.Act({img.data(), c.image_size, c.image_size, c.channels + 1}, &s, false),
                     Catch::Contains("vs the agent's"));
 }
+
+TEST_CASE("agent: with action_repeat k, Act decides every k-th call and holds the action in between") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.action_repeat = 3;
+  Agent a(c, 1);
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 1, 6, 3);
+  agent::ActState s = a.InitialState();
+  std::vector<std::vector<float>> acts;
+  const size_t frame = static_cast<size_t>(c.image_size) * c.image_size * c.channels;
+  for (int t = 0; t < 6; ++t)
+    acts.push_back(a.Act({b.images.data() + t * frame, c.image_size, c.image_size, c.channels}, &s, /*explore=*/true));
+  CHECK(acts[1] == acts[0]);
+  CHECK(acts[2] == acts[0]);
+  CHECK(acts[3] != acts[0]);  // a new (sampled) decision
+  CHECK(acts[4] == acts[3]);
+  CHECK(acts[5] == acts[3]);
+}

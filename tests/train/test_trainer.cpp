@@ -276,3 +276,26 @@ TEST_CASE("trainer: train.explore_noise holds the policy's training actions away
   CHECK(wide_noisy > wide_quiet + 0.1);
   CHECK(flips_noisy < flips_quiet);  // correlated over ~1 s: fewer flips, not more
 }
+
+TEST_CASE("trainer: with agent.action_repeat 2 the replay holds one step per decision") {
+  auto replay_steps = [](int repeat) {
+    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/repeat_" + std::to_string(repeat);
+    fs::remove_all(out);
+    egads::RunConfig config = TinyRun();
+    config.agent.action_repeat = repeat;
+    config.train.total_steps = 200;
+    config.train.prefill_steps = 100;
+    config.train.train_iters = 1;
+    config.train.checkpoint_every = 200;
+    config.train.eval_every = 1000;
+    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+    egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2);
+    replay.Load(out + "/checkpoint/replay.bin");
+    return replay.size();
+  };
+  const int64_t every_step = replay_steps(1), held = replay_steps(2);
+  INFO("replay steps: repeat 1 " << every_step << ", repeat 2 " << held);
+  CHECK(every_step >= 200);  // 200 env steps plus one terminal row per ended episode
+  CHECK(held >= 100);
+  CHECK(held < every_step * 6 / 10);
+}

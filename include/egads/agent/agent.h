@@ -44,6 +44,7 @@ struct ImageView {
 
 struct ActState {
   std::vector<float> belief, stoch, prev_action;  // batch 1: (belief), (stoch), (action_dim)
+  int repeat_left = 0;  // env steps prev_action is still held (agent.action_repeat)
 };
 
 // An open-loop plan played in the world model (Agent::ImaginePlan).
@@ -64,6 +65,8 @@ class Agent {
   // picks an action in [-1, 1]^A and updates *state. explore: a policy sample
   // plus N(0, expl_noise^2) noise, clipped to [-1, 1] (Dreamer v1), with a
   // posterior sample; otherwise tanh of the policy mean at the posterior mode.
+  // With agent.action_repeat = k, call it every env step: it filters and
+  // decides on every k-th call and returns the held action on the others.
   std::vector<float> Act(ImageView image, ActState* state, bool explore);
   // One update (see the file comment). Returns {"loss_model", "loss_actor",
   // "loss_value", "kl", "recon", "reward_loss", "entropy", "grad_norm_model",

@@ -31,6 +31,10 @@ struct AgentConfig {
   // continuation = 0 drops it (constant gamma, episodes never end in imagination).
   int continuation = 1;
   double cont_scale = 1.0, terminal_weight = 5.0;
+  // Each action is held for this many env steps (0.1 s each); the world model,
+  // the replay and imagination step once per action, so the horizon covers
+  // horizon x action_repeat env steps. 1 = act every step (the paper).
+  int action_repeat = 1;
   int horizon = 15;
   double gamma = 0.99, lambda = 0.95;
   double entropy_scale = 1e-3;
