@@ -146,6 +146,9 @@ void RunImagine(const ImagineArgs& a) {
   if (a.context < 1 || a.horizon < 1) throw egads::ConfigError("--context/--horizon", "", "integers >= 1");
   RunConfig config = LoadRunDirConfig(a.checkpoint);
   std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
+  if (config.agent.action_repeat != 1)
+    throw egads::ConfigError("agent.action_repeat", std::to_string(config.agent.action_repeat),
+                             "1 for egads imagine (it predicts frame by frame)");
   EnvOptions env_opts = config.env;
   if (!a.net.empty()) {
     env_opts.net_file = a.net;
