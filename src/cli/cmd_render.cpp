@@ -91,7 +91,7 @@ void RunRender(const RenderArgs& a) {
       for (const NamedImage& im : obs->images) seen.push_back(im.image.clone());
       double accel = u(rng), steer = u(rng);
       if (use_policy) {
-        std::vector<float> act = agent->Act({seen[0].data, seen[0].rows, seen[0].cols, seen[0].channels()}, &state, /*explore=*/false);
+        std::vector<float> act = agent->Act(ViewOf(seen[0]), &state, /*explore=*/false);
         accel = act[0], steer = act[1];
       }
       const StepResult& r = env.Step(accel, steer);

@@ -10,6 +10,7 @@
 
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
+#include "egads/train/evaluate.h"
 #include "egads/env/route_follower.h"
 #include "egads/train/probe.h"
 #include "egads/train/trainer.h"
@@ -177,7 +178,7 @@ void RunImagine(const ImagineArgs& a) {
       images.insert(images.end(), m.data, m.data + frame);
       std::vector<float> act;
       if (use_policy) {
-        act = agent->Act({m.data, m.rows, m.cols, m.channels()}, &state, /*explore=*/false);
+        act = agent->Act(ViewOf(m), &state, /*explore=*/false);
       } else {
         Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env_opts.ego);
         act = {static_cast<float>(f.x()), static_cast<float>(f.y())};

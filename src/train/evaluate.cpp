@@ -28,7 +28,7 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
     double ret_train = 0.0;
     for (int step = 0;; ++step) {
       const cv::Mat& image = obs->Get(type);
-      std::vector<float> a = agent.Act({image.data, image.rows, image.cols, image.channels()}, &state, /*explore=*/false);
+      std::vector<float> a = agent.Act(ViewOf(image), &state, /*explore=*/false);
       // The step redraws the image buffers: the observer gets a copy.
       const cv::Mat acted_on = observer ? image.clone() : cv::Mat();
       const StepResult& r = env.Step(a[0], a[1]);

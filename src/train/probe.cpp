@@ -8,13 +8,12 @@
 #include <sstream>
 
 #include "egads/common/error.h"
+#include "egads/train/evaluate.h"
 #include "egads/common/seed.h"
 #include "egads/env/route_follower.h"
 
 namespace egads {
 namespace {
-
-agent::ImageView View(const cv::Mat& m) { return {m.data, m.rows, m.cols, m.channels()}; }
 
 // Ranks with ties averaged.
 std::vector<double> Ranks(const std::vector<double>& v) {
@@ -95,7 +94,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
           at_corner = true;
           break;
         }
-        std::vector<float> a = agent.Act(View(obs->Get(type)), &state, false);
+        std::vector<float> a = agent.Act(ViewOf(obs->Get(type)), &state, false);
         if (o.follower_prefix) {
           Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
           a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
@@ -107,7 +106,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         ended = r.done;
       }
       if (ended || (o.at_corners && !at_corner)) continue;
-      agent.Act(View(obs->Get(type)), &state, false);  // the posterior of the probe state
+      agent.Act(ViewOf(obs->Get(type)), &state, false);  // the posterior of the probe state
       ++attempt;
       break;
     }
@@ -119,7 +118,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
       agent::ActState replay_state = agent.InitialState();
       for (const auto& a : prefix) {
         if (policy) {
-          agent.Act(View(obs->Get(type)), &replay_state, false);
+          agent.Act(ViewOf(obs->Get(type)), &replay_state, false);
           replay_state.prev_action = a;
         }
         obs = env.Step(a[0], a[1]).obs;
@@ -129,7 +128,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
       for (int t = 0; t < o.horizon; ++t) {
         std::vector<float> a = plan.action;
         if (policy) {
-          a = agent.Act(View(obs->Get(type)), &replay_state, false);
+          a = agent.Act(ViewOf(obs->Get(type)), &replay_state, false);
         } else if (follow) {
           const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
           a = {static_cast<float>(f.x()), static_cast<float>(f.y())};

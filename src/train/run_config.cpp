@@ -139,13 +139,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Check([](const C& c) { return c.train.demo_fraction < 1.0 ? "" : std::string("a share in [0, 1)"); })
         .Integer<int>("demo_model_updates", [](C& c) -> int& { return c.train.demo_model_updates; }, kCountOrZero)
         .Integer<int>("demo_bc_updates", [](C& c) -> int& { return c.train.demo_bc_updates; }, kCountOrZero)
-        .Custom(
-            "bc_only",
-            [](const nlohmann::json& v, C* c) {
-              if (!v.is_boolean()) throw ConfigError("train.bc_only", v.dump(), "true or false");
-              c->train.bc_only = v.get<bool>();
-            },
-            [](const C& c) { return nlohmann::json(c.train.bc_only); })
+        .Bool("bc_only", [](C& c) -> bool& { return c.train.bc_only; })
         .String("comment", [](C& c) -> std::string& { return c.train.comment; });
     return t;
   }();
@@ -198,11 +192,7 @@ void ApplyEnvOverrides(const std::vector<std::string>& assignments, EnvOptions* 
   c.env = *env;
   EnvTable().Read(j["env"], &c);
   c.env.obs.types = env->obs.types;  // the command's types, possibly several
-  c.env.traffic.Validate();
-  c.env.termination.Validate();
-  c.env.reward.Validate();
-  c.env.obs.Validate();
-  *env = c.env;
+  *env = c.env;  // the table checked each key; the DrivingEnv validates the whole when it is built
 }
 
 void ApplyOverride(nlohmann::json* j, const std::string& assignment) {

@@ -15,6 +15,7 @@
 
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
+#include "egads/train/evaluate.h"
 #include "egads/common/seed.h"
 #include "egads/sim/route_planner.h"
 #include "egads/train/checkpoint_dir.h"
@@ -309,7 +310,7 @@ void Trainer::RunEpisode() {
       a = smooth;
     } else {
       state.repeat_left = 0;  // the loop holds the action itself
-      a = agent_->Act({image.data(), m.rows, m.cols, m.channels()}, &state, /*explore=*/true);
+      a = agent_->Act(ViewOf(m), &state, /*explore=*/true);
       if (sched.explore_noise > 0.0) {
         for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
         const bool aimed = sched.explore_turn_deg <= 0.0 ||

@@ -44,7 +44,6 @@ class ConfigTable {
 
   explicit ConfigTable(std::string section) : section_(std::move(section)) {}
 
-  const std::string& section() const { return section_; }
   std::string Key(const std::string& key) const { return section_ + "." + key; }
 
   // An integer member (int, int64_t) in [lo, hi]; `allowed`, when given, is the
@@ -123,14 +122,15 @@ class ConfigTable {
     return *this;
   }
 
-  ConfigTable& Bool(const char* key, bool S::*member) {
+  template <typename Access>
+  ConfigTable& Bool(const char* key, Access access) {
     const std::string name = Key(key);
     fields_.push_back({key,
                        [=](const nlohmann::json& v, S* s) {
                          if (!v.is_boolean()) throw ConfigError(name, v.dump(), "true or false");
-                         s->*member = v.get<bool>();
+                         access(*s) = v.get<bool>();
                        },
-                       [=](const S& s) { return nlohmann::json(s.*member); }, [](const S&) {}, {}});
+                       [=](const S& s) { return nlohmann::json(access(const_cast<S&>(s))); }, [](const S&) {}, {}});
     return *this;
   }
 
@@ -173,7 +173,6 @@ class ConfigTable {
     CheckRules(s);
   }
 
-  bool Contains(const std::string& key) const { return Find(key) != nullptr; }
   std::string KeyList() const {
     std::string out;
     for (const Field& f : fields_) out += (out.empty() ? "" : ", ") + f.key;
@@ -212,10 +211,9 @@ class ConfigTable {
     return os.str();
   }
   static std::string AllowedText(const std::vector<int64_t>& allowed) {
-    std::string out;
-    for (size_t i = 0; i < allowed.size(); ++i)
-      out += (i == 0 ? "" : i + 1 == allowed.size() ? " or " : ", ") + std::to_string(allowed[i]);
-    return out;
+    std::vector<std::string> choices;
+    for (int64_t v : allowed) choices.push_back(std::to_string(v));
+    return ChoiceText(choices);
   }
   static std::string ChoiceText(const std::vector<std::string>& choices) {
     std::string out;

@@ -22,6 +22,11 @@
 
 namespace egads {
 
+// An observation image as the agent takes it (Agent::Act checks its shape).
+inline agent::ImageView ViewOf(const cv::Mat& image) {
+  return {image.data, image.rows, image.cols, image.channels()};
+}
+
 // Evaluation of a policy on one network: deterministic actions.
 // With a schedule, each episode's return of the training reward too (f1/f2
 // plus the lane terms, TrainingReward); the summary's AR stays the paper's f1.

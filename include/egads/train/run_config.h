@@ -113,7 +113,8 @@ RunConfig WithEnvOverrides(const RunConfig& config, const std::vector<std::strin
 // --set env.key=value on commands that build their environment from flags
 // (drive, render without a run): each key is read into *env as a config
 // file's env section would be, with the same names and checks; the keys not
-// set keep their values. env.obs and env.image_size are the commands' own
+// set keep their values (the DrivingEnv built from *env checks the whole).
+// env.obs and env.image_size are the commands' own
 // flags (--obs, --image-size) and are refused here.
 void ApplyEnvOverrides(const std::vector<std::string>& assignments, EnvOptions* env);
 
