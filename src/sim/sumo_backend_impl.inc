@@ -12,7 +12,12 @@ constexpr double kMatchThresholdM = 15.0;
 
 class BACKEND_NAME final : public SumoBackend {
  public:
-  void Start(const std::vector<std::string>& args) override { SUMO_API::Simulation::start(args); }
+  void Start(const std::vector<std::string>& args) override {
+#if BACKEND_HAS_GUI
+    StdoutToStderr quiet_stdout;  // defined by the libtraci backend
+#endif
+    SUMO_API::Simulation::start(args);
+  }
   void Load(const std::vector<std::string>& args) override {
     // Simulation::load wants the arguments without the binary name.
     SUMO_API::Simulation::load(std::vector<std::string>(args.begin() + 1, args.end()));

@@ -67,6 +67,8 @@ const ConfigTable<RunConfig>& EnvTable() {
               return nlohmann::json(std::isfinite(m) ? m : 0.0);
             })
         .Number("desired_speed_mps", [](C& c) -> double& { return c.env.reward.desired_speed_mps; }, kPositive)
+        .Number("max_steer_rad", [](C& c) -> double& { return c.env.ego.max_steer_rad; }, {0, 1.5, true})
+        .Number("steer_rate_radps", [](C& c) -> double& { return c.env.ego.steer_rate_limit_radps; }, {0, 100, true})
         .Custom(
             "obs",
             [](const nlohmann::json& v, C* c) {

@@ -23,8 +23,10 @@ struct RunResult {
   std::string out;  // stdout and stderr together
 };
 
-RunResult RunEgads(const std::string& args, bool stdout_only = false) {
-  const std::string cmd = std::string(EGADS_BINARY_DIR) + "/egads " + args + (stdout_only ? " 2>/dev/null" : " 2>&1");
+// `wrapper` runs before the binary, e.g. "xvfb-run -a".
+RunResult RunEgads(const std::string& args, bool stdout_only = false, const std::string& wrapper = "") {
+  const std::string cmd = wrapper + (wrapper.empty() ? "" : " ") + std::string(EGADS_BINARY_DIR) + "/egads " + args +
+                          (stdout_only ? " 2>/dev/null" : " 2>&1");
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe);
   std::string out;
@@ -276,6 +278,22 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   nlohmann::json rj = nlohmann::json::parse(repeated.out);
   CHECK(rj.size() == 2);
   CHECK(rj[Town("town06")]["episodes"][0]["steps"].get<int>() <= 40);
+  // --gui: sumo-gui through libtraci (on a virtual display), one window for
+  // all episodes, and stdout still pure JSON.
+  const std::string exec_log = dir + "/gui_exec.txt";
+  RunResult gui = RunEgads("eval --run " + dir + " --net " + Town("town03") +
+                               " --episodes 2 --gui --delay 0 --set env.vehicles=5 env.max_steps=15 --json",
+                           true, "xvfb-run -a strace -f -e trace=execve -o " + exec_log);
+  INFO(gui.out);
+  REQUIRE(gui.exit_code == 0);
+  CHECK(nlohmann::json::parse(gui.out)[Town("town03")]["episodes"].size() == 2);
+  int gui_starts = 0;
+  std::ifstream exec_lines(exec_log);
+  for (std::string line; std::getline(exec_lines, line);)
+    if (line.find("execve(\"") != std::string::npos && line.find("sumo-gui\", [") != std::string::npos &&
+        line.find("= 0") != std::string::npos)
+      ++gui_starts;
+  CHECK(gui_starts == 1);
   RunResult agent_key = RunEgads("eval --run " + dir + " --set agent.batch=3");
   CHECK(agent_key.exit_code == 2);
   CHECK_THAT(agent_key.out, Catch::Contains("--set") && Catch::Contains("agent.batch=3"));
