@@ -22,9 +22,9 @@ struct DriveArgs {
   uint64_t seed = 1;
   int vehicles = TrafficOptions{}.vehicles;
   int max_steps = TerminationOptions{}.max_steps;
-  int delay_ms = 50;
-  bool gui = false, json = false;
+  bool json = false;
   ScenarioFlags scenario;
+  GuiFlags gui;
   std::vector<std::string> sets;
 };
 
@@ -40,8 +40,7 @@ void RunDrive(const DriveArgs& a) {
   opts.control = a.policy == "sumo" ? EgoControl::kSumoExpert : EgoControl::kAgent;
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
   opts.seed = a.seed;
-  opts.gui = a.gui;
-  opts.gui_delay_ms = a.delay_ms;
+  ApplyGuiFlags(a.gui, &opts);
   opts.traffic.vehicles = a.vehicles;
   opts.termination.max_steps = a.max_steps;
   ApplyEnvOverrides(a.sets, &opts);
@@ -100,9 +99,8 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
-  cmd->add_flag("--gui", args->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
   cmd->add_option("--set", args->sets, "Override an env key as a config file would: env.key=value (repeatable)");
-  cmd->add_option("--delay", args->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
+  AddGuiFlags(cmd, &args->gui);
   cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");
   cmd->callback([args] { RunDrive(*args); });
 }

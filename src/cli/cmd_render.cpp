@@ -19,11 +19,11 @@ namespace {
 struct RenderArgs {
   std::string run, net, routes, out, obs, mode, policy = "sumo";
   std::vector<std::string> sets;
-  int image_size = 128, steps = 1000, episodes = 1, video_px = 512, vehicles = TrafficOptions{}.vehicles,
-      delay_ms = 50;
+  int image_size = 128, steps = 1000, episodes = 1, video_px = 512, vehicles = TrafficOptions{}.vehicles;
   uint64_t seed = 1;
-  bool no_png = false, gui = false;
+  bool no_png = false;
   ScenarioFlags scenario;
+  GuiFlags gui;
 };
 
 std::string FileName(std::string type) {
@@ -68,8 +68,7 @@ void RunRender(const RenderArgs& a) {
   if (!a.routes.empty()) opts.routes_file = a.routes;
   if (!a.mode.empty()) opts.mode = ParseRouteMode(a.mode, "--mode");
   opts.seed = a.seed;
-  opts.gui = a.gui;
-  opts.gui_delay_ms = a.delay_ms;
+  ApplyGuiFlags(a.gui, &opts);
   DrivingEnv env(opts);
   CreateDirectories(a.out, "the rendered drive, --out");
   std::vector<std::unique_ptr<StepVideo>> videos;
@@ -149,8 +148,7 @@ void AddRenderCommand(CLI::App& app) {
   cmd->add_option("--mode", args->mode, "random | roundabout (default: the run's, else random)");
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles (not with --run)")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
-  cmd->add_flag("--gui", args->gui, "Also watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
-  cmd->add_option("--delay", args->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
+  AddGuiFlags(cmd, &args->gui);
   cmd->callback([args] { RunRender(*args); });
 }
 

@@ -70,10 +70,11 @@ void RunTrain(const TrainArgs& a) {
 struct EvalArgs {
   std::string checkpoint, mode, frames;
   std::vector<std::string> nets, sets;
-  int episodes = 10, delay_ms = 50, threads = 0;
+  int episodes = 10, threads = 0;
   uint64_t seed = 1;
-  bool json = false, gui = false;
+  bool json = false;
   ScenarioFlags scenario;
+  GuiFlags gui;
 };
 
 void RunEval(const EvalArgs& a) {
@@ -102,8 +103,7 @@ void RunEval(const EvalArgs& a) {
       env_opts.additional_files = scenario_env.additional_files;
       if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
       env_opts.seed = a.seed;
-      env_opts.gui = a.gui;
-      env_opts.gui_delay_ms = a.delay_ms;
+      ApplyGuiFlags(a.gui, &env_opts);
       EvalResult r;
       {
         DrivingEnv env(env_opts);
@@ -280,8 +280,7 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
-  eval->add_flag("--gui", e->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
-  eval->add_option("--delay", e->delay_ms, "With --gui: sumo-gui's delay per step in ms")->check(kNonNegativeInt)->capture_default_str();
+  AddGuiFlags(eval, &e->gui);
   eval->callback([e] { RunEval(*e); });
 
   auto im = std::make_shared<ImagineArgs>();

@@ -33,6 +33,18 @@ void ApplyScenarioFlags(const ScenarioFlags& flags, const std::string& net_flag,
   }
 }
 
+void AddGuiFlags(CLI::App* command, GuiFlags* flags) {
+  command->add_flag("--gui", flags->gui, "Watch in sumo-gui (through libtraci; needs a display, e.g. xvfb-run -a)");
+  command->add_option("--delay", flags->delay_ms, "With --gui: sumo-gui's delay per step in ms")
+      ->check(kNonNegativeInt)
+      ->capture_default_str();
+}
+
+void ApplyGuiFlags(const GuiFlags& flags, EnvOptions* env) {
+  env->gui = flags.gui;
+  env->gui_delay_ms = flags.delay_ms;
+}
+
 namespace {
 
 CLI::Validator IntAtLeast(long long min) {

@@ -49,6 +49,14 @@ void AddScenarioFlags(CLI::App* command, ScenarioFlags* flags);
 // (net_flag non-empty) that is a ConfigError naming both.
 void ApplyScenarioFlags(const ScenarioFlags& flags, const std::string& net_flag, EnvOptions* env);
 
+// Watching in sumo-gui on drive, render and eval: --gui and --delay MS.
+struct GuiFlags {
+  bool gui = false;
+  int delay_ms = 50;
+};
+void AddGuiFlags(CLI::App* command, GuiFlags* flags);
+void ApplyGuiFlags(const GuiFlags& flags, EnvOptions* env);
+
 // Parses and runs; maps --help to 0, bad flags, bad files and bad config
 // values to 2 (with the message on stderr), simulator failures to 1.
 int Run(CLI::App& app, int argc, char** argv);
