@@ -1,5 +1,7 @@
 #include "egads/agent/replay.h"
 
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
@@ -27,7 +29,7 @@ struct Checksum {
   void Add(const void* data, size_t n) {
     const auto* p = static_cast<const uint8_t*>(data);
     size_t i = 0;
-    while (num_pending > 0 && i < n) {
+    while (num_pending > 0 && num_pending < 8 && i < n) {
       pending[num_pending++] = p[i++];
       if (num_pending == 8) {
         Word(pending);
@@ -35,7 +37,9 @@ struct Checksum {
       }
     }
     for (; i + 8 <= n; i += 8) Word(p + i);
-    for (; i < n; ++i) pending[num_pending++] = p[i];
+    // Fewer than 8 bytes are left, and pending is empty unless they are none.
+    std::memcpy(pending + num_pending, p + i, n - i);
+    num_pending += static_cast<int>(n - i);
   }
   uint64_t Final() {
     for (int i = 0; i < num_pending; ++i) h = (h ^ pending[i]) * 1099511628211ull;
@@ -61,10 +65,11 @@ ReplayBuffer::ReplayBuffer(int64_t capacity_steps, int height, int width, int ch
   actions_.resize(static_cast<size_t>(capacity_ * action_dim_));
   rewards_.resize(static_cast<size_t>(capacity_));
   first_.resize(static_cast<size_t>(capacity_));
-  terminal_.resize(static_cast<size_t>(capacity_));
+  flags_.resize(static_cast<size_t>(capacity_));
 }
 
-void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal) {
+void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal,
+                       bool focus) {
   int64_t slot;
   if (size_ < capacity_) {
     slot = Physical(size_);
@@ -77,8 +82,10 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   std::memcpy(&actions_[static_cast<size_t>(slot * action_dim_)], action, sizeof(float) * action_dim_);
   rewards_[static_cast<size_t>(slot)] = reward;
   first_[static_cast<size_t>(slot)] = first ? 1 : 0;
-  terminal_[static_cast<size_t>(slot)] = terminal ? 1 : 0;
+  flags_[static_cast<size_t>(slot)] = (terminal ? kTerminal : 0) | (focus ? kFocus : 0);
+  if (focus) focus_.push_back(total_added_);
   ++total_added_;
+  while (!focus_.empty() && focus_.front() < total_added_ - size_) focus_.pop_front();  // evicted
 }
 
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
@@ -113,7 +120,7 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   return c;
 }
 
-SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) const {
+SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction) const {
   EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
   EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");
   SequenceBatch b;
@@ -129,8 +136,14 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) c
   b.first.resize(tb);
   b.terminal.resize(tb);
   std::uniform_int_distribution<int64_t> start_dist(0, size_ - chunk);
+  const int focused = focus_.empty() ? 0 : std::clamp(static_cast<int>(std::lround(focus_fraction * batch)), 0, batch);
+  const int64_t oldest = total_added_ - size_;  // the number of logical step 0
+  auto focused_start = [&] {
+    const int64_t f = focus_[std::uniform_int_distribution<size_t>(0, focus_.size() - 1)(rng)] - oldest;
+    return std::uniform_int_distribution<int64_t>(std::max<int64_t>(0, f - chunk + 1), std::min(f, size_ - chunk))(rng);
+  };
   for (int j = 0; j < batch; ++j) {
-    const int64_t start = start_dist(rng);
+    const int64_t start = j < focused ? focused_start() : start_dist(rng);
     for (int t = 0; t < chunk; ++t) {
       const int64_t logical = start + t;
       const int64_t p = Physical(logical);
@@ -143,7 +156,7 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng) c
       // The oldest retained step may be mid-episode (its start was evicted):
       // it still starts the retained history.
       b.first[o] = (first_[static_cast<size_t>(p)] || logical == 0) ? 1 : 0;
-      b.terminal[o] = terminal_[static_cast<size_t>(p)];
+      b.terminal[o] = (flags_[static_cast<size_t>(p)] & kTerminal) ? 1 : 0;
     }
   }
   return b;
@@ -182,8 +195,8 @@ void ReplayBuffer::Save(const std::string& path) const {
     if (run2 > 0) write(rewards_.data(), sizeof(float) * run2);
     write(&first_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
     if (run2 > 0) write(first_.data(), static_cast<size_t>(run2));
-    write(&terminal_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
-    if (run2 > 0) write(terminal_.data(), static_cast<size_t>(run2));
+    write(&flags_[static_cast<size_t>(head_)], static_cast<size_t>(run1));
+    if (run2 > 0) write(flags_.data(), static_cast<size_t>(run2));
     const uint64_t digest = sum.Final();
     out.write(reinterpret_cast<const char*>(&digest), sizeof(digest));
     out.flush();
@@ -214,6 +227,7 @@ void ReplayBuffer::Load(const std::string& path) {
   Checksum sum;
   auto fail = [&](const std::string& why) {
     head_ = size_ = total_added_ = 0;  // never leave a half-loaded buffer behind
+    focus_.clear();
     throw IoError(path, "a replay file", why);
   };
   // Reads `count` records of `record` bytes, dropping the first `skip` (only
@@ -235,13 +249,16 @@ void ReplayBuffer::Load(const std::string& path) {
   read(actions_.data(), static_cast<int64_t>(sizeof(float)) * action_dim_);
   read(rewards_.data(), sizeof(float));
   read(first_.data(), 1);
-  read(terminal_.data(), 1);
+  read(flags_.data(), 1);
   uint64_t stored = 0;
   in.read(reinterpret_cast<char*>(&stored), sizeof(stored));
   if (!in || stored != sum.Final()) fail("checksum mismatch");
   head_ = 0;
   size_ = keep;
   total_added_ = h.total_added;
+  focus_.clear();
+  for (int64_t i = 0; i < size_; ++i)
+    if (flags_[static_cast<size_t>(i)] & kFocus) focus_.push_back(total_added_ - size_ + i);
 }
 
 }  // namespace egads::agent

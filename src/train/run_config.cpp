@@ -112,6 +112,8 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("explore_noise", [](C& c) -> double& { return c.train.explore_noise; }, {0, 10})
         .Number("explore_noise_time_s", [](C& c) -> double& { return c.train.explore_noise_time_s; }, {0.1, 100})
         .Number("explore_turn_deg", [](C& c) -> double& { return c.train.explore_turn_deg; }, {0, 180})
+        .Number("focus_turn_deg", [](C& c) -> double& { return c.train.focus_turn_deg; }, {0, 180})
+        .Number("focus_fraction", [](C& c) -> double& { return c.train.focus_fraction; }, {0, 1})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)

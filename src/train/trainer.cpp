@@ -29,7 +29,7 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kTurnAheadM = 20.0;  // how far along the route train.explore_turn_deg looks
+constexpr double kTurnAheadM = 20.0;  // how far along the route train.explore_turn_deg and focus_turn_deg look
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -138,9 +138,10 @@ void Trainer::Progress(bool force) {
 // come from them.
 agent::SequenceBatch Trainer::SampleBatch() {
   const int batch = config_.agent.batch, chunk = config_.agent.chunk;
-  if (!demos_.buffer) return replay_->Sample(batch, chunk, rng_);
+  const double focus = config_.train.focus_turn_deg > 0.0 ? config_.train.focus_fraction : 0.0;
+  if (!demos_.buffer) return replay_->Sample(batch, chunk, rng_, focus);
   const int from_demos = std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1);
-  agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_);
+  agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_, focus);
   if (from_demos == 0) return own;
   return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
 }
@@ -223,6 +224,8 @@ void Trainer::TrainUpdates() {
   line["kind"] = "train";
   line["updates"] = updates_;
   line["sim_errors"] = sim_errors_;
+  if (config_.train.focus_turn_deg > 0.0)
+    line["focus_share"] = static_cast<double>(replay_->focus_steps()) / std::max<int64_t>(1, replay_->size());
   const double total = env_s_ + act_s_ + update_s_;
   line["time_share"] = {{"env", env_s_ / total}, {"act", act_s_ / total}, {"update", update_s_ / total}};
   Log(line);
@@ -295,10 +298,18 @@ void Trainer::RunEpisode() {
   int hold_left = 0;
   std::vector<float> a;
   float held_reward = 0.0f;
+  // Whether the route turns just ahead of the ego: where train.explore_turn_deg
+  // aims its noise and which steps train.focus_turn_deg marks.
+  auto turn_ahead_deg = [&] { return RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kTurnAheadM); };
+  auto focus_here = [&] { return sched.focus_turn_deg > 0.0 && turn_ahead_deg() >= sched.focus_turn_deg; };
+  bool focus = false;
   for (;;) {
     const cv::Mat& m = obs->Get(config_.obs_type());
     const bool decision = hold_left == 0;
-    if (decision) image.assign(m.data, m.data + m.total() * m.elemSize());
+    if (decision) {
+      image.assign(m.data, m.data + m.total() * m.elemSize());
+      focus = focus_here();
+    }
     hold_left = decision ? repeat - 1 : hold_left - 1;
     auto t1 = Clock::now();
     if (!decision) {
@@ -313,9 +324,7 @@ void Trainer::RunEpisode() {
       a = agent_->Act(ViewOf(m), &state, /*explore=*/true);
       if (sched.explore_noise > 0.0) {
         for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
-        const bool aimed = sched.explore_turn_deg <= 0.0 ||
-                           RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kTurnAheadM) >=
-                               sched.explore_turn_deg;
+        const bool aimed = sched.explore_turn_deg <= 0.0 || turn_ahead_deg() >= sched.explore_turn_deg;
         if (aimed) {
           for (size_t k = 0; k < a.size(); ++k)
             a[k] = std::tanh(std::atanh(std::clamp(a[k], -0.999999f, 0.999999f)) + noise[k]);
@@ -339,7 +348,7 @@ void Trainer::RunEpisode() {
     const float reward = static_cast<float>(TrainingReward(r.reward, sched));
     held_reward += reward;
     if (hold_left == 0 || r.done || env_steps_ + 1 >= sched.total_steps) {
-      replay_->Add(image.data(), a.data(), held_reward, first);
+      replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus);
       first = false;
       held_reward = 0.0f;
     }
@@ -353,7 +362,8 @@ void Trainer::RunEpisode() {
       // the run's) cut the episode.
       const cv::Mat& last = obs->Get(config_.obs_type());
       const std::vector<float> no_action(a.size(), 0.0f);
-      replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps);
+      replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps,
+                   focus_here());
     }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
     Progress(false);

@@ -112,3 +112,50 @@ TEST_CASE("Replay save/load round trip and corruption errors", "[agent][replay]"
   std::filesystem::remove(path);
   CHECK_THROWS_AS(q.Load(path), egads::IoError);
 }
+
+TEST_CASE("Replay focus steps: a share of the sequences contains one, through eviction and save/load", "[agent][replay]") {
+  ReplayBuffer r(60, 4, 4, 3, 2);
+  std::vector<uint8_t> img(4 * 4 * 3, 0);
+  // Steps 0..119, reward = step; focus on every 25th (0, 25, 50, 75, 100);
+  // the buffer keeps 60..119, so 75 and 100 are the retained focus steps.
+  for (int i = 0; i < 120; ++i) {
+    const float a[2] = {0.0f, 0.0f};
+    r.Add(img.data(), a, static_cast<float>(i), i % 10 == 0, /*terminal=*/false, /*focus=*/i % 25 == 0);
+  }
+  CHECK(r.focus_steps() == 2);
+  auto contains_focus = [](const SequenceBatch& b, int j) {
+    for (int t = 0; t < b.chunk; ++t) {
+      const int step = static_cast<int>(b.rewards[static_cast<size_t>(t) * b.batch + j]);
+      if (step == 75 || step == 100) return true;
+    }
+    return false;
+  };
+  auto focused_share = [&](const ReplayBuffer& buffer, double fraction) {
+    std::mt19937_64 rng(9);
+    int focused = 0, total = 0;
+    for (int rep = 0; rep < 200; ++rep) {
+      const SequenceBatch b = buffer.Sample(8, 6, rng, fraction);
+      for (int j = 0; j < 8; ++j) {
+        if (j < 4 && fraction == 0.5) CHECK(contains_focus(b, j));  // the first half asked for
+        focused += contains_focus(b, j) ? 1 : 0;
+        ++total;
+      }
+    }
+    return static_cast<double>(focused) / total;
+  };
+  // Uniform: 12 of the 55 start positions hold a focus step (22 %).
+  CHECK(focused_share(r, 0.0) < 0.3);
+  CHECK(focused_share(r, 0.5) > 0.5);
+  const std::string path = TempPath("focus.bin");
+  r.Save(path);
+  ReplayBuffer loaded(60, 4, 4, 3, 2);
+  loaded.Load(path);
+  CHECK(loaded.focus_steps() == 2);
+  CHECK(focused_share(loaded, 0.5) > 0.5);
+  std::filesystem::remove(path);
+  // Without focus steps a fraction changes nothing.
+  ReplayBuffer plain(60, 4, 4, 3, 2);
+  AddSteps(&plain, 0, 30);
+  std::mt19937_64 rng(2);
+  CHECK(plain.Sample(4, 5, rng, 1.0).batch == 4);
+}

@@ -26,9 +26,14 @@
 // standstill): the continuation head learns 1 - terminal_t. An episode cut
 // by the step limit (truncation) stores its last observation with terminal
 // false: time running out is not a property of the state.
+//
+// Focus steps: a step added with focus = true (e.g. the route turns just
+// ahead) can be asked for: Sample(..., focus_fraction) draws that share of
+// its sequences so that each contains a focus step, the rest uniformly.
 #pragma once
 
 #include <cstdint>
+#include <deque>
 #include <random>
 #include <string>
 #include <vector>
@@ -57,8 +62,10 @@ class ReplayBuffer {
   ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim);
 
   // Appends one step; beyond capacity the oldest step is dropped.
-  void Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal = false);
+  void Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal = false,
+           bool focus = false);
   int64_t size() const { return size_; }
+  int64_t focus_steps() const { return static_cast<int64_t>(focus_.size()); }  // retained ones
   int64_t total_added() const { return total_added_; }
   int64_t capacity() const { return capacity_; }
   bool CanSample(int chunk) const { return chunk >= 1 && size_ >= chunk; }
@@ -66,7 +73,10 @@ class ReplayBuffer {
   // sequence never spans the write position (no splice of newest and oldest).
   // Episode boundaries inside a sequence are marked by first = 1; the step
   // at which the buffer's retained history begins is always marked first.
-  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng) const;
+  // With focus_fraction > 0, round(focus_fraction * batch) of the sequences
+  // each contain a retained focus step (uniform over those steps), when there
+  // are any.
+  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0) const;
   // Binary file of the retained steps (oldest first), written to path.tmp and
   // renamed into place.
   void Save(const std::string& path) const;
@@ -82,7 +92,11 @@ class ReplayBuffer {
   int64_t image_bytes_;
   std::vector<uint8_t> images_;
   std::vector<float> actions_, rewards_;
-  std::vector<uint8_t> first_, terminal_;
+  // Per step: bit 0 terminal, bit 1 focus (a file written before focus
+  // steps existed has bit 1 clear, so it loads as it was).
+  static constexpr uint8_t kTerminal = 1, kFocus = 2;
+  std::vector<uint8_t> first_, flags_;
+  std::deque<int64_t> focus_;  // focus steps' numbers in the order added (total_added_ at their Add)
   int64_t head_ = 0;  // physical index of the oldest step
   int64_t size_ = 0, total_added_ = 0;
 };

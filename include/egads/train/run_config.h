@@ -51,6 +51,12 @@ struct TrainSchedule {
   // at least this many degrees within the next 20 m, so the replay gets turns
   // taken both ways without noise on the straights. 0 = everywhere.
   double explore_turn_deg = 0.0;
+  // Turn-focused replay: > 0 marks the steps where the route turns at least
+  // this many degrees within the next 20 m, and focus_fraction of every
+  // world-model batch's own sequences each contain such a step (the
+  // imagination starts from their states too). 0 = uniform sampling.
+  double focus_turn_deg = 0.0;
+  double focus_fraction = 0.5;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
