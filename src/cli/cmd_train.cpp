@@ -218,7 +218,8 @@ void RunImagine(const ImagineArgs& a) {
 struct ProbeArgs {
   std::string checkpoint, net, prefix = "policy", at = "anywhere";
   ProbeOptions options;
-  bool json = false;
+  int episodes = 8;
+  bool json = false, open_loop = false;
 };
 
 void RunProbe(const ProbeArgs& a) {
@@ -238,6 +239,14 @@ void RunProbe(const ProbeArgs& a) {
   o.at_corners = a.at == "corners";
   o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
   DrivingEnv env(env_opts);
+  if (a.open_loop) {
+    if (a.at != "anywhere") throw egads::ConfigError("--at", a.at, "no value with --open-loop (it reports corners and elsewhere)");
+    const OpenLoopReport r = ProbeOpenLoop(
+        env, *agent, config.train,
+        {.episodes = a.episodes, .horizon = o.horizon, .seed = o.seed, .follower = o.follower_prefix});
+    std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
+    return;
+  }
   ProbeReport r = ProbePlans(env, *agent, config.train, o);
   if (a.json) {
     std::cout << r.ToJson().dump(2) << "\n";
@@ -308,6 +317,10 @@ void AddTrainCommands(CLI::App& app) {
                     "anywhere | corners (each probe state just before the route turns >= 45 deg within 20 m)")
       ->capture_default_str();
   probe->add_option("--seed", pr->options.seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
+  probe->add_flag("--open-loop", pr->open_loop,
+                  "Instead: drive whole episodes (--prefix decides who) and report the open-loop reward error by steps "
+                  "ahead, before turns and elsewhere");
+  probe->add_option("--episodes", pr->episodes, "With --open-loop: episodes driven")->capture_default_str();
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
   probe->callback([pr] { RunProbe(*pr); });
 }

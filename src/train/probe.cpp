@@ -190,4 +190,115 @@ nlohmann::json ProbeReport::ToJson() const {
           {"rank_correlation", rank_correlation}};
 }
 
+OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
+                             const OpenLoopOptions& o) {
+  if (agent.config().action_repeat != 1)
+    throw ConfigError("agent.action_repeat", std::to_string(agent.config().action_repeat),
+                      "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
+  if (o.episodes < 1) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 1");
+  if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
+  const std::string type = env.options().obs.types.at(0);
+  const int H = o.horizon;
+  OpenLoopReport report;
+  report.horizon = H;
+  report.driver = o.follower ? "follower" : "policy";
+  for (OpenLoopGroup* g : {&report.corners, &report.elsewhere}) {
+    g->abs_error.assign(H, 0.0);
+    g->real.assign(H, 0.0);
+    g->imagined.assign(H, 0.0);
+  }
+  RouteFollower follower;
+  for (int e = 0; e < o.episodes; ++e) {
+    const Observation* obs = &env.Reset(MixSeed(o.seed * 7919ULL + e));
+    agent::ActState state = agent.InitialState();
+    std::vector<agent::ActState> states;  // posterior before each action
+    std::vector<std::vector<float>> actions;
+    std::vector<double> rewards;
+    std::vector<bool> at_corner;
+    for (bool done = false; !done;) {
+      std::vector<float> a = agent.Act(ViewOf(obs->Get(type)), &state, false);
+      if (o.follower) {
+        const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+        a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+        state.prev_action = a;  // the model is fed the action taken
+      }
+      states.push_back(state);
+      at_corner.push_back(RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >=
+                          o.corner_turn_deg);
+      actions.push_back(a);
+      const StepResult& r = env.Step(a[0], a[1]);
+      rewards.push_back(TrainingReward(r.reward, schedule));
+      obs = r.obs;
+      done = r.done;
+    }
+    // states[t] is the posterior of o_t; imagining actions[t..t+H) from it
+    // predicts rewards[t..t+H) (r_hat(s_{t+1}) is the reward of a_t).
+    const int n = static_cast<int>(rewards.size());
+    for (int t = 0; t + H <= n; t += 3) {
+      const agent::PlanRollout ro = agent.ImagineActions(
+          states[t], std::vector<std::vector<float>>(actions.begin() + t, actions.begin() + t + H));
+      OpenLoopGroup& g = at_corner[t] ? report.corners : report.elsewhere;
+      double sum_r = 0, sum_i = 0;
+      for (int k = 0; k < H; ++k) {
+        const double real = rewards[t + k], imagined = ro.rewards[k];
+        g.abs_error[k] += std::abs(imagined - real);
+        g.real[k] += real;
+        g.imagined[k] += imagined;
+        sum_r += real;
+        sum_i += imagined;
+      }
+      g.sum_abs_error += std::abs(sum_i - sum_r);
+      g.sum_real += sum_r;
+      g.sum_imagined += sum_i;
+      ++g.starts;
+    }
+  }
+  for (OpenLoopGroup* g : {&report.corners, &report.elsewhere}) {
+    if (g->starts == 0) continue;
+    for (int k = 0; k < H; ++k) {
+      g->abs_error[k] /= g->starts;
+      g->real[k] /= g->starts;
+      g->imagined[k] /= g->starts;
+    }
+    g->sum_abs_error /= g->starts;
+    g->sum_real /= g->starts;
+    g->sum_imagined /= g->starts;
+  }
+  return report;
+}
+
+std::string OpenLoopReport::Table() const {
+  std::ostringstream md;
+  md << "Open-loop reward prediction under the " << driver << "'s actions (training reward per step; "
+     << corners.starts << " starts before a turn, " << elsewhere.starts << " elsewhere):\n\n";
+  md << "| steps ahead | corners: mean abs error | real | imagined | elsewhere: mean abs error | real | imagined |\n"
+     << "|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto cell = [](const OpenLoopGroup& g, const std::vector<double>& v, int k) {
+    return g.starts ? FormatFixed(v[k], 2) : std::string("—");
+  };
+  for (int k = 0; k < horizon; ++k) {
+    if (k != 0 && k != horizon - 1 && (k + 1) % 5 != 0 && k != 2) continue;  // 1, 3, 5, 10, ..., H
+    md << "| " << k + 1 << " | " << cell(corners, corners.abs_error, k) << " | " << cell(corners, corners.real, k)
+       << " | " << cell(corners, corners.imagined, k) << " | " << cell(elsewhere, elsewhere.abs_error, k) << " | "
+       << cell(elsewhere, elsewhere.real, k) << " | " << cell(elsewhere, elsewhere.imagined, k) << " |\n";
+  }
+  auto sums = [](const OpenLoopGroup& g) {
+    return g.starts ? FormatFixed(g.sum_abs_error, 1) + " | " + FormatFixed(g.sum_real, 1) + " | " +
+                          FormatFixed(g.sum_imagined, 1)
+                    : std::string("— | — | —");
+  };
+  md << "| sum of " << horizon << " | " << sums(corners) << " | " << sums(elsewhere) << " |\n";
+  return md.str();
+}
+
+nlohmann::json OpenLoopReport::ToJson() const {
+  auto group = [](const OpenLoopGroup& g) {
+    return nlohmann::json{{"starts", g.starts},          {"abs_error", g.abs_error},
+                          {"real", g.real},              {"imagined", g.imagined},
+                          {"sum_abs_error", g.sum_abs_error}, {"sum_real", g.sum_real},
+                          {"sum_imagined", g.sum_imagined}};
+  };
+  return {{"horizon", horizon}, {"driver", driver}, {"corners", group(corners)}, {"elsewhere", group(elsewhere)}};
+}
+
 }  // namespace egads

@@ -267,6 +267,15 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(corners.out);
   REQUIRE(corners.exit_code == 0);
   CHECK(nlohmann::json::parse(corners.out)["plans"][4]["name"] == "follower");
+  RunResult open_loop = RunEgads("probe --run " + dir + " --open-loop --prefix follower --episodes 1 --horizon 3 --json", true);
+  INFO(open_loop.out);
+  REQUIRE(open_loop.exit_code == 0);
+  const nlohmann::json ol = nlohmann::json::parse(open_loop.out);
+  CHECK(ol["horizon"] == 3);
+  CHECK(ol["driver"] == "follower");
+  CHECK(ol["corners"]["starts"].get<int>() + ol["elsewhere"]["starts"].get<int>() > 0);
+  CHECK(ol["elsewhere"]["abs_error"].size() == 3);
+  CHECK(RunEgads("probe --run " + dir + " --open-loop --at corners").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
   // --net repeats, --set overrides env keys of the run's config, --threads the agent's.

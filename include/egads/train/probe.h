@@ -18,6 +18,9 @@
 // episode. Neither side bootstraps a value, so the two are comparable.
 // With at_corners the probe states sit just before the route turns, where
 // the follower's plan (turning with the route) is what a good policy does.
+//
+//   egads::OpenLoopReport o = egads::ProbeOpenLoop(env, agent, config.train, {.follower = true});
+//   std::cout << o.Table();                 // reward error by steps ahead, corners vs elsewhere
 #pragma once
 
 #include <cstdint>
@@ -70,5 +73,36 @@ std::vector<PlanProbe> StandardPlans();
 
 ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
                        const ProbeOptions& options);
+
+// Where does imagination go wrong? Whole episodes are driven (the policy's
+// mode, or the route follower) and filtered into the posterior; from every
+// third state the model imagines the next H steps open loop under the
+// actions that were actually taken, and each imagined reward r_hat is set
+// beside the real one, step k = 1..H after the start. Starts are grouped by
+// whether the route turns >= corner_turn_deg within corner_ahead_m.
+struct OpenLoopOptions {
+  int episodes = 8;
+  int horizon = 15;
+  uint64_t seed = 1;
+  bool follower = false;  // the route follower drives, else the policy
+  double corner_turn_deg = 45.0, corner_ahead_m = 20.0;
+};
+
+struct OpenLoopGroup {
+  int starts = 0;
+  std::vector<double> abs_error, real, imagined;  // (H) means over starts, per step k
+  double sum_abs_error = 0, sum_real = 0, sum_imagined = 0;  // means of the H-step sums
+};
+
+struct OpenLoopReport {
+  int horizon = 0;
+  std::string driver;
+  OpenLoopGroup corners, elsewhere;
+  std::string Table() const;  // Markdown
+  nlohmann::json ToJson() const;
+};
+
+OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
+                             const OpenLoopOptions& options);
 
 }  // namespace egads
