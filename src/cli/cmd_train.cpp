@@ -267,7 +267,7 @@ void AddTrainCommands(CLI::App& app) {
   train->add_option("--mode", t->mode, "Ego route mode: random | roundabout (default: the config's)");
   train->add_option("--config", t->config, "Config file (configs/*.json)")->capture_default_str();
   train->add_option("--set", t->sets, "Override a config key: section.key=value (repeatable)");
-  train->add_option("--steps", t->steps, "Environment steps in total (overrides train.total_steps)");
+  train->add_option("--steps", t->steps, "Environment steps in total (overrides train.total_steps)")->check(kPositiveInt);
   train->add_option("--run,--out", t->out, "Run directory to write (config.json, metrics.jsonl, checkpoint/); --out is the older name")->required();
   train->add_option("--demos", t->demos, "Demonstration datasets (.h5 from `egads demo convert`), comma-separated");
   train->add_flag("--resume", t->resume, "Continue the run in --out from its last checkpoint");

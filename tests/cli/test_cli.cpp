@@ -121,6 +121,7 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
       {"probe --checkpoint /no/such/run", "/no/such/run"},
       {"train --net " + Town("town03") + " --out /proc/egads_no_run", "/proc/egads_no_run"},
       {"train --net " + Town("town03") + " --seed -1 --out " + dir + "/never", "--seed"},
+      {"train --net " + Town("town03") + " --steps 0 --out " + dir + "/never", "--steps"},  // not "the config's total"
       {"train --net " + Town("town03") + " --set env.image_size=1e400 --out " + dir + "/never", "env.image_size"},
       {"bench gemm --threads -3", "--threads"},
       {"drive --net " + Town("town03") + " --seed 3x", "--seed"},
