@@ -243,6 +243,14 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
   return r;
 }
 
+void DrivingEnv::SetTermination(const TerminationOptions& termination) {
+  termination.Validate();
+  if (std::abs(termination.dt_s - options_.ego.dt_s) > 1e-9)
+    throw ConfigError("termination.dt_s", FormatValue(termination.dt_s), "the same step as ego.dt_s");
+  options_.termination = termination;
+  scorer_.SetTermination(termination);
+}
+
 EpisodeRecord DrivingEnv::episode() const {
   return scorer_.episode();
 }

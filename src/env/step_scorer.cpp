@@ -38,6 +38,11 @@ StepScorer::StepScorer(const RoadNetwork& roads, const EnvOptions& options)
       lane_departure_m_(options.termination.lane_departure_offset_m),
       termination_(options.termination) {}
 
+void StepScorer::SetTermination(const TerminationOptions& options) {
+  termination_ = TerminationTracker(options);
+  lane_departure_m_ = options.lane_departure_offset_m;
+}
+
 void StepScorer::Reset(const Route& route, const VehicleState& start) {
   EGADS_CHECK(route.polyline_m.size() >= 2, "a route needs a centre line of 2+ points");
   route_ = route;

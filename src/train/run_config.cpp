@@ -114,6 +114,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("explore_turn_deg", [](C& c) -> double& { return c.train.explore_turn_deg; }, {0, 180})
         .Number("focus_turn_deg", [](C& c) -> double& { return c.train.focus_turn_deg; }, {0, 180})
         .Number("focus_fraction", [](C& c) -> double& { return c.train.focus_fraction; }, {0, 1})
+        .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)

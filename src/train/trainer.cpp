@@ -274,6 +274,7 @@ void Trainer::RunEpisode() {
   auto t0 = Clock::now();
   const Observation* obs = nullptr;
   try {
+    env_->SetTermination(TrainingTermination());
     obs = &env_->Reset(MixSeed(config_.seed * 1000003ULL + episodes_));
   } catch (const SimError& e) {
     RecoverFromSimError(e, "reset");
@@ -382,8 +383,17 @@ void Trainer::RunEpisode() {
   Log(line);
 }
 
+// The termination rule of training episodes: the env's, with
+// train.train_out_of_lane_m as the out-of-lane distance when set.
+TerminationOptions Trainer::TrainingTermination() const {
+  TerminationOptions t = config_.env.termination;
+  if (config_.train.train_out_of_lane_m > 0.0) t.max_out_of_lane_distance_m = config_.train.train_out_of_lane_m;
+  return t;
+}
+
 bool Trainer::Evaluate() {
   const uint64_t seed = MixSeed(config_.seed ^ 0xe7a1ULL) + eval_rounds_;
+  env_->SetTermination(config_.env.termination);  // evaluation keeps the standard rule
   EvalResult r = EvaluatePolicy(*env_, *agent_, config_.train.eval_episodes, seed, &config_.train);
   if (r.stopped) return false;
   for (size_t i = 0; i < r.episodes.size(); ++i) {

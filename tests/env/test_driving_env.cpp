@@ -140,3 +140,32 @@ TEST_CASE("env: bad options name the key and the value") {
   opts.net_file = "/no/such/net.net.xml";
   CHECK_THROWS_AS(egads::DrivingEnv(opts), egads::IoError);
 }
+
+TEST_CASE("env: SetTermination changes the out-of-lane leash from the next episode on") {
+  egads::EnvOptions opts;
+  opts.net_file = TownNet("town03");
+  opts.traffic.vehicles = 0;
+  opts.seed = 4;
+  egads::DrivingEnv env(opts);
+  // Full left at a walking pace leaves the lane and keeps going; the episode
+  // ends once the out-of-lane distance passes the leash.
+  auto steps_to_end = [&](uint64_t seed) {
+    env.Reset(seed);
+    const egads::StepResult* r = nullptr;
+    do r = &env.Step(0.1, 1.0);
+    while (!r->done);
+    INFO(env.episode().ToJson().dump());
+    CHECK(r->reason == egads::TerminationReason::kOutOfLane);
+    return env.episode().steps;
+  };
+  const int standard = steps_to_end(7);
+  egads::TerminationOptions leash = opts.termination;
+  leash.max_out_of_lane_distance_m = 30.0;
+  env.SetTermination(leash);
+  const int longer = steps_to_end(7);
+  CHECK(longer > standard);
+  env.SetTermination(opts.termination);
+  CHECK(steps_to_end(7) == standard);
+  leash.max_out_of_lane_distance_m = -1.0;
+  CHECK_THROWS_AS(env.SetTermination(leash), egads::ConfigError);
+}

@@ -299,3 +299,27 @@ TEST_CASE("trainer: with agent.action_repeat 2 the replay holds one step per dec
   CHECK(held >= 100);
   CHECK(held < every_step * 6 / 10);
 }
+
+TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' leash") {
+  auto first_episodes = [](double leash) {
+    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/leash_" + std::to_string(static_cast<int>(leash));
+    fs::remove_all(out);
+    egads::RunConfig config = TinyRun();
+    config.train.prefill_policy = "uniform";
+    config.train.prefill_steps = 300;
+    config.train.eval_every = 1000;
+    config.env.termination.max_out_of_lane_distance_m = 1.0;  // random driving passes that soon
+    config.train.train_out_of_lane_m = leash;
+    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+    std::vector<nlohmann::json> episodes;
+    for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+      if (l["kind"] == "episode") episodes.push_back(l);
+    REQUIRE(!episodes.empty());
+    return episodes;
+  };
+  const std::vector<nlohmann::json> standard = first_episodes(0.0), leashed = first_episodes(100000.0);
+  INFO(standard[0].dump() << "\n" << leashed[0].dump());
+  REQUIRE(standard[0]["termination"] == "out_of_lane");
+  CHECK(leashed[0]["steps"].get<int>() > standard[0]["steps"].get<int>());
+  for (const nlohmann::json& e : leashed) CHECK(e["termination"] != "out_of_lane");
+}

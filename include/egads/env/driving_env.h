@@ -103,6 +103,10 @@ class DrivingEnv {
   // EgoControl::kSumoExpert. Calling Step after done is a programmer error.
   const StepResult& Step(double accel_action, double steer_action);
 
+  // The termination rule from the next Reset on (e.g. a more lenient one
+  // for training episodes than for evaluation). Call between episodes.
+  void SetTermination(const TerminationOptions& termination);
+
   // Replaces a simulation that failed (a SimError from Reset or Step) with a
   // new one on the same options; the next Reset starts a clean episode. The
   // rasterizer's history and every other piece of state outside SUMO stay.

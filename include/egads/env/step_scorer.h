@@ -70,6 +70,8 @@ class StepScorer {
 
   // A new episode on `route`, starting at `start`.
   void Reset(const Route& route, const VehicleState& start);
+  // The termination rule of the episodes from the next Reset on (validated).
+  void SetTermination(const TerminationOptions& options);
   // Scores the step from `before` to `after`; `arrived` = SUMO took the
   // ego out at the end of its route. Fills every field of *r but obs.
   void Score(const VehicleState& before, const VehicleState& after, const std::vector<VehicleState>& neighbours,

@@ -57,6 +57,10 @@ struct TrainSchedule {
   // imagination starts from their states too). 0 = uniform sampling.
   double focus_turn_deg = 0.0;
   double focus_fraction = 0.5;
+  // Training episodes end after this many metres driven out of lane
+  // (0 = env.max_out_of_lane_m, as evaluation always does): a longer leash
+  // lets the replay hold the way back to a route that turned.
+  double train_out_of_lane_m = 0.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected

@@ -66,6 +66,7 @@ class Trainer {
   // One evaluation round; false (nothing logged) when a stop request cut it
   // short, so that the resumed run does the round again.
   bool Evaluate();
+  TerminationOptions TrainingTermination() const;
   void LockOutDir();
   void SaveCheckpoint();
   void LoadCheckpoint();
