@@ -230,7 +230,7 @@ void Rasterizer::DrawBox(cv::Mat& canvas, const ViewFrame& view, const Box& b, i
 void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
                            const std::vector<Eigen::Vector2d>& route, int value) const {
   if (route.size() < 2) return;
-  const int thickness = std::max(1, int(std::lround(0.75 * view.pixels_per_m)));
+  const int thickness = std::max(1, int(std::lround(options_.route_width_m * view.pixels_per_m)));
   const double S = view.size_px, pad = thickness + 1;
   // Outcode of a point relative to the (padded) image, for trivial rejection.
   auto code = [&](const cv::Point2d& p) {

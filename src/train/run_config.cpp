@@ -84,7 +84,8 @@ const ConfigTable<RunConfig>& EnvTable() {
           return c.env.obs.d_behind_m < c.env.obs.range_m ? "" : std::string("a length below env.obs_range_m");
         })
         .Integer<int>("history", [](C& c) -> int& { return c.env.obs.history; }, {1, 32})
-        .Number("speed_gauge_mps", [](C& c) -> double& { return c.env.obs.speed_gauge_mps; }, {0, 1000});
+        .Number("speed_gauge_mps", [](C& c) -> double& { return c.env.obs.speed_gauge_mps; }, {0, 1000})
+        .Number("route_width_m", [](C& c) -> double& { return c.env.obs.route_width_m; }, {0, 10, true});
     return t;
   }();
   return table;

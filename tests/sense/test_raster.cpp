@@ -201,6 +201,24 @@ TEST_CASE("raster: road, markings and the blue route in birdeye", "[sense][raste
   CHECK(marks < 100);
 }
 
+TEST_CASE("raster: obs.route_width_m sets the route line's width", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  std::vector<Vec> route;
+  for (double x = -20; x <= 40; x += 2.0) route.push_back({x, -1.6});
+  auto route_pixels = [&](double width_m) {
+    ObservationOptions o = Opts({"birdeye"});
+    o.route_width_m = width_m;
+    Rasterizer r(net, o);
+    return CountRgb(r.Render(Car({0, -1.6}, 0.0), {}, route).Get("birdeye"), 0, 0, 255);
+  };
+  const int thin = route_pixels(0.75), wide = route_pixels(2.5);  // 3 and 10 px at 4 px/m
+  INFO(thin << " -> " << wide);
+  CHECK(wide > 2 * thin);  // less than 10/3: the ego box covers part of it
+  ObservationOptions bad = Opts({"birdeye"});
+  bad.route_width_m = 0.0;
+  CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.route_width_m"));
+}
+
 TEST_CASE("raster: past frames fade", "[sense][raster]") {
   RoadNetwork net = StraightRoad();
   Rasterizer r(net, Opts({"birdeye"}, 128, 4));

@@ -58,6 +58,10 @@ struct ObservationOptions {
   // faded history shows speed only as a few pixels of trail; with the gauge
   // the world model can tell 8 from 12 m/s. 0 = no gauge.
   double speed_gauge_mps = 0.0;
+  // Width of the route line (birdeye, semantic, the lidar route channel).
+  // At 64 px over 32 m the default is 2 px: a thin feature for the world
+  // model's reconstruction loss to care about.
+  double route_width_m = 0.75;
   int lidar_rays = 360;            // rays over the full circle
   double lidar_range_m = 32.0;     // maximum ray length
 
