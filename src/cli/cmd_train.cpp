@@ -219,7 +219,7 @@ struct ProbeArgs {
   std::string checkpoint, net, prefix = "policy", at = "anywhere";
   ProbeOptions options;
   int episodes = 8;
-  bool json = false, open_loop = false;
+  bool json = false, open_loop = false, features = false;
 };
 
 void RunProbe(const ProbeArgs& a) {
@@ -239,6 +239,12 @@ void RunProbe(const ProbeArgs& a) {
   o.at_corners = a.at == "corners";
   o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
   DrivingEnv env(env_opts);
+  if (a.features) {
+    if (a.open_loop) throw egads::ConfigError("--features", "--open-loop", "one of --features and --open-loop");
+    const FeatureProbeReport r = ProbeFeatures(env, *agent, {.episodes = a.episodes, .seed = o.seed});
+    std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
+    return;
+  }
   if (a.open_loop) {
     if (a.at != "anywhere") throw egads::ConfigError("--at", a.at, "no value with --open-loop (it reports corners and elsewhere)");
     const OpenLoopReport r = ProbeOpenLoop(
@@ -320,7 +326,10 @@ void AddTrainCommands(CLI::App& app) {
   probe->add_flag("--open-loop", pr->open_loop,
                   "Instead: drive whole episodes (--prefix decides who) and report the open-loop reward error by steps "
                   "ahead, before turns and elsewhere");
-  probe->add_option("--episodes", pr->episodes, "With --open-loop: episodes driven")->capture_default_str();
+  probe->add_flag("--features", pr->features,
+                  "Instead: how well a linear read-out of the latent state tells the route's turn ahead, the lane offset "
+                  "and the speed (held-out R^2 over the route follower's episodes)");
+  probe->add_option("--episodes", pr->episodes, "With --open-loop or --features: episodes driven")->capture_default_str();
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
   probe->callback([pr] { RunProbe(*pr); });
 }

@@ -40,6 +40,10 @@ std::vector<Eigen::Vector2d> Densify(const std::vector<Eigen::Vector2d>& pts, do
 }  // namespace
 
 double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p, double ahead_m) {
+  return std::abs(RouteTurnAheadSignedDeg(route, p, ahead_m));
+}
+
+double RouteTurnAheadSignedDeg(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p, double ahead_m) {
   if (route.size() < 3) return 0.0;
   size_t k = 0;
   for (size_t i = 1; i < route.size(); ++i)
@@ -52,7 +56,7 @@ double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route, const Eigen:
     const double h = std::atan2(d.y(), d.x());
     turned += std::remainder(h - heading, 2 * M_PI);
     heading = h;
-    most = std::max(most, std::abs(turned));
+    if (std::abs(turned) > std::abs(most)) most = turned;
     s += d.norm();
   }
   return most * 180.0 / M_PI;

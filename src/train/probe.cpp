@@ -1,6 +1,8 @@
 #include "egads/train/probe.h"
 
+#include <Eigen/Dense>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <numeric>
@@ -299,6 +301,86 @@ nlohmann::json OpenLoopReport::ToJson() const {
                           {"sum_imagined", g.sum_imagined}};
   };
   return {{"horizon", horizon}, {"driver", driver}, {"corners", group(corners)}, {"elsewhere", group(elsewhere)}};
+}
+
+FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& o) {
+  if (o.episodes < 3) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 3 (fit on 2/3, test on 1/3)");
+  const std::string type = env.options().obs.types.at(0);
+  const int fit_episodes = o.episodes * 2 / 3;
+  std::vector<std::vector<float>> features;
+  std::vector<std::array<double, 3>> targets;  // turn ahead, lateral offset, speed
+  std::vector<bool> held_out;
+  RouteFollower follower;
+  for (int e = 0; e < o.episodes; ++e) {
+    const Observation* obs = &env.Reset(MixSeed(o.seed * 104729ULL + e));
+    agent::ActState state = agent.InitialState();
+    for (bool done = false; !done;) {
+      agent.Act(ViewOf(obs->Get(type)), &state, false);
+      const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+      state.prev_action = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+      std::vector<float> x = state.belief;
+      x.insert(x.end(), state.stoch.begin(), state.stoch.end());
+      const double turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.turn_ahead_m);
+      const double speed = env.ego().speed_mps;
+      const StepResult& r = env.Step(f.x(), f.y());
+      features.push_back(std::move(x));
+      targets.push_back({turn, r.lateral_offset_m, speed});
+      held_out.push_back(e >= fit_episodes);
+      obs = r.obs;
+      done = r.done;
+    }
+  }
+  const int n = static_cast<int>(features.size()), d = static_cast<int>(features[0].size()) + 1;
+  auto row = [&](int i) {
+    Eigen::VectorXd x(d);
+    for (int k = 0; k + 1 < d; ++k) x[k] = features[static_cast<size_t>(i)][static_cast<size_t>(k)];
+    x[d - 1] = 1.0;  // intercept
+    return x;
+  };
+  Eigen::MatrixXd gram = 1e-2 * Eigen::MatrixXd::Identity(d, d);  // ridge
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(d, 3);
+  int fit_steps = 0;
+  for (int i = 0; i < n; ++i) {
+    if (held_out[static_cast<size_t>(i)]) continue;
+    const Eigen::VectorXd x = row(i);
+    gram.noalias() += x * x.transpose();
+    for (int t = 0; t < 3; ++t) rhs.col(t) += x * targets[static_cast<size_t>(i)][static_cast<size_t>(t)];
+    ++fit_steps;
+  }
+  const Eigen::MatrixXd w = gram.ldlt().solve(rhs);
+  const char* names[3] = {"route turn ahead (deg, + = left)", "lateral offset (m, + = left)", "speed (m/s)"};
+  FeatureProbeReport report;
+  for (int t = 0; t < 3; ++t) {
+    double mean = 0.0, se = 0.0, sv = 0.0;
+    int m = 0;
+    for (int i = 0; i < n; ++i)
+      if (held_out[static_cast<size_t>(i)]) mean += targets[static_cast<size_t>(i)][static_cast<size_t>(t)], ++m;
+    mean /= std::max(1, m);
+    for (int i = 0; i < n; ++i) {
+      if (!held_out[static_cast<size_t>(i)]) continue;
+      const double y = targets[static_cast<size_t>(i)][static_cast<size_t>(t)], p = row(i).dot(w.col(t));
+      se += (p - y) * (p - y);
+      sv += (y - mean) * (y - mean);
+    }
+    report.rows.push_back({names[t], sv > 0 ? 1.0 - se / sv : 0.0, std::sqrt(se / std::max(1, m)), fit_steps, m});
+  }
+  return report;
+}
+
+std::string FeatureProbeReport::Table() const {
+  std::ostringstream md;
+  md << "Linear read-out of the latent state [h, s] (ridge regression; fitted on "
+     << (rows.empty() ? 0 : rows[0].train_steps) << " steps, scored on " << (rows.empty() ? 0 : rows[0].test_steps)
+     << " held-out steps of the route follower's episodes):\n\n| quantity | held-out R² | RMSE |\n|---|---:|---:|\n";
+  for (const FeatureProbeRow& r : rows) md << "| " << r.target << " | " << FormatFixed(r.r2, 2) << " | " << FormatFixed(r.rmse, 2) << " |\n";
+  return md.str();
+}
+
+nlohmann::json FeatureProbeReport::ToJson() const {
+  nlohmann::json out = nlohmann::json::array();
+  for (const FeatureProbeRow& r : rows)
+    out.push_back({{"target", r.target}, {"r2", r.r2}, {"rmse", r.rmse}, {"train_steps", r.train_steps}, {"test_steps", r.test_steps}});
+  return {{"features", out}};
 }
 
 }  // namespace egads

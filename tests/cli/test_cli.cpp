@@ -277,6 +277,14 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(ol["corners"]["starts"].get<int>() + ol["elsewhere"]["starts"].get<int>() > 0);
   CHECK(ol["elsewhere"]["abs_error"].size() == 3);
   CHECK(RunEgads("probe --run " + dir + " --open-loop --at corners").exit_code == 2);
+  RunResult features = RunEgads("probe --run " + dir + " --features --episodes 3 --json", true);
+  INFO(features.out);
+  REQUIRE(features.exit_code == 0);
+  const nlohmann::json fj = nlohmann::json::parse(features.out)["features"];
+  REQUIRE(fj.size() == 3);
+  CHECK(fj[0]["test_steps"].get<int>() > 0);
+  CHECK(fj[2]["r2"].get<double>() <= 1.0);
+  CHECK(RunEgads("probe --run " + dir + " --features --episodes 2").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
   // --net repeats, --set overrides env keys of the run's config, --threads the agent's.

@@ -103,6 +103,10 @@ TEST_CASE("RouteTurnAheadDeg: how far the route turns within a distance ahead") 
   for (int i = 1; i <= 30; ++i) route.emplace_back(40.0, 10.0 + i);
   CHECK(egads::RouteTurnAheadDeg(route, {0.0, 0.3}, 20.0) == Approx(0.0).margin(1e-9));  // straight for 30 m
   CHECK(egads::RouteTurnAheadDeg(route, {25.0, -0.5}, 20.0) == Approx(90.0).margin(1.0));  // the whole turn ahead
+  CHECK(egads::RouteTurnAheadSignedDeg(route, {25.0, -0.5}, 20.0) == Approx(90.0).margin(1.0));  // east to north: left
+  std::vector<Eigen::Vector2d> mirrored = route;
+  for (auto& q : mirrored) q.y() = -q.y();
+  CHECK(egads::RouteTurnAheadSignedDeg(mirrored, {25.0, 0.5}, 20.0) == Approx(-90.0).margin(1.0));
   // The first ~5 m of the 15.7 m arc (29 deg), counted per waypoint segment.
   const double part = egads::RouteTurnAheadDeg(route, {15.0, 0.0}, 20.0);
   CHECK(part > 25.0);

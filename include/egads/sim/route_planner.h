@@ -39,6 +39,8 @@ struct Route {
 // accumulated) within ahead_m along it from the waypoint nearest to p.
 // Used to find corners: the probe's corner states and turn-aimed exploration.
 double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p, double ahead_m);
+// The same turn with its sign: + = to the left (counter-clockwise).
+double RouteTurnAheadSignedDeg(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p, double ahead_m);
 
 struct RouteRequest {
   double min_length_m = 200.0;

@@ -105,4 +105,29 @@ struct OpenLoopReport {
 OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
                              const OpenLoopOptions& options);
 
+// Does the latent state know where the road goes? The route follower drives
+// whole episodes filtered into the posterior; a ridge regression from the
+// features [h, s] to quantities of the true state (the signed turn of the
+// route within turn_ahead_m, the signed lateral offset, the speed) is fitted
+// on the first two thirds of the episodes and scored on the rest.
+struct FeatureProbeOptions {
+  int episodes = 15;  // at least 3
+  uint64_t seed = 1;
+  double turn_ahead_m = 20.0;
+};
+
+struct FeatureProbeRow {
+  std::string target;
+  double r2 = 0.0, rmse = 0.0;  // held out
+  int train_steps = 0, test_steps = 0;
+};
+
+struct FeatureProbeReport {
+  std::vector<FeatureProbeRow> rows;
+  std::string Table() const;  // Markdown
+  nlohmann::json ToJson() const;
+};
+
+FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& options);
+
 }  // namespace egads
