@@ -13,6 +13,7 @@
 #include "egads/common/error.h"
 #include "egads/env/driving_env.h"
 #include "egads/env/route_follower.h"
+#include "egads/train/run_config.h"
 
 namespace egads::cli {
 namespace {
@@ -24,6 +25,8 @@ struct BenchEnvArgs {
   int vehicles = 100, steps = 3000, image_size = 128;
   uint64_t seed = 1;
   bool json = false;
+  ScenarioFlags scenario;
+  std::vector<std::string> sets;
 };
 
 // Runs the agent path (own bicycle, moveToXY) with a route follower, then
@@ -38,6 +41,10 @@ nlohmann::json BenchEnv(const BenchEnvArgs& a) {
   opts.obs.types = a.obs == "none" ? std::vector<std::string>{} : SplitList(a.obs);
   for (const std::string& t : opts.obs.types) ObservationChannels(t, "--obs");  // errors name the flag
   opts.obs.image_size_px = a.image_size;
+  ApplyScenarioFlags(a.scenario, a.net, &opts);
+  if (opts.net_file.empty()) throw egads::ConfigError("--net", "", "a SUMO network (.net.xml), or --sumocfg FILE");
+  ApplyEnvOverrides(a.sets, &opts);
+  // Both sides of the comparison run in this env: the same SUMO demand.
   DrivingEnv env(opts);
   RouteFollower follow;
 
@@ -85,7 +92,8 @@ nlohmann::json BenchEnv(const BenchEnvArgs& a) {
   out["vehicles"] = a.vehicles;
   out["obs"] = opts.obs.types;
   out["image_size"] = a.image_size;
-  out["net"] = a.net;
+  out["net"] = opts.net_file;
+  out["episode_steps_max"] = opts.termination.max_steps;
   return out;
 }
 
@@ -107,8 +115,10 @@ void AddBenchCommand(CLI::App& app) {
 
   auto env_args = std::make_shared<BenchEnvArgs>();
   CLI::App* env = bench->add_subcommand("env", "Env steps/s next to SUMO-only steps/s on the same traffic");
-  env->add_option("--net", env_args->net, "SUMO network (.net.xml)")->required();
+  env->add_option("--net", env_args->net, "SUMO network (.net.xml)");
   env->add_option("--routes", env_args->routes, "Routes file");
+  AddScenarioFlags(env, &env_args->scenario);
+  env->add_option("--set", env_args->sets, "Override an env key as a config file would: env.key=value (repeatable)");
   env->add_option("--vehicles", env_args->vehicles, "Background vehicles")->capture_default_str();
   env->add_option("--steps", env_args->steps, "Timed steps")->capture_default_str();
   env->add_option("--obs", env_args->obs, "Observation types, comma-separated, or none")->capture_default_str();

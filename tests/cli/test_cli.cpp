@@ -217,6 +217,14 @@ TEST_CASE("cli: bench env --json reports env and SUMO-only rates and the breakdo
   CHECK(j["sumo_only_steps_per_s"].get<double>() > 0);
   for (const char* key : {"sim", "query", "raster", "safety"}) CHECK(j["breakdown_ms"].contains(key));
   CHECK(j["breakdown_ms"]["raster"].get<double>() > 0);
+  // The env flags of drive: --set (here a 20-step episode limit, so the 200 steps span several episodes).
+  RunResult short_episodes =
+      RunEgads("bench env --net " + Town("town05") + " --vehicles 10 --steps 200 --obs none --set env.max_steps=20 --json", true);
+  REQUIRE(short_episodes.exit_code == 0);
+  const nlohmann::json s = nlohmann::json::parse(short_episodes.out);
+  CHECK(s["episode_steps_max"] == 20);
+  CHECK(s["episodes"].get<int>() >= 10);
+  CHECK(RunEgads("bench env --obs none").exit_code == 2);  // no --net, no --sumocfg
 }
 
 TEST_CASE("cli: train, then eval --json, imagine and report on the run directory") {
