@@ -44,6 +44,31 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
+// Drives the episode that `obs` starts to its end (the policy's mode, or the
+// route follower), filtering every observation into the posterior. Calls
+// before_step(state, action) with the posterior of o_t and the action a_t
+// about to be taken, then after_step(result) with what the step gave.
+template <typename BeforeStep, typename AfterStep>
+void DriveFiltered(DrivingEnv& env, agent::Agent& agent, const Observation* obs, bool follower_drives,
+                   BeforeStep before_step, AfterStep after_step) {
+  const std::string type = env.options().obs.types.at(0);
+  const RouteFollower follower;
+  agent::ActState state = agent.InitialState();
+  for (bool done = false; !done;) {
+    std::vector<float> a = agent.Act(ViewOf(obs->Get(type)), &state, false);
+    if (follower_drives) {
+      const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+      a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+      state.prev_action = a;  // the model is fed the action taken
+    }
+    before_step(state, a);
+    const StepResult& r = env.Step(a[0], a[1]);
+    after_step(r);
+    obs = r.obs;
+    done = r.done;
+  }
+}
+
 }  // namespace
 
 std::vector<PlanProbe> StandardPlans() {
@@ -199,7 +224,6 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
                       "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
   if (o.episodes < 1) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 1");
   if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
-  const std::string type = env.options().obs.types.at(0);
   const int H = o.horizon;
   OpenLoopReport report;
   report.horizon = H;
@@ -209,30 +233,20 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
     g->real.assign(H, 0.0);
     g->imagined.assign(H, 0.0);
   }
-  RouteFollower follower;
   for (int e = 0; e < o.episodes; ++e) {
-    const Observation* obs = &env.Reset(MixSeed(o.seed * 7919ULL + e));
-    agent::ActState state = agent.InitialState();
     std::vector<agent::ActState> states;  // posterior before each action
     std::vector<std::vector<float>> actions;
     std::vector<double> rewards;
     std::vector<bool> at_corner;
-    for (bool done = false; !done;) {
-      std::vector<float> a = agent.Act(ViewOf(obs->Get(type)), &state, false);
-      if (o.follower) {
-        const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
-        a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
-        state.prev_action = a;  // the model is fed the action taken
-      }
-      states.push_back(state);
-      at_corner.push_back(RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >=
-                          o.corner_turn_deg);
-      actions.push_back(a);
-      const StepResult& r = env.Step(a[0], a[1]);
-      rewards.push_back(TrainingReward(r.reward, schedule));
-      obs = r.obs;
-      done = r.done;
-    }
+    DriveFiltered(
+        env, agent, &env.Reset(MixSeed(o.seed * 7919ULL + e)), o.follower,
+        [&](const agent::ActState& state, const std::vector<float>& a) {
+          states.push_back(state);
+          actions.push_back(a);
+          at_corner.push_back(RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >=
+                              o.corner_turn_deg);
+        },
+        [&](const StepResult& r) { rewards.push_back(TrainingReward(r.reward, schedule)); });
     // states[t] is the posterior of o_t; imagining actions[t..t+H) from it
     // predicts rewards[t..t+H) (r_hat(s_{t+1}) is the reward of a_t).
     const int n = static_cast<int>(rewards.size());
@@ -305,30 +319,25 @@ nlohmann::json OpenLoopReport::ToJson() const {
 
 FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& o) {
   if (o.episodes < 3) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 3 (fit on 2/3, test on 1/3)");
-  const std::string type = env.options().obs.types.at(0);
   const int fit_episodes = o.episodes * 2 / 3;
   std::vector<std::vector<float>> features;
   std::vector<std::array<double, 3>> targets;  // turn ahead, lateral offset, speed
   std::vector<bool> held_out;
-  RouteFollower follower;
   for (int e = 0; e < o.episodes; ++e) {
-    const Observation* obs = &env.Reset(MixSeed(o.seed * 104729ULL + e));
-    agent::ActState state = agent.InitialState();
-    for (bool done = false; !done;) {
-      agent.Act(ViewOf(obs->Get(type)), &state, false);
-      const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
-      state.prev_action = {static_cast<float>(f.x()), static_cast<float>(f.y())};
-      std::vector<float> x = state.belief;
-      x.insert(x.end(), state.stoch.begin(), state.stoch.end());
-      const double turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.turn_ahead_m);
-      const double speed = env.ego().speed_mps;
-      const StepResult& r = env.Step(f.x(), f.y());
-      features.push_back(std::move(x));
-      targets.push_back({turn, r.lateral_offset_m, speed});
-      held_out.push_back(e >= fit_episodes);
-      obs = r.obs;
-      done = r.done;
-    }
+    double turn = 0.0, speed = 0.0;
+    DriveFiltered(
+        env, agent, &env.Reset(MixSeed(o.seed * 104729ULL + e)), /*follower_drives=*/true,
+        [&](const agent::ActState& state, const std::vector<float>&) {
+          std::vector<float> x = state.belief;
+          x.insert(x.end(), state.stoch.begin(), state.stoch.end());
+          features.push_back(std::move(x));
+          turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.turn_ahead_m);
+          speed = env.ego().speed_mps;
+        },
+        [&](const StepResult& r) {
+          targets.push_back({turn, r.lateral_offset_m, speed});
+          held_out.push_back(e >= fit_episodes);
+        });
   }
   const int n = static_cast<int>(features.size()), d = static_cast<int>(features[0].size()) + 1;
   auto row = [&](int i) {
