@@ -218,7 +218,7 @@ void RunImagine(const ImagineArgs& a) {
 struct ProbeArgs {
   std::string checkpoint, net, prefix = "policy", at = "anywhere";
   ProbeOptions options;
-  int episodes = 8;
+  int episodes = 0;  // 0: 8 with --open-loop, 30 with --features
   bool json = false, open_loop = false, features = false;
 };
 
@@ -241,7 +241,7 @@ void RunProbe(const ProbeArgs& a) {
   DrivingEnv env(env_opts);
   if (a.features) {
     if (a.open_loop) throw egads::ConfigError("--features", "--open-loop", "one of --features and --open-loop");
-    const FeatureProbeReport r = ProbeFeatures(env, *agent, {.episodes = a.episodes, .seed = o.seed});
+    const FeatureProbeReport r = ProbeFeatures(env, *agent, {.episodes = a.episodes > 0 ? a.episodes : 30, .seed = o.seed});
     std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
     return;
   }
@@ -249,7 +249,7 @@ void RunProbe(const ProbeArgs& a) {
     if (a.at != "anywhere") throw egads::ConfigError("--at", a.at, "no value with --open-loop (it reports corners and elsewhere)");
     const OpenLoopReport r = ProbeOpenLoop(
         env, *agent, config.train,
-        {.episodes = a.episodes, .horizon = o.horizon, .seed = o.seed, .follower = o.follower_prefix});
+        {.episodes = a.episodes > 0 ? a.episodes : 8, .horizon = o.horizon, .seed = o.seed, .follower = o.follower_prefix});
     std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
     return;
   }
@@ -329,7 +329,8 @@ void AddTrainCommands(CLI::App& app) {
   probe->add_flag("--features", pr->features,
                   "Instead: how well a linear read-out of the latent state tells the route's turn ahead, the lane offset "
                   "and the speed (held-out R^2 over the route follower's episodes)");
-  probe->add_option("--episodes", pr->episodes, "With --open-loop or --features: episodes driven")->capture_default_str();
+  probe->add_option("--episodes", pr->episodes, "With --open-loop or --features: episodes driven (default 8 and 30)")
+      ->check(kPositiveInt);
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
   probe->callback([pr] { RunProbe(*pr); });
 }

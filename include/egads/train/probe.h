@@ -111,7 +111,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
 // route within turn_ahead_m, the signed lateral offset, the speed) is fitted
 // on the first two thirds of the episodes and scored on the rest.
 struct FeatureProbeOptions {
-  int episodes = 15;  // at least 3
+  int episodes = 30;  // at least 3; with fewer than ~30 the held-out R² of the turn swings by +-0.5
   uint64_t seed = 1;
   double turn_ahead_m = 20.0;
 };
