@@ -241,6 +241,8 @@ void RunProbe(const ProbeArgs& a) {
   DrivingEnv env(env_opts);
   if (a.features) {
     if (a.open_loop) throw egads::ConfigError("--features", "--open-loop", "one of --features and --open-loop");
+    if (a.at != "anywhere" || a.prefix != "policy")
+      throw egads::ConfigError("--at/--prefix", a.at + "/" + a.prefix, "no value with --features (the route follower drives)");
     const FeatureProbeReport r = ProbeFeatures(env, *agent, {.episodes = a.episodes > 0 ? a.episodes : 30, .seed = o.seed});
     std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
     return;

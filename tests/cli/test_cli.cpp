@@ -293,6 +293,7 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(fj[0]["test_steps"].get<int>() > 0);
   CHECK(fj[2]["r2"].get<double>() <= 1.0);
   CHECK(RunEgads("probe --run " + dir + " --features --episodes 2").exit_code == 2);
+  CHECK(RunEgads("probe --run " + dir + " --features --at corners").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
   // --net repeats, --set overrides env keys of the run's config, --threads the agent's.
