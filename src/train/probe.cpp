@@ -44,6 +44,17 @@ double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
 }
 
+// The probes compare the model and SUMO step for step (0.1 s each).
+void RequireStepPerAction(const agent::Agent& agent) {
+  if (agent.config().action_repeat != 1)
+    throw ConfigError("agent.action_repeat", std::to_string(agent.config().action_repeat),
+                      "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
+}
+
+void RequirePositive(const char* flag, int value) {
+  if (value < 1) throw ConfigError(flag, std::to_string(value), "an integer >= 1");
+}
+
 // Drives the episode that `obs` starts to its end (the policy's mode, or the
 // route follower), filtering every observation into the posterior. Calls
 // before_step(state, action) with the posterior of o_t and the action a_t
@@ -82,11 +93,9 @@ std::vector<PlanProbe> StandardPlans() {
 
 ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
                        const ProbeOptions& o) {
-  if (agent.config().action_repeat != 1)
-    throw ConfigError("agent.action_repeat", std::to_string(agent.config().action_repeat),
-                      "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
-  if (o.states < 1) throw ConfigError("--states", std::to_string(o.states), "an integer >= 1");
-  if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
+  RequireStepPerAction(agent);
+  RequirePositive("--states", o.states);
+  RequirePositive("--horizon", o.horizon);
   if (o.prefix_min < 1 || o.prefix_max < o.prefix_min)
     throw ConfigError("--prefix-min/--prefix-max", std::to_string(o.prefix_min) + ".." + std::to_string(o.prefix_max),
                       "1 <= min <= max");
@@ -219,11 +228,9 @@ nlohmann::json ProbeReport::ToJson() const {
 
 OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
                              const OpenLoopOptions& o) {
-  if (agent.config().action_repeat != 1)
-    throw ConfigError("agent.action_repeat", std::to_string(agent.config().action_repeat),
-                      "1 for egads probe (its plans are per 0.1 s step in SUMO and in the model)");
-  if (o.episodes < 1) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 1");
-  if (o.horizon < 1) throw ConfigError("--horizon", std::to_string(o.horizon), "an integer >= 1");
+  RequireStepPerAction(agent);
+  RequirePositive("--episodes", o.episodes);
+  RequirePositive("--horizon", o.horizon);
   const int H = o.horizon;
   OpenLoopReport report;
   report.horizon = H;
