@@ -130,6 +130,10 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     if (wm.stats.terminal_rows > 0) out["cont_acc_terminal"] = wm.stats.cont_acc_terminal;
   }
   out["terminal_rows"] = wm.stats.terminal_rows;
+  if (wm.open_loop.valid()) {
+    out["loss_open_loop"] = wm.open_loop.item();
+    out["open_loop_rmse"] = wm.stats.open_loop_rmse;
+  }
   {
     double sum = 0.0;
     for (float r : batch.rewards) sum += r;

@@ -32,6 +32,11 @@ const ConfigTable<AgentConfig>& Table() {
         .Integer("continuation", &C::continuation, {0, 1})
         .Number("cont_scale", &C::cont_scale, {0, 1e3})
         .Number("terminal_weight", &C::terminal_weight, {0, 1e4})
+        .Integer("open_loop_steps", &C::open_loop_steps, {0, 64})
+        .Check([](const C& c) {
+          return c.open_loop_steps < c.chunk ? "" : std::string("a number < agent.chunk (a chunk holds chunk - 1 steps ahead)");
+        })
+        .Number("open_loop_scale", &C::open_loop_scale, {0, 1e3})
         .Integer("action_repeat", &C::action_repeat, {1, 8})
         .Integer("horizon", &C::horizon, {1, 1000})
         .Number("gamma", &C::gamma, {0, 1})

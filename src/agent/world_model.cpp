@@ -347,7 +347,85 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
   out.loss = out.recon * static_cast<float>(c_.recon_scale) + out.reward * static_cast<float>(c_.reward_scale) +
              kl_clipped * static_cast<float>(c_.kl_scale);
   if (out.cont.valid()) out.loss = out.loss + out.cont * static_cast<float>(c_.cont_scale);
+  if (c_.open_loop_steps > 0) {
+    out.open_loop = OpenLoopLoss(tape, batch, f, rng, &out.stats);
+    out.loss = out.loss + out.open_loop * static_cast<float>(c_.open_loop_scale);
+  }
   return out;
+}
+
+// Row (t0, j) starts at the posterior state of step t0 and steps the prior
+// under a_{t0}, a_{t0+1}, ...; after k steps its state stands for step
+// t = t0 + k, so the reward head regresses r_{t-1} and the continuation head
+// 1 - terminal_t, as on the posterior. A row is dead from the first k whose
+// t is past the chunk or starts an episode. Gradients reach the start states,
+// so the encoder and the posterior learn to hold what the prior needs.
+Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const FilterResult& f, ad::Rng& rng,
+                             WorldModelStats* stats) {
+  const int64_t t_len = batch.chunk, b = batch.batch, a_dim = c_.action_dim;
+  const int64_t rows = (t_len - 1) * b;  // start steps 0 .. T-2 (from T-1 nothing lies ahead)
+  if (rows <= 0) return tape.Full({}, 0.0f);
+  Var h = ad::Slice(f.beliefs, 0, 0, rows);
+  Var s = ad::Slice(f.stochs, 0, 0, rows);
+  std::vector<uint8_t> alive(static_cast<size_t>(rows), 1);
+  std::vector<float> actions(static_cast<size_t>(rows * a_dim)), target(static_cast<size_t>(rows)),
+      mask(static_cast<size_t>(rows)), cont_target(static_cast<size_t>(rows)), cont_weight(static_cast<size_t>(rows));
+  auto terminal = [&](size_t i) { return !batch.terminal.empty() && batch.terminal[i] != 0; };
+  Var reward_sum, cont_sum;
+  double se = 0.0;
+  int count = 0;
+  for (int64_t k = 1; k <= c_.open_loop_steps; ++k) {
+    int live = 0;
+    for (int64_t t0 = 0; t0 + 1 < t_len; ++t0)
+      for (int64_t j = 0; j < b; ++j) {
+        const size_t row = static_cast<size_t>(t0 * b + j);
+        const int64_t t = t0 + k;
+        if (alive[row] && (t >= t_len || batch.first[static_cast<size_t>(t * b + j)])) alive[row] = 0;
+        const size_t prev = static_cast<size_t>((t - 1) * b + j);  // step t - 1: its action leads to t
+        for (int64_t d = 0; d < a_dim; ++d)
+          actions[row * a_dim + d] = alive[row] ? batch.actions[prev * a_dim + d] : 0.0f;
+        mask[row] = alive[row] ? 1.0f : 0.0f;
+        target[row] = 0.0f;
+        cont_target[row] = 1.0f;
+        if (alive[row]) {
+          const float r = batch.rewards[prev];
+          target[row] = c_.reward_symlog ? Symlog(r) : r;
+          const bool term = terminal(static_cast<size_t>(t * b + j));
+          cont_target[row] = term ? 0.0f : 1.0f;
+          cont_weight[row] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
+          ++live;
+        } else {
+          cont_weight[row] = 0.0f;
+        }
+      }
+    if (live == 0) break;
+    h = Transition(h, s, tape.Constant({rows, a_dim}, actions.data()));
+    s = SamplePrior(h, tape.Randn({rows, c_.stoch}, rng));
+    Var feat = ad::Concat({h, s}, 1);
+    Var head = ad::Reshape(reward_.Forward(feat), {rows});
+    Var err = ad::SumAll(ad::Square(head - tape.Constant({rows}, target.data())) * tape.Constant({rows}, mask.data()));
+    reward_sum = reward_sum.valid() ? reward_sum + err : err;
+    for (int64_t i = 0; i < rows; ++i) {
+      if (mask[static_cast<size_t>(i)] == 0.0f) continue;
+      const float pred = c_.reward_symlog ? Symexp(head.data()[i]) : head.data()[i];
+      const float real = c_.reward_symlog ? Symexp(target[static_cast<size_t>(i)]) : target[static_cast<size_t>(i)];
+      se += static_cast<double>(pred - real) * (pred - real);
+    }
+    if (cont_) {
+      Var logit = ContinueLogit(feat);
+      Var nll = (ad::Softplus(logit) - logit * tape.Constant({rows}, cont_target.data())) *
+                tape.Constant({rows}, cont_weight.data());
+      Var sum = ad::SumAll(nll);
+      cont_sum = cont_sum.valid() ? cont_sum + sum : sum;
+    }
+    count += live;
+  }
+  stats->open_loop_targets = count;
+  stats->open_loop_rmse = count ? std::sqrt(se / count) : 0.0;
+  if (count == 0) return tape.Full({}, 0.0f);
+  Var loss = reward_sum * (0.5f / static_cast<float>(count));
+  if (cont_sum.valid()) loss = loss + cont_sum * (static_cast<float>(c_.cont_scale) / static_cast<float>(count));
+  return loss;
 }
 
 }  // namespace egads::agent

@@ -55,6 +55,10 @@ TEST_CASE("AgentConfig errors name the key, the value and the range", "[agent][c
   CHECK(m.find("agent.model_lr") != std::string::npos);
   m = ErrorOf({{"batch", -2}});
   CHECK(m.find("agent.batch") != std::string::npos);
+  m = ErrorOf({{"chunk", 16}, {"open_loop_steps", 16}});
+  CHECK(m.find("agent.open_loop_steps") != std::string::npos);
+  CHECK(m.find("agent.chunk") != std::string::npos);
+  CHECK(ErrorOf({{"chunk", 16}, {"open_loop_steps", 15}}).empty());
   AgentConfig c;
   c.flow_steps = -1;
   CHECK_THROWS_WITH(c.Validate(), Catch::Contains("agent.flow_steps"));

@@ -158,3 +158,62 @@ TEST_CASE("The RSSM resets its state at first_t", "[agent][world_model]") {
   for (int64_t i = 2 * f; i < 4 * f; ++i) after += std::abs(fa.features.data()[i] - fb.features.data()[i]);
   CHECK(after > 1e-4);
 }
+
+TEST_CASE("The open-loop loss has a target per step ahead until the chunk ends or an episode starts",
+          "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.open_loop_steps = 2;
+  ad::Rng rng(4);
+  WorldModel wm(c, rng);
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 9);  // T = 4, B = 2
+  {
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+    // Starts t0 = 0, 1, 2 per sequence; k = 1 reaches t0 + 1 < 4 (3), k = 2 t0 + 2 < 4 (2).
+    CHECK(out.stats.open_loop_targets == 2 * (3 + 2));
+    CHECK(out.open_loop.valid());
+    CHECK(std::isfinite(out.open_loop.item()));
+    CHECK(out.stats.open_loop_rmse > 0.0);
+  }
+  // An episode starts at t = 2 in sequence 0: rollouts from t0 = 0 stop after
+  // k = 1, those from t0 = 1 at once; t0 = 2 still reaches t = 3.
+  batch.first[2 * 2 + 0] = 1;
+  {
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+    CHECK(out.stats.open_loop_targets == (1 + 0 + 1) + (3 + 2));
+  }
+  c.open_loop_steps = 0;
+  WorldModel off(c, rng);
+  ad::Tape tape;
+  agent::WorldModelLoss out = off.Loss(tape, batch, rng);
+  CHECK_FALSE(out.open_loop.valid());
+  CHECK(out.stats.open_loop_targets == 0);
+}
+
+TEST_CASE("The open-loop loss sends gradients into the transition, the prior and the heads", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.open_loop_steps = 3;
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 11);
+  ad::Tape tape;
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  wm.ZeroGrad();
+  tape.Backward(out.open_loop);
+  for (const char* prefix : {"rssm.gru.", "rssm.fc_input.", "rssm.fc_prior.", "prior_flow.", "reward.", "continuation.",
+                             "encoder.conv0."}) {
+    double norm = 0;
+    for (auto& p : wm.Parameters())
+      if (p.name.rfind(prefix, 0) == 0)
+        for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
+    INFO(prefix);
+    CHECK(norm > 0.0);
+  }
+  // The decoder is not in the open-loop term.
+  double decoder = 0;
+  for (auto& p : wm.Parameters())
+    if (p.name.rfind("decoder.", 0) == 0)
+      for (int64_t i = 0; i < p.param->grad.numel(); ++i) decoder += std::abs(p.param->grad[i]);
+  CHECK(decoder == 0.0);
+}

@@ -31,6 +31,15 @@ struct AgentConfig {
   // continuation = 0 drops it (constant gamma, episodes never end in imagination).
   int continuation = 1;
   double cont_scale = 1.0, terminal_weight = 5.0;
+  // Open-loop reward loss: from every posterior state of a batch, the prior
+  // steps open_loop_steps times under the replay's actions, and the reward
+  // and continuation heads on those prior states regress the real rewards and
+  // flags, scaled by open_loop_scale. Imagination scores plans with prior
+  // states, so this trains them where the actor reads them; the one-step KL
+  // alone does not keep several prior steps on what decides the reward
+  // (PlaNet's overshooting, for reward and continuation). 0 = off.
+  int open_loop_steps = 0;
+  double open_loop_scale = 1.0;
   // Each action is held for this many env steps (0.1 s each); the world model,
   // the replay and imagination step once per action, so the horizon covers
   // horizon x action_repeat env steps. 1 = act every step (the paper).

@@ -53,6 +53,12 @@ struct WorldModelStats {
   double cont_acc_terminal = 0.0;     // share of terminal rows with p(continue) < 0.5
   double cont_acc_nonterminal = 0.0;  // share of other rows with p(continue) >= 0.5
   int terminal_rows = 0;
+  // Open-loop loss (agent.open_loop_steps > 0): reward RMSE on the prior
+  // states k = 1 .. open_loop_steps steps ahead, and how many (start, k)
+  // targets there were (a rollout stops at the chunk's end and where an
+  // episode starts).
+  double open_loop_rmse = 0.0;
+  int open_loop_targets = 0;
 };
 
 struct WorldModelLoss {
@@ -60,6 +66,8 @@ struct WorldModelLoss {
                             //    + cont_scale*cont
   ad::Var recon, reward;    // () negative log-likelihoods (0.5 squared error, unit variance)
   ad::Var cont;             // () weighted Bernoulli NLL of the continuation flags (invalid when off)
+  ad::Var open_loop;        // () reward (+ continuation) NLL on open-loop prior states (invalid when off);
+                            //    loss += open_loop_scale * open_loop
   WorldModelStats stats;
   ad::Var kl;               // () mean KL before the free-nats clip
   ad::Var kl_per_step;      // (T, B)
@@ -125,7 +133,8 @@ class WorldModel : public nn::Module {
   // benchmark and the PyTorch parity test feed both models the same draws).
   FilterResult Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl,
                       KlMode mode = KlMode::kAuto, const ad::Tensor* posterior_noise = nullptr);
-  // The ELBO loss of a batch (filter + decoder + reward + KL + continuation).
+  // The ELBO loss of a batch (filter + decoder + reward + KL + continuation,
+  // + the open-loop term when agent.open_loop_steps > 0).
   WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng,
                       const ad::Tensor* posterior_noise = nullptr);
 
@@ -134,6 +143,9 @@ class WorldModel : public nn::Module {
 
  private:
   void FixFlowPermutations(nn::FlowStack& flow, uint64_t seed);
+  // The open-loop term of Loss() from the filtered states f (see config.h).
+  ad::Var OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const FilterResult& f, ad::Rng& rng,
+                       WorldModelStats* stats);
   struct Deconv {
     int64_t out;
     int kernel, pad;
