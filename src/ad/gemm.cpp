@@ -5,8 +5,13 @@
 // fine-grained synchronisation, and the split depends only on the shapes and
 // the thread count, so results are identical run to run.
 #include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <mutex>
 #include <vector>
 
+#include "egads/ad/tape.h"
+#include "egads/common/error.h"
 #include "internal.h"
 
 namespace egads::ad {
@@ -46,10 +51,59 @@ void SerialGemm(bool ta, bool tb, int64_t m0, int64_t m, int64_t n0, int64_t n, 
   }
 }
 
+std::mutex g_log_mutex;
+std::atomic<std::vector<GemmCall>*> g_log{nullptr};  // set by GemmRecorder
+
 }  // namespace
+
+GemmRecorder::GemmRecorder(std::vector<GemmCall>* log) {
+  std::lock_guard<std::mutex> lock(g_log_mutex);
+  EGADS_CHECK(g_log.load() == nullptr, "one GemmRecorder at a time");
+  g_log.store(log);
+}
+
+GemmRecorder::~GemmRecorder() {
+  std::lock_guard<std::mutex> lock(g_log_mutex);
+  g_log.store(nullptr);
+}
+
+double TimeGemms(const std::vector<GemmCall>& calls) {
+  // Scratch operands as large as the largest call; the values do not matter
+  // for the time (no denormals: all ones).
+  int64_t max_a = 1, max_b = 1, max_c = 1;
+  for (const GemmCall& g : calls) {
+    max_a = std::max(max_a, g.m * g.k);
+    max_b = std::max(max_b, g.k * g.n);
+    max_c = std::max(max_c, g.m * g.n);
+  }
+  std::vector<float> a(static_cast<size_t>(max_a), 1.0f), b(static_cast<size_t>(max_b), 1.0f);
+  const int nt = omp_get_max_threads();
+  std::vector<std::vector<float>> c(static_cast<size_t>(nt), std::vector<float>(static_cast<size_t>(max_c)));
+  auto run = [&](const GemmCall& g, float* out) {
+    Gemm(g.ta, g.tb, g.m, g.n, g.k, a.data(), g.ta ? g.m : g.k, b.data(), g.tb ? g.k : g.n, 0.0f, out, g.n);
+  };
+  const auto t0 = std::chrono::steady_clock::now();
+  for (size_t i = 0; i < calls.size();) {
+    if (!calls[i].in_parallel) {
+      run(calls[i++], c[0].data());
+      continue;
+    }
+    size_t end = i;
+    while (end < calls.size() && calls[end].in_parallel) ++end;
+    const int64_t lo = static_cast<int64_t>(i), hi = static_cast<int64_t>(end);
+#pragma omp parallel for schedule(dynamic, 1)
+    for (int64_t q = lo; q < hi; ++q) run(calls[static_cast<size_t>(q)], c[static_cast<size_t>(omp_get_thread_num())].data());
+    i = end;
+  }
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
 
 void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int64_t lda, const float* b, int64_t ldb,
           float beta, float* c, int64_t ldc) {
+  if (g_log.load(std::memory_order_relaxed) != nullptr) {  // benchmarks only; one relaxed load otherwise
+    std::lock_guard<std::mutex> lock(g_log_mutex);
+    if (std::vector<GemmCall>* log = g_log.load()) log->push_back({ta, tb, m, n, k, omp_in_parallel() != 0});
+  }
   const int nt = omp_get_max_threads();
   const double flops = 2.0 * m * n * k;
   if (nt == 1 || flops < 3e7) {  // below ~0.3 ms a parallel region costs more than it saves

@@ -107,6 +107,17 @@ nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
     steps_ms.push_back(Ms(t0, t3));
     flop_per_step = tape.flops();
   }
+  // The step's GEMM limit: the GEMMs of one step, recorded and run alone.
+  std::vector<ad::GemmCall> calls;
+  {
+    ad::GemmRecorder recorder(&calls);
+    tape.Reset();
+    agent::WorldModelLoss out = model.Loss(tape, batch, rng, &noise);
+    adam.ZeroGrad();
+    tape.Backward(out.loss);
+  }
+  double gemm_s = 1e300;
+  for (int r = 0; r < std::max(2, options.repeats); ++r) gemm_s = std::min(gemm_s, ad::TimeGemms(calls));
   const double n = options.repeats;
   double total = 0.0;
   for (double s : steps_ms) total += s;
@@ -120,6 +131,10 @@ nlohmann::json RunTrainStep(const TrainStepBenchOptions& options) {
           {"gflop_per_step", flop_per_step / 1e9},
           {"gflops", flop_per_step / 1e9 / (ms / 1e3)},
           {"loss", loss_value},
+          {"gemm_calls", calls.size()},
+          {"gemm_only_ms", gemm_s * 1e3},                   // the step's GEMMs alone (best of the repeats)
+          {"gemm_only_gflops", flop_per_step / 1e9 / gemm_s},
+          {"step_over_gemm_only", ms / (gemm_s * 1e3)},     // the bar: <= 1.5
           {"steps_ms", steps_ms},
           {"parts_ms", {{"forward", parts[0] / n}, {"backward", parts[1] / n}, {"adam", parts[2] / n}}}};
 }

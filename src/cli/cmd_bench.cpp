@@ -146,9 +146,12 @@ void AddBenchCommand(CLI::App& app) {
     if (ts->threads < 1) throw egads::ConfigError("--threads", std::to_string(ts->threads), "an integer >= 1");
     nlohmann::json r = bench::RunTrainStep(*ts);
     if (*ts_json) std::cout << r.dump(2) << "\n";
-    else std::printf("train step: %.1f ms, %.1f GFLOP/s (%d px, batch %d x seq %d, %d threads)\n",
-                     r["ms_per_step"].get<double>(), r["gflops"].get<double>(), ts->image_size, ts->batch, ts->seq,
-                     ts->threads);
+    else
+      std::printf("train step: %.1f ms, %.1f GFLOP/s (%d px, batch %d x seq %d, %d threads)\n"
+                  "its %d GEMMs alone: %.1f ms, %.1f GFLOP/s; step / GEMMs alone = %.2f\n",
+                  r["ms_per_step"].get<double>(), r["gflops"].get<double>(), ts->image_size, ts->batch, ts->seq,
+                  ts->threads, r["gemm_calls"].get<int>(), r["gemm_only_ms"].get<double>(),
+                  r["gemm_only_gflops"].get<double>(), r["step_over_gemm_only"].get<double>());
   });
 
   auto tape_json = std::make_shared<bool>(false);

@@ -245,3 +245,30 @@ TEST_CASE("threaded GEMM paths match a naive product", "[ad][threads]") {
       }
   }
 }
+
+TEST_CASE("GemmRecorder logs the shape of every GEMM of a step, and TimeGemms replays them", "[ad][gemm]") {
+  Rng rng(4);
+  Parameter a(Shape{3, 5}), b(Shape{5, 7});
+  a.value = Tensor::Uniform({3, 5}, rng, -1.0f, 1.0f);
+  b.value = Tensor::Uniform({5, 7}, rng, -1.0f, 1.0f);
+  std::vector<GemmCall> calls;
+  {
+    GemmRecorder recorder(&calls);
+    CHECK_THROWS(GemmRecorder(&calls));  // one at a time
+    Tape tape;
+    tape.Backward(SumAll(MatMul(tape.Param(a), tape.Param(b))));
+  }
+  // Forward C = A B, backward dA = dC B^T and dB = A^T dC.
+  REQUIRE(calls.size() == 3);
+  CHECK((calls[0].m == 3 && calls[0].n == 7 && calls[0].k == 5 && !calls[0].ta && !calls[0].tb));
+  CHECK((calls[1].m == 3 && calls[1].n == 5 && calls[1].k == 7 && calls[1].tb));
+  CHECK((calls[2].m == 5 && calls[2].n == 7 && calls[2].k == 3 && calls[2].ta));
+  CHECK_FALSE(calls[0].in_parallel);
+  // Recording ended with the recorder.
+  Tape tape;
+  MatMul(tape.Param(a), tape.Param(b));
+  CHECK(calls.size() == 3);
+  calls.push_back({false, false, 256, 256, 256, true});
+  calls.push_back({false, false, 256, 256, 256, true});
+  CHECK(TimeGemms(calls) > 0.0);
+}

@@ -50,6 +50,8 @@ for name in ours[0]["parts_ms"]:
     print(f"    {name:20s} egads {statistics.median(r['parts_ms'][name] for r in ours):9.1f} ms"
           f"   pytorch {statistics.median(r['parts_ms'][name] for r in torch):9.1f} ms")
 print(f"  ratio ours / pytorch = {o_ms / t_ms:.3f}")
+print(f"  egads step / its GEMMs alone = {med(ours, 'step_over_gemm_only'):.2f}"
+      f" (GEMMs alone {med(ours, 'gemm_only_ms'):.1f} ms, {med(ours, 'gemm_only_gflops'):.1f} GFLOP/s)")
 print(json.dumps({"image_size": ours[0]["image_size"], "threads": ours[0]["threads"], "ours_ms": o_ms,
                   "torch_ms": t_ms, "ratio": o_ms / t_ms, "ours_gflops": med(ours, "gflops"),
                   "torch_gflops": med(torch, "gflops")}))

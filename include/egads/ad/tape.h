@@ -100,6 +100,27 @@ class NoGradGuard {
 void SetNumThreads(int n);
 int NumThreads();
 
+// The shape of one GEMM call, as recorded by GemmRecorder.
+struct GemmCall {
+  bool ta = false, tb = false;
+  int64_t m = 0, n = 0, k = 0;
+  bool in_parallel = false;  // called from inside a parallel loop (the convolutions' per-chunk GEMMs)
+};
+// While alive, every GEMM the ops run appends its shape to *log (one
+// recorder at a time). Benchmarks replay the calls with TimeGemms: the time
+// a step's GEMMs take alone is the step's GEMM limit.
+class GemmRecorder {
+ public:
+  explicit GemmRecorder(std::vector<GemmCall>* log);
+  ~GemmRecorder();
+  GemmRecorder(const GemmRecorder&) = delete;
+  GemmRecorder& operator=(const GemmRecorder&) = delete;
+};
+// Runs the calls once on scratch buffers, in order, as they ran: a run of
+// consecutive in_parallel calls is spread over the threads as the
+// convolutions spread them. Returns the wall seconds.
+double TimeGemms(const std::vector<GemmCall>& calls);
+
 class Tape {
  public:
   Tape();
