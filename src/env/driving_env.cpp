@@ -74,6 +74,10 @@ DrivingEnv::DrivingEnv(EnvOptions options)
   traffic_ = std::make_unique<TrafficManager>(*sumo_, planner_, options_.traffic, routes_file_.background,
                                               MixSeed(options_.seed));
   if (!options_.obs.types.empty()) raster_ = std::make_unique<Rasterizer>(roads_, options_.obs);
+  if (raster_ && options_.obs.traffic_lights) {
+    signals_ = std::make_unique<TrafficSignals>(net_);
+    if (signals_->empty()) signals_.reset();  // a network without lights: nothing to draw
+  }
 }
 
 void DrivingEnv::RestartSimulation() {
@@ -180,7 +184,13 @@ void DrivingEnv::Observe() {
     return;
   }
   auto t0 = Clock::now();
-  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m);
+  signal_marks_.clear();
+  if (signals_) {
+    // Every lane end the view can hold: its far corners lie within range_m of the ego.
+    signals_->Marks(ego_state_.center_m, options_.obs.range_m, route_.corridor_lane_ids,
+                    [&](const std::string& tls) { return sumo_->TrafficLightState(tls); }, &signal_marks_);
+  }
+  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m, signal_marks_);
   timing_.raster_s += SecondsSince(t0);
 }
 

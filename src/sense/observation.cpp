@@ -110,6 +110,8 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.history", std::to_string(history),
                       "a number of frames in [1, 32] (1 = current frame only)");
   }
+  if (traffic_lights != 0 && traffic_lights != 1)
+    throw ConfigError("obs.traffic_lights", std::to_string(traffic_lights), "0 or 1");
   if (!(route_width_m > 0.0 && route_width_m <= 10.0))
     throw ConfigError("obs.route_width_m", FormatValue(route_width_m), "a width in (0, 10] m");
   if (!(speed_gauge_mps >= 0.0 && speed_gauge_mps <= 1000.0)) {

@@ -21,6 +21,11 @@ struct Rgb {
 // Birdeye colours.
 constexpr Rgb kBevOffRoad{0, 0, 0}, kBevRoad{96, 96, 96}, kBevMarking{224, 224, 224};
 constexpr Rgb kBevRoute{0, 0, 255}, kBevVehicle{0, 255, 0}, kBevEgo{255, 0, 0};
+// Stop bars of red and yellow lights (birdeye and semantic), and their
+// palette indices (above every vehicle-history index).
+constexpr Rgb kSignalRed{255, 0, 255}, kSignalYellow{255, 255, 0};
+constexpr int kSignalRedIndex = 250, kSignalYellowIndex = 251;
+constexpr double kSignalDepthM = 1.5;  // along the lane, ending at the stop line
 // Semantic colours, by SemanticClass.
 constexpr Rgb kSemColor[6] = {{0, 0, 0},      {128, 64, 128}, {157, 234, 50},
                               {0, 160, 255},  {0, 0, 142},    {220, 20, 60}};
@@ -171,6 +176,8 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
     bev_palette_[i] = Pack(bev[i]);
     sem_palette_[i] = Pack(kSemColor[i]);
   }
+  bev_palette_[kSignalRedIndex] = sem_palette_[kSignalRedIndex] = Pack(kSignalRed);
+  bev_palette_[kSignalYellowIndex] = sem_palette_[kSignalYellowIndex] = Pack(kSignalYellow);
   for (int age = 1; age < options_.history; ++age) {
     bev_palette_[VehicleIndex(age)] = Pack(Faded(kBevVehicle, age, options_.history));
     bev_palette_[EgoIndex(age)] = Pack(Faded(kBevEgo, age, options_.history));
@@ -270,7 +277,8 @@ void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
 }
 
 const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector<VehicleState>& others,
-                                      const std::vector<Eigen::Vector2d>& route) {
+                                      const std::vector<Eigen::Vector2d>& route,
+                                      const std::vector<SignalMark>& signals) {
   if (outputs_.empty()) return obs_;
   const ViewFrame view(ego, options_);
 
@@ -288,8 +296,8 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   }
 
   road_->Render(view, classes_);
-  if (need_[kBirdeye]) RenderBirdeye(view, route);
-  if (need_[kSemantic]) RenderSemantic(view, route);
+  if (need_[kBirdeye]) RenderBirdeye(view, route, signals);
+  if (need_[kSemantic]) RenderSemantic(view, route, signals);
   if (need_[kLidar] || need_[kLidarNoGround]) {
     CastRays(view);
     RenderLidar(view, route, need_[kLidar]);
@@ -312,9 +320,21 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   return obs_;
 }
 
-void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
+void Rasterizer::DrawSignals(const ViewFrame& view, const std::vector<SignalMark>& signals) {
+  for (const SignalMark& m : signals) {
+    const Eigen::Vector2d across(-m.direction.y(), m.direction.x());
+    const Eigen::Vector2d l = 0.5 * m.width_m * across, back = kSignalDepthM * m.direction;
+    const cv::Point2d pts[4] = {view.to_pixel(m.stop_m + l), view.to_pixel(m.stop_m - l),
+                                view.to_pixel(m.stop_m - l - back), view.to_pixel(m.stop_m + l - back)};
+    FillConvex(canvas_, pts, 4, (unsigned char)(m.color == SignalColor::kRed ? kSignalRedIndex : kSignalYellowIndex));
+  }
+}
+
+void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                               const std::vector<SignalMark>& signals) {
   classes_.copyTo(canvas_);
   DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
+  DrawSignals(view, signals);
   const int H = options_.history;
   for (int age = filled_ - 1; age >= 0; --age) {
     const Frame& f = frames_[(head_ - age + H) % H];
@@ -326,9 +346,11 @@ void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::V
   PaletteFill(canvas_, bev_palette_, base_[kBirdeye]);
 }
 
-void Rasterizer::RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route) {
+void Rasterizer::RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                                const std::vector<SignalMark>& signals) {
   classes_.copyTo(canvas_);
   DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
+  DrawSignals(view, signals);
   const Frame& f = frames_[head_];
   for (const Box& b : f.others) {
     if (BoxInView(view, b)) DrawBox(canvas_, view, b, int(SemanticClass::kVehicle));

@@ -111,6 +111,12 @@ NetFile ReadNetFile(const std::string& path) {
     c.from_lane = static_cast<int>(ParseDouble(fl, path, "fromLane"));
     c.to_lane = static_cast<int>(ParseDouble(tl, path, "toLane"));
     if (const char* via = Get(tag, "via")) c.via_lane = via;
+    if (const char* tls = Get(tag, "tl")) {
+      const char* index = Get(tag, "linkIndex");
+      if (!index) throw IoError(path, "a linkIndex on every <connection> with a tl", std::string(from) + " -> " + to);
+      c.tl = tls;
+      c.link_index = static_cast<int>(ParseDouble(index, path, "linkIndex"));
+    }
     net.connections.push_back(std::move(c));
   }
   for (const pugi::xml_node& tag : root.children("roundabout")) {

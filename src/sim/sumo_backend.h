@@ -45,6 +45,8 @@ class SumoBackend {
   virtual void SetExternalControl(const std::string& id) = 0;
   virtual int PendingCount() = 0;
   virtual void TrackInGui(const std::string& id) = 0;
+  // One character per controlled link (r, y, g, G, s, u, o, O), by link index.
+  virtual std::string TrafficLightState(const std::string& tls_id) = 0;
 };
 
 std::unique_ptr<SumoBackend> MakeLibsumoBackend();

@@ -51,6 +51,9 @@ class BACKEND_NAME final : public SumoBackend {
   }
   void RemoveVehicle(const std::string& id) override { SUMO_API::Vehicle::remove(id); }
   std::vector<std::string> VehicleIds() override { return SUMO_API::Vehicle::getIDList(); }
+  std::string TrafficLightState(const std::string& tls_id) override {
+    return SUMO_API::TrafficLight::getRedYellowGreenState(tls_id);
+  }
   RawVehicle Vehicle(const std::string& id) override {
     libsumo::TraCIPosition p = SUMO_API::Vehicle::getPosition3D(id);
     return {p.x, p.y, p.z, SUMO_API::Vehicle::getAngle(id), SUMO_API::Vehicle::getSpeed(id)};

@@ -193,6 +193,11 @@ int SumoSession::PendingCount() {
   return Guarded("pending vehicles", [&] { return backend_->PendingCount(); });
 }
 
+std::string SumoSession::TrafficLightState(const std::string& tls_id) {
+  return Guarded("trafficlight.getRedYellowGreenState(" + tls_id + ")",
+                 [&] { return backend_->TrafficLightState(tls_id); });
+}
+
 void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose) {
   Guarded("moveToXY(" + vehicle_id + ")", [&] {
     Eigen::Vector2d front = pose.Front();

@@ -169,3 +169,34 @@ TEST_CASE("env: SetTermination changes the out-of-lane leash from the next episo
   leash.max_out_of_lane_distance_m = -1.0;
   CHECK_THROWS_AS(env.SetTermination(leash), egads::ConfigError);
 }
+
+TEST_CASE("env: with obs.traffic_lights the SUMO expert sees red and yellow stop bars at town03's lights") {
+  egads::EnvOptions opts;
+  opts.net_file = TownNet("town03");
+  opts.control = egads::EgoControl::kSumoExpert;
+  opts.obs.types = {"birdeye"};
+  opts.obs.image_size_px = 64;
+  auto signal_frames = [&](int lights) {
+    opts.obs.traffic_lights = lights;
+    egads::DrivingEnv env(opts);
+    int frames = 0;
+    for (uint64_t seed = 1; seed <= 4; ++seed) {
+      const cv::Mat* bev = &env.Reset(seed).Get("birdeye");
+      for (int i = 0; i < 400; ++i) {
+        const egads::StepResult& r = env.Step(0, 0);
+        bev = &r.obs->Get("birdeye");
+        int n = 0;
+        for (int y = 0; y < bev->rows; ++y)
+          for (int x = 0; x < bev->cols; ++x) {
+            const cv::Vec3b p = bev->at<cv::Vec3b>(y, x);
+            n += (p[0] == 255 && p[1] == 0 && p[2] == 255) || (p[0] == 255 && p[1] == 255 && p[2] == 0);
+          }
+        frames += n > 0;
+        if (r.done) break;
+      }
+    }
+    return frames;
+  };
+  CHECK(signal_frames(1) > 20);  // the expert waits at red lights: many frames
+  CHECK(signal_frames(0) == 0);
+}

@@ -499,3 +499,32 @@ TEST_CASE("raster: convex fill covers pixel centres inside, clipped", "[sense][r
   CHECK(img.at<unsigned char>(7, 7) == 0);  // beyond the diagonal x + y = 0
   CHECK(cv::countNonZero(img == 9) == 0);
 }
+
+TEST_CASE("raster: red and yellow lights are bars across the end of their lane, in birdeye and semantic",
+          "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"birdeye", "semantic"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  // Lane e_0 ends (for the light) 10 m ahead: the bar spans 8.5 .. 10 m ahead
+  // and the lane's 3.2 m width: rows 80 - 40 .. 80 - 34, cols 64 -+ 6.4.
+  egads::SignalMark red;
+  red.stop_m = {10, -1.6};
+  red.direction = {1, 0};
+  red.width_m = 3.2;
+  red.color = egads::SignalColor::kRed;
+  const egads::Observation& obs = r.Render(ego, {}, kNoRoute, {red});
+  for (const char* type : {"birdeye", "semantic"}) {
+    INFO(type);
+    const cv::Rect bar = BoundsOf(obs.Get(type), 255, 0, 255);
+    CHECK(std::abs(bar.y - 40) <= 1);
+    CHECK(std::abs(bar.y + bar.height - 46) <= 1);
+    CHECK(std::abs(bar.x - 58) <= 1);
+    CHECK(std::abs(bar.x + bar.width - 70) <= 1);
+  }
+  egads::SignalMark yellow = red;
+  yellow.color = egads::SignalColor::kYellow;
+  const cv::Mat& bev = r.Render(ego, {}, kNoRoute, {yellow}).Get("birdeye");
+  CHECK(CountRgb(bev, 255, 0, 255) == 0);
+  CHECK(CountRgb(bev, 255, 255, 0) > 30);
+  CHECK(CountRgb(r.Render(ego, {}, kNoRoute).Get("birdeye"), 255, 255, 0) == 0);
+}

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <set>
 
 #include "egads/common/error.h"
 #include "egads/sim/net_file.h"
@@ -16,6 +17,14 @@ TEST_CASE("net file: town03 has lanes, edges, connections and a roundabout") {
   CHECK(net.roundabouts.size() >= 1);
   for (const auto& e : net.edges)
     for (int lane : e.lanes) CHECK(net.lanes[lane].edge_id == e.id);
+  // Its 12 traffic lights, each link with its index in the light's state.
+  std::set<std::string> lights;
+  for (const auto& c : net.connections)
+    if (!c.tl.empty()) {
+      lights.insert(c.tl);
+      CHECK(c.link_index >= 0);
+    }
+  CHECK(lights.size() == 12);
 }
 
 TEST_CASE("net file: missing, non-network and malformed files get an error naming the path") {

@@ -146,6 +146,8 @@ class DrivingEnv {
   std::unique_ptr<SumoSession> sumo_;
   std::unique_ptr<TrafficManager> traffic_;
   std::unique_ptr<Rasterizer> raster_;
+  std::unique_ptr<TrafficSignals> signals_;  // when obs.traffic_lights and the net has lights
+  std::vector<SignalMark> signal_marks_;
   EgoVehicle ego_;
   StepScorer scorer_;
   std::mt19937_64 rng_;

@@ -62,6 +62,11 @@ struct ObservationOptions {
   // At 64 px over 32 m the default is 2 px: a thin feature for the world
   // model's reconstruction loss to care about.
   double route_width_m = 0.75;
+  // Traffic lights: the environment draws a bar across the end of each
+  // signalised lane whose light is red (magenta) or yellow (yellow), in
+  // birdeye and semantic images (TrafficSignals). The lidar types show no
+  // lights. 0 = off: the images carry no signal state.
+  int traffic_lights = 0;
   int lidar_rays = 360;            // rays over the full circle
   double lidar_range_m = 32.0;     // maximum ray length
 

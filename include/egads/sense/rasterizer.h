@@ -26,6 +26,7 @@
 
 #include "egads/sense/observation.h"
 #include "egads/sense/road_layer.h"
+#include "egads/sense/traffic_signals.h"
 #include "egads/sim/road_network.h"
 #include "egads/sim/vehicle_state.h"
 
@@ -58,8 +59,11 @@ class Rasterizer {
   // Renders every requested type for this step and records the step in the
   // history. `others` may hold vehicles anywhere; those outside the view are
   // skipped, and so is one with the ego's id (when the id is not empty). `route_polyline`: world points the ego should follow.
+  // `signals`: stop bars of red and yellow lights (TrafficSignals::Marks),
+  // drawn in birdeye and semantic under the vehicles.
   const Observation& Render(const VehicleState& ego, const std::vector<VehicleState>& others,
-                            const std::vector<Eigen::Vector2d>& route_polyline);
+                            const std::vector<Eigen::Vector2d>& route_polyline,
+                            const std::vector<SignalMark>& signals = {});
 
   // The last Render's images as PNG files path_prefix + <name> + ".png"
   // (fusion names with ':' and '+' replaced by '_'). Images with other than
@@ -89,8 +93,11 @@ class Rasterizer {
   void DrawRoute(cv::Mat& canvas, const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
                  int value) const;
   bool BoxInView(const ViewFrame& view, const Box& b) const;
-  void RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route);
-  void RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route);
+  void DrawSignals(const ViewFrame& view, const std::vector<SignalMark>& signals);
+  void RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                     const std::vector<SignalMark>& signals);
+  void RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                      const std::vector<SignalMark>& signals);
   void RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route, bool ground);
   void CastRays(const ViewFrame& view);
 
@@ -115,7 +122,7 @@ class Rasterizer {
   // Birdeye and semantic are drawn as palette indices into one channel
   // (one byte per pixel is what OpenCV fills fastest), then coloured.
   // Indices: SemanticClass values 0-5, then vehicle / ego drawn k frames ago
-  // at 6 + 2 (k - 1) / 7 + 2 (k - 1).
+  // at 6 + 2 (k - 1) / 7 + 2 (k - 1); red and yellow stop bars at 250, 251.
   cv::Mat canvas_;
   std::uint32_t bev_palette_[256] = {}, sem_palette_[256] = {};  // index -> 0x00BBGGRR
   Observation obs_;

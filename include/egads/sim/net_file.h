@@ -30,6 +30,8 @@ struct NetConnection {
   std::string from_edge, to_edge;
   int from_lane = 0, to_lane = 0;
   std::string via_lane;  // internal lane id, empty when the connection has none
+  std::string tl;        // traffic light (tlLogic id) that controls it, empty when none
+  int link_index = -1;   // its index in that light's state string
 };
 
 struct NetFile {

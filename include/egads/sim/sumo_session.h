@@ -86,6 +86,9 @@ class SumoSession {
                      VehicleState* excluded_state = nullptr);
   int VehicleCount();
   int PendingCount();
+  // The signal of each link the traffic light controls, by link index
+  // (SUMO's r, y, g, G, s, u, o, O).
+  std::string TrafficLightState(const std::string& tls_id);
 
   // Places a vehicle at a pose of ours (moveToXY, keepRoute=2), with the
   // speed it has there; SUMO's traffic reacts to it.
