@@ -197,6 +197,7 @@ Rasterizer::Rasterizer(const RoadNetwork& net, ObservationOptions options)
     }
     for (auto& ch : lidar_ch_) ch = cv::Mat::zeros(S, S, CV_8UC1);
     zeros_ = cv::Mat::zeros(S, S, CV_8UC1);
+    signal_ch_ = cv::Mat::zeros(S, S, CV_8UC1);
   }
 }
 
@@ -300,7 +301,7 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   if (need_[kSemantic]) RenderSemantic(view, route, signals);
   if (need_[kLidar] || need_[kLidarNoGround]) {
     CastRays(view);
-    RenderLidar(view, route, need_[kLidar]);
+    RenderLidar(view, route, signals, need_[kLidar]);
   }
   if (options_.speed_gauge_mps > 0.0)
     for (int b = 0; b < 4; ++b)
@@ -320,13 +321,14 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   return obs_;
 }
 
-void Rasterizer::DrawSignals(const ViewFrame& view, const std::vector<SignalMark>& signals) {
+void Rasterizer::DrawSignals(cv::Mat& canvas, const ViewFrame& view, const std::vector<SignalMark>& signals,
+                             int red_value, int yellow_value) const {
   for (const SignalMark& m : signals) {
     const Eigen::Vector2d across(-m.direction.y(), m.direction.x());
     const Eigen::Vector2d l = 0.5 * m.width_m * across, back = kSignalDepthM * m.direction;
     const cv::Point2d pts[4] = {view.to_pixel(m.stop_m + l), view.to_pixel(m.stop_m - l),
                                 view.to_pixel(m.stop_m - l - back), view.to_pixel(m.stop_m + l - back)};
-    FillConvex(canvas_, pts, 4, (unsigned char)(m.color == SignalColor::kRed ? kSignalRedIndex : kSignalYellowIndex));
+    FillConvex(canvas, pts, 4, (unsigned char)(m.color == SignalColor::kRed ? red_value : yellow_value));
   }
 }
 
@@ -334,7 +336,7 @@ void Rasterizer::RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::V
                                const std::vector<SignalMark>& signals) {
   classes_.copyTo(canvas_);
   DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
-  DrawSignals(view, signals);
+  DrawSignals(canvas_, view, signals, kSignalRedIndex, kSignalYellowIndex);
   const int H = options_.history;
   for (int age = filled_ - 1; age >= 0; --age) {
     const Frame& f = frames_[(head_ - age + H) % H];
@@ -350,7 +352,7 @@ void Rasterizer::RenderSemantic(const ViewFrame& view, const std::vector<Eigen::
                                 const std::vector<SignalMark>& signals) {
   classes_.copyTo(canvas_);
   DrawRoute(canvas_, view, route, int(SemanticClass::kRoute));
-  DrawSignals(view, signals);
+  DrawSignals(canvas_, view, signals, kSignalRedIndex, kSignalYellowIndex);
   const Frame& f = frames_[head_];
   for (const Box& b : f.others) {
     if (BoxInView(view, b)) DrawBox(canvas_, view, b, int(SemanticClass::kVehicle));
@@ -411,7 +413,7 @@ void Rasterizer::CastRays(const ViewFrame& view) {
 }
 
 void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
-                             bool ground) {
+                             const std::vector<SignalMark>& signals, bool ground) {
   const int n = options_.lidar_rays, S = options_.image_size_px;
   const double ppm = view.pixels_per_m, range = options_.lidar_range_m;
   const double scale = 1 << kShift;
@@ -447,7 +449,13 @@ void Rasterizer::RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vec
     cv::merge(lidar_ch_, 3, base_[kLidar]);
   }
   if (need_[kLidarNoGround]) {
-    const cv::Mat chans[3] = {zeros_, obstacle_ch, route_ch};
+    // Its empty first channel holds the stop bars: red 255, yellow 128.
+    const bool bars = !signals.empty();
+    if (bars) {
+      std::memset(signal_ch_.data, 0, signal_ch_.total());
+      DrawSignals(signal_ch_, view, signals, 255, 128);
+    }
+    const cv::Mat chans[3] = {bars ? signal_ch_ : zeros_, obstacle_ch, route_ch};
     cv::merge(chans, 3, base_[kLidarNoGround]);
   }
 }

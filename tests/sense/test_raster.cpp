@@ -528,3 +528,26 @@ TEST_CASE("raster: red and yellow lights are bars across the end of their lane, 
   CHECK(CountRgb(bev, 255, 255, 0) > 30);
   CHECK(CountRgb(r.Render(ego, {}, kNoRoute).Get("birdeye"), 255, 255, 0) == 0);
 }
+
+TEST_CASE("raster: lidar_noground carries the stop bars in its first channel", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  Rasterizer r(net, Opts({"lidar_noground"}));
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  egads::SignalMark red;
+  red.stop_m = {10, -1.6};
+  red.direction = {1, 0};
+  red.width_m = 3.2;
+  red.color = egads::SignalColor::kRed;
+  egads::SignalMark yellow = red;
+  yellow.stop_m = {20, -1.6};
+  yellow.color = egads::SignalColor::kYellow;
+  const cv::Mat& img = r.Render(ego, {}, kNoRoute, {red, yellow}).Get("lidar_noground");
+  CHECK(img.at<cv::Vec3b>(43, 64)[0] == 255);  // 9.25 m ahead: the red bar
+  CHECK(img.at<cv::Vec3b>(3, 64)[0] == 128);   // 19.25 m ahead: the yellow one
+  CHECK(img.at<cv::Vec3b>(60, 64)[0] == 0);
+  const cv::Mat& none = r.Render(ego, {}, kNoRoute).Get("lidar_noground");
+  int lit = 0;
+  for (int y = 0; y < none.rows; ++y)
+    for (int x = 0; x < none.cols; ++x) lit += none.at<cv::Vec3b>(y, x)[0] != 0;
+  CHECK(lit == 0);
+}

@@ -20,7 +20,8 @@
 //                   obstacle = first vehicle-box hit of each ray, ground =
 //                   road surface the rays reach before they hit something,
 //                   route = the route polyline.
-//   lidar_noground  the same, ground channel all zero.
+//   lidar_noground  the same, ground channel all zero (with traffic_lights:
+//                   the stop bars of red (255) and yellow (128) lights).
 //   semantic        r, g, b: one colour per class (see SemanticClass).
 //   fusion:<a>+<b>+...  channels stacked in order; each part is a type
 //                   (all its channels) or type.channel, e.g.
@@ -64,8 +65,9 @@ struct ObservationOptions {
   double route_width_m = 0.75;
   // Traffic lights: the environment draws a bar across the end of each
   // signalised lane whose light is red (magenta) or yellow (yellow), in
-  // birdeye and semantic images (TrafficSignals). The lidar types show no
-  // lights. 0 = off: the images carry no signal state.
+  // birdeye and semantic images, and as 255 / 128 in lidar_noground's first
+  // channel (TrafficSignals). lidar shows no lights (its first channel is
+  // the ground). 0 = off: the images carry no signal state.
   int traffic_lights = 0;
   int lidar_rays = 360;            // rays over the full circle
   double lidar_range_m = 32.0;     // maximum ray length

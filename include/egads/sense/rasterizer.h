@@ -60,7 +60,8 @@ class Rasterizer {
   // history. `others` may hold vehicles anywhere; those outside the view are
   // skipped, and so is one with the ego's id (when the id is not empty). `route_polyline`: world points the ego should follow.
   // `signals`: stop bars of red and yellow lights (TrafficSignals::Marks),
-  // drawn in birdeye and semantic under the vehicles.
+  // drawn in birdeye and semantic under the vehicles, and in lidar_noground's
+  // empty first channel (red 255, yellow 128).
   const Observation& Render(const VehicleState& ego, const std::vector<VehicleState>& others,
                             const std::vector<Eigen::Vector2d>& route_polyline,
                             const std::vector<SignalMark>& signals = {});
@@ -93,12 +94,15 @@ class Rasterizer {
   void DrawRoute(cv::Mat& canvas, const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
                  int value) const;
   bool BoxInView(const ViewFrame& view, const Box& b) const;
-  void DrawSignals(const ViewFrame& view, const std::vector<SignalMark>& signals);
+  // Stop bars as red_value / yellow_value into a one-channel canvas.
+  void DrawSignals(cv::Mat& canvas, const ViewFrame& view, const std::vector<SignalMark>& signals, int red_value,
+                   int yellow_value) const;
   void RenderBirdeye(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
                      const std::vector<SignalMark>& signals);
   void RenderSemantic(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
                       const std::vector<SignalMark>& signals);
-  void RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route, bool ground);
+  void RenderLidar(const ViewFrame& view, const std::vector<Eigen::Vector2d>& route,
+                   const std::vector<SignalMark>& signals, bool ground);
   void CastRays(const ViewFrame& view);
 
   struct FusionPart {
@@ -142,6 +146,7 @@ class Rasterizer {
   cv::Mat lidar_ch_[3];                    // ground, obstacle, route
   std::vector<const unsigned char*> fusion_src_;  // scratch: channel sources of one fusion
   cv::Mat zeros_;                          // the empty ground channel of lidar_noground
+  cv::Mat signal_ch_;                      // ... or its stop bars, when there are any
 };
 
 // The whole network as one north-up PNG (road grey, markings light,
