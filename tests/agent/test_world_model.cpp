@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <cmath>
+#include <string>
 
 #include "egads/agent/world_model.h"
 #include "test_helpers.h"
@@ -16,6 +17,15 @@ ad::Var Repeat(ad::Tape& tape, const ad::Tensor& base, int64_t copies) {
   for (int64_t c = 0; c < copies; ++c)
     std::copy(base.data(), base.data() + rows * cols, data.begin() + c * rows * cols);
   return tape.Constant({rows * copies, cols}, data.data());
+}
+
+// Sum of |grad| over the parameters whose name starts with prefix.
+double GradNorm(WorldModel& wm, const std::string& prefix) {
+  double norm = 0;
+  for (auto& p : wm.Parameters())
+    if (p.name.rfind(prefix, 0) == 0)
+      for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
+  return norm;
 }
 }  // namespace
 
@@ -105,12 +115,8 @@ TEST_CASE("World model loss terms are finite and every parameter group gets a gr
   tape.Backward(out.loss);
   for (const char* prefix : {"encoder.conv0.", "rssm.gru.", "rssm.fc_prior.", "rssm.fc_post.", "prior_flow.",
                              "post_flow.", "decoder.deconv3.", "reward."}) {
-    double norm = 0;
-    for (auto& p : wm.Parameters())
-      if (p.name.rfind(prefix, 0) == 0)
-        for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
     INFO(prefix);
-    CHECK(norm > 0.0);
+    CHECK(GradNorm(wm, prefix) > 0.0);
   }
 }
 
@@ -203,17 +209,8 @@ TEST_CASE("The open-loop loss sends gradients into the transition, the prior and
   tape.Backward(out.open_loop);
   for (const char* prefix : {"rssm.gru.", "rssm.fc_input.", "rssm.fc_prior.", "prior_flow.", "reward.", "continuation.",
                              "encoder.conv0."}) {
-    double norm = 0;
-    for (auto& p : wm.Parameters())
-      if (p.name.rfind(prefix, 0) == 0)
-        for (int64_t i = 0; i < p.param->grad.numel(); ++i) norm += std::abs(p.param->grad[i]);
     INFO(prefix);
-    CHECK(norm > 0.0);
+    CHECK(GradNorm(wm, prefix) > 0.0);
   }
-  // The decoder is not in the open-loop term.
-  double decoder = 0;
-  for (auto& p : wm.Parameters())
-    if (p.name.rfind("decoder.", 0) == 0)
-      for (int64_t i = 0; i < p.param->grad.numel(); ++i) decoder += std::abs(p.param->grad[i]);
-  CHECK(decoder == 0.0);
+  CHECK(GradNorm(wm, "decoder.") == 0.0);  // the decoder is not in the open-loop term
 }

@@ -78,6 +78,16 @@ cv::Rect BoundsOf(const cv::Mat& img, int r, int g, int b) {
 
 const std::vector<Vec> kNoRoute;
 
+// The stop bar of a light at the end of lane e_0 (driving +x) at x.
+egads::SignalMark StopBar(double x, egads::SignalColor color) {
+  egads::SignalMark m;
+  m.stop_m = {x, -1.6};
+  m.direction = {1, 0};
+  m.width_m = 3.2;
+  m.color = color;
+  return m;
+}
+
 // A ring road (radius 60 m, two lanes, 72-point shapes), a straight road
 // through it, and a junction lane joining them: curves, bends and lanes of
 // different widths.
@@ -507,12 +517,7 @@ TEST_CASE("raster: red and yellow lights are bars across the end of their lane, 
   const VehicleState ego = Car({0, -1.6}, 0.0);
   // Lane e_0 ends (for the light) 10 m ahead: the bar spans 8.5 .. 10 m ahead
   // and the lane's 3.2 m width: rows 80 - 40 .. 80 - 34, cols 64 -+ 6.4.
-  egads::SignalMark red;
-  red.stop_m = {10, -1.6};
-  red.direction = {1, 0};
-  red.width_m = 3.2;
-  red.color = egads::SignalColor::kRed;
-  const egads::Observation& obs = r.Render(ego, {}, kNoRoute, {red});
+  const egads::Observation& obs = r.Render(ego, {}, kNoRoute, {StopBar(10, egads::SignalColor::kRed)});
   for (const char* type : {"birdeye", "semantic"}) {
     INFO(type);
     const cv::Rect bar = BoundsOf(obs.Get(type), 255, 0, 255);
@@ -521,9 +526,7 @@ TEST_CASE("raster: red and yellow lights are bars across the end of their lane, 
     CHECK(std::abs(bar.x - 58) <= 1);
     CHECK(std::abs(bar.x + bar.width - 70) <= 1);
   }
-  egads::SignalMark yellow = red;
-  yellow.color = egads::SignalColor::kYellow;
-  const cv::Mat& bev = r.Render(ego, {}, kNoRoute, {yellow}).Get("birdeye");
+  const cv::Mat& bev = r.Render(ego, {}, kNoRoute, {StopBar(10, egads::SignalColor::kYellow)}).Get("birdeye");
   CHECK(CountRgb(bev, 255, 0, 255) == 0);
   CHECK(CountRgb(bev, 255, 255, 0) > 30);
   CHECK(CountRgb(r.Render(ego, {}, kNoRoute).Get("birdeye"), 255, 255, 0) == 0);
@@ -533,15 +536,9 @@ TEST_CASE("raster: lidar_noground carries the stop bars in its first channel", "
   RoadNetwork net = StraightRoad();
   Rasterizer r(net, Opts({"lidar_noground"}));
   const VehicleState ego = Car({0, -1.6}, 0.0);
-  egads::SignalMark red;
-  red.stop_m = {10, -1.6};
-  red.direction = {1, 0};
-  red.width_m = 3.2;
-  red.color = egads::SignalColor::kRed;
-  egads::SignalMark yellow = red;
-  yellow.stop_m = {20, -1.6};
-  yellow.color = egads::SignalColor::kYellow;
-  const cv::Mat& img = r.Render(ego, {}, kNoRoute, {red, yellow}).Get("lidar_noground");
+  const cv::Mat& img = r.Render(ego, {}, kNoRoute,
+                                {StopBar(10, egads::SignalColor::kRed), StopBar(20, egads::SignalColor::kYellow)})
+                           .Get("lidar_noground");
   CHECK(img.at<cv::Vec3b>(43, 64)[0] == 255);  // 9.25 m ahead: the red bar
   CHECK(img.at<cv::Vec3b>(3, 64)[0] == 128);   // 19.25 m ahead: the yellow one
   CHECK(img.at<cv::Vec3b>(60, 64)[0] == 0);
