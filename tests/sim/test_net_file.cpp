@@ -40,6 +40,10 @@ TEST_CASE("net file: missing, non-network and malformed files get an error namin
   const std::string truncated = dir + "/truncated.net.xml";
   std::ofstream(truncated) << "<net><edge id=\"e\"><lane id=\"e_0\" shape=\"0,0 10,0";
   CHECK_THROWS_AS(ReadNetFile(truncated), IoError);
+  const std::string no_index = dir + "/no_link_index.net.xml";
+  std::ofstream(no_index) << "<net><edge id=\"e\"><lane id=\"e_0\" shape=\"0,0 10,0\"/></edge>"
+                             "<connection from=\"e\" to=\"e\" fromLane=\"0\" toLane=\"0\" tl=\"J1\"/></net>";
+  CHECK_THROWS_WITH(ReadNetFile(no_index), Catch::Contains("no_link_index.net.xml") && Catch::Contains("linkIndex"));
 }
 
 TEST_CASE("road network: nearest lane, signed lateral offset and on-road test") {
