@@ -42,7 +42,8 @@ std::string EdgeOfLane(const std::string& lane) {
 nlohmann::json ObsOptionsJson(const ObservationOptions& o) {
   return {{"types", o.types},   {"image_size", o.image_size_px}, {"obs_range_m", o.range_m},
           {"d_behind_m", o.d_behind_m}, {"history", o.history},   {"lidar_rays", o.lidar_rays},
-          {"lidar_range_m", o.lidar_range_m}, {"speed_gauge_mps", o.speed_gauge_mps}};
+          {"lidar_range_m", o.lidar_range_m}, {"speed_gauge_mps", o.speed_gauge_mps},
+          {"route_width_m", o.route_width_m}, {"traffic_lights", o.traffic_lights}};
 }
 
 class Converter {
@@ -369,6 +370,8 @@ std::vector<ConvertSource> SourcesFromRecordDir(const std::string& dir) {
 ConvertStats ConvertFcd(const ConvertOptions& options, const std::function<void(const std::string&)>& log) {
   options.env.Validate();
   if (options.env.obs.types.empty()) throw ConfigError("--obs", "", "at least one observation type");
+  if (options.env.obs.traffic_lights)
+    throw ConfigError("env.traffic_lights", "1", "0: an FCD recording holds no traffic light states to draw");
   if (options.sources.empty()) throw ConfigError("--fcd", "", "at least one FCD file");
   if (options.out.empty()) throw ConfigError("--out", "", "the path of the .h5 dataset to write");
   for (const ConvertSource& s : options.sources)

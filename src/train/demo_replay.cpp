@@ -24,6 +24,9 @@ double TrainingRewardOf(const demo::DemoEpisode& e, int k, const TrainSchedule& 
 }  // namespace
 
 DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig& config) {
+  if (config.env.obs.traffic_lights)
+    throw ConfigError("env.traffic_lights", "1",
+                      "0 in a run with demonstrations: they are drawn from FCD recordings, which hold no light states");
   const int size = config.agent.image_size, channels = config.agent.channels;
   const std::string& type = config.obs_type();
   std::vector<std::pair<std::string, int>> episodes;  // (path, index)
@@ -55,8 +58,13 @@ DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig
     for (const auto& [key, value] : {std::pair<const char*, double>{"obs_range_m", want.range_m},
                                      {"d_behind_m", want.d_behind_m},
                                      {"history", want.history},
-                                     {"speed_gauge_mps", want.speed_gauge_mps}}) {
-      const double has = e.obs_options.value(key, key == std::string("speed_gauge_mps") ? 0.0 : value);
+                                     {"speed_gauge_mps", want.speed_gauge_mps},
+                                     {"route_width_m", want.route_width_m}}) {
+      // Datasets written before a key existed were drawn with its default.
+      const double fallback = key == std::string("speed_gauge_mps") ? 0.0
+                              : key == std::string("route_width_m") ? ObservationOptions{}.route_width_m
+                                                                    : value;
+      const double has = e.obs_options.value(key, fallback);
       if (has != value)
         throw IoError(path, "observations drawn with env." + std::string(key) + " = " + FormatValue(value) +
                                 " (convert with --config of this run)",

@@ -231,6 +231,11 @@ TEST_CASE("demo: an FCD written by plain sumo (netgenerate + randomTrips.py) con
   c.out = dir + "/coarse.h5";
   REQUIRE_THROWS_WITH(ConvertFcd(c), Catch::Contains(coarse) && Catch::Contains("--step-length 0.1"));
   CHECK_FALSE(fs::exists(c.out));
+  // FCD holds no traffic light states: drawing the lights is refused.
+  c.sources = {{.fcd = fcd, .ego_ids = {"2"}}};
+  c.env.obs.traffic_lights = 1;
+  REQUIRE_THROWS_WITH(ConvertFcd(c), Catch::Contains("env.traffic_lights"));
+  CHECK_FALSE(fs::exists(c.out));
   fs::remove_all(dir);
 }
 

@@ -139,5 +139,14 @@ TEST_CASE("train: demo settings without demos, and demos of another observation,
   egads::RunConfig birdeye = TinyDemoRun(lidar);
   CHECK_THROWS_WITH(egads::LoadDemoReplay({lidar}, birdeye),
                     Catch::Contains(lidar) && Catch::Contains("'birdeye'") && Catch::Contains("lidar"));
+  // Nor one drawn with another route width; and FCD recordings hold no
+  // traffic light states, so a run that draws the lights takes no demos.
+  egads::RunConfig wide = TinyDemoRun(lidar);
+  wide.env.obs.types = {"lidar"};
+  wide.env.obs.route_width_m = 2.5;
+  CHECK_THROWS_WITH(egads::LoadDemoReplay({lidar}, wide), Catch::Contains("env.route_width_m"));
+  wide.env.obs.route_width_m = lidar_run.env.obs.route_width_m;
+  wide.env.obs.traffic_lights = 1;
+  CHECK_THROWS_WITH(egads::LoadDemoReplay({lidar}, wide), Catch::Contains("env.traffic_lights"));
   fs::remove_all(dir);
 }
