@@ -134,6 +134,10 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     out["loss_open_loop"] = wm.open_loop.item();
     out["open_loop_rmse"] = wm.stats.open_loop_rmse;
   }
+  if (wm.route.valid() && wm.stats.route_rows > 0) {
+    out["loss_route"] = wm.route.item();
+    out["route_rmse_m"] = wm.stats.route_rmse_m;
+  }
   {
     double sum = 0.0;
     for (float r : batch.rewards) sum += r;

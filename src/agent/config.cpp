@@ -37,6 +37,8 @@ const ConfigTable<AgentConfig>& Table() {
           return c.open_loop_steps < c.chunk ? "" : std::string("a number < agent.chunk (a chunk holds chunk - 1 steps ahead)");
         })
         .Number("open_loop_scale", &C::open_loop_scale, {0, 1e3})
+        .Integer("route_points", &C::route_points, {0, 16})
+        .Number("route_scale", &C::route_scale, {0, 1e3})
         .Integer("action_repeat", &C::action_repeat, {1, 8})
         .Integer("horizon", &C::horizon, {1, 1000})
         .Number("gamma", &C::gamma, {0, 1})

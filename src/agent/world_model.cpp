@@ -86,6 +86,11 @@ WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
                                       nn::Activation::kElu, rng);
     RegisterModule("continuation", *cont_);
   }
+  if (c.route_points > 0) {
+    route_ = std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units),
+                                       2 * c.route_points, nn::Activation::kElu, rng);
+    RegisterModule("route", *route_);
+  }
   FixFlowPermutations(prior_flow_, 0x9e3779b97f4a7c15ull);
   FixFlowPermutations(post_flow_, 0xc2b2ae3d27d4eb4full);
 }
@@ -160,6 +165,11 @@ Var WorldModel::Reward(Var features) {
 Var WorldModel::ContinueLogit(Var features) {
   EGADS_CHECK(cont_ != nullptr, "the continuation head is off (agent.continuation = 0)");
   return ad::Reshape(cont_->Forward(features), {features.dim(0)});
+}
+
+Var WorldModel::RouteAhead(Var features) {
+  EGADS_CHECK(route_ != nullptr, "the route head is off (agent.route_points = 0)");
+  return route_->Forward(features);
 }
 
 Var WorldModel::Transition(Var belief, Var stoch, Var action) {
@@ -341,17 +351,52 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     st.cont_acc_terminal = st.terminal_rows ? static_cast<double>(right_term) / st.terminal_rows : 0.0;
     st.cont_acc_nonterminal = n > st.terminal_rows ? static_cast<double>(right_other) / (n - st.terminal_rows) : 0.0;
   }
+  if (route_) out.route = RouteLoss(tape, batch, f.features, &st);
   // KL with free nats per (t, b).
   out.kl = ad::MeanAll(f.kl);
   Var kl_clipped = ad::MeanAll(ad::Maximum(f.kl, tape.Full({}, static_cast<float>(c_.free_nats))));
   out.loss = out.recon * static_cast<float>(c_.recon_scale) + out.reward * static_cast<float>(c_.reward_scale) +
              kl_clipped * static_cast<float>(c_.kl_scale);
   if (out.cont.valid()) out.loss = out.loss + out.cont * static_cast<float>(c_.cont_scale);
+  if (out.route.valid()) out.loss = out.loss + out.route * static_cast<float>(c_.route_scale);
   if (c_.open_loop_steps > 0) {
     out.open_loop = OpenLoopLoss(tape, batch, f, rng, &out.stats);
     out.loss = out.loss + out.open_loop * static_cast<float>(c_.open_loop_scale);
   }
   return out;
+}
+
+// The route head regresses every row's route points (batch.route, metres)
+// from the posterior features; rows without a target (demonstrations) are
+// masked. A batch with no route targets at all gives a zero loss.
+Var WorldModel::RouteLoss(ad::Tape& tape, const SequenceBatch& batch, Var features, WorldModelStats* stats) {
+  const int64_t n = static_cast<int64_t>(batch.first.size()), r = 2 * c_.route_points;
+  if (batch.route.empty()) return tape.Full({}, 0.0f);
+  EGADS_CHECK(batch.route_dim() == r && batch.route_valid.size() == static_cast<size_t>(n),
+              "batch route targets: " << batch.route_dim() << " per row, want agent.route_points x 2 = " << r);
+  route_target_.resize(static_cast<size_t>(n * r));
+  route_mask_.resize(static_cast<size_t>(n * r));
+  int rows = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const bool valid = batch.route_valid[static_cast<size_t>(i)] != 0;
+    rows += valid ? 1 : 0;
+    for (int64_t k = 0; k < r; ++k) {
+      const size_t e = static_cast<size_t>(i * r + k);
+      route_target_[e] = valid ? static_cast<float>(batch.route[e] / kRouteUnitM) : 0.0f;
+      route_mask_[e] = valid ? 1.0f : 0.0f;
+    }
+  }
+  Var pred = RouteAhead(features);
+  Var err = ad::Square(pred - tape.Constant({n, r}, route_target_.data())) * tape.Constant({n, r}, route_mask_.data());
+  Var loss = ad::SumAll(err) * (0.5f / static_cast<float>(std::max(1, rows)));
+  double se = 0.0;
+  for (int64_t e = 0; e < n * r; ++e) {
+    const double d = (pred.data()[e] - route_target_[static_cast<size_t>(e)]) * route_mask_[static_cast<size_t>(e)];
+    se += d * d;
+  }
+  stats->route_rows = rows;
+  stats->route_rmse_m = rows ? kRouteUnitM * std::sqrt(se / (static_cast<double>(rows) * r)) : 0.0;
+  return loss;
 }
 
 // Row (t0, j) starts at the posterior state of step t0 and steps the prior

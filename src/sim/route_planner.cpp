@@ -62,6 +62,43 @@ double RouteTurnAheadSignedDeg(const std::vector<Eigen::Vector2d>& route, const 
   return most * 180.0 / M_PI;
 }
 
+std::vector<float> RouteAheadInEgoFrame(const std::vector<Eigen::Vector2d>& route, const Eigen::Vector2d& p,
+                                        double yaw_rad, int count, double spacing_m) {
+  EGADS_CHECK(route.size() >= 2, "a route needs a centre line of 2+ points");
+  EGADS_CHECK(count >= 0 && spacing_m > 0.0, "route points: count " << count << ", spacing " << spacing_m << " m");
+  // The nearest segment, and how far along it p projects.
+  size_t seg = 0;
+  double best = std::numeric_limits<double>::max(), along = 0.0;
+  for (size_t i = 0; i + 1 < route.size(); ++i) {
+    const Eigen::Vector2d ab = route[i + 1] - route[i];
+    const double t = std::clamp((p - route[i]).dot(ab) / std::max(ab.squaredNorm(), 1e-12), 0.0, 1.0);
+    const double d = (route[i] + t * ab - p).squaredNorm();
+    if (d < best) best = d, seg = i, along = t * ab.norm();
+  }
+  const double c = std::cos(yaw_rad), s = std::sin(yaw_rad);
+  std::vector<float> out;
+  out.reserve(static_cast<size_t>(2 * count));
+  // Walk the polyline: `along` is the distance from route[seg] still to cover.
+  double to_go = along;
+  for (int k = 1; k <= count; ++k) {
+    to_go += spacing_m;
+    Eigen::Vector2d q = route.back();
+    while (seg + 1 < route.size()) {
+      const double len = (route[seg + 1] - route[seg]).norm();
+      if (to_go <= len) {
+        q = route[seg] + (route[seg + 1] - route[seg]) * (len > 0.0 ? to_go / len : 0.0);
+        break;
+      }
+      to_go -= len;
+      ++seg;
+    }
+    const Eigen::Vector2d d = q - p;
+    out.push_back(static_cast<float>(c * d.x() + s * d.y()));   // forward
+    out.push_back(static_cast<float>(-s * d.x() + c * d.y()));  // left
+  }
+  return out;
+}
+
 
 RoutePlanner::RoutePlanner(const NetFile& net) : net_(net), links_(net.edges.size()) {
   auto lane_ok = [&](const NetEdge& e, int lane) {

@@ -75,7 +75,7 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   agent_ = std::make_unique<agent::Agent>(config_.agent, config_.seed);
   const int s = config_.agent.image_size;
   replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
-                                                  config_.agent.action_dim);
+                                                  config_.agent.action_dim, 2 * config_.agent.route_points);
   if (!config_.train.demos.empty()) demos_ = LoadDemoReplay(config_.train.demos, config_);
   if (!options_.resume) WriteFileAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
   next_eval_ = config_.train.eval_every;
@@ -304,12 +304,22 @@ void Trainer::RunEpisode() {
   auto turn_ahead_deg = [&] { return RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kTurnAheadM); };
   auto focus_here = [&] { return sched.focus_turn_deg > 0.0 && turn_ahead_deg() >= sched.focus_turn_deg; };
   bool focus = false;
+  // The route head's target (agent.route_points > 0): where the route goes
+  // next, seen from where the ego is when the frame is taken.
+  std::vector<float> route_ahead;
+  auto take_route_ahead = [&] {
+    if (config_.agent.route_points > 0)
+      route_ahead = RouteAheadInEgoFrame(env_->route().polyline_m, env_->ego().center_m, env_->ego().yaw_rad,
+                                         config_.agent.route_points, agent::kRouteSpacingM);
+  };
+  auto route_or_null = [&] { return route_ahead.empty() ? nullptr : route_ahead.data(); };
   for (;;) {
     const cv::Mat& m = obs->Get(config_.obs_type());
     const bool decision = hold_left == 0;
     if (decision) {
       image.assign(m.data, m.data + m.total() * m.elemSize());
       focus = focus_here();
+      take_route_ahead();
     }
     hold_left = decision ? repeat - 1 : hold_left - 1;
     auto t1 = Clock::now();
@@ -349,7 +359,7 @@ void Trainer::RunEpisode() {
     const float reward = static_cast<float>(TrainingReward(r.reward, sched));
     held_reward += reward;
     if (hold_left == 0 || r.done || env_steps_ + 1 >= sched.total_steps) {
-      replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus);
+      replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus, route_or_null());
       first = false;
       held_reward = 0.0f;
     }
@@ -363,8 +373,9 @@ void Trainer::RunEpisode() {
       // the run's) cut the episode.
       const cv::Mat& last = obs->Get(config_.obs_type());
       const std::vector<float> no_action(a.size(), 0.0f);
+      take_route_ahead();
       replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps,
-                   focus_here());
+                   focus_here(), route_or_null());
     }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
     Progress(false);

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
+#include <string>
 
 #include "egads/agent/replay.h"
 #include "egads/common/error.h"
@@ -158,4 +160,76 @@ TEST_CASE("Replay focus steps: a share of the sequences contains one, through ev
   AddSteps(&plain, 0, 30);
   std::mt19937_64 rng(2);
   CHECK(plain.Sample(4, 5, rng, 1.0).batch == 4);
+}
+
+TEST_CASE("Replay route targets: stored per step, sampled with their steps, saved, and marked in joined batches",
+          "[agent][replay]") {
+  ReplayBuffer r(40, 4, 4, 3, 2, /*route_dim=*/4);
+  std::vector<uint8_t> img(4 * 4 * 3, 0);
+  const float a[2] = {0.0f, 0.0f};
+  for (int i = 0; i < 50; ++i) {  // keeps 10..49
+    const float route[4] = {static_cast<float>(i), 1.0f, -static_cast<float>(i), 2.0f};
+    r.Add(img.data(), a, static_cast<float>(i), i % 10 == 0, false, false, route);
+  }
+  CHECK_THROWS_WITH(r.Add(img.data(), a, 0.0f, false), Catch::Contains("route"));
+  std::mt19937_64 rng(4);
+  const SequenceBatch b = r.Sample(3, 5, rng);
+  REQUIRE(b.route_dim() == 4);
+  REQUIRE(b.route_valid.size() == 15u);
+  for (size_t o = 0; o < 15; ++o) {
+    CHECK(b.route_valid[o] == 1);
+    CHECK(b.route[o * 4] == b.rewards[o]);  // the step's own target
+    CHECK(b.route[o * 4 + 2] == -b.rewards[o]);
+  }
+  // Save and load; a buffer of another route size refuses the file, naming it.
+  const std::string path = TempPath("route.bin");
+  r.Save(path);
+  ReplayBuffer q(40, 4, 4, 3, 2, 4);
+  q.Load(path);
+  std::mt19937_64 r1(6), r2(6);
+  CHECK(r.Sample(3, 5, r1).route == q.Sample(3, 5, r2).route);
+  ReplayBuffer plain(40, 4, 4, 3, 2);
+  CHECK_THROWS_WITH(plain.Load(path), Catch::Contains(path) && Catch::Contains("route targets"));
+  std::filesystem::remove(path);
+  // Joined with a batch without targets (demonstrations): those rows are invalid.
+  AddSteps(&plain, 0, 20);
+  const SequenceBatch demo = plain.Sample(2, 5, rng);
+  CHECK(demo.route.empty());
+  const SequenceBatch c = egads::agent::ConcatBatches(b, demo);
+  REQUIRE(c.route_dim() == 4);
+  for (int t = 0; t < 5; ++t)
+    for (int j = 0; j < 5; ++j) {
+      const size_t o = static_cast<size_t>(t) * 5 + j;
+      CHECK(c.route_valid[o] == (j < 3 ? 1 : 0));
+      if (j < 3) CHECK(c.route[o * 4] == b.route[(static_cast<size_t>(t) * 3 + j) * 4]);
+    }
+}
+
+TEST_CASE("Replay files of format 2 (before route targets) still load", "[agent][replay]") {
+  ReplayBuffer r(30, 4, 4, 3, 2);
+  AddSteps(&r, 0, 25);
+  const std::string path = TempPath("format2.bin");
+  r.Save(path);
+  // Format 3 = format 2 with magic '3' and the route size after the 56-byte header.
+  std::string bytes;
+  {
+    std::ifstream in(path, std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  REQUIRE(bytes[7] == '3');
+  bytes[7] = '2';
+  bytes.erase(56, 8);
+  {
+    std::ofstream out(path, std::ios::binary | std::ios::trunc);
+    out << bytes;
+  }
+  ReplayBuffer q(30, 4, 4, 3, 2);
+  q.Load(path);
+  CHECK(q.size() == 25);
+  std::mt19937_64 a(3), b(3);
+  CHECK(r.Sample(2, 4, a).rewards == q.Sample(2, 4, b).rewards);
+  // Such a file has no route targets for a buffer that wants them.
+  ReplayBuffer routed(30, 4, 4, 3, 2, 2);
+  CHECK_THROWS_WITH(routed.Load(path), Catch::Contains("route targets"));
+  std::filesystem::remove(path);
 }

@@ -214,3 +214,70 @@ TEST_CASE("The open-loop loss sends gradients into the transition, the prior and
   }
   CHECK(GradNorm(wm, "decoder.") == 0.0);  // the decoder is not in the open-loop term
 }
+
+namespace {
+// The synthetic batch with route targets: every row's points are the
+// square's position in metres (x, y) x 10, repeated per point.
+agent::SequenceBatch WithRoute(agent::SequenceBatch b, int points) {
+  const size_t n = b.first.size();
+  b.route.resize(n * 2 * points);
+  b.route_valid.assign(n, 1);
+  for (size_t i = 0; i < n; ++i)
+    for (int k = 0; k < points; ++k) {
+      b.route[(i * points + k) * 2] = 3.0f * (k + 1) + b.actions[i * 2];
+      b.route[(i * points + k) * 2 + 1] = -2.0f * b.actions[i * 2 + 1];
+    }
+  return b;
+}
+}  // namespace
+
+TEST_CASE("The route head's loss shapes the encoder and the RSSM, not the decoder or the reward head",
+          "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.route_points = 3;
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  const agent::SequenceBatch batch = WithRoute(agent::testing::SyntheticBatch(c, 2, 4, 11), 3);
+  ad::Tape tape;
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  REQUIRE(out.route.valid());
+  CHECK(out.route.item() > 0.0f);
+  CHECK(out.stats.route_rows == 8);
+  CHECK(out.stats.route_rmse_m > 0.0);
+  wm.ZeroGrad();
+  tape.Backward(out.route);
+  for (const char* prefix : {"route.", "encoder.conv0.", "rssm.fc_post.", "rssm.gru."}) {
+    INFO(prefix);
+    CHECK(GradNorm(wm, prefix) > 0.0);
+  }
+  CHECK(GradNorm(wm, "decoder.") == 0.0);
+  CHECK(GradNorm(wm, "reward.") == 0.0);
+}
+
+TEST_CASE("Rows without a route target (demonstrations) add nothing to the route loss", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.route_points = 2;
+  ad::Rng init(5);
+  WorldModel wm(c, init);
+  agent::SequenceBatch batch = WithRoute(agent::testing::SyntheticBatch(c, 2, 4, 11), 2);
+  auto route_loss = [&](const agent::SequenceBatch& b) {
+    ad::Rng rng(8);  // the same posterior samples each time
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, b, rng);
+    return std::pair<double, int>(out.route.item(), out.stats.route_rows);
+  };
+  // Sequence 1 (odd columns of the (T, B) rows) marked invalid: its targets no longer matter.
+  for (size_t i = 1; i < batch.route_valid.size(); i += 2) batch.route_valid[i] = 0;
+  const auto [masked, rows] = route_loss(batch);
+  CHECK(rows == 4);
+  for (size_t i = 1; i < batch.route_valid.size(); i += 2)
+    for (int k = 0; k < 4; ++k) batch.route[i * 4 + k] += 100.0f;
+  CHECK(route_loss(batch).first == Approx(masked));
+  // A batch without route targets at all: zero loss, no rows.
+  agent::SequenceBatch none = agent::testing::SyntheticBatch(c, 2, 4, 11);
+  CHECK(route_loss(none).first == 0.0);
+  CHECK(route_loss(none).second == 0);
+  // A batch with targets of another size is an error naming the key.
+  agent::SequenceBatch wrong = WithRoute(agent::testing::SyntheticBatch(c, 2, 4, 11), 3);
+  CHECK_THROWS_WITH(route_loss(wrong), Catch::Contains("agent.route_points"));
+}

@@ -114,3 +114,32 @@ TEST_CASE("RouteTurnAheadDeg: how far the route turns within a distance ahead") 
   CHECK(egads::RouteTurnAheadDeg(route, {40.0, 20.0}, 20.0) == Approx(0.0).margin(1e-9));  // past it
   CHECK(egads::RouteTurnAheadDeg({{0, 0}, {1, 0}}, {0, 0}, 20.0) == 0.0);
 }
+
+TEST_CASE("RouteAheadInEgoFrame: the route's next points as the ego sees them") {
+  // 20 m east, then 20 m north.
+  std::vector<Eigen::Vector2d> route;
+  for (int i = 0; i <= 20; ++i) route.emplace_back(i, 0.0);
+  for (int i = 1; i <= 20; ++i) route.emplace_back(20.0, i);
+  // At (10, 1) heading east: 5 m ahead along the route is (15, 0): forward 5, left -1.
+  std::vector<float> p = egads::RouteAheadInEgoFrame(route, {10.0, 1.0}, 0.0, 4, 5.0);
+  REQUIRE(p.size() == 8u);
+  CHECK(p[0] == Approx(5.0f));
+  CHECK(p[1] == Approx(-1.0f));
+  CHECK(p[2] == Approx(10.0f));  // (20, 0), the corner
+  CHECK(p[3] == Approx(-1.0f));
+  CHECK(p[4] == Approx(10.0f));  // (20, 5): the route has turned left
+  CHECK(p[5] == Approx(4.0f));
+  CHECK(p[6] == Approx(10.0f));  // (20, 10)
+  CHECK(p[7] == Approx(9.0f));
+  // Heading north at the same spot, the east-going route lies to the right.
+  p = egads::RouteAheadInEgoFrame(route, {10.0, 1.0}, M_PI / 2, 1, 5.0);
+  CHECK(p[0] == Approx(-1.0f));
+  CHECK(p[1] == Approx(-5.0f));
+  // Past the route's end every point is its last one.
+  p = egads::RouteAheadInEgoFrame(route, {20.0, 18.0}, M_PI / 2, 3, 5.0);
+  for (int k = 0; k < 3; ++k) {
+    CHECK(p[2 * k] == Approx(2.0f));
+    CHECK(p[2 * k + 1] == Approx(0.0f).margin(1e-5));
+  }
+  CHECK_THROWS_WITH(egads::RouteAheadInEgoFrame({{0, 0}}, {0, 0}, 0.0, 2, 5.0), Catch::Contains("2+ points"));
+}

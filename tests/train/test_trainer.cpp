@@ -1,5 +1,6 @@
 // Run configs and the training loop end to end (tiny agent, short run).
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
@@ -322,4 +323,37 @@ TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' l
   REQUIRE(standard[0]["termination"] == "out_of_lane");
   CHECK(leashed[0]["steps"].get<int>() > standard[0]["steps"].get<int>());
   for (const nlohmann::json& e : leashed) CHECK(e["termination"] != "out_of_lane");
+}
+
+TEST_CASE("trainer: with agent.route_points the replay holds the route ahead and train lines its error") {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/route_head";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.agent.route_points = 2;
+  config.train.total_steps = 200;
+  config.train.checkpoint_every = 200;
+  config.train.eval_every = 1000;
+  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  int train_lines = 0;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+    if (l["kind"] == "train") {
+      ++train_lines;
+      REQUIRE(l.contains("route_rmse_m"));
+      CHECK(std::isfinite(l["route_rmse_m"].get<double>()));
+      CHECK(l["loss_route"].get<double>() > 0.0);
+    }
+  CHECK(train_lines > 0);
+  egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2, /*route_dim=*/4);
+  replay.Load(out + "/checkpoint/replay.bin");
+  std::mt19937_64 rng(1);
+  const egads::agent::SequenceBatch b = replay.Sample(8, 4, rng);
+  // Point k lies k x 5 m along the route: the second is farther than the
+  // first, and both within 5 k m plus the ego's distance from the route.
+  for (size_t o = 0; o < b.route_valid.size(); ++o) {
+    const double d1 = std::hypot(b.route[o * 4], b.route[o * 4 + 1]);
+    const double d2 = std::hypot(b.route[o * 4 + 2], b.route[o * 4 + 3]);
+    CHECK(d1 < 5.0 + 12.0);
+    CHECK(d2 < 10.0 + 12.0);
+    CHECK(std::abs(d2 - d1) <= 5.0 + 1e-3);  // consecutive points are 5 m apart along the route
+  }
 }

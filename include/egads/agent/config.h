@@ -40,6 +40,14 @@ struct AgentConfig {
   // (PlaNet's overshooting, for reward and continuation). 0 = off.
   int open_loop_steps = 0;
   double open_loop_scale = 1.0;
+  // Route head: an MLP on [h, s] regresses where the route goes next, the
+  // points route_points x 5 m ahead along it in the ego's frame (forward,
+  // left; in units of 10 m), scaled by route_scale in the joint loss. The
+  // replay stores those points with every step; the head is never used to
+  // act, but its gradient makes the latent state hold the route's course,
+  // which the actor needs at turns. 0 = off (the paper).
+  int route_points = 0;
+  double route_scale = 1.0;
   // Each action is held for this many env steps (0.1 s each); the world model,
   // the replay and imagination step once per action, so the horizon covers
   // horizon x action_repeat env steps. 1 = act every step (the paper).

@@ -27,6 +27,12 @@
 // by the step limit (truncation) stores its last observation with terminal
 // false: time running out is not a property of the state.
 //
+// Route targets: a buffer made with route_dim > 0 stores that many floats
+// per step (where the route goes next in the ego's frame, for the world
+// model's route head: agent.route_points); batches carry them as `route`
+// with `route_valid` = 1. A batch from a buffer without them (e.g.
+// demonstrations) has both empty, and ConcatBatches marks its rows invalid.
+//
 // Focus steps: a step added with focus = true (e.g. the route turns just
 // ahead) can be asked for: Sample(..., focus_fraction) draws that share of
 // its sequences so that each contains a focus step, the rest uniformly.
@@ -48,22 +54,27 @@ struct SequenceBatch {
   std::vector<float> rewards;   // (T, B)
   std::vector<uint8_t> first;   // (T, B)
   std::vector<uint8_t> terminal;  // (T, B); empty = no terminal states (e.g. demonstrations)
+  std::vector<float> route;        // (T, B, route_dim); empty = no route targets
+  std::vector<uint8_t> route_valid;  // (T, B); whether a row's route target is real
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
+  int route_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(route.size() / (chunk * batch)); }
 };
 
-// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 6) bytes, all
-// allocated up front.
 // The sequences of a and then of b in one batch (same chunk, image size and
 // action size): how demonstration sequences join a world-model batch.
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
 
+// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 4 R + 6) bytes, all
+// allocated up front.
 class ReplayBuffer {
  public:
-  ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim);
+  ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim, int route_dim = 0);
 
-  // Appends one step; beyond capacity the oldest step is dropped.
+  // Appends one step; beyond capacity the oldest step is dropped. route:
+  // route_dim floats, required iff route_dim > 0.
   void Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal = false,
-           bool focus = false);
+           bool focus = false, const float* route = nullptr);
+  int route_dim() const { return route_dim_; }
   int64_t size() const { return size_; }
   int64_t focus_steps() const { return static_cast<int64_t>(focus_.size()); }  // retained ones
   int64_t total_added() const { return total_added_; }
@@ -88,10 +99,10 @@ class ReplayBuffer {
  private:
   int64_t Physical(int64_t logical) const { return (head_ + logical) % capacity_; }  // logical 0 = oldest
   int64_t capacity_;
-  int height_, width_, channels_, action_dim_;
+  int height_, width_, channels_, action_dim_, route_dim_;
   int64_t image_bytes_;
   std::vector<uint8_t> images_;
-  std::vector<float> actions_, rewards_;
+  std::vector<float> actions_, rewards_, route_;
   // Per step: bit 0 terminal, bit 1 focus (a file written before focus
   // steps existed has bit 1 clear, so it loads as it was).
   static constexpr uint8_t kTerminal = 1, kFocus = 2;

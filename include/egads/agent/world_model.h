@@ -44,6 +44,10 @@
 
 namespace egads::agent {
 
+// The route head's targets: points kRouteSpacingM apart along the route,
+// in units of kRouteUnitM (so a point 20 m ahead is 2).
+inline constexpr double kRouteSpacingM = 5.0, kRouteUnitM = 10.0;
+
 enum class KlMode { kAuto, kClosedForm, kSample };  // kAuto: closed form iff flow_steps == 0
 
 // Host-side figures of one loss evaluation, in reward units (after symexp).
@@ -59,6 +63,10 @@ struct WorldModelStats {
   // episode starts).
   double open_loop_rmse = 0.0;
   int open_loop_targets = 0;
+  // Route head (agent.route_points > 0): RMSE of the route points, in metres
+  // per coordinate, over the rows with a route target.
+  double route_rmse_m = 0.0;
+  int route_rows = 0;
 };
 
 struct WorldModelLoss {
@@ -68,6 +76,8 @@ struct WorldModelLoss {
   ad::Var cont;             // () weighted Bernoulli NLL of the continuation flags (invalid when off)
   ad::Var open_loop;        // () reward (+ continuation) NLL on open-loop prior states (invalid when off);
                             //    loss += open_loop_scale * open_loop
+  ad::Var route;            // () 0.5 squared error of the route head per row with a target (invalid when
+                            //    off); loss += route_scale * route
   WorldModelStats stats;
   ad::Var kl;               // () mean KL before the free-nats clip
   ad::Var kl_per_step;      // (T, B)
@@ -117,6 +127,9 @@ class WorldModel : public nn::Module {
   nn::Normal PriorBase(ad::Var belief);
   // belief (B, D), embed (B, E) -> base posterior q0, each (B, S).
   nn::Normal PosteriorBase(ad::Var belief, ad::Var embed);
+  // features: (N, F) -> the route points ahead (N, 2 route_points), in
+  // units of kRouteUnitM. Needs config().route_points > 0.
+  ad::Var RouteAhead(ad::Var features);
   // Prior sample s = f_omega(mu + sigma eps | h); eps: (B, S) -> (B, S).
   ad::Var SamplePrior(ad::Var belief, ad::Var eps);
 
@@ -134,7 +147,8 @@ class WorldModel : public nn::Module {
   FilterResult Filter(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng, bool want_kl,
                       KlMode mode = KlMode::kAuto, const ad::Tensor* posterior_noise = nullptr);
   // The ELBO loss of a batch (filter + decoder + reward + KL + continuation,
-  // + the open-loop term when agent.open_loop_steps > 0).
+  // + the open-loop term when agent.open_loop_steps > 0, + the route head's
+  // when agent.route_points > 0).
   WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng,
                       const ad::Tensor* posterior_noise = nullptr);
 
@@ -146,6 +160,8 @@ class WorldModel : public nn::Module {
   // The open-loop term of Loss() from the filtered states f (see config.h).
   ad::Var OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const FilterResult& f, ad::Rng& rng,
                        WorldModelStats* stats);
+  // The route-head term of Loss() (agent.route_points > 0).
+  ad::Var RouteLoss(ad::Tape& tape, const SequenceBatch& batch, ad::Var features, WorldModelStats* stats);
   struct Deconv {
     int64_t out;
     int kernel, pad;
@@ -161,7 +177,8 @@ class WorldModel : public nn::Module {
   std::vector<std::unique_ptr<nn::ConvTranspose2d>> decoder_;
   nn::Mlp reward_;
   std::unique_ptr<nn::Mlp> cont_;  // present iff config().continuation
-  std::vector<float> reward_target_, reward_mask_, cont_target_, cont_weight_;  // scratch (T, B), reused
+  std::unique_ptr<nn::Mlp> route_;  // present iff config().route_points > 0
+  std::vector<float> reward_target_, reward_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused
 };
 
 }  // namespace egads::agent

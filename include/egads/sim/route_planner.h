@@ -41,6 +41,13 @@ struct Route {
 double RouteTurnAheadDeg(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p, double ahead_m);
 // The same turn with its sign: + = to the left (counter-clockwise).
 double RouteTurnAheadSignedDeg(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p, double ahead_m);
+// Where the route goes next, as the ego sees it: the points count x spacing_m
+// ahead along the route from the projection of p onto its nearest segment
+// (k = 1 .. count), each as (forward, left) in the frame of a car at p
+// heading yaw_rad, in metres; past the route's end, its last point.
+// 2 x count values, forward then left for each point.
+std::vector<float> RouteAheadInEgoFrame(const std::vector<Eigen::Vector2d>& route_m, const Eigen::Vector2d& p,
+                                        double yaw_rad, int count, double spacing_m);
 
 struct RouteRequest {
   double min_length_m = 200.0;
