@@ -25,6 +25,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Integer("flow_steps", &C::flow_steps, {0, 32})
         .Integer("flow_hidden", &C::flow_hidden, {1, 4096})
         .Number("free_nats", &C::free_nats, {0, 1e3})
+        .Number("kl_balance", &C::kl_balance, {0, 1})
         .Number("kl_scale", &C::kl_scale, {0, 1e3})
         .Number("recon_scale", &C::recon_scale, {0, 1e3})
         .Number("reward_scale", &C::reward_scale, {0, 1e3})

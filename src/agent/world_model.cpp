@@ -209,6 +209,7 @@ WorldModel::PosteriorStep WorldModel::Posterior(Var belief, Var embed, Var eps, 
   if (closed) {
     EGADS_CHECK(c_.flow_steps == 0, "the closed-form KL needs flow_steps = 0");
     out.kl = nn::KlDivergence(q0, p0);
+    if (c_.kl_balance > 0.0) out.kl_prior_side = nn::KlDivergence({ad::Detach(q0.mean), ad::Detach(q0.std)}, p0);
     return out;
   }
   EGADS_CHECK(eps.valid(), "the one-sample KL needs posterior noise");
@@ -224,6 +225,17 @@ WorldModel::PosteriorStep WorldModel::Posterior(Var belief, Var embed, Var eps, 
     log_p = p0.LogProb(out.stoch);
   }
   out.kl = log_q - log_p;
+  if (c_.kl_balance > 0.0) {
+    const Var s_fixed = ad::Detach(out.stoch);
+    Var log_p_fixed;
+    if (c_.flow_steps > 0) {
+      nn::FlowOutput b = prior_flow_.Inverse(s_fixed, belief);
+      log_p_fixed = p0.LogProb(b.value) + b.log_det;
+    } else {
+      log_p_fixed = p0.LogProb(s_fixed);
+    }
+    out.kl_prior_side = ad::Detach(log_q) - log_p_fixed;
+  }
   return out;
 }
 
@@ -243,7 +255,7 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
   Var h = tape.Zeros({b, c_.belief});
   Var s = tape.Zeros({b, c_.stoch});
   Var a = tape.Zeros({b, a_dim});
-  std::vector<Var> hs, ss, kls;
+  std::vector<Var> hs, ss, kls, kls_prior;
   hs.reserve(static_cast<size_t>(t_len));
   ss.reserve(static_cast<size_t>(t_len));
   std::vector<float> keep(static_cast<size_t>(b));
@@ -267,6 +279,7 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
     PosteriorStep post = Posterior(h, e_t, eps, want_kl, mode);
     s = post.stoch;
     if (want_kl) kls.push_back(post.kl);
+    if (post.kl_prior_side.valid()) kls_prior.push_back(post.kl_prior_side);
     hs.push_back(h);
     ss.push_back(s);
     a = tape.Constant({b, a_dim}, batch.actions.data() + t * b * a_dim);  // a_t, input of step t + 1
@@ -276,6 +289,7 @@ FilterResult WorldModel::Filter(ad::Tape& tape, const SequenceBatch& batch, ad::
   r.stochs = ad::Reshape(ad::Stack(ss, 0), {t_len * b, c_.stoch});
   r.features = ad::Concat({r.beliefs, r.stochs}, 1);
   if (want_kl) r.kl = ad::Stack(kls, 0);  // (T, B)
+  if (!kls_prior.empty()) r.kl_prior_side = ad::Stack(kls_prior, 0);
   r.images = images;
   return r;
 }
@@ -354,7 +368,16 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
   if (route_) out.route = RouteLoss(tape, batch, f.features, &st);
   // KL with free nats per (t, b).
   out.kl = ad::MeanAll(f.kl);
-  Var kl_clipped = ad::MeanAll(ad::Maximum(f.kl, tape.Full({}, static_cast<float>(c_.free_nats))));
+  Var free_nats = tape.Full({}, static_cast<float>(c_.free_nats));
+  Var kl_clipped = ad::MeanAll(ad::Maximum(f.kl, free_nats));
+  if (f.kl_prior_side.valid()) {
+    // KL balancing: gradient a to the prior side, 1 - a to the posterior
+    // side. kl carries both, kl_prior_side the prior's only, and the two
+    // have the same values (so the same free-nats mask):
+    // (1 - a) kl + (2a - 1) kl_prior_side.
+    const float a = static_cast<float>(c_.kl_balance);
+    kl_clipped = kl_clipped * (1.0f - a) + ad::MeanAll(ad::Maximum(f.kl_prior_side, free_nats)) * (2.0f * a - 1.0f);
+  }
   out.loss = out.recon * static_cast<float>(c_.recon_scale) + out.reward * static_cast<float>(c_.reward_scale) +
              kl_clipped * static_cast<float>(c_.kl_scale);
   if (out.cont.valid()) out.loss = out.loss + out.cont * static_cast<float>(c_.cont_scale);

@@ -1,6 +1,8 @@
 #include <catch2/catch.hpp>
 #include <cmath>
 #include <string>
+#include <map>
+#include <vector>
 
 #include "egads/agent/world_model.h"
 #include "test_helpers.h"
@@ -280,4 +282,59 @@ TEST_CASE("Rows without a route target (demonstrations) add nothing to the route
   // A batch with targets of another size is an error naming the key.
   agent::SequenceBatch wrong = WithRoute(agent::testing::SyntheticBatch(c, 2, 4, 11), 3);
   CHECK_THROWS_WITH(route_loss(wrong), Catch::Contains("agent.route_points"));
+}
+
+TEST_CASE("KL balancing scales the KL gradient by a on the prior side and 1 - a on the posterior side",
+          "[agent][world_model]") {
+  for (int flows : {0, 2}) {
+    agent::AgentConfig c = agent::testing::TinyConfig();
+    c.flow_steps = flows;
+    c.recon_scale = 0.0;  // the loss is the KL term alone
+    c.reward_scale = 0.0;
+    c.continuation = 0;
+    c.free_nats = 0.0;
+    // One step: from t = 1 on, the posterior sample also reaches the next
+    // prior through h (as in Dreamer v2), so the split is exact only at t = 0.
+    const agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 1, 11);
+    ad::Tensor noise({1, 2, c.stoch});
+    ad::Rng draw(3);
+    for (int64_t i = 0; i < noise.numel(); ++i) noise[i] = static_cast<float>(draw.Normal());
+    // Gradients of the KL term with balance a, per parameter name.
+    auto grads = [&](double a) {
+      agent::AgentConfig ca = c;
+      ca.kl_balance = a;
+      ad::Rng init(5);
+      WorldModel wm(ca, init);
+      ad::Tape tape;
+      ad::Rng rng(8);
+      agent::WorldModelLoss out = wm.Loss(tape, batch, rng, &noise);
+      wm.ZeroGrad();
+      tape.Backward(out.loss);
+      std::map<std::string, std::vector<float>> g;
+      for (auto& p : wm.Parameters()) g[p.name].assign(p.param->grad.data(), p.param->grad.data() + p.param->grad.numel());
+      return g;
+    };
+    const auto plain = grads(0.0), balanced = grads(0.8);
+    auto ratio_ok = [&](const std::string& prefix, double want) {
+      int checked = 0;
+      for (const auto& [name, g] : plain) {
+        if (name.rfind(prefix, 0) != 0) continue;
+        for (size_t i = 0; i < g.size(); ++i) {
+          if (std::abs(g[i]) < 1e-6f) continue;
+          INFO(name << "[" << i << "] plain " << g[i] << " balanced " << balanced.at(name)[i]);
+          CHECK(balanced.at(name)[i] == Approx(want * g[i]).epsilon(1e-3).margin(1e-7));
+          ++checked;
+        }
+      }
+      return checked;
+    };
+    INFO("flow steps " << flows);
+    CHECK(ratio_ok("rssm.fc_prior", 0.8) > 0);  // prior statistics
+    CHECK(ratio_ok("rssm.fc_post", 0.2) > 0);   // posterior statistics
+    CHECK(ratio_ok("encoder.", 0.2) > 0);
+    if (flows > 0) {
+      CHECK(ratio_ok("prior_flow.", 0.8) > 0);
+      CHECK(ratio_ok("post_flow.", 0.2) > 0);
+    }
+  }
 }

@@ -20,6 +20,13 @@ struct AgentConfig {
   int flow_steps = 5;  // K for both posterior and prior flows; 0 = plain Dreamer (closed-form KL)
   int flow_hidden = 128;
   double free_nats = 3.0;
+  // KL balancing (Dreamer v2): the KL term's gradient reaches the prior side
+  // (prior statistics and flow) scaled by kl_balance and the posterior side
+  // (encoder, posterior statistics and flow, the sample) by 1 - kl_balance,
+  // so the prior learns to predict the posterior more than the posterior is
+  // pulled toward the prior. Dreamer v2 uses 0.8. 0 = off (the plain KL,
+  // full gradient to both sides, as the paper).
+  double kl_balance = 0.0;
   double kl_scale = 1.0, recon_scale = 1.0, reward_scale = 1.0;  // coefficients of the joint loss
   // The reward head regresses symlog(r) = sign(r) log(1 + |r|) and imagination
   // uses symexp of its output: f2's -80 .. -200 spikes and the +6 of good

@@ -89,6 +89,7 @@ struct WorldModelLoss {
 struct FilterResult {
   ad::Var beliefs, stochs, features;  // (T*B, belief), (T*B, stoch), (T*B, belief + stoch)
   ad::Var kl;                         // (T, B) when computed, else invalid
+  ad::Var kl_prior_side;              // (T, B) with agent.kl_balance > 0: the same values, gradients to the prior only
   ad::Var images;                     // (T*B, C, S, S) the observations as floats in [-0.5, 0.5]
 };
 
@@ -136,6 +137,10 @@ class WorldModel : public nn::Module {
   struct PosteriorStep {
     ad::Var stoch;  // (B, S)
     ad::Var kl;     // (B), invalid when not requested
+    // With agent.kl_balance > 0: the KL again with the posterior side (its
+    // sample, density and statistics) detached, so its gradient reaches only
+    // the prior (its flow, its statistics and, through them, h).
+    ad::Var kl_prior_side;
   };
   // Posterior sample s = f_psi(mu_q + sigma_q eps | h) (eps invalid: the mode,
   // f_psi(mu_q)); with want_kl, the KL term per `mode` (see the file comment).
