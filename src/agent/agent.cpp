@@ -171,6 +171,14 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     out["loss_bc"] = -log_pi.item();
     actor_loss = actor_loss - log_pi * static_cast<float>(config_.bc_weight);
   }
+  if (config_.expert_bc_weight > 0.0 && !batch.expert_actions.empty()) {
+    // The batch's own posterior states, labelled with the expert's actions.
+    Var feats = ad::Concat({h0, s0}, 1);
+    Var labels = actor_tape_.Constant({n, config_.action_dim}, batch.expert_actions.data());
+    Var log_pi = BcLogProb(*actor_, feats, labels);
+    out["loss_expert_bc"] = -log_pi.item();
+    actor_loss = actor_loss - log_pi * static_cast<float>(config_.expert_bc_weight);
+  }
   actor_adam_->ZeroGrad();
   actor_tape_.Backward(actor_loss);  // also reaches world-model and critic grads: not stepped, zeroed before use
   out["grad_norm_actor"] = actor_adam_->Step();

@@ -13,8 +13,9 @@ namespace egads::agent {
 
 namespace {
 
-// Format 3 adds the route targets (route_dim after the header, the floats
-// after the flags); format 2 files load into buffers without them.
+// Format 3 adds the route targets and expert labels (route_dim and 0/1
+// after the header, their floats after the flags); format 2 files load into
+// buffers without them.
 constexpr char kMagic[8] = {'E', 'G', 'R', 'P', 'L', 'Y', '0', '3'};
 
 // FNV-1a over 8-byte words of the byte stream (independent of how it is
@@ -58,13 +59,14 @@ struct Header {
 }  // namespace
 
 ReplayBuffer::ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim,
-                           int route_dim)
+                           int route_dim, bool expert_labels)
     : capacity_(capacity_steps),
       height_(height),
       width_(width),
       channels_(channels),
       action_dim_(action_dim),
-      route_dim_(route_dim) {
+      route_dim_(route_dim),
+      expert_labels_(expert_labels) {
   EGADS_CHECK(capacity_steps >= 1 && height >= 1 && width >= 1 && channels >= 1 && action_dim >= 1 && route_dim >= 0,
               "replay dimensions must be positive: capacity " << capacity_steps << ", " << height << "x" << width
                                                               << "x" << channels << ", action " << action_dim
@@ -74,14 +76,18 @@ ReplayBuffer::ReplayBuffer(int64_t capacity_steps, int height, int width, int ch
   actions_.resize(static_cast<size_t>(capacity_ * action_dim_));
   rewards_.resize(static_cast<size_t>(capacity_));
   route_.resize(static_cast<size_t>(capacity_ * route_dim_));
+  expert_.resize(expert_labels_ ? static_cast<size_t>(capacity_ * action_dim_) : 0);
   first_.resize(static_cast<size_t>(capacity_));
   flags_.resize(static_cast<size_t>(capacity_));
 }
 
 void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal,
-                       bool focus, const float* route) {
+                       bool focus, const float* route, const float* expert_action) {
   EGADS_CHECK((route != nullptr) == (route_dim_ > 0),
               "a replay of route_dim " << route_dim_ << (route ? " got" : " needs") << " a route target");
+  EGADS_CHECK((expert_action != nullptr) == expert_labels_,
+              "a replay " << (expert_labels_ ? "with" : "without") << " expert labels"
+                          << (expert_action ? " got" : " needs") << " an expert action");
   int64_t slot;
   if (size_ < capacity_) {
     slot = Physical(size_);
@@ -94,6 +100,8 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   std::memcpy(&actions_[static_cast<size_t>(slot * action_dim_)], action, sizeof(float) * action_dim_);
   rewards_[static_cast<size_t>(slot)] = reward;
   if (route_dim_ > 0) std::memcpy(&route_[static_cast<size_t>(slot * route_dim_)], route, sizeof(float) * route_dim_);
+  if (expert_labels_)
+    std::memcpy(&expert_[static_cast<size_t>(slot * action_dim_)], expert_action, sizeof(float) * action_dim_);
   first_[static_cast<size_t>(slot)] = first ? 1 : 0;
   flags_[static_cast<size_t>(slot)] = (terminal ? kTerminal : 0) | (focus ? kFocus : 0);
   if (focus) focus_.push_back(total_added_);
@@ -122,6 +130,8 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
               "batches of different route targets: " << a.route_dim() << " vs " << b.route_dim());
   c.route.assign(c.rewards.size() * rd, 0.0f);
   c.route_valid.assign(rd > 0 ? c.rewards.size() : 0, 0);
+  const bool expert = !a.expert_actions.empty() || !b.expert_actions.empty();
+  c.expert_actions.assign(expert ? c.actions.size() : 0, 0.0f);
   // (T, B) layout: row t holds a's B_a sequences, then b's B_b.
   for (int t = 0; t < a.chunk; ++t) {
     for (int j = 0; j < c.batch; ++j) {
@@ -133,6 +143,10 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
       c.rewards[to] = src.rewards[from];
       c.first[to] = src.first[from];
       if (terminal) c.terminal[to] = src.terminal.empty() ? 0 : src.terminal[from];
+      if (expert) {
+        const std::vector<float>& labels = src.expert_actions.empty() ? src.actions : src.expert_actions;
+        std::memcpy(&c.expert_actions[to * ad], &labels[from * ad], sizeof(float) * ad);
+      }
       if (rd > 0 && !src.route.empty()) {
         std::memcpy(&c.route[to * rd], &src.route[from * rd], sizeof(float) * rd);
         c.route_valid[to] = src.route_valid[from];
@@ -159,6 +173,7 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
   b.terminal.resize(tb);
   b.route.resize(tb * route_dim_);
   b.route_valid.assign(route_dim_ > 0 ? tb : 0, 1);
+  b.expert_actions.resize(expert_labels_ ? tb * action_dim_ : 0);
   std::uniform_int_distribution<int64_t> start_dist(0, size_ - chunk);
   const int focused = focus_.empty() ? 0 : std::clamp(static_cast<int>(std::lround(focus_fraction * batch)), 0, batch);
   const int64_t oldest = total_added_ - size_;  // the number of logical step 0
@@ -179,6 +194,9 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
       b.rewards[o] = rewards_[static_cast<size_t>(p)];
       if (route_dim_ > 0)
         std::memcpy(&b.route[o * route_dim_], &route_[static_cast<size_t>(p * route_dim_)], sizeof(float) * route_dim_);
+      if (expert_labels_)
+        std::memcpy(&b.expert_actions[o * action_dim_], &expert_[static_cast<size_t>(p * action_dim_)],
+                    sizeof(float) * action_dim_);
       // The oldest retained step may be mid-episode (its start was evicted):
       // it still starts the retained history.
       b.first[o] = (first_[static_cast<size_t>(p)] || logical == 0) ? 1 : 0;
@@ -202,8 +220,8 @@ void ReplayBuffer::Save(const std::string& path) const {
     h.size = size_;
     h.total_added = total_added_;
     out.write(reinterpret_cast<const char*>(&h), sizeof(h));
-    const int64_t route_dim = route_dim_;
-    out.write(reinterpret_cast<const char*>(&route_dim), sizeof(route_dim));
+    const int64_t extras[2] = {route_dim_, expert_labels_ ? 1 : 0};
+    out.write(reinterpret_cast<const char*>(extras), sizeof(extras));
     Checksum sum;
     auto write = [&](const void* p, size_t n) {
       out.write(static_cast<const char*>(p), static_cast<std::streamsize>(n));
@@ -229,6 +247,10 @@ void ReplayBuffer::Save(const std::string& path) const {
       write(&route_[static_cast<size_t>(head_ * route_dim_)], sizeof(float) * run1 * route_dim_);
       if (run2 > 0) write(route_.data(), sizeof(float) * run2 * route_dim_);
     }
+    if (expert_labels_) {
+      write(&expert_[static_cast<size_t>(head_ * action_dim_)], sizeof(float) * run1 * action_dim_);
+      if (run2 > 0) write(expert_.data(), sizeof(float) * run2 * action_dim_);
+    }
     const uint64_t digest = sum.Final();
     out.write(reinterpret_cast<const char*>(&digest), sizeof(digest));
     out.flush();
@@ -248,12 +270,16 @@ void ReplayBuffer::Load(const std::string& path) {
   if (h.magic[7] != kMagic[7] && h.magic[7] != '2')
     throw IoError(path, "a replay file of format 2 or " + std::string(1, kMagic[7]),
                   std::string("format ") + h.magic[7] + " (written before terminal flags were stored)");
-  int64_t file_route_dim = 0;
-  if (h.magic[7] != '2') in.read(reinterpret_cast<char*>(&file_route_dim), sizeof(file_route_dim));
+  int64_t extras[2] = {0, 0};  // route_dim, expert labels
+  if (h.magic[7] != '2') in.read(reinterpret_cast<char*>(extras), sizeof(extras));
   if (!in) throw IoError(path, "a replay file", "truncated");
-  if (file_route_dim != route_dim_)
+  if (extras[0] != route_dim_)
     throw IoError(path, "a replay with " + std::to_string(route_dim_) + " route targets per step (agent.route_points x 2)",
-                  "file has " + std::to_string(file_route_dim));
+                  "file has " + std::to_string(extras[0]));
+  if ((extras[1] != 0) != expert_labels_)
+    throw IoError(path, std::string("a replay ") + (expert_labels_ ? "with" : "without") +
+                            " expert labels (agent.expert_bc_weight " + (expert_labels_ ? "> 0" : "= 0") + ")",
+                  extras[1] ? "file has them" : "file has none");
   if (h.height != height_ || h.width != width_ || h.channels != channels_ || h.action_dim != action_dim_) {
     throw IoError(path, "a replay of " + std::to_string(height_) + "x" + std::to_string(width_) + "x" +
                             std::to_string(channels_) + " images and " + std::to_string(action_dim_) + " actions",
@@ -289,6 +315,7 @@ void ReplayBuffer::Load(const std::string& path) {
   read(first_.data(), 1);
   read(flags_.data(), 1);
   if (route_dim_ > 0) read(route_.data(), static_cast<int64_t>(sizeof(float)) * route_dim_);
+  if (expert_labels_) read(expert_.data(), static_cast<int64_t>(sizeof(float)) * action_dim_);
   uint64_t stored = 0;
   in.read(reinterpret_cast<char*>(&stored), sizeof(stored));
   if (!in || stored != sum.Final()) fail("checksum mismatch");

@@ -17,6 +17,7 @@
 #include "egads/common/error.h"
 #include "egads/train/evaluate.h"
 #include "egads/common/seed.h"
+#include "egads/env/route_follower.h"
 #include "egads/sim/route_planner.h"
 #include "egads/train/checkpoint_dir.h"
 
@@ -75,7 +76,8 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   agent_ = std::make_unique<agent::Agent>(config_.agent, config_.seed);
   const int s = config_.agent.image_size;
   replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
-                                                  config_.agent.action_dim, 2 * config_.agent.route_points);
+                                                  config_.agent.action_dim, 2 * config_.agent.route_points,
+                                                  /*expert_labels=*/config_.agent.expert_bc_weight > 0.0);
   if (!config_.train.demos.empty()) demos_ = LoadDemoReplay(config_.train.demos, config_);
   if (!options_.resume) WriteFileAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
   next_eval_ = config_.train.eval_every;
@@ -313,6 +315,15 @@ void Trainer::RunEpisode() {
                                          config_.agent.route_points, agent::kRouteSpacingM);
   };
   auto route_or_null = [&] { return route_ahead.empty() ? nullptr : route_ahead.data(); };
+  // The expert label (agent.expert_bc_weight > 0): the route follower's
+  // action where the frame is taken.
+  std::vector<float> expert;
+  auto take_expert = [&] {
+    if (config_.agent.expert_bc_weight <= 0.0) return;
+    const Eigen::Vector2d e = RouteFollower().Action(env_->ego(), env_->route().polyline_m, env_->options().ego);
+    expert = {static_cast<float>(e.x()), static_cast<float>(e.y())};
+  };
+  auto expert_or_null = [&] { return expert.empty() ? nullptr : expert.data(); };
   for (;;) {
     const cv::Mat& m = obs->Get(config_.obs_type());
     const bool decision = hold_left == 0;
@@ -320,6 +331,7 @@ void Trainer::RunEpisode() {
       image.assign(m.data, m.data + m.total() * m.elemSize());
       focus = focus_here();
       take_route_ahead();
+      take_expert();
     }
     hold_left = decision ? repeat - 1 : hold_left - 1;
     auto t1 = Clock::now();
@@ -359,7 +371,8 @@ void Trainer::RunEpisode() {
     const float reward = static_cast<float>(TrainingReward(r.reward, sched));
     held_reward += reward;
     if (hold_left == 0 || r.done || env_steps_ + 1 >= sched.total_steps) {
-      replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus, route_or_null());
+      replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus, route_or_null(),
+                   expert_or_null());
       first = false;
       held_reward = 0.0f;
     }
@@ -374,8 +387,9 @@ void Trainer::RunEpisode() {
       const cv::Mat& last = obs->Get(config_.obs_type());
       const std::vector<float> no_action(a.size(), 0.0f);
       take_route_ahead();
+      take_expert();
       replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps,
-                   focus_here(), route_or_null());
+                   focus_here(), route_or_null(), expert_or_null());
     }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();
     Progress(false);

@@ -202,3 +202,23 @@ TEST_CASE("agent: with action_repeat k, Act decides every k-th call and holds th
   CHECK(acts[4] == acts[3]);
   CHECK(acts[5] == acts[3]);
 }
+
+TEST_CASE("Expert labels on the batch's own states pull the actor toward them", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.actor_lr = 3e-3;
+  c.expert_bc_weight = 10.0;
+  Agent a(c, 4);
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 9);
+  // The expert steers hard left at full throttle everywhere; the batch's own
+  // actions (the RSSM's inputs) stay random.
+  b.expert_actions.assign(b.actions.size(), 0.0f);
+  for (size_t i = 0; i < b.expert_actions.size(); i += 2) b.expert_actions[i] = 0.8f, b.expert_actions[i + 1] = -0.8f;
+  const double first = a.Train(b)["loss_expert_bc"].get<double>();
+  double last = first;
+  for (int step = 0; step < 60; ++step) last = a.Train(b)["loss_expert_bc"].get<double>();
+  INFO("first " << first << " last " << last);
+  CHECK(last < first - 0.5);
+  // Without labels in the batch the term is absent.
+  b.expert_actions.clear();
+  CHECK_FALSE(a.Train(b).contains("loss_expert_bc"));
+}

@@ -210,7 +210,8 @@ TEST_CASE("Replay files of format 2 (before route targets) still load", "[agent]
   AddSteps(&r, 0, 25);
   const std::string path = TempPath("format2.bin");
   r.Save(path);
-  // Format 3 = format 2 with magic '3' and the route size after the 56-byte header.
+  // Format 3 = format 2 with magic '3' and two int64 (route size, expert
+  // labels) after the 56-byte header.
   std::string bytes;
   {
     std::ifstream in(path, std::ios::binary);
@@ -218,7 +219,7 @@ TEST_CASE("Replay files of format 2 (before route targets) still load", "[agent]
   }
   REQUIRE(bytes[7] == '3');
   bytes[7] = '2';
-  bytes.erase(56, 8);
+  bytes.erase(56, 16);
   {
     std::ofstream out(path, std::ios::binary | std::ios::trunc);
     out << bytes;
@@ -232,4 +233,37 @@ TEST_CASE("Replay files of format 2 (before route targets) still load", "[agent]
   ReplayBuffer routed(30, 4, 4, 3, 2, 2);
   CHECK_THROWS_WITH(routed.Load(path), Catch::Contains("route targets"));
   std::filesystem::remove(path);
+}
+
+TEST_CASE("Replay expert labels: stored per step, saved, and a demo batch's own actions when joined", "[agent][replay]") {
+  ReplayBuffer r(40, 4, 4, 3, 2, /*route_dim=*/0, /*expert_labels=*/true);
+  std::vector<uint8_t> img(4 * 4 * 3, 0);
+  for (int i = 0; i < 30; ++i) {
+    const float a[2] = {0.1f, 0.2f}, expert[2] = {static_cast<float>(i), -static_cast<float>(i)};
+    r.Add(img.data(), a, static_cast<float>(i), i % 10 == 0, false, false, nullptr, expert);
+  }
+  const float a[2] = {0.0f, 0.0f};
+  CHECK_THROWS_WITH(r.Add(img.data(), a, 0.0f, false), Catch::Contains("expert"));
+  std::mt19937_64 rng(4);
+  const SequenceBatch b = r.Sample(3, 5, rng);
+  REQUIRE(b.expert_actions.size() == b.actions.size());
+  for (size_t o = 0; o < 15; ++o) CHECK(b.expert_actions[o * 2] == b.rewards[o]);
+  const std::string path = TempPath("expert.bin");
+  r.Save(path);
+  ReplayBuffer q(40, 4, 4, 3, 2, 0, true);
+  q.Load(path);
+  std::mt19937_64 r1(6), r2(6);
+  CHECK(r.Sample(3, 5, r1).expert_actions == q.Sample(3, 5, r2).expert_actions);
+  ReplayBuffer plain(40, 4, 4, 3, 2);
+  CHECK_THROWS_WITH(plain.Load(path), Catch::Contains(path) && Catch::Contains("expert labels"));
+  std::filesystem::remove(path);
+  AddSteps(&plain, 0, 20);
+  const SequenceBatch demo = plain.Sample(2, 5, rng);
+  const SequenceBatch c = egads::agent::ConcatBatches(b, demo);
+  for (int t = 0; t < 5; ++t)
+    for (int j = 3; j < 5; ++j) {
+      const size_t o = static_cast<size_t>(t) * 5 + j, from = static_cast<size_t>(t) * 2 + (j - 3);
+      CHECK(c.expert_actions[o * 2] == demo.actions[from * 2]);
+      CHECK(c.expert_actions[o * 2 + 1] == demo.actions[from * 2 + 1]);
+    }
 }

@@ -357,3 +357,33 @@ TEST_CASE("trainer: with agent.route_points the replay holds the route ahead and
     CHECK(std::abs(d2 - d1) <= 5.0 + 1e-3);  // consecutive points are 5 m apart along the route
   }
 }
+
+TEST_CASE("trainer: with agent.expert_bc_weight the replay holds the route follower's actions") {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/expert_bc";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.agent.expert_bc_weight = 1.0;
+  config.train.total_steps = 200;
+  config.train.checkpoint_every = 200;
+  config.train.eval_every = 1000;
+  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  int train_lines = 0;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+    if (l["kind"] == "train") {
+      ++train_lines;
+      CHECK(l.contains("loss_expert_bc"));
+    }
+  CHECK(train_lines > 0);
+  egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2, 0, /*expert_labels=*/true);
+  replay.Load(out + "/checkpoint/replay.bin");
+  std::mt19937_64 rng(1);
+  const egads::agent::SequenceBatch b = replay.Sample(8, 4, rng);
+  // The follower's labels are actions in the box, and not the random
+  // prefill actions the batch was driven with.
+  double differ = 0.0;
+  for (size_t i = 0; i < b.expert_actions.size(); ++i) {
+    CHECK(std::abs(b.expert_actions[i]) <= 1.0f);
+    differ += std::abs(b.expert_actions[i] - b.actions[i]);
+  }
+  CHECK(differ > 0.1 * b.actions.size());
+}

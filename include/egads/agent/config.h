@@ -76,6 +76,12 @@ struct AgentConfig {
   double model_lr = 1e-3, actor_lr = 8e-5, value_lr = 8e-5, adam_eps = 1e-7, grad_clip = 100.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
+  // Expert labels on the agent's own states (DAgger-style, not the paper's
+  // method): the replay stores with every step the route follower's action
+  // there (pure pursuit at 7 m/s, blind to traffic), and the actor loss adds
+  // -expert_bc_weight * mean log pi(a_follower | s_t) over the posterior
+  // states of every world-model batch. 0 = off.
+  double expert_bc_weight = 0.0;
   int threads = 2;
 
   // Reads keys from j (flat object, keys = the field names above); missing

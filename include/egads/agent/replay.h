@@ -33,6 +33,12 @@
 // with `route_valid` = 1. A batch from a buffer without them (e.g.
 // demonstrations) has both empty, and ConcatBatches marks its rows invalid.
 //
+// Expert labels: a buffer made with expert_labels = true also stores, with
+// every step, the action an expert controller would have taken there (for
+// agent.expert_bc_weight); batches carry them as `expert_actions`. A batch
+// without them joined by ConcatBatches gets its own actions as labels
+// (demonstrations are expert actions).
+//
 // Focus steps: a step added with focus = true (e.g. the route turns just
 // ahead) can be asked for: Sample(..., focus_fraction) draws that share of
 // its sequences so that each contains a focus step, the rest uniformly.
@@ -56,6 +62,7 @@ struct SequenceBatch {
   std::vector<uint8_t> terminal;  // (T, B); empty = no terminal states (e.g. demonstrations)
   std::vector<float> route;        // (T, B, route_dim); empty = no route targets
   std::vector<uint8_t> route_valid;  // (T, B); whether a row's route target is real
+  std::vector<float> expert_actions;  // (T, B, A); empty = no expert labels
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
   int route_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(route.size() / (chunk * batch)); }
 };
@@ -68,13 +75,16 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
 // allocated up front.
 class ReplayBuffer {
  public:
-  ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim, int route_dim = 0);
+  ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim, int route_dim = 0,
+               bool expert_labels = false);
 
   // Appends one step; beyond capacity the oldest step is dropped. route:
-  // route_dim floats, required iff route_dim > 0.
+  // route_dim floats, required iff route_dim > 0; expert_action: action_dim
+  // floats, required iff the buffer stores expert labels.
   void Add(const uint8_t* image_hwc, const float* action, float reward, bool first, bool terminal = false,
-           bool focus = false, const float* route = nullptr);
+           bool focus = false, const float* route = nullptr, const float* expert_action = nullptr);
   int route_dim() const { return route_dim_; }
+  bool expert_labels() const { return expert_labels_; }
   int64_t size() const { return size_; }
   int64_t focus_steps() const { return static_cast<int64_t>(focus_.size()); }  // retained ones
   int64_t total_added() const { return total_added_; }
@@ -100,9 +110,10 @@ class ReplayBuffer {
   int64_t Physical(int64_t logical) const { return (head_ + logical) % capacity_; }  // logical 0 = oldest
   int64_t capacity_;
   int height_, width_, channels_, action_dim_, route_dim_;
+  bool expert_labels_;
   int64_t image_bytes_;
   std::vector<uint8_t> images_;
-  std::vector<float> actions_, rewards_, route_;
+  std::vector<float> actions_, rewards_, route_, expert_;
   // Per step: bit 0 terminal, bit 1 focus (a file written before focus
   // steps existed has bit 1 clear, so it loads as it was).
   static constexpr uint8_t kTerminal = 1, kFocus = 2;
