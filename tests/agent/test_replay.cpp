@@ -3,6 +3,7 @@
 #include <fstream>
 #include <iterator>
 #include <string>
+#include <utility>
 
 #include "egads/agent/replay.h"
 #include "egads/common/error.h"
@@ -22,6 +23,13 @@ void AddSteps(ReplayBuffer* r, int begin, int end) {
 }
 std::string TempPath(const std::string& name) {
   return (std::filesystem::temp_directory_path() / ("egads_agent_" + name)).string();
+}
+// Saves r to path, loads it into q, and samples both with the same seed.
+std::pair<SequenceBatch, SequenceBatch> SaveLoadSample(const ReplayBuffer& r, ReplayBuffer* q, const std::string& path) {
+  r.Save(path);
+  q->Load(path);
+  std::mt19937_64 a(6), b(6);
+  return {r.Sample(3, 5, a), q->Sample(3, 5, b)};
 }
 }  // namespace
 
@@ -183,11 +191,9 @@ TEST_CASE("Replay route targets: stored per step, sampled with their steps, save
   }
   // Save and load; a buffer of another route size refuses the file, naming it.
   const std::string path = TempPath("route.bin");
-  r.Save(path);
   ReplayBuffer q(40, 4, 4, 3, 2, 4);
-  q.Load(path);
-  std::mt19937_64 r1(6), r2(6);
-  CHECK(r.Sample(3, 5, r1).route == q.Sample(3, 5, r2).route);
+  const auto [saved, loaded] = SaveLoadSample(r, &q, path);
+  CHECK(saved.route == loaded.route);
   ReplayBuffer plain(40, 4, 4, 3, 2);
   CHECK_THROWS_WITH(plain.Load(path), Catch::Contains(path) && Catch::Contains("route targets"));
   std::filesystem::remove(path);
@@ -249,11 +255,9 @@ TEST_CASE("Replay expert labels: stored per step, saved, and a demo batch's own 
   REQUIRE(b.expert_actions.size() == b.actions.size());
   for (size_t o = 0; o < 15; ++o) CHECK(b.expert_actions[o * 2] == b.rewards[o]);
   const std::string path = TempPath("expert.bin");
-  r.Save(path);
   ReplayBuffer q(40, 4, 4, 3, 2, 0, true);
-  q.Load(path);
-  std::mt19937_64 r1(6), r2(6);
-  CHECK(r.Sample(3, 5, r1).expert_actions == q.Sample(3, 5, r2).expert_actions);
+  const auto [saved, loaded] = SaveLoadSample(r, &q, path);
+  CHECK(saved.expert_actions == loaded.expert_actions);
   ReplayBuffer plain(40, 4, 4, 3, 2);
   CHECK_THROWS_WITH(plain.Load(path), Catch::Contains(path) && Catch::Contains("expert labels"));
   std::filesystem::remove(path);

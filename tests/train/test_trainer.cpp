@@ -31,6 +31,18 @@ egads::RunConfig TinyRun() {
   return c;
 }
 
+// 200 steps of config, one checkpoint, no evaluation, in test_data/NAME
+// (emptied first); returns that directory.
+std::string RunShort(const std::string& name, egads::RunConfig* config) {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/" + name;
+  fs::remove_all(out);
+  config->train.total_steps = 200;
+  config->train.checkpoint_every = 200;
+  config->train.eval_every = 1000;
+  egads::Trainer(*config, out, {.resume = false, .quiet = true}).Run();
+  return out;
+}
+
 std::vector<nlohmann::json> ReadLines(const std::string& path) {
   std::vector<nlohmann::json> out;
   std::ifstream in(path);
@@ -326,14 +338,9 @@ TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' l
 }
 
 TEST_CASE("trainer: with agent.route_points the replay holds the route ahead and train lines its error") {
-  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/route_head";
-  fs::remove_all(out);
   egads::RunConfig config = TinyRun();
   config.agent.route_points = 2;
-  config.train.total_steps = 200;
-  config.train.checkpoint_every = 200;
-  config.train.eval_every = 1000;
-  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  const std::string out = RunShort("route_head", &config);
   int train_lines = 0;
   for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
     if (l["kind"] == "train") {
@@ -359,14 +366,9 @@ TEST_CASE("trainer: with agent.route_points the replay holds the route ahead and
 }
 
 TEST_CASE("trainer: with agent.expert_bc_weight the replay holds the route follower's actions") {
-  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/expert_bc";
-  fs::remove_all(out);
   egads::RunConfig config = TinyRun();
   config.agent.expert_bc_weight = 1.0;
-  config.train.total_steps = 200;
-  config.train.checkpoint_every = 200;
-  config.train.eval_every = 1000;
-  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  const std::string out = RunShort("expert_bc", &config);
   int train_lines = 0;
   for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
     if (l["kind"] == "train") {
