@@ -39,13 +39,6 @@ std::string EdgeOfLane(const std::string& lane) {
   return cut == std::string::npos ? lane : lane.substr(0, cut);
 }
 
-nlohmann::json ObsOptionsJson(const ObservationOptions& o) {
-  return {{"types", o.types},   {"image_size", o.image_size_px}, {"obs_range_m", o.range_m},
-          {"d_behind_m", o.d_behind_m}, {"history", o.history},   {"lidar_rays", o.lidar_rays},
-          {"lidar_range_m", o.lidar_range_m}, {"speed_gauge_mps", o.speed_gauge_mps},
-          {"route_width_m", o.route_width_m}, {"traffic_lights", o.traffic_lights}};
-}
-
 class Converter {
  public:
   Converter(const ConvertOptions& options, DatasetWriter* writer, ConvertStats* stats,

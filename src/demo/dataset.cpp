@@ -14,6 +14,46 @@
 #include "egads/common/error.h"
 
 namespace egads::demo {
+
+namespace {
+
+// The env.* keys of the frame, one place: ObsOptionsJson writes them and
+// CompareFrame checks them.
+struct FrameKey {
+  const char* key;
+  nlohmann::json (*get)(const ObservationOptions&);
+};
+const FrameKey kFrameKeys[] = {
+    {"obs_range_m", [](const ObservationOptions& o) { return nlohmann::json(o.range_m); }},
+    {"d_behind_m", [](const ObservationOptions& o) { return nlohmann::json(o.d_behind_m); }},
+    {"history", [](const ObservationOptions& o) { return nlohmann::json(o.history); }},
+    {"speed_gauge_mps", [](const ObservationOptions& o) { return nlohmann::json(o.speed_gauge_mps); }},
+    {"route_width_m", [](const ObservationOptions& o) { return nlohmann::json(o.route_width_m); }},
+    {"traffic_lights", [](const ObservationOptions& o) { return nlohmann::json(o.traffic_lights); }},
+};
+
+}  // namespace
+
+nlohmann::json ObsOptionsJson(const ObservationOptions& o) {
+  nlohmann::json j = {{"types", o.types}, {"image_size", o.image_size_px}};
+  for (const FrameKey& k : kFrameKeys) j[k.key] = k.get(o);
+  j["lidar_rays"] = o.lidar_rays;
+  j["lidar_range_m"] = o.lidar_range_m;
+  return j;
+}
+
+std::optional<FrameMismatch> CompareFrame(const nlohmann::json& stored, const ObservationOptions& run) {
+  const ObservationOptions defaults;
+  for (const FrameKey& k : kFrameKeys) {
+    const double want = k.get(run).get<double>();
+    const nlohmann::json fallback = k.get(defaults);
+    const nlohmann::json value = stored.is_object() ? stored.value(k.key, fallback) : fallback;
+    const double has = value.is_number() ? value.get<double>() : std::numeric_limits<double>::quiet_NaN();
+    if (!(has == want)) return FrameMismatch{k.key, want, has};
+  }
+  return std::nullopt;
+}
+
 namespace {
 
 static_assert(std::is_same_v<hid_t, std::int64_t>, "DatasetWriter keeps its hid_t as std::int64_t");

@@ -54,22 +54,10 @@ DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig
     }
     // The frame the images were drawn in must be the run's, or the demos show
     // a different world from the one the agent drives in.
-    const ObservationOptions& want = config.env.obs;
-    for (const auto& [key, value] : {std::pair<const char*, double>{"obs_range_m", want.range_m},
-                                     {"d_behind_m", want.d_behind_m},
-                                     {"history", want.history},
-                                     {"speed_gauge_mps", want.speed_gauge_mps},
-                                     {"route_width_m", want.route_width_m}}) {
-      // Datasets written before a key existed were drawn with its default.
-      const double fallback = key == std::string("speed_gauge_mps") ? 0.0
-                              : key == std::string("route_width_m") ? ObservationOptions{}.route_width_m
-                                                                    : value;
-      const double has = e.obs_options.value(key, fallback);
-      if (has != value)
-        throw IoError(path, "observations drawn with env." + std::string(key) + " = " + FormatValue(value) +
-                                " (convert with --config of this run)",
-                      "episode_" + std::to_string(index) + " has " + FormatValue(has));
-    }
+    if (const auto m = demo::CompareFrame(e.obs_options, config.env.obs))
+      throw IoError(path, "observations drawn with env." + m->key + " = " + FormatValue(m->want) +
+                              " (convert with --config of this run)",
+                    "episode_" + std::to_string(index) + " has " + FormatValue(m->has));
     const int n = e.steps();
     double ret = 0.0;
     for (int k = 0; k < n; ++k) {

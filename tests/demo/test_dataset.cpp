@@ -326,3 +326,26 @@ TEST_CASE("h5py reads the Minari layout", "[demo][python]") {
   CHECK(status == 0);
   CHECK_THAT(out, Catch::Contains("ok"));
 }
+
+TEST_CASE("dataset: the stored frame matches the options it was written from, and names the first key that differs") {
+  egads::ObservationOptions o;
+  o.types = {"birdeye"};
+  o.speed_gauge_mps = 12.0;
+  const nlohmann::json stored = egads::demo::ObsOptionsJson(o);
+  CHECK(stored["types"] == nlohmann::json({"birdeye"}));
+  CHECK(!egads::demo::CompareFrame(stored, o));
+  egads::ObservationOptions run = o;
+  run.route_width_m = 2.5;
+  const auto m = egads::demo::CompareFrame(stored, run);
+  REQUIRE(m);
+  CHECK(m->key == "route_width_m");
+  CHECK(m->want == 2.5);
+  CHECK(m->has == Approx(0.75));
+  // A dataset written before a key existed counts as drawn with its default.
+  nlohmann::json old = stored;
+  old.erase("speed_gauge_mps");
+  old.erase("traffic_lights");
+  CHECK(egads::demo::CompareFrame(old, o)->key == "speed_gauge_mps");
+  o.speed_gauge_mps = 0.0;
+  CHECK(!egads::demo::CompareFrame(old, o));
+}

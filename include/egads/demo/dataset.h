@@ -30,12 +30,31 @@
 #include <cstdint>
 #include <map>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <vector>
+
+#include "egads/sense/observation.h"
 
 namespace egads::demo {
 
 inline constexpr const char* kFormatVersion = "egads-demo-1";
+
+// The frame an episode's images were drawn in, as its obs_options attribute
+// stores it: image types and size, the env.* keys that change what the
+// images show, and the lidar's rays and range.
+nlohmann::json ObsOptionsJson(const ObservationOptions& o);
+
+// The first env.* frame key (obs_range_m, d_behind_m, history,
+// speed_gauge_mps, route_width_m, traffic_lights) on which a stored
+// obs_options differs from a run's options, with both values; nullopt when
+// they agree. A key missing from `stored` (a dataset written before it
+// existed) counts as its default. Image types and size are checked apart.
+struct FrameMismatch {
+  std::string key;
+  double want = 0.0, has = 0.0;
+};
+std::optional<FrameMismatch> CompareFrame(const nlohmann::json& stored, const ObservationOptions& run);
 
 struct DemoEpisode {
   // Attributes.
