@@ -71,8 +71,8 @@ struct SequenceBatch {
 // action size): how demonstration sequences join a world-model batch.
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
 
-// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 4 R + 6) bytes, all
-// allocated up front.
+// Ring buffer of steps. Memory: capacity * (H W C + 4 A + 4 R + 6) bytes, and
+// 4 A more with expert labels, all allocated up front.
 class ReplayBuffer {
  public:
   ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim, int route_dim = 0,
