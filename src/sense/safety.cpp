@@ -54,6 +54,61 @@ void RequireNonNegative(const std::string& key, double v) {
   if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(key, FormatValue(v), "a finite number >= 0");
 }
 
+
+// The route ahead of the ego, from the ego's segment on, as far as `reach_m`
+// of arc length past the ego: where a point projects on it.
+class RouteAhead {
+ public:
+  RouteAhead(const std::vector<Eigen::Vector2d>& route_m, int segment, const Eigen::Vector2d& ego, double reach_m)
+      : route_(route_m), first_(segment) {
+    const int last = static_cast<int>(route_m.size()) - 2;
+    start_s_.push_back(0.0);
+    const double end_s = (route_m[first_ + 1] - route_m[first_]).norm() + reach_m;  // past the ego by reach_m
+    for (int k = first_; k <= last && start_s_.back() < end_s; ++k)
+      start_s_.push_back(start_s_.back() + (route_m[k + 1] - route_m[k]).norm());
+    ego_ = Project(ego);
+  }
+
+  struct Place {
+    double s = 0.0;       // arc length from the start of the ego's segment
+    double offset = 0.0;  // signed, + = left of the route
+    Eigen::Vector2d tangent = Eigen::Vector2d::UnitX();
+    double distance = kInf;
+  };
+
+  // The nearest point of the window to p.
+  Place Project(const Eigen::Vector2d& p) const {
+    Place best;
+    for (size_t i = 0; i + 1 < start_s_.size(); ++i) {
+      const Eigen::Vector2d& a = route_[first_ + i];
+      const Eigen::Vector2d ab = route_[first_ + i + 1] - a;
+      const double len = ab.norm();
+      if (!(len > 1e-9)) continue;
+      const Eigen::Vector2d t = ab / len;
+      const double along = std::clamp((p - a).dot(t), 0.0, len);
+      const Eigen::Vector2d q = a + along * t;
+      const double dist = (p - q).norm();
+      if (dist < best.distance) {
+        best.distance = dist;
+        best.s = start_s_[i] + along;
+        best.tangent = t;
+        // Signed distance, not the normal component: past a segment's end
+        // (a corner, the route's end) a point straight on is off the path.
+        best.offset = std::copysign(dist, (p - q).dot(Eigen::Vector2d(-t.y(), t.x())));
+      }
+    }
+    return best;
+  }
+
+  const Place& ego() const { return ego_; }
+
+ private:
+  const std::vector<Eigen::Vector2d>& route_;
+  int first_;
+  std::vector<double> start_s_;  // arc length at the start of each window segment, and at its end
+  Place ego_;
+};
+
 }  // namespace
 
 bool BoxesOverlap(const VehicleState& a, const VehicleState& b, double margin_m) {
@@ -154,8 +209,19 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
   const Eigen::Vector2d v_ego = ego.Velocity();
   const double c = options.lateral_c_s;
 
+  std::optional<RouteAhead> ahead;
+  if (options.front_corridor == FrontCorridor::kRoute && frame.segment >= 0)
+    ahead.emplace(route_m, frame.segment, ego.center_m, options.range_m);
+
   double best_front = kInf, best_lateral = kInf;
   SafetyResult r;
+  auto offer_front = [&](double ttc, const std::string& id) {
+    if (ttc < best_front) {
+      best_front = ttc;
+      r.front_ttc_s = ttc;
+      r.front_vehicle_id = id;
+    }
+  };
   for (const VehicleState& o : others) {
     if (!ego.id.empty() && o.id == ego.id) continue;
     const Eigen::Vector2d d = o.center_m - ego.center_m;
@@ -167,17 +233,21 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
     const double h_n = 0.5 * (ego.width_m + o.width_m);
     const double lateral_gap = std::abs(d_n) - h_n;
 
-    if (lateral_gap <= options.front_corridor_margin_m) {
-      // In the corridor: front TTC for vehicles ahead.
+    if (ahead) {
+      // The corridor along the route's path.
+      const RouteAhead::Place p = ahead->Project(o.center_m);
+      if (std::abs(p.offset - ahead->ego().offset) - h_n <= options.front_corridor_margin_m) {
+        const double along = p.s - ahead->ego().s;
+        if (along <= 0.0) continue;
+        const double closing = v_ego.dot(ahead->ego().tangent) - o.Velocity().dot(p.tangent);
+        if (closing > 0.0) offer_front(std::max(0.0, along - h_t) / closing, o.id);
+        continue;
+      }
+    } else if (lateral_gap <= options.front_corridor_margin_m) {
+      // In the straight corridor: front TTC for vehicles ahead.
       if (d_t <= 0.0) continue;
       const double closing = -v_t;
-      if (!(closing > 0.0)) continue;
-      const double ttc = std::max(0.0, d_t - h_t) / closing;
-      if (ttc < best_front) {
-        best_front = ttc;
-        r.front_ttc_s = ttc;
-        r.front_vehicle_id = o.id;
-      }
+      if (closing > 0.0) offer_front(std::max(0.0, d_t - h_t) / closing, o.id);
       continue;
     }
 

@@ -66,6 +66,16 @@ const ConfigTable<RunConfig>& EnvTable() {
               const double m = c.env.termination.max_lateral_offset_m;
               return nlohmann::json(std::isfinite(m) ? m : 0.0);
             })
+        .Custom(
+            "front_ttc",
+            [](const nlohmann::json& v, C* c) {
+              if (!v.is_string() || (v != "straight" && v != "route"))
+                throw ConfigError("env.front_ttc", v.dump(), "straight or route");
+              c->env.ttc.front_corridor = v == "route" ? FrontCorridor::kRoute : FrontCorridor::kStraight;
+            },
+            [](const C& c) {
+              return nlohmann::json(c.env.ttc.front_corridor == FrontCorridor::kRoute ? "route" : "straight");
+            })
         .Number("desired_speed_mps", [](C& c) -> double& { return c.env.reward.desired_speed_mps; }, kPositive)
         .Number("max_steer_rad", [](C& c) -> double& { return c.env.ego.max_steer_rad; }, {0, 1.5, true})
         .Number("steer_rate_radps", [](C& c) -> double& { return c.env.ego.steer_rate_limit_radps; }, {0, 100, true})

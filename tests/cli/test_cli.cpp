@@ -90,6 +90,48 @@ TEST_CASE("cli: drive --set env.key=value changes the environment as a config wo
   CHECK_THAT(far.out, Catch::Contains("env.min_route_m") && Catch::Contains("--set env.min_route_m="));
 }
 
+TEST_CASE("cli: drive --steps-csv writes one row per step, with its reward terms and TTCs") {
+  const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
+  std::filesystem::create_directories(dir);
+  const std::string csv = dir + "/drive_steps.csv";
+  std::filesystem::remove(csv);
+  RunResult r = RunEgads("drive --net " + Town("town03") + " --episodes 2 --seed 4 --set env.front_ttc=route --steps-csv " +
+                             csv + " --json",
+                         true);
+  REQUIRE(r.exit_code == 0);
+  const nlohmann::json j = nlohmann::json::parse(r.out);
+  std::ifstream in(csv);
+  std::string header, line, last;
+  REQUIRE(std::getline(in, header));
+  for (const char* column : {"episode", "turn_ahead_deg", "front_ttc_s", "front_vehicle", "r_ft", "r_lt", "f2", "termination"})
+    CHECK_THAT(header, Catch::Contains(column));
+  int rows = 0, ended = 0;
+  double f2_sum = 0.0;
+  const auto f2_column = [&] {
+    int k = 0;
+    for (size_t at = 0; at < header.find(",f2,"); at = header.find(',', at + 1)) ++k;
+    return k;
+  }();
+  while (std::getline(in, line)) {
+    ++rows;
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
+    if (line.back() != ',') ++ended;  // the termination column is filled on an episode's last step only
+    if (cells.at(0) == "1") f2_sum += std::stod(cells.at(f2_column));
+  }
+  CHECK(rows == j["episodes"][0]["steps"].get<int>() + j["episodes"][1]["steps"].get<int>());
+  CHECK(ended == 2);
+  CHECK(f2_sum == Approx(j["episodes"][0]["return_f2"].get<double>()).epsilon(1e-4));
+
+  RunResult bad = RunEgads("drive --net " + Town("town03") + " --set env.front_ttc=curved");
+  CHECK(bad.exit_code == 2);
+  CHECK_THAT(bad.out, Catch::Contains("env.front_ttc") && Catch::Contains("straight or route"));
+  RunResult unwritable = RunEgads("drive --net " + Town("town03") + " --episodes 1 --steps-csv /nonexistent/dir/s.csv");
+  CHECK(unwritable.exit_code == 2);
+  CHECK_THAT(unwritable.out, Catch::Contains("/nonexistent/dir/s.csv"));
+}
+
 TEST_CASE("cli: bad input gets a clear error and exit code 2") {
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
   std::filesystem::create_directories(dir);

@@ -209,6 +209,48 @@ TEST_CASE("TTC on a curved route uses the direction of the nearest waypoints", "
   CHECK_FALSE(r.lateral_ttc_s);
 }
 
+TEST_CASE("Front TTC along the route's path: a turn leaves the street ahead and enters the next", "[safety]") {
+  // Along +x to (20, 0), then a left turn up +y; a waypoint every 2 m.
+  std::vector<Eigen::Vector2d> route;
+  for (int x = -20; x < 20; x += 2) route.push_back({x, 0.0});
+  for (int y = 0; y <= 40; y += 2) route.push_back({20.0, y});
+  const VehicleState ego = Car("ego", 0, 0, 7, 0);
+  TtcOptions along_route;
+  along_route.front_corridor = egads::FrontCorridor::kRoute;
+
+  // Parked on the street straight on, which the route leaves: in front of
+  // the straight corridor only.
+  const VehicleState straight_on = Car("straight_on", 25, 0, 0, 0);
+  SafetyResult r = ComputeTtc(ego, {straight_on}, route);
+  REQUIRE(r.front_ttc_s);
+  CHECK(*r.front_ttc_s == Approx((25.0 - 4.8) / 7.0));
+  CHECK(r.front_penalty == -0.4);
+  r = ComputeTtc(ego, {straight_on}, route, along_route);
+  CHECK_FALSE(r.front_ttc_s);
+  CHECK_FALSE(r.lateral_ttc_s);
+
+  // Stopped 3 m into the street the route turns into: 23 m along the route.
+  const VehicleState round_the_corner = Car("round_the_corner", 20, 3, 0, 0);
+  r = ComputeTtc(ego, {round_the_corner}, route);
+  CHECK_FALSE(r.front_ttc_s);
+  r = ComputeTtc(ego, {round_the_corner}, route, along_route);
+  REQUIRE(r.front_ttc_s);
+  CHECK(r.front_vehicle_id == "round_the_corner");
+  CHECK(*r.front_ttc_s == Approx((23.0 - 4.8) / 7.0));
+  CHECK(r.front_penalty == -0.4);
+
+  // Driving away up that street as fast as the ego drives: not closing in.
+  r = ComputeTtc(ego, {Car("leaving", 20, 3, 0, 7)}, route, along_route);
+  CHECK_FALSE(r.front_ttc_s);
+  // Behind the ego on the route: not in front.
+  r = ComputeTtc(ego, {Car("behind", -8, 0, 9, 0)}, route, along_route);
+  CHECK_FALSE(r.front_ttc_s);
+  // On a straight stretch both corridors agree.
+  const VehicleState lead = Car("lead", 10, 0.4, 5, 0);
+  CHECK(*ComputeTtc(ego, {lead}, route, along_route).front_ttc_s ==
+        Approx(*ComputeTtc(ego, {lead}, route).front_ttc_s));
+}
+
 TEST_CASE("TTC falls back to the ego heading without a route", "[safety]") {
   VehicleState ego = Car("ego", 0, 0, 0, 8);  // heading north
   SafetyResult r = ComputeTtc(ego, {Car("lead", 0, 10, 0, 5)}, {});

@@ -33,6 +33,16 @@
 // The smallest TTC wins. Penalty (EGADS code): -1.0 / -0.8 / -0.4 for
 // TTC <= 1.2 / 2 / 3 s (front_thresholds_s, front_penalties).
 //
+// With front_corridor = kRoute the corridor follows the route instead of
+// the straight line along t: each vehicle is projected on the route ahead of
+// the ego (up to range_m of arc length); it is in the corridor when its
+// offset from the route differs from the ego's by at most h_n + margin;
+// gap = max(0, s_other - s_ego - h_t) along the route, closing = v_ego·t_ego -
+// v_other·t_other with each tangent taken where that vehicle projects. So at
+// a turn a car on the street straight ahead, which the route leaves, is not
+// "in front", and a car on the road the route turns into is. Vehicles
+// outside that corridor go to the lateral test below, in the frame t, n.
+//
 // Lateral TTC. Vehicles outside the corridor, with lateral gap
 // g_n = |d·n| - h_n <= max_lateral_gap_m (1.2 m, the EGADS condition) and
 // beside or nearly so (|d·t| - h_t <= lateral_window_m). Per axis we solve
@@ -87,8 +97,15 @@ struct RouteFrame {
 std::optional<RouteFrame> RouteFrameAt(const std::vector<Eigen::Vector2d>& route_m,
                                        const Eigen::Vector2d& p);
 
+// Where "in front of the ego" is looked for (see above).
+enum class FrontCorridor {
+  kStraight,  // along the route's tangent at the ego, a straight line (the paper's two-waypoint direction)
+  kRoute,     // along the route's path ahead
+};
+
 struct TtcOptions {
   double range_m = 50.0;                 // vehicles farther (centre to centre) are ignored
+  FrontCorridor front_corridor = FrontCorridor::kStraight;
   double front_corridor_margin_m = 0.3;  // added to the half-width sum for the corridor
   double max_lateral_gap_m = 1.2;        // lateral TTC only for side gaps up to this
   double lateral_window_m = 5.0;         // longitudinal gap up to which a car is "beside"
