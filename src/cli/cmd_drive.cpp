@@ -1,10 +1,9 @@
 // egads drive: drive episodes with a fixed policy (SUMO's expert driver,
 // the pure-pursuit route follower on the ego's own dynamics, or random
 // actions) and print the paper's metrics.
-#include <fstream>
-#include <iomanip>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <random>
 
 #include "egads/cli/commands.h"
@@ -13,7 +12,7 @@
 #include "egads/env/metrics.h"
 #include "egads/env/random_policy.h"
 #include "egads/env/route_follower.h"
-#include "egads/sim/route_planner.h"
+#include "egads/env/step_csv.h"
 #include "egads/train/run_config.h"
 
 namespace egads::cli {
@@ -52,25 +51,8 @@ void RunDrive(const DriveArgs& a) {
   RandomPolicy random_policy(a.seed);
   const RouteFollower follower;
   std::vector<EpisodeRecord> episodes;
-  std::ofstream csv;
-  if (!a.steps_csv.empty()) {
-    csv.open(a.steps_csv);
-    if (!csv) throw egads::IoError(a.steps_csv, "a writable path for --steps-csv");
-    csv << "episode,step,x_m,y_m,speed_mps,lateral_offset_m,route_progress_m,turn_ahead_deg,"
-           "front_ttc_s,front_vehicle,lateral_ttc_s,lateral_vehicle";
-    for (const auto& [name, value] : RewardTerms{}.Named()) csv << "," << name;
-    csv << ",termination\n" << std::setprecision(6);
-  }
-  auto write_step = [&](int episode, int step, const StepResult& r) {
-    const auto ttc = [](std::optional<double> t) { return t ? std::to_string(*t) : std::string(); };
-    csv << episode << "," << step << "," << env.ego().center_m.x() << "," << env.ego().center_m.y() << ","
-        << env.ego().speed_mps << "," << r.lateral_offset_m << "," << r.route_progress_m << ","
-        << RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, 20.0) << ","
-        << ttc(r.safety.front_ttc_s) << "," << r.safety.front_vehicle_id << "," << ttc(r.safety.lateral_ttc_s) << ","
-        << r.safety.lateral_vehicle_id;
-    for (const auto& [name, value] : r.reward.Named()) csv << "," << value;
-    csv << "," << (r.done ? ToString(r.reason) : std::string()) << "\n";
-  };
+  std::optional<StepCsv> csv;
+  if (!a.steps_csv.empty()) csv.emplace(a.steps_csv);
   for (int e = 0; e < a.episodes; ++e) {
     env.Reset();
     const StepResult* r = nullptr;
@@ -83,7 +65,7 @@ void RunDrive(const DriveArgs& a) {
         const Eigen::Vector2d act = random_policy.Action();
         r = &env.Step(act.x(), act.y());
       }
-      if (csv.is_open()) write_step(e + 1, ++step, *r);
+      if (csv) csv->Write(e + 1, ++step, env, *r);
     } while (!r->done);
     episodes.push_back(env.episode());
     const EpisodeRecord& m = episodes.back();

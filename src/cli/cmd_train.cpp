@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
@@ -12,6 +13,7 @@
 #include "egads/common/error.h"
 #include "egads/train/evaluate.h"
 #include "egads/env/route_follower.h"
+#include "egads/env/step_csv.h"
 #include "egads/train/probe.h"
 #include "egads/train/trainer.h"
 
@@ -68,7 +70,7 @@ void RunTrain(const TrainArgs& a) {
 }
 
 struct EvalArgs {
-  std::string checkpoint, mode, frames;
+  std::string checkpoint, mode, frames, steps_csv;
   std::vector<std::string> nets, sets;
   int episodes = 10, threads = 0;
   uint64_t seed = 1;
@@ -107,8 +109,17 @@ void RunEval(const EvalArgs& a) {
       EvalResult r;
       {
         DrivingEnv env(env_opts);
-        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train,
-                           a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + NetName(net)));
+        const EvalObserver frames = a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + NetName(net));
+        std::optional<StepCsv> csv;
+        if (!a.steps_csv.empty()) {
+          std::error_code ignored;  // a directory that cannot be made fails below, naming the file
+          fs::create_directories(a.steps_csv, ignored);
+          csv.emplace(a.steps_csv + "/" + NetName(net) + ".csv");
+        }
+        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train, [&](const EvalStep& s) {
+          if (frames) frames(s);
+          if (csv) csv->Write(s.episode + 1, s.step + 1, env, *s.result);
+        });
       }
       nlohmann::json episodes = nlohmann::json::array();
       for (size_t i = 0; i < r.episodes.size(); ++i) {
@@ -296,6 +307,7 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
+  eval->add_option("--steps-csv", e->steps_csv, "Write every step as DIR/<net>.csv (as egads drive --steps-csv)");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
   AddGuiFlags(eval, &e->gui);
   eval->callback([e] { RunEval(*e); });

@@ -340,13 +340,21 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(RunEgads("probe --checkpoint " + dir + " --prefix nobody").exit_code == 2);
   // --net repeats, --set overrides env keys of the run's config, --threads the agent's.
   RunResult repeated = RunEgads("eval --run " + dir + " --net " + Town("town03") + " --net " + Town("town06") +
-                                    " --episodes 1 --set env.vehicles=10 env.max_steps=40 --threads 1 --json",
+                                    " --episodes 1 --set env.vehicles=10 env.max_steps=40 --threads 1 --json"
+                                    " --steps-csv " + dir + "/steps",
                                 true);
   INFO(repeated.out);
   REQUIRE(repeated.exit_code == 0);
   nlohmann::json rj = nlohmann::json::parse(repeated.out);
   CHECK(rj.size() == 2);
   CHECK(rj[Town("town06")]["episodes"][0]["steps"].get<int>() <= 40);
+  // --steps-csv: one file per network, a header and a row per step driven.
+  for (const char* town : {"town03", "town06"}) {
+    std::ifstream csv(dir + "/steps/" + town + ".csv");
+    int lines = 0;
+    for (std::string line; std::getline(csv, line);) ++lines;
+    CHECK(lines == 1 + rj[Town(town)]["episodes"][0]["steps"].get<int>());
+  }
   // --gui: sumo-gui through libtraci (on a virtual display), one window for
   // all episodes, and stdout still pure JSON.
   const std::string exec_log = dir + "/gui_exec.txt";
