@@ -355,8 +355,9 @@ void Agent::Load(const std::string& dir) {
     const nlohmann::json mine = config_.ToJson();
     for (const char* key : {"image_size", "channels", "action_dim", "belief", "stoch", "hidden", "cnn_depth",
                             "flow_steps", "flow_hidden", "actor_layers", "actor_units", "value_layers", "value_units",
-                            "reward_layers", "reward_units", "continuation", "reward_symlog"}) {
-      const nlohmann::json theirs = meta["config"].value(key, nlohmann::json());
+                            "reward_layers", "reward_units", "continuation", "reward_symlog", "reward_bins"}) {
+      nlohmann::json theirs = meta["config"].value(key, nlohmann::json());
+      if (theirs.is_null() && std::string(key) == "reward_bins") theirs = 0;  // written before the twohot head: a scalar head
       if (theirs.is_null() && (std::string(key) == "continuation" || std::string(key) == "reward_symlog"))
         throw IoError(meta_path, "a checkpoint with agent." + std::string(key) + " = " + mine[key].dump(),
                       "written before that setting existed: train anew");

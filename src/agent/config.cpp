@@ -30,6 +30,10 @@ const ConfigTable<AgentConfig>& Table() {
         .Number("recon_scale", &C::recon_scale, {0, 1e3})
         .Number("reward_scale", &C::reward_scale, {0, 1e3})
         .Integer("reward_symlog", &C::reward_symlog, {0, 1})
+        .Integer("reward_bins", &C::reward_bins, {0, 1023})
+        .Check([](const C& c) {
+          return c.reward_bins == 0 || c.reward_bins >= 3 ? "" : std::string("0 (off) or a number of bins >= 3");
+        })
         .Integer("continuation", &C::continuation, {0, 1})
         .Number("cont_scale", &C::cont_scale, {0, 1e3})
         .Number("terminal_weight", &C::terminal_weight, {0, 1e4})

@@ -42,8 +42,17 @@ WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
       prior_flow_(c.stoch, c.belief, c.flow_steps, c.flow_hidden, rng),
       post_flow_(c.stoch, c.belief, c.flow_steps, c.flow_hidden, rng),
       dec_fc_(c.belief + c.stoch, 32 * c.cnn_depth, rng),
-      reward_(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units), 1, nn::Activation::kElu, rng) {
+      reward_(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units), std::max(1, c.reward_bins),
+              nn::Activation::kElu, rng) {
   c.Validate();
+  if (c.reward_bins > 0) {
+    reward_bins_ = RewardBinValues(c.reward_bins);
+    // Zero output weights: the first prediction is the bins' mean, 0, not a
+    // random mix of +-2980 (as DreamerV3 initialises its twohot heads).
+    nn::Linear& out = reward_.layer(reward_.num_layers() - 1);
+    out.weight().value.Fill(0.0f);
+    if (out.bias()) out.bias()->value.Fill(0.0f);
+  }
   const int d = c.cnn_depth;
   const int convs = c.image_size == 128 ? 5 : 4;
   // Encoder: (N, C, S, S) -> depth x (1, 2, 4, 8[, 16]) channels, kernel 4, stride 2.
@@ -157,10 +166,95 @@ Var WorldModel::Decode(Var features) {
   return d;
 }
 
-Var WorldModel::Reward(Var features) {
-  Var r = ad::Reshape(reward_.Forward(features), {features.dim(0)});
+std::vector<float> RewardBinValues(int n) {
+  EGADS_CHECK(n >= 3, "reward bins: " << n << ", need >= 3");
+  std::vector<float> bins(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i)
+    bins[static_cast<size_t>(i)] = Symexp(static_cast<float>(kRewardBinRange * (2.0 * i / (n - 1) - 1.0)));
+  return bins;
+}
+
+void Twohot(const std::vector<float>& bins, float y, float* weights) {
+  const size_t n = bins.size();
+  std::fill(weights, weights + n, 0.0f);
+  if (!(y > bins.front())) {
+    weights[0] = 1.0f;
+    return;
+  }
+  if (!(y < bins.back())) {
+    weights[n - 1] = 1.0f;
+    return;
+  }
+  const size_t hi = static_cast<size_t>(std::upper_bound(bins.begin(), bins.end(), y) - bins.begin());
+  const size_t lo = hi - 1;
+  const float w_hi = (y - bins[lo]) / (bins[hi] - bins[lo]);
+  weights[lo] = 1.0f - w_hi;
+  weights[hi] = w_hi;
+}
+
+namespace {
+
+// log softmax over axis 1 of (N, K) logits; the row maxima are constants
+// (they cancel in the value and carry no gradient).
+Var LogSoftmaxRows(ad::Tape& tape, Var logits) {
+  const int64_t n = logits.dim(0), k = logits.dim(1);
+  std::vector<float> max(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i)
+    max[static_cast<size_t>(i)] = *std::max_element(logits.data() + i * k, logits.data() + (i + 1) * k);
+  Var z = logits - tape.Constant({n, 1}, max.data());
+  return z - ad::Log(ad::Sum(ad::Exp(z), 1, /*keepdim=*/true));
+}
+
+}  // namespace
+
+Var WorldModel::RewardFromHead(Var head) {
+  const int64_t n = head.dim(0);
+  if (!reward_bins_.empty()) {
+    ad::Tape& tape = *head.tape();
+    Var p = ad::Exp(LogSoftmaxRows(tape, head));
+    const auto k = static_cast<int64_t>(reward_bins_.size());
+    return ad::Reshape(ad::MatMul(p, tape.Constant({k, 1}, reward_bins_.data())), {n});
+  }
+  Var r = ad::Reshape(head, {n});
   return c_.reward_symlog ? Symexp(r) : r;
 }
+
+Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>& rewards,
+                              const std::vector<float>& mask) {
+  const int64_t n = head.dim(0);
+  if (!reward_bins_.empty()) {
+    const size_t k = reward_bins_.size();
+    std::vector<float> target(static_cast<size_t>(n) * k, 0.0f);
+    for (int64_t i = 0; i < n; ++i)
+      if (mask[static_cast<size_t>(i)] != 0.0f) Twohot(reward_bins_, rewards[static_cast<size_t>(i)], &target[i * k]);
+    return -ad::Sum(tape.Constant({n, static_cast<int64_t>(k)}, target.data()) * LogSoftmaxRows(tape, head), 1);
+  }
+  std::vector<float> target(static_cast<size_t>(n));
+  for (int64_t i = 0; i < n; ++i) {
+    const float r = rewards[static_cast<size_t>(i)];
+    target[static_cast<size_t>(i)] = c_.reward_symlog ? Symlog(r) : r;
+  }
+  return ad::Square(ad::Reshape(head, {n}) - tape.Constant({n}, target.data())) * tape.Constant({n}, mask.data());
+}
+
+float WorldModel::PredictedReward(const Var& head, int64_t i) const {
+  if (!reward_bins_.empty()) {
+    const auto k = static_cast<int64_t>(reward_bins_.size());
+    const float* z = head.data() + i * k;
+    const float m = *std::max_element(z, z + k);
+    double num = 0.0, den = 0.0;
+    for (int64_t j = 0; j < k; ++j) {
+      const double e = std::exp(static_cast<double>(z[j] - m));
+      num += e * reward_bins_[static_cast<size_t>(j)];
+      den += e;
+    }
+    return static_cast<float>(num / den);
+  }
+  const float h = head.data()[i];
+  return c_.reward_symlog ? Symexp(h) : h;
+}
+
+Var WorldModel::Reward(Var features) { return RewardFromHead(reward_.Forward(features)); }
 
 Var WorldModel::ContinueLogit(Var features) {
   EGADS_CHECK(cont_ != nullptr, "the continuation head is off (agent.continuation = 0)");
@@ -321,21 +415,20 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     for (int64_t j = 0; j < b; ++j) {
       const size_t i = static_cast<size_t>(t * b + j);
       if (batch.first[i]) continue;
-      const float r = batch.rewards[i - static_cast<size_t>(b)];
-      reward_target_[i] = c_.reward_symlog ? Symlog(r) : r;
+      reward_target_[i] = batch.rewards[i - static_cast<size_t>(b)];
       reward_mask_[i] = 1.0f;
       count += 1.0f;
     }
-  Var head = ad::Reshape(reward_.Forward(f.features), {n});  // (T*B)
-  Var err = ad::Square(head - tape.Constant({n}, reward_target_.data())) * tape.Constant({n}, reward_mask_.data());
-  out.reward = ad::SumAll(err) * (0.5f / std::max(1.0f, count));
+  Var head = reward_.Forward(f.features);  // (T*B, 1 or bins)
+  out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, reward_mask_)) *
+               (RewardLossScale() / std::max(1.0f, count));
   // Stats in reward units.
   WorldModelStats& st = out.stats;
   double se_all = 0.0, se_term = 0.0;
   int n_term_targets = 0;
   for (int64_t i = 0; i < n; ++i) {
     if (reward_mask_[static_cast<size_t>(i)] == 0.0f) continue;
-    const float pred = c_.reward_symlog ? Symexp(head.data()[i]) : head.data()[i];
+    const float pred = PredictedReward(head, i);
     const float target = batch.rewards[static_cast<size_t>(i - b)];
     const double e2 = static_cast<double>(pred - target) * (pred - target);
     se_all += e2;
@@ -456,8 +549,7 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
         target[row] = 0.0f;
         cont_target[row] = 1.0f;
         if (alive[row]) {
-          const float r = batch.rewards[prev];
-          target[row] = c_.reward_symlog ? Symlog(r) : r;
+          target[row] = batch.rewards[prev];
           const bool term = terminal(static_cast<size_t>(t * b + j));
           cont_target[row] = term ? 0.0f : 1.0f;
           cont_weight[row] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
@@ -470,13 +562,12 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
     h = Transition(h, s, tape.Constant({rows, a_dim}, actions.data()));
     s = SamplePrior(h, tape.Randn({rows, c_.stoch}, rng));
     Var feat = ad::Concat({h, s}, 1);
-    Var head = ad::Reshape(reward_.Forward(feat), {rows});
-    Var err = ad::SumAll(ad::Square(head - tape.Constant({rows}, target.data())) * tape.Constant({rows}, mask.data()));
+    Var head = reward_.Forward(feat);
+    Var err = ad::SumAll(RewardRowLoss(tape, head, target, mask));
     reward_sum = reward_sum.valid() ? reward_sum + err : err;
     for (int64_t i = 0; i < rows; ++i) {
       if (mask[static_cast<size_t>(i)] == 0.0f) continue;
-      const float pred = c_.reward_symlog ? Symexp(head.data()[i]) : head.data()[i];
-      const float real = c_.reward_symlog ? Symexp(target[static_cast<size_t>(i)]) : target[static_cast<size_t>(i)];
+      const float pred = PredictedReward(head, i), real = target[static_cast<size_t>(i)];
       se += static_cast<double>(pred - real) * (pred - real);
     }
     if (cont_) {
@@ -491,7 +582,7 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
   stats->open_loop_targets = count;
   stats->open_loop_rmse = count ? std::sqrt(se / count) : 0.0;
   if (count == 0) return tape.Full({}, 0.0f);
-  Var loss = reward_sum * (0.5f / static_cast<float>(count));
+  Var loss = reward_sum * (RewardLossScale() / static_cast<float>(count));
   if (cont_sum.valid()) loss = loss + cont_sum * (static_cast<float>(c_.cont_scale) / static_cast<float>(count));
   return loss;
 }

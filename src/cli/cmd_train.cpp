@@ -74,7 +74,7 @@ struct EvalArgs {
   std::vector<std::string> nets, sets;
   int episodes = 10, threads = 0;
   uint64_t seed = 1;
-  bool json = false;
+  bool json = false, sample_actions = false;
   ScenarioFlags scenario;
   GuiFlags gui;
 };
@@ -119,7 +119,7 @@ void RunEval(const EvalArgs& a) {
         r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train, [&](const EvalStep& s) {
           if (frames) frames(s);
           if (csv) csv->Write(s.episode + 1, s.step + 1, env, *s.result);
-        });
+        }, a.sample_actions);
       }
       nlohmann::json episodes = nlohmann::json::array();
       for (size_t i = 0; i < r.episodes.size(); ++i) {
@@ -307,6 +307,7 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--episodes", e->episodes, "Episodes per network")->capture_default_str();
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
+  eval->add_flag("--sample-actions", e->sample_actions, "Act with policy samples, as in training, instead of the policy's mode");
   eval->add_option("--steps-csv", e->steps_csv, "Write every step as DIR/<net>.csv (as egads drive --steps-csv)");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
   AddGuiFlags(eval, &e->gui);

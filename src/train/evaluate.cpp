@@ -15,7 +15,7 @@ namespace egads {
 namespace fs = std::filesystem;
 
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const TrainSchedule* schedule, const EvalObserver& observer) {
+                          const TrainSchedule* schedule, const EvalObserver& observer, bool sample_actions) {
   EvalResult result;
   const std::string type = env.options().obs.types.at(0);
   for (int e = 0; e < episodes; ++e) {
@@ -28,7 +28,7 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
     double ret_train = 0.0;
     for (int step = 0;; ++step) {
       const cv::Mat& image = obs->Get(type);
-      std::vector<float> a = agent.Act(ViewOf(image), &state, /*explore=*/false);
+      std::vector<float> a = agent.Act(ViewOf(image), &state, /*explore=*/sample_actions);
       // The step redraws the image buffers: the observer gets a copy.
       const cv::Mat acted_on = observer ? image.clone() : cv::Mat();
       const StepResult& r = env.Step(a[0], a[1]);

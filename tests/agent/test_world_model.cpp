@@ -2,9 +2,11 @@
 #include <cmath>
 #include <string>
 #include <map>
+#include <random>
 #include <vector>
 
 #include "egads/agent/world_model.h"
+#include "egads/optim/adam.h"
 #include "test_helpers.h"
 
 using namespace egads;
@@ -337,4 +339,66 @@ TEST_CASE("KL balancing scales the KL gradient by a on the prior side and 1 - a 
       CHECK(ratio_ok("post_flow.", 0.2) > 0);
     }
   }
+}
+
+TEST_CASE("Twohot weights put their mean on the reward; the bins span +-symexp(8)", "[agent][world_model]") {
+  const std::vector<float> bins = agent::RewardBinValues(41);
+  REQUIRE(bins.size() == 41);
+  CHECK(bins[20] == 0.0f);
+  CHECK(bins.back() == Approx(std::expm1(8.0)));
+  CHECK(bins.front() == -bins.back());
+  for (size_t i = 1; i < bins.size(); ++i) CHECK(bins[i] > bins[i - 1]);
+  std::vector<float> w(bins.size());
+  for (float y : {-402.0f, -80.0f, -0.1f, 0.0f, 0.3f, 6.5f, 2000.0f}) {
+    agent::Twohot(bins, y, w.data());
+    double sum = 0.0, mean = 0.0;
+    int nonzero = 0;
+    for (size_t i = 0; i < bins.size(); ++i) sum += w[i], mean += w[i] * bins[i], nonzero += w[i] != 0.0f;
+    INFO("y = " << y);
+    CHECK(sum == Approx(1.0));
+    CHECK(mean == Approx(y).margin(1e-3));
+    CHECK(nonzero <= 2);
+  }
+  agent::Twohot(bins, 1e5f, w.data());  // beyond the range: all on the end bin
+  CHECK(w.back() == 1.0f);
+  agent::Twohot(bins, -1e5f, w.data());
+  CHECK(w.front() == 1.0f);
+}
+
+// The reward head's mean prediction after fitting rewards that do not depend
+// on the state: +7, or -80 one time in ten (mean -1.3).
+static double FittedMeanOfSpikyReward(int reward_bins) {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.reward_bins = reward_bins;
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  optim::Adam adam(wm.Parameters(), {.lr = 1e-2f, .clip_norm = 100.0f});
+  std::mt19937_64 spikes(9);
+  std::bernoulli_distribution spike(0.1);
+  auto batch_with_spikes = [&](uint64_t seed) {
+    agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 8, 4, seed);
+    for (float& r : batch.rewards) r = spike(spikes) ? -80.0f : 7.0f;
+    return batch;
+  };
+  for (int update = 0; update < 300; ++update) {
+    agent::SequenceBatch batch = batch_with_spikes(100 + update);
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+    adam.ZeroGrad();
+    tape.Backward(out.reward);
+    adam.Step();
+  }
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::SequenceBatch batch = batch_with_spikes(7);
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  return ad::MeanAll(wm.Reward(out.features)).item();
+}
+
+TEST_CASE("A twohot reward head predicts the mean of f2-like spikes; a symlog head overrates it",
+          "[agent][world_model]") {
+  const double twohot = FittedMeanOfSpikyReward(41), symlog = FittedMeanOfSpikyReward(0);
+  INFO("twohot " << twohot << ", symlog " << symlog << ", true mean -1.3");
+  CHECK(std::abs(twohot - (-1.3)) < 1.5);
+  CHECK(symlog > 2.0);  // symexp(0.9 symlog(7) + 0.1 symlog(-80)) = 3.2
 }

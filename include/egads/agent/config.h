@@ -32,6 +32,15 @@ struct AgentConfig {
   // uses symexp of its output: f2's -80 .. -200 spikes and the +6 of good
   // driving then share one scale (1 = on, 0 = raw rewards).
   int reward_symlog = 1;
+  // > 0: the reward head is instead a softmax over this many bins spaced
+  // evenly in symlog over [-kRewardBinRange, kRewardBinRange] (DreamerV3's
+  // twohot head), trained by cross-entropy on the two bins around each
+  // reward; imagination uses its mean in reward units. The mean of a
+  // symlog regression, symexp(E[symlog r]), is not E[r]: under f2 a 5 % chance
+  // of a -80 TTC penalty moves it little, and imagination is optimistic where
+  // penalties are likely. The bins' mean is E[r]. reward_symlog then does
+  // not apply. 0 = off.
+  int reward_bins = 0;
   // Continuation head: a Bernoulli logit over [h, s] for "o_t is not terminal",
   // trained on the replay's terminal flags with terminal rows weighted by
   // terminal_weight; imagination discounts by gamma * p(continue).

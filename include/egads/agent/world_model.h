@@ -99,6 +99,16 @@ inline float Symexp(float x) { return std::copysign(std::expm1(std::abs(x)), x);
 // symexp on the tape: exp(relu(x)) - exp(relu(-x)) (differentiable everywhere).
 ad::Var Symexp(ad::Var x);
 
+// The twohot reward head (agent.reward_bins): bins spaced evenly in symlog
+// over [-kRewardBinRange, kRewardBinRange], i.e. +-2980 reward units.
+inline constexpr double kRewardBinRange = 8.0;
+// The n bins in reward units, ascending.
+std::vector<float> RewardBinValues(int n);
+// Twohot weights of y over ascending bins (one weight per bin, into
+// weights[0 .. n)): the two bins around y share 1 so that their mean is y;
+// beyond the ends, all on the end bin.
+void Twohot(const std::vector<float>& bins, float y, float* weights);
+
 class WorldModel : public nn::Module {
  public:
   WorldModel(const AgentConfig& config, ad::Rng& rng);
@@ -117,8 +127,8 @@ class WorldModel : public nn::Module {
   ad::Var Encode(ad::Var images);
   // features: (N, F) -> images (N, C, S, S) (mean of a unit-variance Gaussian).
   ad::Var Decode(ad::Var features);
-  // features: (N, F) -> reward (N) in reward units (symexp of the head when
-  // reward_symlog).
+  // features: (N, F) -> reward (N) in reward units (the bins' mean with
+  // reward_bins, else symexp of the head when reward_symlog).
   ad::Var Reward(ad::Var features);
   // features: (N, F) -> logit of p(continue) (N). Needs config().continuation.
   ad::Var ContinueLogit(ad::Var features);
@@ -181,6 +191,16 @@ class WorldModel : public nn::Module {
   nn::Linear dec_fc_;
   std::vector<std::unique_ptr<nn::ConvTranspose2d>> decoder_;
   nn::Mlp reward_;
+  std::vector<float> reward_bins_;  // agent.reward_bins > 0: the bins in reward units
+  // The reward head's output (N, 1 or bins) -> reward in reward units (N).
+  ad::Var RewardFromHead(ad::Var head);
+  // Per-row loss (N) of the head's output against rewards in reward units,
+  // 0 where mask is 0: squared error (of symlog r with reward_symlog) or the
+  // twohot cross-entropy. The joint loss takes 0.5 x the squared error.
+  ad::Var RewardRowLoss(ad::Tape& tape, ad::Var head, const std::vector<float>& rewards, const std::vector<float>& mask);
+  // The reward the head predicts for row i, in reward units (no tape).
+  float PredictedReward(const ad::Var& head, int64_t i) const;
+  float RewardLossScale() const { return reward_bins_.empty() ? 0.5f : 1.0f; }
   std::unique_ptr<nn::Mlp> cont_;  // present iff config().continuation
   std::unique_ptr<nn::Mlp> route_;  // present iff config().route_points > 0
   std::vector<float> reward_target_, reward_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused

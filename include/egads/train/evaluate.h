@@ -49,9 +49,11 @@ struct EvalStep {
 using EvalObserver = std::function<void(const EvalStep&)>;
 
 // Stops early (stopped = true) when g_stop_requested is set. The observer,
-// if any, is called after every step.
+// if any, is called after every step. Actions are the policy's mode, or with
+// sample_actions its samples as in training (what the mode loses).
 EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, uint64_t seed,
-                          const TrainSchedule* schedule = nullptr, const EvalObserver& observer = {});
+                          const TrainSchedule* schedule = nullptr, const EvalObserver& observer = {},
+                          bool sample_actions = false);
 
 // An observer that writes every observation the policy acted on as
 // DIR/epEE_SSSS.png (DIR is created).
