@@ -1,4 +1,5 @@
 // Every step of driven episodes as one CSV row: where the ego was, how fast,
+// the action taken (normalised accel and steer) and the actual wheel angle,
 // its lane offset and progress, the route's signed turn within 20 m, the
 // front and lateral TTC with their vehicles, every reward term of f1 and f2,
 // and the termination on an episode's last step. egads drive and egads eval
