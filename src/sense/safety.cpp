@@ -54,7 +54,6 @@ void RequireNonNegative(const std::string& key, double v) {
   if (!(v >= 0.0) || !std::isfinite(v)) throw ConfigError(key, FormatValue(v), "a finite number >= 0");
 }
 
-
 // The route ahead of the ego, from the ego's segment on, as far as `reach_m`
 // of arc length past the ego: where a point projects on it.
 class RouteAhead {
