@@ -86,6 +86,9 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
   agent::AgentConfig lidar = c;
   lidar.channels = 2;
   CHECK_THROWS_WITH(Agent(lidar, 1).Load(dir), Catch::Contains("agent.channels"));
+  agent::AgentConfig twohot = c;  // a twohot reward head is another model
+  twohot.reward_bins = 41;
+  CHECK_THROWS_WITH(Agent(twohot, 1).Load(dir), Catch::Contains("agent.reward_bins"));
   CHECK_THROWS_AS(w.Load(dir + "/missing"), egads::IoError);
   // Flipped bytes in the weights fail the checksum; NaN weights are refused.
   {

@@ -59,6 +59,8 @@ TEST_CASE("AgentConfig errors name the key, the value and the range", "[agent][c
   CHECK(m.find("agent.open_loop_steps") != std::string::npos);
   CHECK(m.find("agent.chunk") != std::string::npos);
   CHECK(ErrorOf({{"chunk", 16}, {"open_loop_steps", 15}}).empty());
+  CHECK(ErrorOf({{"reward_bins", 2}}).find("agent.reward_bins") != std::string::npos);
+  CHECK(ErrorOf({{"reward_bins", 41}}).empty());
   AgentConfig c;
   c.flow_steps = -1;
   CHECK_THROWS_WITH(c.Validate(), Catch::Contains("agent.flow_steps"));
