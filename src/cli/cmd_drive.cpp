@@ -109,8 +109,8 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--set", args->sets, "Override an env key as a config file would: env.key=value (repeatable)");
   AddGuiFlags(cmd, &args->gui);
   cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");
-  cmd->add_option("--steps-csv", args->steps_csv, "Also write every step to this CSV: position, speed, lane offset, the "
-                  "route's signed turn within 20 m, front and lateral TTC with their vehicles, every reward term");
+  cmd->add_option("--steps-csv", args->steps_csv, "Also write every step to this CSV: position, speed, action, wheel angle, "
+                  "lane offset, the route's signed turn within 20 m, front and lateral TTC with their vehicles, every reward term");
   cmd->callback([args] { RunDrive(*args); });
 }
 

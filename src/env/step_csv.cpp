@@ -9,8 +9,6 @@
 namespace egads {
 namespace {
 
-constexpr double kTurnAheadM = 20.0;  // as the probe's corners and train.focus_turn_deg
-
 std::string Optional(std::optional<double> v) { return v ? std::to_string(*v) : std::string(); }
 
 }  // namespace
@@ -27,7 +25,7 @@ void StepCsv::Write(int episode, int step, const DrivingEnv& env, const StepResu
   const VehicleState& ego = env.ego();
   out_ << episode << "," << step << "," << ego.center_m.x() << "," << ego.center_m.y() << "," << ego.speed_mps << ","
        << r.action.x() << "," << r.action.y() << "," << r.steer_rad << "," << r.lateral_offset_m << "," << r.route_progress_m << ","
-       << RouteTurnAheadSignedDeg(env.route().polyline_m, ego.center_m, kTurnAheadM) << ","
+       << RouteTurnAheadSignedDeg(env.route().polyline_m, ego.center_m, kCornerLookAheadM) << ","
        << Optional(r.safety.front_ttc_s) << "," << r.safety.front_vehicle_id << ","
        << Optional(r.safety.lateral_ttc_s) << "," << r.safety.lateral_vehicle_id;
   for (const auto& [name, value] : r.reward.Named()) out_ << "," << value;

@@ -30,7 +30,6 @@ namespace {
 namespace fs = std::filesystem;
 using Clock = std::chrono::steady_clock;
 
-constexpr double kTurnAheadM = 20.0;  // how far along the route train.explore_turn_deg and focus_turn_deg look
 
 double Since(Clock::time_point t0) { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -303,7 +302,7 @@ void Trainer::RunEpisode() {
   float held_reward = 0.0f;
   // Whether the route turns just ahead of the ego: where train.explore_turn_deg
   // aims its noise and which steps train.focus_turn_deg marks.
-  auto turn_ahead_deg = [&] { return RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kTurnAheadM); };
+  auto turn_ahead_deg = [&] { return RouteTurnAheadDeg(env_->route().polyline_m, env_->ego().center_m, kCornerLookAheadM); };
   auto focus_here = [&] { return sched.focus_turn_deg > 0.0 && turn_ahead_deg() >= sched.focus_turn_deg; };
   bool focus = false;
   // The route head's target (agent.route_points > 0): where the route goes

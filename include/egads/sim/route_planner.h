@@ -35,6 +35,10 @@ struct Route {
   bool through_roundabout = false;
 };
 
+// How far ahead along the route a "corner" is looked for: the probe's corner
+// states, turn-aimed exploration and focus, and the step CSV's turn column.
+inline constexpr double kCornerLookAheadM = 20.0;
+
 // How far the route turns (degrees, unsigned; the largest heading change
 // accumulated) within ahead_m along it from the waypoint nearest to p.
 // Used to find corners: the probe's corner states and turn-aimed exploration.

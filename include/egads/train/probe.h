@@ -30,6 +30,7 @@
 
 #include "egads/agent/agent.h"
 #include "egads/env/driving_env.h"
+#include "egads/sim/route_planner.h"
 #include "egads/train/run_config.h"
 
 namespace egads {
@@ -43,7 +44,7 @@ struct ProbeOptions {
   // Probe only where the route turns: the prefix goes on (up to 400 steps)
   // until the route ahead turns by >= corner_turn_deg within corner_ahead_m.
   bool at_corners = false;
-  double corner_turn_deg = 45.0, corner_ahead_m = 20.0;
+  double corner_turn_deg = 45.0, corner_ahead_m = kCornerLookAheadM;
 };
 
 struct PlanProbe {
@@ -85,7 +86,7 @@ struct OpenLoopOptions {
   int horizon = 15;
   uint64_t seed = 1;
   bool follower = false;  // the route follower drives, else the policy
-  double corner_turn_deg = 45.0, corner_ahead_m = 20.0;
+  double corner_turn_deg = 45.0, corner_ahead_m = kCornerLookAheadM;
 };
 
 struct OpenLoopGroup {
@@ -113,7 +114,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
 struct FeatureProbeOptions {
   int episodes = 30;  // at least 3; with fewer than ~30 the held-out R² of the turn swings by +-0.5
   uint64_t seed = 1;
-  double turn_ahead_m = 20.0;
+  double turn_ahead_m = kCornerLookAheadM;
 };
 
 struct FeatureProbeRow {
