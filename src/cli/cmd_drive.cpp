@@ -24,6 +24,7 @@ struct DriveArgs {
   uint64_t seed = 1;
   int vehicles = TrafficOptions{}.vehicles;
   int max_steps = TerminationOptions{}.max_steps;
+  double brake_ttc_s = 0.0;
   bool json = false;
   std::string steps_csv;
   ScenarioFlags scenario;
@@ -49,7 +50,8 @@ void RunDrive(const DriveArgs& a) {
   ApplyEnvOverrides(a.sets, &opts);
   DrivingEnv env(opts);
   RandomPolicy random_policy(a.seed);
-  const RouteFollower follower;
+  if (!(a.brake_ttc_s >= 0.0)) throw egads::ConfigError("--brake-ttc", std::to_string(a.brake_ttc_s), "a number of seconds >= 0");
+  const RouteFollower follower({.brake_ttc_s = a.brake_ttc_s});
   std::vector<EpisodeRecord> episodes;
   std::optional<StepCsv> csv;
   if (!a.steps_csv.empty()) csv.emplace(a.steps_csv);
@@ -59,7 +61,8 @@ void RunDrive(const DriveArgs& a) {
     int step = 0;
     do {
       if (a.policy == "follower") {
-        const Eigen::Vector2d act = follower.Action(env.ego(), env.route().polyline_m, opts.ego);
+        const std::optional<double> ttc = r ? r->safety.front_ttc_s : std::nullopt;
+        const Eigen::Vector2d act = follower.Action(env.ego(), env.route().polyline_m, opts.ego, ttc);
         r = &env.Step(act.x(), act.y());
       } else {
         const Eigen::Vector2d act = random_policy.Action();
@@ -106,6 +109,9 @@ void AddDriveCommand(CLI::App& app) {
   cmd->add_option("--seed", args->seed, "Base seed (episodes, traffic and routes follow from it)")->check(kNonNegativeInt)->capture_default_str();
   cmd->add_option("--vehicles", args->vehicles, "Background vehicles kept in the network")->capture_default_str();
   cmd->add_option("--max-steps", args->max_steps, "Steps per episode at most (0.1 s each)")->capture_default_str();
+  cmd->add_option("--brake-ttc", args->brake_ttc_s, "With --policy follower: brake fully while the front TTC (env.front_ttc's corridor) "
+                  "is at most this many seconds; 0 = blind to traffic")
+      ->capture_default_str();
   cmd->add_option("--set", args->sets, "Override an env key as a config file would: env.key=value (repeatable)");
   AddGuiFlags(cmd, &args->gui);
   cmd->add_flag("--json", args->json, "Print one JSON object with `episodes` and `summary`");

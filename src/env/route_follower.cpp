@@ -7,7 +7,7 @@
 namespace egads {
 
 Eigen::Vector2d RouteFollower::Action(const VehicleState& ego, const std::vector<Eigen::Vector2d>& route_m,
-                                      const EgoOptions& ego_options) const {
+                                      const EgoOptions& ego_options, std::optional<double> front_ttc_s) const {
   if (route_m.empty()) return {0.0, 0.0};
   // Nearest waypoint, then the first one at least lookahead_m away beyond it.
   size_t nearest = 0;
@@ -24,7 +24,8 @@ Eigen::Vector2d RouteFollower::Action(const VehicleState& ego, const std::vector
   const double alpha = std::remainder(std::atan2(to.y(), to.x()) - ego.yaw_rad, 2.0 * M_PI);
   const double dist = std::max(to.norm(), 1e-3);
   const double steer_rad = std::atan(2.0 * ego_options.wheelbase_m * std::sin(alpha) / dist);
-  const double accel = options_.speed_gain * (options_.speed_mps - ego.speed_mps);
+  double accel = options_.speed_gain * (options_.speed_mps - ego.speed_mps);
+  if (options_.brake_ttc_s > 0.0 && front_ttc_s && *front_ttc_s <= options_.brake_ttc_s) accel = -1.0;
   return {std::clamp(accel, -1.0, 1.0), std::clamp(steer_rad / ego_options.max_steer_rad, -1.0, 1.0)};
 }
 
