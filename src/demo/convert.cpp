@@ -323,8 +323,11 @@ class Converter {
     auto t0 = Clock::now();
     raster_.Reset();
     e->height = e->width = options_.env.obs.image_size_px;
+    // The wheel angle the steer gauge shows at frame k: the fitted one after step k - 1.
+    const std::vector<float>& steer = e->infos["steer_rad"];
     for (int k = 0; k <= steps; ++k) {
-      const Observation& obs = raster_.Render(t.states[k], t.neighbours[k], route.polyline_m);
+      const double steer_rad = k == 0 || steer.empty() ? 0.0 : steer[std::min<size_t>(k - 1, steer.size() - 1)];
+      const Observation& obs = raster_.Render(t.states[k], t.neighbours[k], route.polyline_m, {}, steer_rad);
       for (const NamedImage& img : obs.images) {
         e->channels[img.name] = img.image.channels();
         auto& bytes = e->observations[img.name];

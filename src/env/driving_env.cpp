@@ -170,6 +170,7 @@ const Observation& DrivingEnv::Reset(std::optional<uint64_t> seed) {
   SelectNeighbours();
   scorer_.Reset(route_, ego_state_);
   result_ = StepResult{};
+  observed_steer_rad_ = 0.0;
   Observe();
   return *result_.obs;
 }
@@ -190,7 +191,7 @@ void DrivingEnv::Observe() {
     signals_->Marks(ego_state_.center_m, options_.obs.range_m, route_.corridor_lane_ids,
                     [&](const std::string& tls) { return sumo_->TrafficLightState(tls); }, &signal_marks_);
   }
-  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m, signal_marks_);
+  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m, signal_marks_, observed_steer_rad_);
   timing_.raster_s += SecondsSince(t0);
 }
 
@@ -246,6 +247,7 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
                  .action = {a.accel_mps2 / options_.ego.max_accel_mps2, a.steer_rad / options_.ego.max_steer_rad}};
   }
   scorer_.Score(before, ego_state_, neighbours_, actuation, ego_arrived, &r);
+  observed_steer_rad_ = actuation.steer_rad;
   timing_.safety_s += SecondsSince(t2);
   ++timing_.steps;
 

@@ -114,6 +114,9 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.traffic_lights", std::to_string(traffic_lights), "0 or 1");
   if (!(route_width_m > 0.0 && route_width_m <= 10.0))
     throw ConfigError("obs.route_width_m", FormatValue(route_width_m), "a width in (0, 10] m");
+  if (!(steer_gauge_rad >= 0.0 && steer_gauge_rad <= 10.0)) {
+    throw ConfigError("obs.steer_gauge_rad", FormatValue(steer_gauge_rad), "a number of radians in [0, 10] (0 = no gauge)");
+  }
   if (!(speed_gauge_mps >= 0.0 && speed_gauge_mps <= 1000.0)) {
     throw ConfigError("obs.speed_gauge_mps", FormatValue(speed_gauge_mps),
                       "a speed in [0, 1000] m/s shown as a full gauge (0 = no gauge)");

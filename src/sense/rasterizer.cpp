@@ -108,6 +108,17 @@ void DrawSpeedGauge(cv::Mat& image, double fraction) {
   if (height > 0) image(cv::Rect(0, S - height, width, height)).setTo(cv::Scalar::all(255));
 }
 
+// The steer gauge (ObservationOptions::steer_gauge_rad): a white bar along the
+// bottom edge from the centre column, to the left for fraction > 0 (a left
+// turn), `fraction` (clamped to [-1, 1]) of half the width.
+void DrawSteerGauge(cv::Mat& image, double fraction) {
+  const int S = image.rows, height = std::max(2, S / 32);
+  const int length = static_cast<int>(std::lround(std::abs(std::clamp(fraction, -1.0, 1.0)) * S / 2));
+  if (length == 0) return;
+  const int x0 = fraction > 0.0 ? S / 2 - length : S / 2;
+  image(cv::Rect(x0, S - height, length, height)).setTo(cv::Scalar::all(255));
+}
+
 }  // namespace
 
 const cv::Mat* Observation::Find(const std::string& name) const {
@@ -279,7 +290,7 @@ void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
 
 const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector<VehicleState>& others,
                                       const std::vector<Eigen::Vector2d>& route,
-                                      const std::vector<SignalMark>& signals) {
+                                      const std::vector<SignalMark>& signals, double ego_steer_rad) {
   if (outputs_.empty()) return obs_;
   const ViewFrame view(ego, options_);
 
@@ -306,6 +317,9 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   if (options_.speed_gauge_mps > 0.0)
     for (int b = 0; b < 4; ++b)
       if (need_[b]) DrawSpeedGauge(base_[b], ego.speed_mps / options_.speed_gauge_mps);
+  if (options_.steer_gauge_rad > 0.0)
+    for (int b = 0; b < 4; ++b)
+      if (need_[b]) DrawSteerGauge(base_[b], ego_steer_rad / options_.steer_gauge_rad);
 
   // Fusions: stack the channels of the base images.
   for (std::size_t o = 0; o < outputs_.size(); ++o) {

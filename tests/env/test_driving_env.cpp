@@ -200,3 +200,32 @@ TEST_CASE("env: with obs.traffic_lights the SUMO expert sees red and yellow stop
   CHECK(signal_frames(1) > 20);  // the expert waits at red lights: many frames
   CHECK(signal_frames(0) == 0);
 }
+
+TEST_CASE("env: with obs.steer_gauge_rad the images show the ego's actual wheel angle, lagging the command") {
+  egads::EnvOptions opts;
+  opts.net_file = TownNet("town05");
+  opts.traffic.vehicles = 0;
+  opts.obs.types = {"birdeye"};
+  opts.obs.image_size_px = 64;
+  opts.obs.steer_gauge_rad = 0.3;  // = ego.max_steer_rad: full steer fills half the bottom edge
+  egads::DrivingEnv env(opts);
+  // White pixels of the bottom row left and right of the centre column.
+  auto bar = [](const cv::Mat& m) {
+    int left = 0, right = 0;
+    for (int x = 0; x < m.cols; ++x) {
+      const cv::Vec3b p = m.at<cv::Vec3b>(m.rows - 1, x);
+      if (p[0] == 255 && p[1] == 255 && p[2] == 255) (x < m.cols / 2 ? left : right)++;
+    }
+    return std::pair{left, right};
+  };
+  CHECK(bar(env.Reset(7).Get("birdeye")) == std::pair{0, 0});
+  // Full left: the wheel moves 0.1 rad a step (1 rad/s), a third of the scale.
+  const egads::StepResult& first = env.Step(0.5, 1.0);
+  CHECK(first.steer_rad == Approx(0.1));
+  CHECK(bar(first.obs->Get("birdeye")) == std::pair{11, 0});
+  env.Step(0.5, 1.0);
+  CHECK(bar(env.Step(0.5, 1.0).obs->Get("birdeye")) == std::pair{32, 0});
+  // Back through the centre to the right.
+  for (int i = 0; i < 5; ++i) env.Step(0.0, -1.0);
+  CHECK(bar(env.Step(0.0, -1.0).obs->Get("birdeye")).second == 32);
+}

@@ -479,6 +479,27 @@ TEST_CASE("raster: the speed gauge is a white bar up the left edge, its height t
   CHECK_THROWS_WITH(off.Validate(), Catch::Contains("obs.speed_gauge_mps"));
 }
 
+TEST_CASE("raster: the steer gauge is a white bar along the bottom edge, left of centre for a left wheel", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  for (const char* type : {"birdeye", "lidar", "semantic"}) {
+    INFO(type);
+    ObservationOptions o = Opts({type}, 64);
+    o.steer_gauge_rad = 0.4;
+    Rasterizer r(net, o);
+    const VehicleState ego = Car({0, -1.6}, 0.0);
+    // 0.1 rad left: a quarter of the half width, 8 px left of column 32, 2 rows high.
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, 0.1).Get(type), 255, 255, 255) == cv::Rect(24, 62, 8, 2));
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, -0.2).Get(type), 255, 255, 255) == cv::Rect(32, 62, 16, 2));
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, -3.0).Get(type), 255, 255, 255) == cv::Rect(32, 62, 32, 2));
+    CHECK(CountRgb(r.Render(ego, {}, kNoRoute, {}, 0.0).Get(type), 255, 255, 255) == 0);
+  }
+  Rasterizer plain(net, Opts({"birdeye"}, 64));
+  CHECK(CountRgb(plain.Render(Car({0, -1.6}, 0.0), {}, kNoRoute, {}, 0.3).Get("birdeye"), 255, 255, 255) == 0);
+  ObservationOptions bad = Opts({"birdeye"}, 64);
+  bad.steer_gauge_rad = -0.1;
+  CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.steer_gauge_rad"));
+}
+
 TEST_CASE("raster: network overview PNG", "[sense][raster]") {
   RoadNetwork net = CurvyNetwork();
   const std::string path = "/tmp/egads_test_overview.png";

@@ -161,6 +161,7 @@ class DrivingEnv {
   std::vector<VehicleState> all_vehicles_, neighbours_;
   int episodes_started_ = 0;
   StepResult result_;
+  double observed_steer_rad_ = 0.0;  // the wheel angle the steer gauge shows: the last step's actual one
   Observation empty_obs_;
   Timing timing_;
 };

@@ -59,6 +59,13 @@ struct ObservationOptions {
   // faded history shows speed only as a few pixels of trail; with the gauge
   // the world model can tell 8 from 12 m/s. 0 = no gauge.
   double speed_gauge_mps = 0.0;
+  // The ego's wheel angle as a gauge: a white bar along the bottom edge of
+  // every image from its centre, to the left for a left (positive) angle and
+  // to the right for a right one, half the width at this many radians. The
+  // wheel lags the command (ego.steer_rate_radps), and r_lat, steer^2 and
+  // r_sc are paid on the actual angle, which the image shows only as the
+  // bend of the trail. 0 = no gauge.
+  double steer_gauge_rad = 0.0;
   // Width of the route line (birdeye, semantic, the lidar route channel).
   // At 64 px over 32 m the default is 2 px: a thin feature for the world
   // model's reconstruction loss to care about.
