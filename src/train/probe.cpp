@@ -57,8 +57,9 @@ void RequirePositive(const char* flag, int value) {
 
 // Drives the episode that `obs` starts to its end (the policy's mode, or the
 // route follower), filtering every observation into the posterior. Calls
-// before_step(state, action) with the posterior of o_t and the action a_t
-// about to be taken, then after_step(result) with what the step gave.
+// before_step(state, action, policy_action) with the posterior of o_t, the
+// action a_t about to be taken and the policy's mode there (the same action
+// unless the follower drives), then after_step(result) with what the step gave.
 template <typename BeforeStep, typename AfterStep>
 void DriveFiltered(DrivingEnv& env, agent::Agent& agent, const Observation* obs, bool follower_drives,
                    BeforeStep before_step, AfterStep after_step) {
@@ -67,12 +68,13 @@ void DriveFiltered(DrivingEnv& env, agent::Agent& agent, const Observation* obs,
   agent::ActState state = agent.InitialState();
   for (bool done = false; !done;) {
     std::vector<float> a = agent.Act(ViewOf(obs->Get(type)), &state, false);
+    const std::vector<float> policy_action = a;
     if (follower_drives) {
       const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
       a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
       state.prev_action = a;  // the model is fed the action taken
     }
-    before_step(state, a);
+    before_step(state, a, policy_action);
     const StepResult& r = env.Step(a[0], a[1]);
     after_step(r);
     obs = r.obs;
@@ -247,7 +249,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
     std::vector<bool> at_corner;
     DriveFiltered(
         env, agent, &env.Reset(MixSeed(o.seed * 7919ULL + e)), o.follower,
-        [&](const agent::ActState& state, const std::vector<float>& a) {
+        [&](const agent::ActState& state, const std::vector<float>& a, const std::vector<float>&) {
           states.push_back(state);
           actions.push_back(a);
           at_corner.push_back(RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >=
@@ -328,21 +330,33 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
   if (o.episodes < 3) throw ConfigError("--episodes", std::to_string(o.episodes), "an integer >= 3 (fit on 2/3, test on 1/3)");
   const int fit_episodes = o.episodes * 2 / 3;
   std::vector<std::vector<float>> features;
-  std::vector<std::array<double, 3>> targets;  // turn ahead, lateral offset, speed
+  constexpr int kTargets = 4;
+  std::vector<std::array<double, kTargets>> targets;  // turn ahead, lateral offset, speed, follower's steer
   std::vector<bool> held_out;
+  // Where the route turns >= corner_turn_deg: the follower's steer action
+  // against the policy's mode on the same posterior state.
+  double turn_abs_follower = 0.0, turn_abs_policy = 0.0, turn_abs_error = 0.0;
+  int turn_steps = 0;
   for (int e = 0; e < o.episodes; ++e) {
-    double turn = 0.0, speed = 0.0;
+    double turn = 0.0, speed = 0.0, steer = 0.0;
     DriveFiltered(
         env, agent, &env.Reset(MixSeed(o.seed * 104729ULL + e)), /*follower_drives=*/true,
-        [&](const agent::ActState& state, const std::vector<float>&) {
+        [&](const agent::ActState& state, const std::vector<float>& taken, const std::vector<float>& policy) {
           std::vector<float> x = state.belief;
           x.insert(x.end(), state.stoch.begin(), state.stoch.end());
           features.push_back(std::move(x));
           turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.turn_ahead_m);
           speed = env.ego().speed_mps;
+          steer = taken[1];
+          if (std::abs(turn) >= o.corner_turn_deg) {
+            turn_abs_follower += std::abs(taken[1]);
+            turn_abs_policy += std::abs(policy[1]);
+            turn_abs_error += std::abs(policy[1] - taken[1]);
+            ++turn_steps;
+          }
         },
         [&](const StepResult& r) {
-          targets.push_back({turn, r.lateral_offset_m, speed});
+          targets.push_back({turn, r.lateral_offset_m, speed, steer});
           held_out.push_back(e >= fit_episodes);
         });
   }
@@ -354,19 +368,27 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
     return x;
   };
   Eigen::MatrixXd gram = 1e-2 * Eigen::MatrixXd::Identity(d, d);  // ridge
-  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(d, 3);
+  Eigen::MatrixXd rhs = Eigen::MatrixXd::Zero(d, kTargets);
   int fit_steps = 0;
   for (int i = 0; i < n; ++i) {
     if (held_out[static_cast<size_t>(i)]) continue;
     const Eigen::VectorXd x = row(i);
     gram.noalias() += x * x.transpose();
-    for (int t = 0; t < 3; ++t) rhs.col(t) += x * targets[static_cast<size_t>(i)][static_cast<size_t>(t)];
+    for (int t = 0; t < kTargets; ++t) rhs.col(t) += x * targets[static_cast<size_t>(i)][static_cast<size_t>(t)];
     ++fit_steps;
   }
   const Eigen::MatrixXd w = gram.ldlt().solve(rhs);
-  const char* names[3] = {"route turn ahead (deg, + = left)", "lateral offset (m, + = left)", "speed (m/s)"};
+  const char* names[kTargets] = {"route turn ahead (deg, + = left)", "lateral offset (m, + = left)", "speed (m/s)",
+                                 "the follower's steer action (+ = left)"};
   FeatureProbeReport report;
-  for (int t = 0; t < 3; ++t) {
+  report.turn_steps = turn_steps;
+  if (turn_steps > 0) {
+    report.turn_follower_abs_steer = turn_abs_follower / turn_steps;
+    report.turn_policy_abs_steer = turn_abs_policy / turn_steps;
+    report.turn_abs_steer_error = turn_abs_error / turn_steps;
+  }
+  report.corner_turn_deg = o.corner_turn_deg;
+  for (int t = 0; t < kTargets; ++t) {
     double mean = 0.0, se = 0.0, sv = 0.0;
     int m = 0;
     for (int i = 0; i < n; ++i)
@@ -389,6 +411,10 @@ std::string FeatureProbeReport::Table() const {
      << (rows.empty() ? 0 : rows[0].train_steps) << " steps, scored on " << (rows.empty() ? 0 : rows[0].test_steps)
      << " held-out steps of the route follower's episodes):\n\n| quantity | held-out R² | RMSE |\n|---|---:|---:|\n";
   for (const FeatureProbeRow& r : rows) md << "| " << r.target << " | " << FormatFixed(r.r2, 2) << " | " << FormatFixed(r.rmse, 2) << " |\n";
+  md << "\nWhere the route turns >= " << FormatFixed(corner_turn_deg, 0) << " deg within the look-ahead (" << turn_steps
+     << " steps), steer action in [-1, 1]: the follower's mean |steer| " << FormatFixed(turn_follower_abs_steer, 3)
+     << ", the policy's mode on the same states " << FormatFixed(turn_policy_abs_steer, 3) << ", mean |policy - follower| "
+     << FormatFixed(turn_abs_steer_error, 3) << "\n";
   return md.str();
 }
 
@@ -396,7 +422,9 @@ nlohmann::json FeatureProbeReport::ToJson() const {
   nlohmann::json out = nlohmann::json::array();
   for (const FeatureProbeRow& r : rows)
     out.push_back({{"target", r.target}, {"r2", r.r2}, {"rmse", r.rmse}, {"train_steps", r.train_steps}, {"test_steps", r.test_steps}});
-  return {{"features", out}};
+  return {{"features", out},
+          {"turns", {{"turn_deg", corner_turn_deg}, {"steps", turn_steps}, {"follower_abs_steer", turn_follower_abs_steer},
+                     {"policy_abs_steer", turn_policy_abs_steer}, {"abs_steer_error", turn_abs_steer_error}}}};
 }
 
 }  // namespace egads

@@ -331,9 +331,16 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(features.out);
   REQUIRE(features.exit_code == 0);
   const nlohmann::json fj = nlohmann::json::parse(features.out)["features"];
-  REQUIRE(fj.size() == 3);
+  REQUIRE(fj.size() == 4);
   CHECK(fj[0]["test_steps"].get<int>() > 0);
   CHECK(fj[2]["r2"].get<double>() <= 1.0);
+  CHECK(fj[3]["target"].get<std::string>().find("steer") != std::string::npos);
+  // At the follower's turns, the policy's steer against the follower's (both |a| <= 1).
+  const nlohmann::json turns = nlohmann::json::parse(features.out)["turns"];
+  CHECK(turns["steps"].get<int>() >= 0);
+  CHECK(turns["follower_abs_steer"].get<double>() <= 1.0);
+  CHECK(turns["policy_abs_steer"].get<double>() <= 1.0);
+  CHECK(turns["abs_steer_error"].get<double>() <= 2.0);
   CHECK(RunEgads("probe --run " + dir + " --features --episodes 2").exit_code == 2);
   CHECK(RunEgads("probe --run " + dir + " --features --at corners").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);

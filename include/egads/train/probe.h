@@ -109,12 +109,15 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
 // Does the latent state know where the road goes? The route follower drives
 // whole episodes filtered into the posterior; a ridge regression from the
 // features [h, s] to quantities of the true state (the signed turn of the
-// route within turn_ahead_m, the signed lateral offset, the speed) is fitted
-// on the first two thirds of the episodes and scored on the rest.
+// route within turn_ahead_m, the signed lateral offset, the speed, the
+// follower's steer action) is fitted on the first two thirds of the episodes
+// and scored on the rest. At turns the policy's mode on the same states is
+// set against the follower's steer: whether the actor uses what the latent holds.
 struct FeatureProbeOptions {
   int episodes = 30;  // at least 3; with fewer than ~30 the held-out R² of the turn swings by +-0.5
   uint64_t seed = 1;
   double turn_ahead_m = kCornerLookAheadM;
+  double corner_turn_deg = 45.0;  // the turn steps where the policy's steer is set against the follower's
 };
 
 struct FeatureProbeRow {
@@ -125,6 +128,11 @@ struct FeatureProbeRow {
 
 struct FeatureProbeReport {
   std::vector<FeatureProbeRow> rows;
+  // On the follower's states where the route turns >= corner_turn_deg: mean
+  // |steer action| of the follower and of the policy's mode, and mean |difference|.
+  double corner_turn_deg = 0.0;
+  int turn_steps = 0;
+  double turn_follower_abs_steer = 0.0, turn_policy_abs_steer = 0.0, turn_abs_steer_error = 0.0;
   std::string Table() const;  // Markdown
   nlohmann::json ToJson() const;
 };
