@@ -335,7 +335,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
   std::vector<bool> held_out;
   // Where the route turns >= corner_turn_deg: the follower's steer action
   // against the policy's mode on the same posterior state.
-  double turn_abs_follower = 0.0, turn_abs_policy = 0.0, turn_abs_error = 0.0;
+  double turn_abs_follower = 0.0, turn_abs_policy = 0.0, turn_abs_error = 0.0, turn_toward = 0.0;
   int turn_steps = 0;
   for (int e = 0; e < o.episodes; ++e) {
     double turn = 0.0, speed = 0.0, steer = 0.0;
@@ -352,6 +352,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
             turn_abs_follower += std::abs(taken[1]);
             turn_abs_policy += std::abs(policy[1]);
             turn_abs_error += std::abs(policy[1] - taken[1]);
+            turn_toward += taken[1] > 0.0f ? policy[1] : (taken[1] < 0.0f ? -policy[1] : 0.0f);
             ++turn_steps;
           }
         },
@@ -386,6 +387,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
     report.turn_follower_abs_steer = turn_abs_follower / turn_steps;
     report.turn_policy_abs_steer = turn_abs_policy / turn_steps;
     report.turn_abs_steer_error = turn_abs_error / turn_steps;
+    report.turn_policy_toward = turn_toward / turn_steps;
   }
   report.corner_turn_deg = o.corner_turn_deg;
   for (int t = 0; t < kTargets; ++t) {
@@ -414,7 +416,8 @@ std::string FeatureProbeReport::Table() const {
   md << "\nWhere the route turns >= " << FormatFixed(corner_turn_deg, 0) << " deg within the look-ahead (" << turn_steps
      << " steps), steer action in [-1, 1]: the follower's mean |steer| " << FormatFixed(turn_follower_abs_steer, 3)
      << ", the policy's mode on the same states " << FormatFixed(turn_policy_abs_steer, 3) << ", mean |policy - follower| "
-     << FormatFixed(turn_abs_steer_error, 3) << "\n";
+     << FormatFixed(turn_abs_steer_error, 3) << ", the policy's mean steer toward the follower's side "
+     << FormatFixed(turn_policy_toward, 3) << " (< 0: it steers the other way)\n";
   return md.str();
 }
 
@@ -424,7 +427,8 @@ nlohmann::json FeatureProbeReport::ToJson() const {
     out.push_back({{"target", r.target}, {"r2", r.r2}, {"rmse", r.rmse}, {"train_steps", r.train_steps}, {"test_steps", r.test_steps}});
   return {{"features", out},
           {"turns", {{"turn_deg", corner_turn_deg}, {"steps", turn_steps}, {"follower_abs_steer", turn_follower_abs_steer},
-                     {"policy_abs_steer", turn_policy_abs_steer}, {"abs_steer_error", turn_abs_steer_error}}}};
+                     {"policy_abs_steer", turn_policy_abs_steer}, {"abs_steer_error", turn_abs_steer_error},
+                     {"policy_toward", turn_policy_toward}}}};
 }
 
 }  // namespace egads
