@@ -125,6 +125,8 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("explore_noise", [](C& c) -> double& { return c.train.explore_noise; }, {0, 10})
         .Number("explore_noise_time_s", [](C& c) -> double& { return c.train.explore_noise_time_s; }, {0.1, 100})
         .Number("explore_turn_deg", [](C& c) -> double& { return c.train.explore_turn_deg; }, {0, 180})
+        .Number("follower_turns", [](C& c) -> double& { return c.train.follower_turns; }, {0, 1})
+        .Number("follower_turn_deg", [](C& c) -> double& { return c.train.follower_turn_deg; }, {0, 180})
         .Number("focus_turn_deg", [](C& c) -> double& { return c.train.focus_turn_deg; }, {0, 180})
         .Number("focus_fraction", [](C& c) -> double& { return c.train.focus_fraction; }, {0, 1})
         .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})

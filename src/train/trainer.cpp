@@ -293,6 +293,10 @@ void Trainer::RunEpisode() {
   std::vector<uint8_t> image;
   bool first = true;
   double ret = 0.0;
+  // train.follower_turns: whether the route follower drives this episode's turns.
+  const bool follower_turns = sched.follower_turns > 0.0 && env_steps_ >= sched.prefill_steps &&
+                              std::uniform_real_distribution<double>(0.0, 1.0)(rng_) < sched.follower_turns;
+  int follower_steps = 0;
   // agent.action_repeat = k: an action (the policy's or the prefill's) is
   // decided every k env steps and held in between; the replay gets one step
   // per decision, its frame, the action and the k rewards summed.
@@ -344,7 +348,12 @@ void Trainer::RunEpisode() {
     } else {
       state.repeat_left = 0;  // the loop holds the action itself
       a = agent_->Act(ViewOf(m), &state, /*explore=*/true);
-      if (sched.explore_noise > 0.0) {
+      if (follower_turns && turn_ahead_deg() >= sched.follower_turn_deg) {
+        const Eigen::Vector2d f = RouteFollower().Action(env_->ego(), env_->route().polyline_m, env_->options().ego);
+        a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+        state.prev_action = a;  // the model is fed the action taken
+        follower_steps += repeat;
+      } else if (sched.explore_noise > 0.0) {
         for (float& n : noise) n += -theta * n + sigma * normal(rng_);  // runs everywhere, applied where aimed
         const bool aimed = sched.explore_turn_deg <= 0.0 || turn_ahead_deg() >= sched.explore_turn_deg;
         if (aimed) {
@@ -402,6 +411,7 @@ void Trainer::RunEpisode() {
   nlohmann::json line = e.ToJson();
   line["kind"] = "episode";
   line["return_train"] = ret;  // the training reward; return_f1 and return_f2 are the paper's
+  if (sched.follower_turns > 0.0) line["follower_steps"] = follower_steps;
   line["collided"] = e.collided;
   line["off_road"] = e.off_road;
   Log(line);

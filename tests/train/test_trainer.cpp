@@ -389,3 +389,33 @@ TEST_CASE("trainer: with agent.expert_bc_weight the replay holds the route follo
   }
   CHECK(differ > 0.1 * b.actions.size());
 }
+
+TEST_CASE("trainer: with train.follower_turns the route follower drives and the replay stores its actions") {
+  egads::RunConfig config = TinyRun();
+  config.agent.expert_bc_weight = 1.0;  // labels to compare the stored actions with
+  config.train.follower_turns = 1.0;
+  config.train.follower_turn_deg = 0.0;  // every step after the prefill: the follower drives
+  config.train.prefill_steps = 0;        // an episode begun in the prefill keeps the policy
+  const std::string out = RunShort("follower_turns", &config);
+  int follower_steps = 0;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+    if (l["kind"] == "episode") {
+      REQUIRE(l.contains("follower_steps"));
+      follower_steps += l["follower_steps"].get<int>();
+    }
+  CHECK(follower_steps > 0);
+  CHECK(follower_steps <= 200);
+  // Where the follower drove, the stored action is its label.
+  egads::agent::ReplayBuffer replay(config.train.replay_capacity, 64, 64, 3, 2, 0, /*expert_labels=*/true);
+  replay.Load(out + "/checkpoint/replay.bin");
+  std::mt19937_64 rng(1);
+  const egads::agent::SequenceBatch b = replay.Sample(16, 4, rng);
+  int same = 0;
+  for (size_t i = 0; i + 1 < b.actions.size(); i += 2)
+    same += b.actions[i] == b.expert_actions[i] && b.actions[i + 1] == b.expert_actions[i + 1] ? 1 : 0;
+  CHECK(same > 0);
+  // Off by default: the episode lines carry no follower_steps.
+  egads::RunConfig plain = TinyRun();
+  for (const nlohmann::json& l : ReadLines(RunShort("follower_turns_off", &plain) + "/metrics.jsonl"))
+    if (l["kind"] == "episode") CHECK_FALSE(l.contains("follower_steps"));
+}

@@ -51,6 +51,14 @@ struct TrainSchedule {
   // at least this many degrees within the next 20 m, so the replay gets turns
   // taken both ways without noise on the straights. 0 = everywhere.
   double explore_turn_deg = 0.0;
+  // Turns taken well in the replay: in this share of the training episodes
+  // after the prefill, the route follower (pure pursuit at 7 m/s, blind to
+  // traffic) takes the wheel wherever the route turns at least
+  // follower_turn_deg within the next 20 m; its actions are executed and
+  // stored as the episode's own. The policy's turns all fail at first, so
+  // without them the model never sees a turn succeed. 0 = off.
+  double follower_turns = 0.0;
+  double follower_turn_deg = 30.0;
   // Turn-focused replay: > 0 marks the steps where the route turns at least
   // this many degrees within the next 20 m, and focus_fraction of every
   // world-model batch's own sequences each contain such a step (the
