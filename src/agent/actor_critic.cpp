@@ -142,33 +142,4 @@ Var BcLogProb(Actor& actor, Var features, Var actions) {
   return ad::MeanAll(pi.LogProb(actions, 1e-3f));
 }
 
-Var BcLogProb(Actor& actor, Var features, Var actions, Var row_weights) {
-  nn::TanhNormal pi = actor.Forward(features);
-  return ad::MeanAll(pi.LogProb(actions, 1e-3f) * row_weights);
-}
-
-std::vector<float> ExpertChangeWeights(const std::vector<float>& labels, const std::vector<uint8_t>& first,
-                                       int chunk, int batch, int action_dim, double change_weight) {
-  const size_t rows = static_cast<size_t>(chunk) * batch;
-  EGADS_CHECK(labels.size() == rows * action_dim && first.size() == rows,
-              "ExpertChangeWeights: labels (T*B*A) and first (T*B) disagree in size");
-  std::vector<float> w(rows, 1.0f);
-  double sum = 0.0;
-  for (int t = 0; t < chunk; ++t)
-    for (int b = 0; b < batch; ++b) {
-      const size_t r = static_cast<size_t>(t) * batch + b;
-      if (t > 0 && !first[r]) {
-        const size_t prev = r - static_cast<size_t>(batch);
-        double change = 0.0;
-        for (int k = 0; k < action_dim; ++k)
-          change += std::abs(labels[r * action_dim + k] - labels[prev * action_dim + k]);
-        w[r] = static_cast<float>(1.0 + change_weight * change);
-      }
-      sum += w[r];
-    }
-  const float scale = static_cast<float>(rows / sum);
-  for (float& x : w) x *= scale;
-  return w;
-}
-
 }  // namespace egads::agent

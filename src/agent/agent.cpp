@@ -175,14 +175,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     // The batch's own posterior states, labelled with the expert's actions.
     Var feats = ad::Concat({h0, s0}, 1);
     Var labels = actor_tape_.Constant({n, config_.action_dim}, batch.expert_actions.data());
-    Var log_pi;
-    if (config_.expert_change_weight > 0.0) {
-      const std::vector<float> w = ExpertChangeWeights(batch.expert_actions, batch.first, batch.chunk, batch.batch,
-                                                       config_.action_dim, config_.expert_change_weight);
-      log_pi = BcLogProb(*actor_, feats, labels, actor_tape_.Constant({n}, w.data()));
-    } else {
-      log_pi = BcLogProb(*actor_, feats, labels);
-    }
+    Var log_pi = BcLogProb(*actor_, feats, labels);
     out["loss_expert_bc"] = -log_pi.item();
     actor_loss = actor_loss - log_pi * static_cast<float>(config_.expert_bc_weight);
   }

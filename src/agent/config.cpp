@@ -71,7 +71,6 @@ const ConfigTable<AgentConfig>& Table() {
         .Integer("chunk", &C::chunk, {2, 4096})
         .Number("bc_weight", &C::bc_weight, {0, 1e6})
         .Number("expert_bc_weight", &C::expert_bc_weight, {0, 1e6})
-        .Number("expert_change_weight", &C::expert_change_weight, {0, 1e6})
         .Integer("threads", &C::threads, {1, 256});
     return t;
   }();

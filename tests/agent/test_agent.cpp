@@ -225,33 +225,3 @@ TEST_CASE("Expert labels on the batch's own states pull the actor toward them", 
   b.expert_actions.clear();
   CHECK_FALSE(a.Train(b).contains("loss_expert_bc"));
 }
-
-TEST_CASE("agent.expert_change_weight: rows where the label changes weigh more", "[agent]") {
-  // T = 3, B = 2, A = 2. Column b = 0 keeps its label; column b = 1 turns
-  // at t = 1 (steer 1 after 0) and starts a new episode at t = 2 (weight 1
-  // whatever the change).
-  const std::vector<float> labels = {0, 0, 0, 0,  //
-                                     0, 0, 0, 1,  //
-                                     0, 0, 0, -1};
-  const std::vector<uint8_t> first = {1, 1, 0, 0, 0, 1};
-  const std::vector<float> w = agent::ExpertChangeWeights(labels, first, 3, 2, 2, 4.0);
-  // Raw weights 1, 1, 1, 5, 1, 1 (sum 10), scaled to mean 1 by 6 / 10.
-  REQUIRE(w.size() == 6);
-  for (int r : {0, 1, 2, 4, 5}) CHECK(w[r] == Approx(0.6));
-  CHECK(w[3] == Approx(3.0));
-  CHECK_THROWS(agent::ExpertChangeWeights(labels, {1, 1}, 3, 2, 2, 4.0));
-  // In training the weighted loss still pulls the actor toward the labels.
-  agent::AgentConfig c = agent::testing::TinyConfig();
-  c.actor_lr = 3e-3;
-  c.expert_bc_weight = 10.0;
-  c.expert_change_weight = 2.0;
-  Agent a(c, 4);
-  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 9);
-  b.expert_actions.assign(b.actions.size(), 0.0f);
-  for (size_t i = 0; i < b.expert_actions.size(); i += 2) b.expert_actions[i] = 0.8f, b.expert_actions[i + 1] = -0.8f;
-  const double before = a.Train(b)["loss_expert_bc"].get<double>();
-  double after = before;
-  for (int step = 0; step < 60; ++step) after = a.Train(b)["loss_expert_bc"].get<double>();
-  INFO("first " << before << " last " << after);
-  CHECK(after < before - 0.5);
-}

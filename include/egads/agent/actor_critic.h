@@ -96,14 +96,5 @@ ad::Var ValueLoss(Critic& critic, ad::Var features, ad::Var targets, ad::Var wei
 // (N, A) the expert's actions in [-1, 1] -> () mean log pi(a | s), with
 // gradient into the actor. Actions are clipped to |a| <= 1 - 1e-3 first.
 ad::Var BcLogProb(Actor& actor, ad::Var features, ad::Var actions);
-// The same with a weight per row (N): mean over rows of weight * log pi.
-ad::Var BcLogProb(Actor& actor, ad::Var features, ad::Var actions, ad::Var row_weights);
-
-// Row weights of the expert-label loss (agent.expert_change_weight): for the
-// (T, B, A) batch rows t*B + b, 1 + change_weight * sum_k |label_t - label_{t-1}|,
-// label_{t-1} being row (t-1)*B + b's, unless row t starts an episode or
-// its chunk (then the weight is 1); normalised to mean 1.
-std::vector<float> ExpertChangeWeights(const std::vector<float>& labels, const std::vector<uint8_t>& first,
-                                       int chunk, int batch, int action_dim, double change_weight);
 
 }  // namespace egads::agent

@@ -91,12 +91,6 @@ struct AgentConfig {
   // -expert_bc_weight * mean log pi(a_follower | s_t) over the posterior
   // states of every world-model batch. 0 = off.
   double expert_bc_weight = 0.0;
-  // > 0: rows of that loss weighted by 1 + this * |a_follower,t - a_follower,t-1|
-  // (summed over the action's dimensions), normalised to mean 1. The latent
-  // state carries the previous actions, and where the label repeats the last
-  // one, copying fits it; the rows where the label changes (a turn begins or
-  // ends) are the ones that need the image. 0 = all rows alike.
-  double expert_change_weight = 0.0;
   int threads = 2;
 
   // Reads keys from j (flat object, keys = the field names above); missing
