@@ -32,16 +32,22 @@ std::vector<double> Ranks(const std::vector<double>& v) {
   return r;
 }
 
-double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
-  const std::vector<double> ra = Ranks(a), rb = Ranks(b);
-  const double n = static_cast<double>(a.size()), mean = (n - 1) / 2;
+// Pearson correlation; 0 when either series is constant.
+double PearsonCorrelation(const std::vector<double>& a, const std::vector<double>& b) {
+  const double n = static_cast<double>(a.size());
+  if (a.empty()) return 0.0;
+  const double ma = std::accumulate(a.begin(), a.end(), 0.0) / n, mb = std::accumulate(b.begin(), b.end(), 0.0) / n;
   double cov = 0, va = 0, vb = 0;
   for (size_t i = 0; i < a.size(); ++i) {
-    cov += (ra[i] - mean) * (rb[i] - mean);
-    va += (ra[i] - mean) * (ra[i] - mean);
-    vb += (rb[i] - mean) * (rb[i] - mean);
+    cov += (a[i] - ma) * (b[i] - mb);
+    va += (a[i] - ma) * (a[i] - ma);
+    vb += (b[i] - mb) * (b[i] - mb);
   }
   return va > 0 && vb > 0 ? cov / std::sqrt(va * vb) : 0.0;
+}
+
+double Spearman(const std::vector<double>& a, const std::vector<double>& b) {
+  return PearsonCorrelation(Ranks(a), Ranks(b));
 }
 
 // The probes compare the model and SUMO step for step (0.1 s each).
@@ -336,6 +342,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
   // Where the route turns >= corner_turn_deg: the follower's steer action
   // against the policy's mode on the same posterior state.
   double turn_abs_follower = 0.0, turn_abs_policy = 0.0, turn_abs_error = 0.0, turn_toward = 0.0;
+  std::vector<double> turn_policy_steer, turn_follower_steer;
   int turn_steps = 0;
   for (int e = 0; e < o.episodes; ++e) {
     double turn = 0.0, speed = 0.0, steer = 0.0;
@@ -353,6 +360,8 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
             turn_abs_policy += std::abs(policy[1]);
             turn_abs_error += std::abs(policy[1] - taken[1]);
             turn_toward += taken[1] > 0.0f ? policy[1] : (taken[1] < 0.0f ? -policy[1] : 0.0f);
+            turn_policy_steer.push_back(policy[1]);
+            turn_follower_steer.push_back(taken[1]);
             ++turn_steps;
           }
         },
@@ -388,6 +397,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
     report.turn_policy_abs_steer = turn_abs_policy / turn_steps;
     report.turn_abs_steer_error = turn_abs_error / turn_steps;
     report.turn_policy_toward = turn_toward / turn_steps;
+    report.turn_steer_correlation = PearsonCorrelation(turn_policy_steer, turn_follower_steer);
   }
   report.corner_turn_deg = o.corner_turn_deg;
   for (int t = 0; t < kTargets; ++t) {
@@ -417,7 +427,8 @@ std::string FeatureProbeReport::Table() const {
      << " steps), steer action in [-1, 1]: the follower's mean |steer| " << FormatFixed(turn_follower_abs_steer, 3)
      << ", the policy's mode on the same states " << FormatFixed(turn_policy_abs_steer, 3) << ", mean |policy - follower| "
      << FormatFixed(turn_abs_steer_error, 3) << ", the policy's mean steer toward the follower's side "
-     << FormatFixed(turn_policy_toward, 3) << " (< 0: it steers the other way)\n";
+     << FormatFixed(turn_policy_toward, 3) << " (< 0: it steers the other way), correlation of the two "
+     << FormatFixed(turn_steer_correlation, 2) << "\n";
   return md.str();
 }
 
@@ -428,7 +439,7 @@ nlohmann::json FeatureProbeReport::ToJson() const {
   return {{"features", out},
           {"turns", {{"turn_deg", corner_turn_deg}, {"steps", turn_steps}, {"follower_abs_steer", turn_follower_abs_steer},
                      {"policy_abs_steer", turn_policy_abs_steer}, {"abs_steer_error", turn_abs_steer_error},
-                     {"policy_toward", turn_policy_toward}}}};
+                     {"policy_toward", turn_policy_toward}, {"steer_correlation", turn_steer_correlation}}}};
 }
 
 }  // namespace egads

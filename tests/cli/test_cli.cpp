@@ -342,6 +342,7 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(turns["policy_abs_steer"].get<double>() <= 1.0);
   CHECK(turns["abs_steer_error"].get<double>() <= 2.0);
   CHECK(std::abs(turns["policy_toward"].get<double>()) <= 1.0);
+  CHECK(std::abs(turns["steer_correlation"].get<double>()) <= 1.0);
   CHECK(RunEgads("probe --run " + dir + " --features --episodes 2").exit_code == 2);
   CHECK(RunEgads("probe --run " + dir + " --features --at corners").exit_code == 2);
   CHECK(RunEgads("probe --checkpoint " + dir + " --at bends").exit_code == 2);

@@ -130,10 +130,12 @@ struct FeatureProbeReport {
   std::vector<FeatureProbeRow> rows;
   // On the follower's states where the route turns >= corner_turn_deg: mean
   // |steer action| of the follower and of the policy's mode, mean |difference|,
-  // and the policy's mean steer toward the side the follower steers to.
+  // the policy's mean steer toward the side the follower steers to, and the
+  // Pearson correlation of the two steers (0 when either is constant).
   double corner_turn_deg = 0.0;
   int turn_steps = 0;
   double turn_follower_abs_steer = 0.0, turn_policy_abs_steer = 0.0, turn_abs_steer_error = 0.0, turn_policy_toward = 0.0;
+  double turn_steer_correlation = 0.0;
   std::string Table() const;  // Markdown
   nlohmann::json ToJson() const;
 };
