@@ -137,8 +137,13 @@ Var ValueLoss(Critic& critic, Var features, Var targets, Var weights) {
   return ad::MeanAll(weights * ad::Square(v - targets)) * 0.5f;
 }
 
-Var BcLogProb(Actor& actor, Var features, Var actions) {
+Var BcLogProb(Actor& actor, Var features, Var actions, std::vector<float>* mode) {
   nn::TanhNormal pi = actor.Forward(features);
+  if (mode != nullptr) {
+    const float* m = pi.mean.data();
+    mode->resize(static_cast<size_t>(pi.mean.numel()));
+    for (size_t i = 0; i < mode->size(); ++i) (*mode)[i] = std::tanh(m[i]);
+  }
   return ad::MeanAll(pi.LogProb(actions, 1e-3f));
 }
 

@@ -37,6 +37,30 @@ DemoInputs DemoFeatures(ad::Tape& tape, WorldModel& wm, const SequenceBatch& dem
   return d;
 }
 
+// How well the policy's mode fits the expert's steer (action 1) on a batch:
+// the log-probability alone does not say, since the tanh's Jacobian rewards
+// labels at the box edge. expert_steer_mae over all rows; over the rows
+// where the expert steers hard (|steer| >= 0.5, the turns),
+// expert_steer_toward = mean of the policy's steer times the expert's sign
+// (1: as hard the same way, 0: straight, < 0: the other way).
+void AddSteerFit(const std::vector<float>& mode, const std::vector<float>& labels, size_t action_dim,
+                 nlohmann::json* out) {
+  constexpr size_t kSteer = 1;
+  if (action_dim <= kSteer || mode.size() != labels.size()) return;
+  double abs_error = 0.0, toward = 0.0;
+  size_t rows = 0, hard = 0;
+  for (size_t i = kSteer; i < labels.size(); i += action_dim, ++rows) {
+    abs_error += std::abs(mode[i] - labels[i]);
+    if (std::abs(labels[i]) >= 0.5f) {
+      toward += labels[i] > 0 ? mode[i] : -mode[i];
+      ++hard;
+    }
+  }
+  (*out)["expert_steer_mae"] = abs_error / static_cast<double>(std::max<size_t>(1, rows));
+  (*out)["expert_hard_rows"] = hard;
+  if (hard > 0) (*out)["expert_steer_toward"] = toward / static_cast<double>(hard);
+}
+
 }  // namespace
 
 Agent::Agent(const AgentConfig& config, uint64_t seed) : config_(config), engine_(seed) {
@@ -175,8 +199,10 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     // The batch's own posterior states, labelled with the expert's actions.
     Var feats = ad::Concat({h0, s0}, 1);
     Var labels = actor_tape_.Constant({n, config_.action_dim}, batch.expert_actions.data());
-    Var log_pi = BcLogProb(*actor_, feats, labels);
+    std::vector<float> mode;
+    Var log_pi = BcLogProb(*actor_, feats, labels, &mode);
     out["loss_expert_bc"] = -log_pi.item();
+    AddSteerFit(mode, batch.expert_actions, static_cast<size_t>(config_.action_dim), &out);
     actor_loss = actor_loss - log_pi * static_cast<float>(config_.expert_bc_weight);
   }
   actor_adam_->ZeroGrad();

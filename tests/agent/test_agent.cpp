@@ -216,11 +216,19 @@ TEST_CASE("Expert labels on the batch's own states pull the actor toward them", 
   // actions (the RSSM's inputs) stay random.
   b.expert_actions.assign(b.actions.size(), 0.0f);
   for (size_t i = 0; i < b.expert_actions.size(); i += 2) b.expert_actions[i] = 0.8f, b.expert_actions[i + 1] = -0.8f;
-  const double first = a.Train(b)["loss_expert_bc"].get<double>();
-  double last = first;
-  for (int step = 0; step < 60; ++step) last = a.Train(b)["loss_expert_bc"].get<double>();
+  const nlohmann::json first_line = a.Train(b);
+  const double first = first_line["loss_expert_bc"].get<double>();
+  nlohmann::json last_line;
+  for (int step = 0; step < 60; ++step) last_line = a.Train(b);
+  const double last = last_line["loss_expert_bc"].get<double>();
   INFO("first " << first << " last " << last);
   CHECK(last < first - 0.5);
+  // Every row steers hard, so every row counts toward the turn fit, and the
+  // mode's steer moves toward the labels' -0.8.
+  CHECK(last_line["expert_hard_rows"].get<int>() == static_cast<int>(b.expert_actions.size() / 2));
+  INFO("toward " << first_line["expert_steer_toward"] << " -> " << last_line["expert_steer_toward"]);
+  CHECK(last_line["expert_steer_toward"].get<double>() > first_line["expert_steer_toward"].get<double>() + 0.2);
+  CHECK(last_line["expert_steer_mae"].get<double>() < first_line["expert_steer_mae"].get<double>());
   // Without labels in the batch the term is absent.
   b.expert_actions.clear();
   CHECK_FALSE(a.Train(b).contains("loss_expert_bc"));

@@ -95,6 +95,7 @@ ad::Var ValueLoss(Critic& critic, ad::Var features, ad::Var targets, ad::Var wei
 // features: (N, F) (posterior states of demo steps, no gradient), actions:
 // (N, A) the expert's actions in [-1, 1] -> () mean log pi(a | s), with
 // gradient into the actor. Actions are clipped to |a| <= 1 - 1e-3 first.
-ad::Var BcLogProb(Actor& actor, ad::Var features, ad::Var actions);
+// mode (optional): gets the policy's mode tanh(mean), (N, A) row-major.
+ad::Var BcLogProb(Actor& actor, ad::Var features, ad::Var actions, std::vector<float>* mode = nullptr);
 
 }  // namespace egads::agent
