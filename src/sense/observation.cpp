@@ -114,6 +114,8 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.traffic_lights", std::to_string(traffic_lights), "0 or 1");
   if (!(route_width_m > 0.0 && route_width_m <= 10.0))
     throw ConfigError("obs.route_width_m", FormatValue(route_width_m), "a width in (0, 10] m");
+  if (!(route_gauge_m >= 0.0 && route_gauge_m <= 100.0))
+    throw ConfigError("obs.route_gauge_m", FormatValue(route_gauge_m), "a look-ahead in [0, 100] m (0 = no gauge)");
   if (!(steer_gauge_rad >= 0.0 && steer_gauge_rad <= 10.0)) {
     throw ConfigError("obs.steer_gauge_rad", FormatValue(steer_gauge_rad), "a number of radians in [0, 10] (0 = no gauge)");
   }

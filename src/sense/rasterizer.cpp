@@ -8,6 +8,7 @@
 #include <stdexcept>
 
 #include "egads/common/error.h"
+#include "egads/sim/route_planner.h"
 
 namespace egads {
 namespace {
@@ -108,15 +109,23 @@ void DrawSpeedGauge(cv::Mat& image, double fraction) {
   if (height > 0) image(cv::Rect(0, S - height, width, height)).setTo(cv::Scalar::all(255));
 }
 
-// The steer gauge (ObservationOptions::steer_gauge_rad): a white bar along the
-// bottom edge from the centre column, to the left for fraction > 0 (a left
-// turn), `fraction` (clamped to [-1, 1]) of half the width.
-void DrawSteerGauge(cv::Mat& image, double fraction) {
+// The steer and route gauges: a white bar along the bottom (steer) or top
+// (route) edge from the centre column, to the left for fraction > 0 (a left
+// wheel; a route that bears left), `fraction` (clamped to [-1, 1]) of half
+// the width.
+void DrawCentredBar(cv::Mat& image, double fraction, bool top) {
   const int S = image.rows, height = std::max(2, S / 32);
   const int length = static_cast<int>(std::lround(std::abs(std::clamp(fraction, -1.0, 1.0)) * S / 2));
   if (length == 0) return;
   const int x0 = fraction > 0.0 ? S / 2 - length : S / 2;
-  image(cv::Rect(x0, S - height, length, height)).setTo(cv::Scalar::all(255));
+  image(cv::Rect(x0, top ? 0 : S - height, length, height)).setTo(cv::Scalar::all(255));
+}
+
+// The bearing (radians, + = left of the heading) of the route point ahead_m
+// along the route from the ego's projection onto it.
+double RouteBearingRad(const std::vector<Eigen::Vector2d>& route, const VehicleState& ego, double ahead_m) {
+  const std::vector<float> p = RouteAheadInEgoFrame(route, ego.center_m, ego.yaw_rad, 1, ahead_m);
+  return std::atan2(p[1], p[0]);
 }
 
 }  // namespace
@@ -319,7 +328,12 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
       if (need_[b]) DrawSpeedGauge(base_[b], ego.speed_mps / options_.speed_gauge_mps);
   if (options_.steer_gauge_rad > 0.0)
     for (int b = 0; b < 4; ++b)
-      if (need_[b]) DrawSteerGauge(base_[b], ego_steer_rad / options_.steer_gauge_rad);
+      if (need_[b]) DrawCentredBar(base_[b], ego_steer_rad / options_.steer_gauge_rad, /*top=*/false);
+  if (options_.route_gauge_m > 0.0 && route.size() >= 2) {
+    const double fraction = RouteBearingRad(route, ego, options_.route_gauge_m) / (M_PI / 4);
+    for (int b = 0; b < 4; ++b)
+      if (need_[b]) DrawCentredBar(base_[b], fraction, /*top=*/true);
+  }
 
   // Fusions: stack the channels of the base images.
   for (std::size_t o = 0; o < outputs_.size(); ++o) {

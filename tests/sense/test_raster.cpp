@@ -500,6 +500,35 @@ TEST_CASE("raster: the steer gauge is a white bar along the bottom edge, left of
   CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.steer_gauge_rad"));
 }
 
+TEST_CASE("raster: the route gauge is a white bar along the top edge, toward where the route goes", "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  const Eigen::Vector2d at = ego.center_m;
+  const double c = std::cos(M_PI / 8), s = std::sin(M_PI / 8);
+  for (const char* type : {"birdeye", "lidar", "semantic"}) {
+    INFO(type);
+    ObservationOptions o = Opts({type}, 64);
+    o.route_gauge_m = 10.0;
+    Rasterizer r(net, o);
+    // Straight ahead: no bar. A turn 5 m ahead puts the point 10 m along the
+    // route at 45 degrees: the full half width, left or right of column 32.
+    CHECK(CountRgb(r.Render(ego, {}, {at, at + Eigen::Vector2d(100, 0)}).Get(type), 255, 255, 255) == 0);
+    CHECK(BoundsOf(r.Render(ego, {}, {at, at + Eigen::Vector2d(5, 0), at + Eigen::Vector2d(5, 50)}).Get(type), 255, 255,
+                   255) == cv::Rect(0, 0, 32, 2));
+    CHECK(BoundsOf(r.Render(ego, {}, {at, at + Eigen::Vector2d(5, 0), at + Eigen::Vector2d(5, -50)}).Get(type), 255,
+                   255, 255) == cv::Rect(32, 0, 32, 2));
+    // A route bearing 22.5 degrees left: a quarter of the width.
+    CHECK(BoundsOf(r.Render(ego, {}, {at, at + Eigen::Vector2d(50 * c, 50 * s)}).Get(type), 255, 255, 255) ==
+          cv::Rect(16, 0, 16, 2));
+  }
+  Rasterizer plain(net, Opts({"birdeye"}, 64));
+  CHECK(CountRgb(plain.Render(ego, {}, {at, at + Eigen::Vector2d(5, 0), at + Eigen::Vector2d(5, 50)}).Get("birdeye"),
+                 255, 255, 255) == 0);
+  ObservationOptions bad = Opts({"birdeye"}, 64);
+  bad.route_gauge_m = -1.0;
+  CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.route_gauge_m"));
+}
+
 TEST_CASE("raster: network overview PNG", "[sense][raster]") {
   RoadNetwork net = CurvyNetwork();
   const std::string path = "/tmp/egads_test_overview.png";

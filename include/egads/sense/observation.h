@@ -66,6 +66,13 @@ struct ObservationOptions {
   // r_sc are paid on the actual angle, which the image shows only as the
   // bend of the trail. 0 = no gauge.
   double steer_gauge_rad = 0.0;
+  // Where the route goes as a gauge: a white bar along the top edge of every
+  // image from its centre, toward the side of the route point this many
+  // metres ahead along the route (its bearing from the ego's heading), half
+  // the width at 45 degrees. The route line is 2 px wide at 64 px, and the
+  // latent state reads the turn ahead from it poorly; the gauge is what a
+  // pure-pursuit driver steers by. 0 = no gauge.
+  double route_gauge_m = 0.0;
   // Width of the route line (birdeye, semantic, the lidar route channel).
   // At 64 px over 32 m the default is 2 px: a thin feature for the world
   // model's reconstruction loss to care about.
