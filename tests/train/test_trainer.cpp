@@ -53,8 +53,8 @@ std::vector<nlohmann::json> ReadLines(const std::string& path) {
 }  // namespace
 
 TEST_CASE("run config: every bundled config loads and round-trips through config.json") {
-  for (const char* name : {"nfrl_sc", "nfrl", "dreamer", "smoke", "nfrl_sc_demo", "nfrl_demo", "bc_demo", "paper/nfrl_sc",
-                           "paper/nfrl", "paper/dreamer"}) {
+  for (const char* name : {"nfrl_sc", "nfrl_sc_labels", "nfrl", "dreamer", "smoke", "nfrl_sc_demo", "nfrl_demo",
+                           "bc_demo", "paper/nfrl_sc", "paper/nfrl", "paper/dreamer"}) {
     INFO(name);
     egads::RunConfig c = egads::LoadRunConfig(Source(std::string("configs/") + name + ".json"), {});
     egads::RunConfig back = egads::RunConfigFromJson(c.ToJson());
@@ -66,6 +66,8 @@ TEST_CASE("run config: every bundled config loads and round-trips through config
   CHECK(egads::LoadRunConfig(Source("configs/paper/nfrl_sc.json"), {}).agent.belief == 200);
   CHECK(egads::LoadRunConfig(Source("configs/nfrl.json"), {}).train.reward == egads::RewardKind::kF1);
   CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).train.reward == egads::RewardKind::kF2);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc.json"), {}).agent.expert_bc_weight == 0.0);
+  CHECK(egads::LoadRunConfig(Source("configs/nfrl_sc_labels.json"), {}).agent.expert_bc_weight > 0.0);
 }
 
 TEST_CASE("run config: --set overrides and bad keys or values are named") {
