@@ -131,8 +131,9 @@ void RunEval(const EvalArgs& a) {
       // Keyed by the path as given: two nets may share a file name (DRT/osm.net.xml, A10KW/osm.net.xml).
       out[net] = {{"name", NetName(net)}, {"net", net}, {"summary", summary}, {"episodes", episodes}};
       rows.push_back({NetName(net), r.summary});
-      std::cerr << "[eval] " << NetName(net) << ": ASD " << r.summary.avg_safe_distance_m << " m, DS "
-                << r.summary.driving_score << "\n";
+      // The whole summary as each network finishes: a simulator that aborts
+      // the process on a later network (a SUMO assertion) leaves these lines.
+      std::cerr << "[eval] " << NetName(net) << ": " << FormatSummaryLine(r.summary) << "\n";
     } catch (const egads::Error& e) {
       std::cerr << "[eval] " << net << ": failed\n";
       if (!failed) failed = std::current_exception();

@@ -97,6 +97,14 @@ Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
   return s;
 }
 
+std::string FormatSummaryLine(const Summary& s) {
+  char line[160];
+  std::snprintf(line, sizeof line, "ASD %.1f m, DS %.1f, AR %.1f, OR %.2f, collisions %.2f, route %.0f%%",
+                s.avg_safe_distance_m, s.driving_score, s.avg_return, s.off_road_rate, s.collision_rate,
+                100 * s.route_completion);
+  return line;
+}
+
 std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows) {
   std::ostringstream os;
   os << "| name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate |\n"

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <csignal>
+#include <cstdio>
 #include <filesystem>
 #include <iostream>
 #include <opencv2/core.hpp>
@@ -443,10 +444,8 @@ bool Trainer::Evaluate() {
   }
   ++eval_rounds_;
   if (!options_.quiet)
-    std::fprintf(stderr, "[eval] %lld steps: ASD %.1f m, DS %.1f, AR %.1f, OR %.2f, collisions %.2f, route %.0f%%\n",
-                 static_cast<long long>(env_steps_), r.summary.avg_safe_distance_m, r.summary.driving_score,
-                 r.summary.avg_return, r.summary.off_road_rate, r.summary.collision_rate,
-                 100 * r.summary.route_completion);
+    std::fprintf(stderr, "[eval] %lld steps: %s\n", static_cast<long long>(env_steps_),
+                 FormatSummaryLine(r.summary).c_str());
   return true;
 }
 

@@ -162,3 +162,9 @@ TEST_CASE("FormatSummaryTable prints one Markdown row per summary", "[metrics]")
         std::string::npos);
   CHECK(std::count(t.begin(), t.end(), '\n') == 4);
 }
+
+TEST_CASE("FormatSummaryLine prints every headline figure on one line", "[metrics]") {
+  const Summary b =
+      egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision)});
+  CHECK(egads::FormatSummaryLine(b) == "ASD 50.0 m, DS -30.0, AR -150.0, OR 0.00, collisions 1.00, route 10%");
+}

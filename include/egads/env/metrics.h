@@ -111,4 +111,8 @@ Summary Summarize(const std::vector<EpisodeRecord>& episodes);
 // | name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate |
 std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows);
 
+// One line for progress output: "ASD 123.4 m, DS 567.8, AR 9.0, OR 0.10,
+// collisions 0.05, route 80%".
+std::string FormatSummaryLine(const Summary& s);
+
 }  // namespace egads
