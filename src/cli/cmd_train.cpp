@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "egads/cli/commands.h"
+#include "egads/common/child_process.h"
 #include "egads/common/error.h"
 #include "egads/train/evaluate.h"
 #include "egads/env/route_follower.h"
@@ -90,24 +91,26 @@ void RunEval(const EvalArgs& a) {
                                                               : a.nets;
   for (const std::string& n : nets)
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
+  // Loaded here so that a bad checkpoint fails at once; it runs no parallel
+  // region, so the children below may fork from it (RunInChild).
   std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
   nlohmann::json out = nlohmann::json::object();
   std::vector<std::pair<std::string, Summary>> rows;
-  // Each network on its own: a failure on one keeps and prints what the
-  // others finished, then fails naming it.
+  // Each network in a child process of its own: a failure on one, even a
+  // SUMO assertion that aborts, keeps and prints what the others finished,
+  // then fails naming it.
   std::exception_ptr failed;
   for (const std::string& net : nets) {
     try {
-      EnvOptions env_opts = config.env;
-      env_opts.net_file = net;
-      env_opts.routes_file = BundledRoutesFor(net);
-      env_opts.sumo_route_files = scenario_env.sumo_route_files;
-      env_opts.additional_files = scenario_env.additional_files;
-      if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
-      env_opts.seed = a.seed;
-      ApplyGuiFlags(a.gui, &env_opts);
-      EvalResult r;
-      {
+      const nlohmann::json result = nlohmann::json::parse(RunInChild("evaluating on " + net, [&] {
+        EnvOptions env_opts = config.env;
+        env_opts.net_file = net;
+        env_opts.routes_file = BundledRoutesFor(net);
+        env_opts.sumo_route_files = scenario_env.sumo_route_files;
+        env_opts.additional_files = scenario_env.additional_files;
+        if (!a.mode.empty()) env_opts.mode = ParseRouteMode(a.mode, "--mode");
+        env_opts.seed = a.seed;
+        ApplyGuiFlags(a.gui, &env_opts);
         DrivingEnv env(env_opts);
         const EvalObserver frames = a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + NetName(net));
         std::optional<StepCsv> csv;
@@ -116,26 +119,26 @@ void RunEval(const EvalArgs& a) {
           fs::create_directories(a.steps_csv, ignored);
           csv.emplace(a.steps_csv + "/" + NetName(net) + ".csv");
         }
-        r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train, [&](const EvalStep& s) {
+        const EvalResult r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train, [&](const EvalStep& s) {
           if (frames) frames(s);
           if (csv) csv->Write(s.episode + 1, s.step + 1, env, *s.result);
         }, a.sample_actions);
-      }
-      nlohmann::json episodes = nlohmann::json::array();
-      for (size_t i = 0; i < r.episodes.size(); ++i) {
-        episodes.push_back(r.episodes[i].ToJson());
-        episodes.back()["return_train"] = r.returns_train[i];
-      }
-      nlohmann::json summary = r.summary.ToJson();
-      summary["AR_train"] = r.avg_return_train;
+        nlohmann::json episodes = nlohmann::json::array();
+        for (size_t i = 0; i < r.episodes.size(); ++i) {
+          episodes.push_back(r.episodes[i].ToJson());
+          episodes.back()["return_train"] = r.returns_train[i];
+        }
+        nlohmann::json summary = r.summary.ToJson();
+        summary["AR_train"] = r.avg_return_train;
+        return nlohmann::json{{"name", NetName(net)}, {"net", net}, {"summary", summary}, {"episodes", episodes}}.dump();
+      }));
       // Keyed by the path as given: two nets may share a file name (DRT/osm.net.xml, A10KW/osm.net.xml).
-      out[net] = {{"name", NetName(net)}, {"net", net}, {"summary", summary}, {"episodes", episodes}};
-      rows.push_back({NetName(net), r.summary});
-      // The whole summary as each network finishes: a simulator that aborts
-      // the process on a later network (a SUMO assertion) leaves these lines.
-      std::cerr << "[eval] " << NetName(net) << ": " << FormatSummaryLine(r.summary) << "\n";
+      out[net] = result;
+      const Summary summary = Summary::FromJson(result["summary"]);
+      rows.push_back({NetName(net), summary});
+      std::cerr << "[eval] " << NetName(net) << ": " << FormatSummaryLine(summary) << "\n";
     } catch (const egads::Error& e) {
-      std::cerr << "[eval] " << net << ": failed\n";
+      std::cerr << "[eval] " << net << ": failed: " << e.what() << "\n";
       if (!failed) failed = std::current_exception();
     }
   }

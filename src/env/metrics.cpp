@@ -69,6 +69,20 @@ nlohmann::json Summary::ToJson() const {
           {"episodes", episodes}};
 }
 
+Summary Summary::FromJson(const nlohmann::json& j) {
+  Summary s;
+  s.off_road_rate = j.at("OR").get<double>();
+  s.completion_rate = j.at("ER").get<double>();
+  s.avg_safe_distance_m = j.at("ASD").get<double>();
+  s.avg_return = j.at("AR").get<double>();
+  s.driving_score = j.at("DS").get<double>();
+  s.avg_return_f2 = j.at("AR_f2").get<double>();
+  s.route_completion = j.at("route_completion").get<double>();
+  s.collision_rate = j.at("collision_rate").get<double>();
+  s.episodes = j.at("episodes").get<int>();
+  return s;
+}
+
 Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
   Summary s;
   s.episodes = static_cast<int>(episodes.size());

@@ -168,3 +168,12 @@ TEST_CASE("FormatSummaryLine prints every headline figure on one line", "[metric
       egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision)});
   CHECK(egads::FormatSummaryLine(b) == "ASD 50.0 m, DS -30.0, AR -150.0, OR 0.00, collisions 1.00, route 10%");
 }
+
+TEST_CASE("Summary::FromJson reads back what ToJson wrote", "[metrics]") {
+  const Summary s = egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision),
+                                      Episode(500, 500, 100.0, 400.0, 0.6, TerminationReason::kMaxSteps)});
+  const Summary back = Summary::FromJson(nlohmann::json::parse(s.ToJson().dump()));
+  CHECK(back.ToJson() == s.ToJson());
+  CHECK(back.episodes == 2);
+  CHECK(back.collision_rate == 0.5);
+}

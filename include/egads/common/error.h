@@ -27,6 +27,9 @@ class IoError : public Error {
  public:
   IoError(const std::string& path, const std::string& expected, const std::string& detail = "")
       : Error(path + ": expected " + expected + (detail.empty() ? "" : " (" + detail + ")")) {}
+  // An IoError's whole message, as another process reported it (RunInChild).
+  struct Message {};
+  IoError(Message, const std::string& what) : Error(what) {}
 };
 
 // Bad user input: a config key, CLI flag or argument with a bad value.
@@ -34,6 +37,9 @@ class ConfigError : public Error {
  public:
   ConfigError(const std::string& key, const std::string& value, const std::string& allowed)
       : Error(key + " = '" + value + "' is invalid: expected " + allowed) {}
+  // A ConfigError's whole message, as another process reported it (RunInChild).
+  struct Message {};
+  ConfigError(Message, const std::string& what) : Error(what) {}
 };
 
 // Failure inside the simulator (libsumo), with the call and context.

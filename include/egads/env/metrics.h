@@ -103,6 +103,8 @@ struct Summary {
   // Keys "OR", "ER", "ASD", "AR", "DS", "route_completion",
   // "collision_rate", "episodes", and "AR_f2".
   nlohmann::json ToJson() const;
+  // The inverse of ToJson (a summary another process wrote).
+  static Summary FromJson(const nlohmann::json& j);
 };
 
 Summary Summarize(const std::vector<EpisodeRecord>& episodes);
