@@ -159,4 +159,8 @@ if(EGADS_BUILD_TESTS AND TARGET egads)
   # replay): truncations, byte flips, oversized tags; exit 0 or 2, never 1 or a signal.
   egads_fault_test("faults: damaged nets, routes, configs, checkpoints and replays exit 0 or 2, never 1 or a signal"
                    fuzz_readers.sh 900)
+  # A study's training process killed by a signal is restarted from its
+  # checkpoint and finishes with one history.
+  egads_fault_test("faults: a study restarts a run killed by a signal from its checkpoint"
+                   study_restarts_killed_run.sh 600)
 endif()

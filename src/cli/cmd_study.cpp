@@ -34,7 +34,7 @@ struct StudyArgs {
                                  out, demos;
   std::vector<std::string> sets;
   int64_t steps = 0, eval_every = 2500;
-  int eval_episodes = 10, parallel = 1, threads = 0;
+  int eval_episodes = 10, parallel = 1, threads = 0, retries = 2;
   bool resume = false, report_only = false;
 };
 
@@ -118,6 +118,13 @@ void RunStudy(const StudyArgs& a) {
   std::vector<size_t> order;
   for (size_t s = 0; s < seeds.size(); ++s)
     for (size_t c = 0; c < configs.size(); ++c) order.push_back(c * seeds.size() + s);
+  // The arguments that continue a run from its checkpoint.
+  auto resume_args = [&](const StudyRun& r) {
+    std::vector<std::string> args = {"train", "--out", r.dir, "--quiet"};
+    if (a.steps > 0) args.insert(args.end(), {"--steps", std::to_string(a.steps)});
+    args.push_back("--resume");
+    return args;
+  };
   for (size_t i : order) {
     const StudyRun& r = runs[i];
     const bool started = CheckpointDir(r.dir).HasAny();
@@ -126,11 +133,12 @@ void RunStudy(const StudyArgs& a) {
     RunCurve curve = ReadRunCurve(r);
     if (a.steps > 0) curve.total_steps = a.steps;  // the study's budget decides what is finished
     if (started && curve.finished()) continue;
-    std::vector<std::string> args = {"train", "--out", r.dir, "--quiet"};
-    if (a.steps > 0) args.insert(args.end(), {"--steps", std::to_string(a.steps)});
+    std::vector<std::string> args;
     if (started) {
-      args.push_back("--resume");
+      args = resume_args(r);
     } else {
+      args = {"train", "--out", r.dir, "--quiet"};
+      if (a.steps > 0) args.insert(args.end(), {"--steps", std::to_string(a.steps)});
       if (fs::exists(r.dir)) fs::remove_all(r.dir);  // a run that never reached its first checkpoint
       args.insert(args.end(), {"--config", configs[i / seeds.size()], "--net", a.net, "--seed", std::to_string(r.seed),
                                "--set", "train.eval_every=" + std::to_string(a.eval_every), "--set",
@@ -155,6 +163,7 @@ void RunStudy(const StudyArgs& a) {
   std::map<pid_t, size_t> running;
   size_t next = 0;
   int failures = 0;
+  std::map<size_t, int> restarts;  // per run
   while (next < jobs.size() || !running.empty()) {
     while (!g_study_stop && next < jobs.size() && static_cast<int>(running.size()) < a.parallel) {
       const Job& j = jobs[next++];
@@ -179,11 +188,20 @@ void RunStudy(const StudyArgs& a) {
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    std::cerr << "[study] " << runs[it->second].Name() << (ok ? " finished" : " stopped with an error (see train.log)")
-              << "\n";
-    failures += ok ? 0 : 1;
+    const size_t run = it->second;
     running.erase(it);
+    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    // A run killed by a signal it did not ask for (a SUMO assertion's abort,
+    // the OOM killer) continues from its last checkpoint.
+    if (WIFSIGNALED(status) && !g_study_stop && restarts[run] < a.retries && CheckpointDir(runs[run].dir).HasAny()) {
+      ++restarts[run];
+      std::cerr << "[study] " << runs[run].Name() << " was killed by signal " << WTERMSIG(status)
+                << "; restarting it from its checkpoint (" << restarts[run] << " of " << a.retries << ")\n";
+      jobs.push_back({run, resume_args(runs[run])});
+      continue;
+    }
+    std::cerr << "[study] " << runs[run].Name() << (ok ? " finished" : " stopped with an error (see train.log)") << "\n";
+    failures += ok ? 0 : 1;
     report();  // a fresh table after every run
   }
   sigaction(SIGINT, &previous_int, nullptr);
@@ -214,6 +232,10 @@ void AddStudyCommand(CLI::App& app) {
   cmd->add_option("--parallel", a->parallel, "Runs at a time, each its own process")->capture_default_str();
   cmd->add_option("--threads", a->threads, "Threads per run (agent.threads; default: the config's)")->check(kPositiveInt);
   cmd->add_option("--demos", a->demos, "Demonstration datasets passed to every run (egads train --demos)");
+  cmd->add_option("--retries", a->retries,
+                  "Restarts from its checkpoint of a run killed by a signal (a simulator abort, the OOM killer)")
+      ->check(kNonNegativeInt)
+      ->capture_default_str();
   cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");
   cmd->add_option("--out", a->out, "Study directory: one run directory per config and seed")->required();
   cmd->add_flag("--resume", a->resume, "Continue every unfinished run in --out");
