@@ -163,4 +163,8 @@ if(EGADS_BUILD_TESTS AND TARGET egads)
   # checkpoint and finishes with one history.
   egads_fault_test("faults: a study restarts a run killed by a signal from its checkpoint"
                    study_restarts_killed_run.sh 600)
+  # Writes that fail (a full disk, as a file size limit): exit 2 naming the
+  # file, the last checkpoint kept, and the run resumes to one history.
+  egads_fault_test("faults: failing writes (full disk) stop a run with exit 2 and it resumes to one history"
+                   write_failure.sh 600)
 endif()
