@@ -8,6 +8,7 @@
 
 #include <fcntl.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cstring>
 #include <csignal>
@@ -34,7 +35,7 @@ struct StudyArgs {
                                  out, demos;
   std::vector<std::string> sets;
   int64_t steps = 0, eval_every = 2500;
-  int eval_episodes = 10, parallel = 1, threads = 0, retries = 2;
+  int eval_episodes = 10, parallel = 1, threads = 0, retries = 2, final_episodes = 0;
   bool resume = false, report_only = false;
 };
 
@@ -54,12 +55,18 @@ std::string SelfExe() {
   return p.string();
 }
 
-// Starts `egads train` for one run with its output in DIR/train.log.
-pid_t Launch(const std::string& exe, const std::vector<std::string>& args, const std::string& log) {
+// Starts an egads command for one run with its stderr appended to
+// DIR/train.log, and its stdout there too or, if stdout_path is given, in
+// that file.
+pid_t Launch(const std::string& exe, const std::vector<std::string>& args, const std::string& log,
+             const std::string& stdout_path = "") {
   posix_spawn_file_actions_t actions;
   posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
-  posix_spawn_file_actions_adddup2(&actions, 1, 2);
+  posix_spawn_file_actions_addopen(&actions, 2, log.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
+  if (stdout_path.empty())
+    posix_spawn_file_actions_adddup2(&actions, 2, 1);
+  else
+    posix_spawn_file_actions_addopen(&actions, 1, stdout_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
   std::vector<char*> argv;
   argv.push_back(const_cast<char*>(exe.c_str()));
   for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
@@ -111,6 +118,7 @@ void RunStudy(const StudyArgs& a) {
   struct Job {
     size_t run;
     std::vector<std::string> args;
+    bool final_eval = false;  // egads eval of the finished run, stdout to final_eval.json
   };
   std::vector<Job> jobs;
   // Seed-major order: with fewer slots than runs, every config gets its
@@ -151,8 +159,25 @@ void RunStudy(const StudyArgs& a) {
     }
     jobs.push_back({i, args});
   }
-  std::cerr << "[study] " << runs.size() << " runs, " << jobs.size() << " to run, " << a.parallel
-            << " at a time; logs in each run's train.log\n";
+  // The final evaluation of a finished run: the final checkpoint on the
+  // training network, deterministic actions, its own seed (not a training
+  // round's), JSON written to a temporary name and renamed once complete.
+  auto final_eval_job = [&](size_t run) {
+    std::vector<std::string> args = {"eval", "--run", runs[run].dir, "--episodes", std::to_string(a.final_episodes),
+                                     "--seed", "1000", "--json"};
+    if (a.threads > 0) args.insert(args.end(), {"--threads", std::to_string(a.threads)});
+    return Job{run, args, true};
+  };
+  const size_t train_jobs = jobs.size();
+  if (a.final_episodes > 0)
+    for (size_t i : order) {
+      const bool queued = std::any_of(jobs.begin(), jobs.begin() + static_cast<std::ptrdiff_t>(train_jobs),
+                                      [&](const Job& j) { return j.run == i; });
+      if (!queued && !fs::exists(runs[i].dir + "/final_eval.json")) jobs.push_back(final_eval_job(i));
+    }
+  std::cerr << "[study] " << runs.size() << " runs, " << train_jobs << " to run, ";
+  if (jobs.size() > train_jobs) std::cerr << jobs.size() - train_jobs << " final evaluation(s) to run, ";
+  std::cerr << a.parallel << " at a time; logs in each run's train.log\n";
   // Without SA_RESTART, so that a signal interrupts waitpid below.
   struct sigaction stop_action {}, previous_int{}, previous_term{};
   stop_action.sa_handler = OnStudySignal;
@@ -160,16 +185,17 @@ void RunStudy(const StudyArgs& a) {
   sigaction(SIGINT, &stop_action, &previous_int);
   sigaction(SIGTERM, &stop_action, &previous_term);
   bool forwarded = false;
-  std::map<pid_t, size_t> running;
+  std::map<pid_t, Job> running;
   size_t next = 0;
   int failures = 0;
   std::map<size_t, int> restarts;  // per run
   while (next < jobs.size() || !running.empty()) {
     while (!g_study_stop && next < jobs.size() && static_cast<int>(running.size()) < a.parallel) {
-      const Job& j = jobs[next++];
+      const Job j = jobs[next++];
       CreateDirectories(runs[j.run].dir, "a run of the study");
-      running[Launch(exe, j.args, runs[j.run].dir + "/train.log")] = j.run;
-      std::cerr << "[study] started " << runs[j.run].Name() << "\n";
+      const std::string out = j.final_eval ? runs[j.run].dir + "/final_eval.json.tmp" : "";
+      running[Launch(exe, j.args, runs[j.run].dir + "/train.log", out)] = j;
+      std::cerr << "[study] " << (j.final_eval ? "final evaluation of " : "started ") << runs[j.run].Name() << "\n";
     }
     if (running.empty()) break;
     int status = 0;
@@ -188,9 +214,23 @@ void RunStudy(const StudyArgs& a) {
     }
     auto it = running.find(pid);
     if (it == running.end()) continue;
-    const size_t run = it->second;
+    const Job job = it->second;
+    const size_t run = job.run;
     running.erase(it);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
+    if (job.final_eval) {
+      const std::string path = runs[run].dir + "/final_eval.json";
+      std::error_code ignored;
+      if (ok)
+        fs::rename(path + ".tmp", path);
+      else
+        fs::remove(path + ".tmp", ignored);
+      std::cerr << "[study] final evaluation of " << runs[run].Name()
+                << (ok ? " written to " + path : std::string(" failed (see train.log)")) << "\n";
+      failures += ok ? 0 : 1;
+      if (ok) report();
+      continue;
+    }
     // A run killed by a signal it did not ask for (a SUMO assertion's abort,
     // the OOM killer) continues from its last checkpoint.
     if (WIFSIGNALED(status) && !g_study_stop && restarts[run] < a.retries && CheckpointDir(runs[run].dir).HasAny()) {
@@ -202,6 +242,11 @@ void RunStudy(const StudyArgs& a) {
     }
     std::cerr << "[study] " << runs[run].Name() << (ok ? " finished" : " stopped with an error (see train.log)") << "\n";
     failures += ok ? 0 : 1;
+    if (ok && a.final_episodes > 0 && !g_study_stop) {
+      RunCurve curve = ReadRunCurve(runs[run]);
+      if (a.steps > 0) curve.total_steps = a.steps;
+      if (curve.finished()) jobs.push_back(final_eval_job(run));  // not for a run stopped before its budget
+    }
     report();  // a fresh table after every run
   }
   sigaction(SIGINT, &previous_int, nullptr);
@@ -234,6 +279,11 @@ void AddStudyCommand(CLI::App& app) {
   cmd->add_option("--demos", a->demos, "Demonstration datasets passed to every run (egads train --demos)");
   cmd->add_option("--retries", a->retries,
                   "Restarts from its checkpoint of a run killed by a signal (a simulator abort, the OOM killer)")
+      ->check(kNonNegativeInt)
+      ->capture_default_str();
+  cmd->add_option("--final-episodes", a->final_episodes,
+                  "After a run reaches its budget, evaluate its final checkpoint on this many episodes into "
+                  "RUN/final_eval.json; the tables gain its ASD, OR and collision rate (0 = off)")
       ->check(kNonNegativeInt)
       ->capture_default_str();
   cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");

@@ -23,6 +23,27 @@ double Median(std::vector<double> v) {
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
 }
 
+// RUN/final_eval.json: `egads eval --json` output, one network.
+std::optional<FinalEval> ReadFinalEval(const std::string& path) {
+  std::ifstream in(path);
+  if (!in) return std::nullopt;
+  try {
+    const nlohmann::json j = nlohmann::json::parse(in);
+    if (!j.is_object() || j.size() != 1) throw std::invalid_argument("not one network's result");
+    const nlohmann::json& s = j.begin().value().at("summary");
+    FinalEval f;
+    f.episodes = s.at("episodes").get<int64_t>();
+    f.asd_m = s.at("ASD").get<double>();
+    f.ds = s.at("DS").get<double>();
+    f.off_road_rate = s.at("OR").get<double>();
+    f.collision_rate = s.at("collision_rate").get<double>();
+    f.route_completion = s.at("route_completion").get<double>();
+    return f;
+  } catch (const std::exception& e) {
+    throw IoError(path, "the JSON of `egads eval --json` on one network (a study's final evaluation)", e.what());
+  }
+}
+
 }  // namespace
 
 RunCurve ReadRunCurve(const StudyRun& run) {
@@ -67,6 +88,7 @@ RunCurve ReadRunCurve(const StudyRun& run) {
     p.route_completion = s.value("route_completion", 0.0);
     c.evals.push_back(p);
   }
+  c.final_eval = ReadFinalEval(run.dir + "/final_eval.json");
   return c;
 }
 
@@ -94,6 +116,13 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
                              : nlohmann::json(nullptr);
     }
     r["first_reach_asd_m"] = reach;
+    r["final_eval"] = c.final_eval ? nlohmann::json{{"episodes", c.final_eval->episodes},
+                                                    {"ASD", c.final_eval->asd_m},
+                                                    {"DS", c.final_eval->ds},
+                                                    {"OR", c.final_eval->off_road_rate},
+                                                    {"collision_rate", c.final_eval->collision_rate},
+                                                    {"route_completion", c.final_eval->route_completion}}
+                                   : nlohmann::json(nullptr);
     runs.push_back(r);
   }
   return {{"thresholds_m", thresholds}, {"runs", runs}};
@@ -104,9 +133,21 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   md << "Episodes / env steps / wall hours to the first evaluation with ASD >= the threshold (\"—\" = not reached).\n\n";
   md << "| run | env steps |";
   for (double t : thresholds) md << " ASD " << FormatFixed(t, 0) << " m |";
-  md << " last ASD (m) | last DS | last OR | last collision rate |\n|---|---:|";
+  const bool any_final = std::any_of(curves.begin(), curves.end(), [](const RunCurve& c) { return c.final_eval.has_value(); });
+  md << " last ASD (m) | last DS | last OR | last collision rate |";
+  if (any_final) md << " final eval: ASD (m) / OR / collision rate (episodes) |";
+  md << "\n|---|---:|";
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
-  md << "---:|---:|---:|---:|\n";
+  md << "---:|---:|---:|---:|" << (any_final ? "---:|" : "") << "\n";
+  auto final_cell = [&](const RunCurve& c) {
+    if (!any_final) return std::string();
+    if (!c.final_eval) return std::string(" — |");
+    const FinalEval& f = *c.final_eval;
+    std::ostringstream cell;
+    cell << " " << FormatFixed(f.asd_m, 1) << " / " << FormatFixed(f.off_road_rate, 2) << " / "
+         << FormatFixed(f.collision_rate, 2) << " (" << f.episodes << ") |";
+    return cell.str();
+  };
   for (const RunCurve& c : curves) {
     const char* status = c.finished() ? "" : c.env_steps == 0 ? " (not started)" : " (unfinished)";
     md << "| " << c.run.Name() << " | " << c.env_steps << status << " |";
@@ -117,12 +158,12 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
          << " |";
     }
     if (c.evals.empty()) {
-      md << " — | — | — | — |\n";
+      md << " — | — | — | — |" << final_cell(c) << "\n";
       continue;
     }
     const EvalPoint& p = c.evals.back();
     md << " " << FormatFixed(p.asd_m, 1) << " | " << FormatFixed(p.ds, 1) << " | " << FormatFixed(p.off_road_rate, 2) << " | "
-       << FormatFixed(p.collision_rate, 2) << " |\n";
+       << FormatFixed(p.collision_rate, 2) << " |" << final_cell(c) << "\n";
   }
   // Per config: medians over seeds of the runs that reached each threshold.
   std::map<std::string, std::vector<const RunCurve*>> by_config;

@@ -429,25 +429,37 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
       " --set agent.belief=16 --set agent.stoch=4 --set agent.hidden=16 --set agent.cnn_depth=4"
       " --set agent.batch=2 --set agent.chunk=4 --set agent.horizon=3 --set env.vehicles=20"
       " --set train.prefill_steps=60 --set train.train_every=30 --set train.train_iters=1"
-      " --set train.checkpoint_every=60";
+      " --set train.checkpoint_every=60 --final-episodes 2";
   RunResult first = RunEgads(args);
   INFO(first.out);
   REQUIRE(first.exit_code == 0);
-  for (const char* f : {"study.json", "study.md", "study.png", "smoke_s3/metrics.jsonl", "smoke_s4/train.log"})
+  for (const char* f : {"study.json", "study.md", "study.png", "smoke_s3/metrics.jsonl", "smoke_s4/train.log",
+                        "smoke_s3/final_eval.json", "smoke_s4/final_eval.json"})
     CHECK(std::filesystem::exists(dir + "/" + f));
+  CHECK_FALSE(std::filesystem::exists(dir + "/smoke_s3/final_eval.json.tmp"));
   nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/study.json"));
   REQUIRE(j["runs"].size() == 2);
   CHECK(j["runs"][1]["seed"] == 4);
   CHECK(j["runs"][0]["finished"] == true);
   CHECK(j["runs"][0]["evals"].size() >= 1);
-  CHECK_THAT(first.out, Catch::Contains("| smoke_s3 |") && Catch::Contains("ASD 50 m"));
+  CHECK(j["runs"][1]["final_eval"]["episodes"] == 2);  // the final checkpoint, on more episodes than a round's 1
+  CHECK_THAT(first.out, Catch::Contains("| smoke_s3 |") && Catch::Contains("ASD 50 m") &&
+                            Catch::Contains("final eval: ASD (m) / OR / collision rate (episodes)") &&
+                            Catch::Contains(" (2) |"));
   // Again without --resume: refused; with it: nothing left to run.
   RunResult again = RunEgads(args);
   CHECK(again.exit_code == 2);
   CHECK_THAT(again.out, Catch::Contains("--resume"));
   RunResult resumed = RunEgads(args + " --resume");
   CHECK(resumed.exit_code == 0);
-  CHECK_THAT(resumed.out, Catch::Contains("0 to run"));
+  CHECK_THAT(resumed.out, Catch::Contains("0 to run") && !Catch::Contains("final evaluation"));
+  // A finished run that lacks its final evaluation gets it on --resume.
+  std::filesystem::remove(dir + "/smoke_s4/final_eval.json");
+  RunResult evaluated = RunEgads(args + " --resume");
+  INFO(evaluated.out);
+  CHECK(evaluated.exit_code == 0);
+  CHECK_THAT(evaluated.out, Catch::Contains("0 to run, 1 final evaluation(s) to run"));
+  CHECK(std::filesystem::exists(dir + "/smoke_s4/final_eval.json"));
 
   // Both runs in one report: a PNG of six charts, and a CSV with one row per
   // evaluation round and training episode of each run.

@@ -68,6 +68,21 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK(png.rows == 800);
   CHECK_FALSE(fs::exists(out + "/study.tmp.png"));
 
+  // The final evaluation (egads eval --json of the run) joins the tables.
+  std::ofstream(a.dir + "/final_eval.json")
+      << nlohmann::json{{"town03.net.xml", {{"summary", {{"episodes", 50}, {"ASD", 151.3}, {"DS", 900.0}, {"OR", 0.44},
+                                                          {"collision_rate", 0.12}, {"route_completion", 0.7}}}}}}
+             .dump();
+  curves[0] = egads::ReadRunCurve(a);
+  REQUIRE(curves[0].final_eval);
+  CHECK(curves[0].final_eval->off_road_rate == Approx(0.44));
+  const std::string with_final = egads::StudyMarkdown(curves, {50, 100, 200});
+  CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | 151.3 / 0.44 / 0.12 (50) |"));  // run 1: last round, final
+  CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | — |"));                         // run 2: none
+  CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
+  std::ofstream(a.dir + "/final_eval.json") << "{\"town03.net.xml\": {\"summary\": {\"ASD\": 1}}}";
+  CHECK_THROWS_WITH(egads::ReadRunCurve(a), Catch::Contains("final_eval.json") && Catch::Contains("episodes"));
+
   // A malformed line that is not the last names the file and the line.
   egads::StudyRun bad{"x", 1, FakeRun("bad", {10}, 100, "not json\n{}\n")};
   CHECK_THROWS_WITH(egads::ReadRunCurve(bad), Catch::Contains("metrics.jsonl") && Catch::Contains("line 3"));

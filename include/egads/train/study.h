@@ -32,17 +32,27 @@ struct EvalPoint {
   double asd_m = 0.0, ds = 0.0, ar = 0.0, off_road_rate = 0.0, collision_rate = 0.0, route_completion = 0.0;
 };
 
+// The final checkpoint evaluated on more episodes than a round has
+// (`egads study --final-episodes`): RUN/final_eval.json, the JSON of
+// `egads eval --json` on the training network.
+struct FinalEval {
+  int64_t episodes = 0;
+  double asd_m = 0.0, ds = 0.0, off_road_rate = 0.0, collision_rate = 0.0, route_completion = 0.0;
+};
+
 struct RunCurve {
   StudyRun run;
   std::vector<EvalPoint> evals;  // in order
+  std::optional<FinalEval> final_eval;
   int64_t env_steps = 0;         // the last line's count
   int64_t total_steps = 0;       // the run's target (config.json), 0 when unknown
   bool finished() const { return total_steps > 0 && env_steps >= total_steps; }
 };
 
-// Reads DIR/metrics.jsonl (and DIR/config.json for the target step count).
-// A missing metrics file gives an empty curve; a malformed line is an
-// IoError naming the file and line.
+// Reads DIR/metrics.jsonl (and DIR/config.json for the target step count,
+// DIR/final_eval.json when present). A missing metrics file gives an empty
+// curve; a malformed line is an IoError naming the file and line, a
+// malformed final_eval.json one naming that file.
 RunCurve ReadRunCurve(const StudyRun& run);
 
 struct Milestone {
@@ -55,7 +65,8 @@ std::optional<Milestone> FirstReach(const std::vector<EvalPoint>& evals, double 
 nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds_m);
 // Markdown: one row per run (episodes / env steps / wall hours to each
 // threshold, "—" when not reached; the last round's ASD, DS, OR and collision
-// rate), then the per-config medians over seeds.
+// rate; the final evaluation's when any run has one), then the per-config
+// medians over seeds.
 std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds_m);
 // study.json, study.md and study.png (eval ASD and DS against env steps, all
 // runs) in dir, each written to a temporary name and renamed.
