@@ -160,11 +160,13 @@ void RunStudy(const StudyArgs& a) {
     jobs.push_back({i, args});
   }
   // The final evaluation of a finished run: the final checkpoint on the
-  // training network, deterministic actions, its own seed (not a training
-  // round's), JSON written to a temporary name and renamed once complete.
+  // training network, deterministic actions, JSON written to a temporary
+  // name and renamed once complete. One seed for every run, so that all of
+  // them drive the same episodes, and not a training round's.
+  constexpr int kFinalEvalSeed = 1000;
   auto final_eval_job = [&](size_t run) {
-    std::vector<std::string> args = {"eval", "--run", runs[run].dir, "--episodes", std::to_string(a.final_episodes),
-                                     "--seed", "1000", "--json"};
+    std::vector<std::string> args = {"eval",   "--run", runs[run].dir, "--episodes", std::to_string(a.final_episodes),
+                                     "--seed", std::to_string(kFinalEvalSeed), "--json"};
     if (a.threads > 0) args.insert(args.end(), {"--threads", std::to_string(a.threads)});
     return Job{run, args, true};
   };
