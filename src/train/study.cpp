@@ -24,21 +24,13 @@ double Median(std::vector<double> v) {
 }
 
 // RUN/final_eval.json: `egads eval --json` output, one network.
-std::optional<FinalEval> ReadFinalEval(const std::string& path) {
+std::optional<Summary> ReadFinalEval(const std::string& path) {
   std::ifstream in(path);
   if (!in) return std::nullopt;
   try {
     const nlohmann::json j = nlohmann::json::parse(in);
     if (!j.is_object() || j.size() != 1) throw std::invalid_argument("not one network's result");
-    const nlohmann::json& s = j.begin().value().at("summary");
-    FinalEval f;
-    f.episodes = s.at("episodes").get<int64_t>();
-    f.asd_m = s.at("ASD").get<double>();
-    f.ds = s.at("DS").get<double>();
-    f.off_road_rate = s.at("OR").get<double>();
-    f.collision_rate = s.at("collision_rate").get<double>();
-    f.route_completion = s.at("route_completion").get<double>();
-    return f;
+    return Summary::FromJson(j.begin().value().at("summary"));
   } catch (const std::exception& e) {
     throw IoError(path, "the JSON of `egads eval --json` on one network (a study's final evaluation)", e.what());
   }
@@ -116,13 +108,7 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
                              : nlohmann::json(nullptr);
     }
     r["first_reach_asd_m"] = reach;
-    r["final_eval"] = c.final_eval ? nlohmann::json{{"episodes", c.final_eval->episodes},
-                                                    {"ASD", c.final_eval->asd_m},
-                                                    {"DS", c.final_eval->ds},
-                                                    {"OR", c.final_eval->off_road_rate},
-                                                    {"collision_rate", c.final_eval->collision_rate},
-                                                    {"route_completion", c.final_eval->route_completion}}
-                                   : nlohmann::json(nullptr);
+    r["final_eval"] = c.final_eval ? c.final_eval->ToJson() : nlohmann::json(nullptr);
     runs.push_back(r);
   }
   return {{"thresholds_m", thresholds}, {"runs", runs}};
@@ -142,9 +128,9 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   auto final_cell = [&](const RunCurve& c) {
     if (!any_final) return std::string();
     if (!c.final_eval) return std::string(" — |");
-    const FinalEval& f = *c.final_eval;
+    const Summary& f = *c.final_eval;
     std::ostringstream cell;
-    cell << " " << FormatFixed(f.asd_m, 1) << " / " << FormatFixed(f.off_road_rate, 2) << " / "
+    cell << " " << FormatFixed(f.avg_safe_distance_m, 1) << " / " << FormatFixed(f.off_road_rate, 2) << " / "
          << FormatFixed(f.collision_rate, 2) << " (" << f.episodes << ") |";
     return cell.str();
   };

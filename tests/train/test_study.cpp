@@ -69,10 +69,12 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_FALSE(fs::exists(out + "/study.tmp.png"));
 
   // The final evaluation (egads eval --json of the run) joins the tables.
-  std::ofstream(a.dir + "/final_eval.json")
-      << nlohmann::json{{"town03.net.xml", {{"summary", {{"episodes", 50}, {"ASD", 151.3}, {"DS", 900.0}, {"OR", 0.44},
-                                                          {"collision_rate", 0.12}, {"route_completion", 0.7}}}}}}
-             .dump();
+  egads::Summary final_summary;
+  final_summary.episodes = 50;
+  final_summary.avg_safe_distance_m = 151.3;
+  final_summary.off_road_rate = 0.44;
+  final_summary.collision_rate = 0.12;
+  std::ofstream(a.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", final_summary.ToJson()}}}}.dump();
   curves[0] = egads::ReadRunCurve(a);
   REQUIRE(curves[0].final_eval);
   CHECK(curves[0].final_eval->off_road_rate == Approx(0.44));
@@ -80,7 +82,9 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | 151.3 / 0.44 / 0.12 (50) |"));  // run 1: last round, final
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | — |"));                         // run 2: none
   CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
-  std::ofstream(a.dir + "/final_eval.json") << "{\"town03.net.xml\": {\"summary\": {\"ASD\": 1}}}";
+  nlohmann::json no_episodes = final_summary.ToJson();
+  no_episodes.erase("episodes");
+  std::ofstream(a.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", no_episodes}}}}.dump();
   CHECK_THROWS_WITH(egads::ReadRunCurve(a), Catch::Contains("final_eval.json") && Catch::Contains("episodes"));
 
   // A malformed line that is not the last names the file and the line.

@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include "egads/env/metrics.h"
+
 namespace egads {
 
 struct StudyRun {
@@ -32,18 +34,13 @@ struct EvalPoint {
   double asd_m = 0.0, ds = 0.0, ar = 0.0, off_road_rate = 0.0, collision_rate = 0.0, route_completion = 0.0;
 };
 
-// The final checkpoint evaluated on more episodes than a round has
-// (`egads study --final-episodes`): RUN/final_eval.json, the JSON of
-// `egads eval --json` on the training network.
-struct FinalEval {
-  int64_t episodes = 0;
-  double asd_m = 0.0, ds = 0.0, off_road_rate = 0.0, collision_rate = 0.0, route_completion = 0.0;
-};
-
 struct RunCurve {
   StudyRun run;
   std::vector<EvalPoint> evals;  // in order
-  std::optional<FinalEval> final_eval;
+  // The final checkpoint evaluated on more episodes than a round has
+  // (`egads study --final-episodes`): RUN/final_eval.json, the JSON of
+  // `egads eval --json` on the training network, when present.
+  std::optional<Summary> final_eval;
   int64_t env_steps = 0;         // the last line's count
   int64_t total_steps = 0;       // the run's target (config.json), 0 when unknown
   bool finished() const { return total_steps > 0 && env_steps >= total_steps; }
