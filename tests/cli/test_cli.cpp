@@ -23,10 +23,9 @@ struct RunResult {
   std::string out;  // stdout and stderr together
 };
 
-// `wrapper` runs before the binary, e.g. "xvfb-run -a".
-RunResult RunEgads(const std::string& args, bool stdout_only = false, const std::string& wrapper = "") {
-  const std::string cmd = wrapper + (wrapper.empty() ? "" : " ") + std::string(EGADS_BINARY_DIR) + "/egads " + args +
-                          (stdout_only ? " 2>/dev/null" : " 2>&1");
+// A shell command's exit code and output (what it writes to stdout; append
+// 2>&1 for stderr too).
+RunResult RunCommand(const std::string& cmd) {
   FILE* pipe = popen(cmd.c_str(), "r");
   REQUIRE(pipe);
   std::string out;
@@ -35,6 +34,12 @@ RunResult RunEgads(const std::string& args, bool stdout_only = false, const std:
   while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) out.append(buf.data(), n);
   int status = pclose(pipe);
   return {WEXITSTATUS(status), out};
+}
+
+// `wrapper` runs before the binary, e.g. "xvfb-run -a".
+RunResult RunEgads(const std::string& args, bool stdout_only = false, const std::string& wrapper = "") {
+  return RunCommand(wrapper + (wrapper.empty() ? "" : " ") + std::string(EGADS_BINARY_DIR) + "/egads " + args +
+                    (stdout_only ? " 2>/dev/null" : " 2>&1"));
 }
 
 // The codec (FourCC) and the frame count of a video file, as OpenCV reads it.
@@ -460,6 +465,18 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   CHECK(evaluated.exit_code == 0);
   CHECK_THAT(evaluated.out, Catch::Contains("0 to run, 1 final evaluation(s) to run"));
   CHECK(std::filesystem::exists(dir + "/smoke_s4/final_eval.json"));
+
+  // tools/study_rounds.py: each run's rounds and its final evaluation, with
+  // the share of episodes stuck and at the destination.
+  const std::string rounds_tool = "python3 " + std::string(EGADS_SOURCE_DIR) + "/tools/study_rounds.py ";
+  RunResult rounds = RunCommand(rounds_tool + dir + " 2>&1");
+  INFO(rounds.out);
+  CHECK(rounds.exit_code == 0);
+  CHECK_THAT(rounds.out, Catch::Contains("| stuck | destination |") && Catch::Contains("| smoke_s3 | final | 2 eval |") &&
+                             Catch::Contains("| smoke_s4 | final | 2 eval |"));
+  RunResult no_study = RunCommand(rounds_tool + dir + "/smoke_s3 2>&1");
+  CHECK(no_study.exit_code != 0);
+  CHECK_THAT(no_study.out, Catch::Contains("smoke_s3") && Catch::Contains("metrics.jsonl"));
 
   // Both runs in one report: a PNG of six charts, and a CSV with one row per
   // evaluation round and training episode of each run.
