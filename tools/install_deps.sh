@@ -5,7 +5,7 @@
 set -euo pipefail
 
 packages=(build-essential cmake pkg-config sumo sumo-tools libeigen3-dev libopencv-dev libceres-dev
-          nlohmann-json3-dev catch2 libcli11-dev libhdf5-dev libpugixml-dev python3-h5py strace
+          nlohmann-json3-dev catch2 libcli11-dev libhdf5-dev libpugixml-dev python3 python3-h5py strace
           xvfb xauth
           pybind11-dev python3-dev python3-numpy)
 if [[ "${1:-}" == "--bench" ]]; then
