@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <limits>
 #include <sstream>
 
 #include "egads/common/error.h"
@@ -66,6 +67,8 @@ nlohmann::json Summary::ToJson() const {
           {"AR_f2", avg_return_f2},
           {"route_completion", route_completion},
           {"collision_rate", collision_rate},
+          {"stuck_rate", stuck_rate},
+          {"destination_rate", destination_rate},
           {"episodes", episodes}};
 }
 
@@ -80,6 +83,12 @@ Summary Summary::FromJson(const nlohmann::json& j) {
   s.route_completion = j.at("route_completion").get<double>();
   s.collision_rate = j.at("collision_rate").get<double>();
   s.episodes = j.at("episodes").get<int>();
+  auto optional_rate = [&](const char* key) {
+    const bool unknown = !j.contains(key) || j.at(key).is_null();  // NaN is written as null
+    return unknown ? std::numeric_limits<double>::quiet_NaN() : j.at(key).get<double>();
+  };
+  s.stuck_rate = optional_rate("stuck_rate");
+  s.destination_rate = optional_rate("destination_rate");
   return s;
 }
 
@@ -88,8 +97,10 @@ Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
   s.episodes = static_cast<int>(episodes.size());
   if (episodes.empty()) return s;
   double completed = 0.0, total = 0.0;
-  int off_road = 0, collided = 0;
+  int off_road = 0, collided = 0, stuck = 0, arrived = 0;
   for (const EpisodeRecord& e : episodes) {
+    stuck += e.termination == TerminationReason::kStandstill || e.termination == TerminationReason::kMaxSteps ? 1 : 0;
+    arrived += e.reached_destination ? 1 : 0;
     completed += e.reached_destination ? e.max_steps : std::min(e.steps, e.max_steps);
     total += e.max_steps;
     off_road += e.off_road ? 1 : 0;
@@ -102,6 +113,8 @@ Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
   const double n = s.episodes;
   s.off_road_rate = off_road / n;
   s.collision_rate = collided / n;
+  s.stuck_rate = stuck / n;
+  s.destination_rate = arrived / n;
   s.completion_rate = total > 0.0 ? completed / total : 0.0;
   s.avg_safe_distance_m /= n;
   s.avg_return /= n;
@@ -112,22 +125,23 @@ Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
 }
 
 std::string FormatSummaryLine(const Summary& s) {
-  char line[160];
-  std::snprintf(line, sizeof line, "ASD %.1f m, DS %.1f, AR %.1f, OR %.2f, collisions %.2f, route %.0f%%",
-                s.avg_safe_distance_m, s.driving_score, s.avg_return, s.off_road_rate, s.collision_rate,
-                100 * s.route_completion);
+  char line[200];
+  std::snprintf(line, sizeof line,
+                "ASD %.1f m, DS %.1f, AR %.1f, OR %.2f, collisions %.2f, stuck %.2f, destination %.2f, route %.0f%%",
+                s.avg_safe_distance_m, s.driving_score, s.avg_return, s.off_road_rate, s.collision_rate, s.stuck_rate,
+                s.destination_rate, 100 * s.route_completion);
   return line;
 }
 
 std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows) {
   std::ostringstream os;
-  os << "| name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate |\n"
-     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  os << "| name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate | stuck | destination |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
   char buf[256];
   for (const auto& [name, s] : rows) {
-    std::snprintf(buf, sizeof(buf), " | %d | %.3f | %.3f | %.1f | %.2f | %.2f | %.3f | %.3f |\n",
-                  s.episodes, s.off_road_rate, s.completion_rate, s.avg_safe_distance_m,
-                  s.avg_return, s.driving_score, s.route_completion, s.collision_rate);
+    std::snprintf(buf, sizeof(buf), " | %d | %.3f | %.3f | %.1f | %.2f | %.2f | %.3f | %.3f | %.3f | %.3f |\n",
+                  s.episodes, s.off_road_rate, s.completion_rate, s.avg_safe_distance_m, s.avg_return,
+                  s.driving_score, s.route_completion, s.collision_rate, s.stuck_rate, s.destination_rate);
     std::string cell;
     for (char ch : name) {
       if (ch == '|') cell += '\\';  // keep the table's columns intact

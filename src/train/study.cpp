@@ -1,9 +1,11 @@
 #include "egads/train/study.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -78,6 +80,8 @@ RunCurve ReadRunCurve(const StudyRun& run) {
     p.off_road_rate = s.value("OR", 0.0);
     p.collision_rate = s.value("collision_rate", 0.0);
     p.route_completion = s.value("route_completion", 0.0);
+    p.stuck_rate = s.value("stuck_rate", std::numeric_limits<double>::quiet_NaN());
+    p.destination_rate = s.value("destination_rate", std::numeric_limits<double>::quiet_NaN());
     c.evals.push_back(p);
   }
   c.final_eval = ReadFinalEval(run.dir + "/final_eval.json");
@@ -99,7 +103,8 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
     for (const EvalPoint& p : c.evals)
       r["evals"].push_back({{"env_steps", p.env_steps}, {"episodes", p.episodes}, {"wall_s", p.wall_s},
                             {"ASD", p.asd_m}, {"DS", p.ds}, {"AR", p.ar}, {"OR", p.off_road_rate},
-                            {"collision_rate", p.collision_rate}, {"route_completion", p.route_completion}});
+                            {"collision_rate", p.collision_rate}, {"route_completion", p.route_completion},
+                            {"stuck_rate", p.stuck_rate}, {"destination_rate", p.destination_rate}});
     nlohmann::json reach = nlohmann::json::object();
     for (double t : thresholds) {
       std::optional<Milestone> m = FirstReach(c.evals, t);
@@ -169,6 +174,21 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
          << runs.size() << ") |";
     }
     md << "\n";
+  }
+  // Every round: how the episodes of each ended.
+  auto rate = [](double r) { return std::isnan(r) ? std::string("—") : FormatFixed(r, 2); };
+  md << "\nEvery evaluation round (episodes: training episodes so far; stuck: ended by standstill or the step limit):\n\n"
+     << "| run | env steps | episodes | ASD (m) | OR | collision rate | stuck | destination |\n"
+     << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  for (const RunCurve& c : curves) {
+    for (const EvalPoint& p : c.evals)
+      md << "| " << c.run.Name() << " | " << p.env_steps << " | " << p.episodes << " | " << FormatFixed(p.asd_m, 1) << " | "
+         << FormatFixed(p.off_road_rate, 2) << " | " << FormatFixed(p.collision_rate, 2) << " | " << rate(p.stuck_rate)
+         << " | " << rate(p.destination_rate) << " |\n";
+    if (const std::optional<Summary>& f = c.final_eval)
+      md << "| " << c.run.Name() << " | final | " << f->episodes << " eval | " << FormatFixed(f->avg_safe_distance_m, 1)
+         << " | " << FormatFixed(f->off_road_rate, 2) << " | " << FormatFixed(f->collision_rate, 2) << " | "
+         << rate(f->stuck_rate) << " | " << rate(f->destination_rate) << " |\n";
   }
   return md.str();
 }

@@ -9,6 +9,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
@@ -466,17 +467,12 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   CHECK_THAT(evaluated.out, Catch::Contains("0 to run, 1 final evaluation(s) to run"));
   CHECK(std::filesystem::exists(dir + "/smoke_s4/final_eval.json"));
 
-  // tools/study_rounds.py: each run's rounds and its final evaluation, with
-  // the share of episodes stuck and at the destination.
-  const std::string rounds_tool = "python3 " + std::string(EGADS_SOURCE_DIR) + "/tools/study_rounds.py ";
-  RunResult rounds = RunCommand(rounds_tool + dir + " 2>&1");
-  INFO(rounds.out);
-  CHECK(rounds.exit_code == 0);
-  CHECK_THAT(rounds.out, Catch::Contains("| stuck | destination |") && Catch::Contains("| smoke_s3 | final | 2 eval |") &&
-                             Catch::Contains("| smoke_s4 | final | 2 eval |"));
-  RunResult no_study = RunCommand(rounds_tool + dir + "/smoke_s3 2>&1");
-  CHECK(no_study.exit_code != 0);
-  CHECK_THAT(no_study.out, Catch::Contains("smoke_s3") && Catch::Contains("metrics.jsonl"));
+  // study.md: every round of each run and its final evaluation, with the
+  // shares of episodes stuck and at the destination.
+  std::ifstream md_file(dir + "/study.md");
+  const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
+  CHECK_THAT(md, Catch::Contains("| stuck | destination |") && Catch::Contains("| smoke_s3 | final | 2 eval |") &&
+                     Catch::Contains("| smoke_s4 | final | 2 eval |"));
 
   // Both runs in one report: a PNG of six charts, and a CSV with one row per
   // evaluation round and training episode of each run.

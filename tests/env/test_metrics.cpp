@@ -1,5 +1,6 @@
 #include <algorithm>
 #include <catch2/catch.hpp>
+#include <cmath>
 #include <string>
 #include <vector>
 
@@ -124,6 +125,8 @@ TEST_CASE("Summarize computes OR, ER, ASD, AR, DS as defined", "[metrics]") {
   CHECK(s.avg_return_f2 == Approx(20.0));
   CHECK(s.driving_score == Approx(0.65 * 30.0));
   CHECK(s.route_completion == Approx(0.475));
+  CHECK(s.stuck_rate == Approx(0.25));        // the step limit; kStandstill counts too (below)
+  CHECK(s.destination_rate == Approx(0.25));
 
   nlohmann::json j = s.ToJson();
   CHECK(j["OR"].get<double>() == Approx(0.25));
@@ -134,11 +137,17 @@ TEST_CASE("Summarize computes OR, ER, ASD, AR, DS as defined", "[metrics]") {
   CHECK(j["route_completion"].get<double>() == Approx(0.475));
   CHECK(j["collision_rate"].get<double>() == Approx(0.25));
   CHECK(j["episodes"] == 4);
+  CHECK(j["stuck_rate"].get<double>() == Approx(0.25));
+  CHECK(j["destination_rate"].get<double>() == Approx(0.25));
 
   // Mixed episode lengths weigh by max_steps.
   s = egads::Summarize({Episode(50, 100, 1.0, 0, 0, TerminationReason::kCollision),
                         Episode(300, 300, 1.0, 0, 0, TerminationReason::kMaxSteps)});
   CHECK(s.completion_rate == Approx(350.0 / 400.0));
+  s = egads::Summarize({Episode(50, 100, 1.0, 0, 0, TerminationReason::kStandstill),
+                        Episode(50, 100, 1.0, 0, 0, TerminationReason::kCollision)});
+  CHECK(s.stuck_rate == Approx(0.5));
+  CHECK(s.destination_rate == 0.0);
 }
 
 TEST_CASE("Summarize over no episodes is all zeros", "[metrics]") {
@@ -156,9 +165,9 @@ TEST_CASE("FormatSummaryTable prints one Markdown row per summary", "[metrics]")
       egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision)});
   const std::string t = egads::FormatSummaryTable({{"town03", a}, {"my|net", b}});
   CHECK(t.find("| name | episodes | OR | ER | ASD (m) | AR | DS |") == 0);
-  CHECK(t.find("| town03 | 1 | 0.000 | 1.000 | 400.0 | 100.00 | 100.00 | 0.600 | 0.000 |") !=
+  CHECK(t.find("| town03 | 1 | 0.000 | 1.000 | 400.0 | 100.00 | 100.00 | 0.600 | 0.000 | 1.000 | 0.000 |") !=
         std::string::npos);
-  CHECK(t.find("| my\\|net | 1 | 0.000 | 0.200 | 50.0 | -150.00 | -30.00 | 0.100 | 1.000 |") !=
+  CHECK(t.find("| my\\|net | 1 | 0.000 | 0.200 | 50.0 | -150.00 | -30.00 | 0.100 | 1.000 | 0.000 | 0.000 |") !=
         std::string::npos);
   CHECK(std::count(t.begin(), t.end(), '\n') == 4);
 }
@@ -166,7 +175,7 @@ TEST_CASE("FormatSummaryTable prints one Markdown row per summary", "[metrics]")
 TEST_CASE("FormatSummaryLine prints every headline figure on one line", "[metrics]") {
   const Summary b =
       egads::Summarize({Episode(100, 500, -150.0, 50.0, 0.1, TerminationReason::kCollision)});
-  CHECK(egads::FormatSummaryLine(b) == "ASD 50.0 m, DS -30.0, AR -150.0, OR 0.00, collisions 1.00, route 10%");
+  CHECK(egads::FormatSummaryLine(b) == "ASD 50.0 m, DS -30.0, AR -150.0, OR 0.00, collisions 1.00, stuck 0.00, destination 0.00, route 10%");
 }
 
 TEST_CASE("Summary::FromJson reads back what ToJson wrote", "[metrics]") {
@@ -176,4 +185,13 @@ TEST_CASE("Summary::FromJson reads back what ToJson wrote", "[metrics]") {
   CHECK(back.ToJson() == s.ToJson());
   CHECK(back.episodes == 2);
   CHECK(back.collision_rate == 0.5);
+  CHECK(back.stuck_rate == 0.5);
+  // A summary written before stuck_rate and destination_rate existed: unknown, not 0.
+  nlohmann::json old = s.ToJson();
+  old.erase("stuck_rate");
+  old.erase("destination_rate");
+  const Summary older = Summary::FromJson(old);
+  CHECK(std::isnan(older.stuck_rate));
+  CHECK(std::isnan(older.destination_rate));
+  CHECK(older.off_road_rate == s.off_road_rate);
 }

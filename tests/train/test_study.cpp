@@ -13,9 +13,10 @@ namespace fs = std::filesystem;
 namespace {
 
 // A run directory whose eval rounds have the given ASDs, 10 episodes and
-// 1000 steps (900 s) apart.
+// 1000 steps (900 s) apart; `endings`: the summaries carry the stuck and
+// destination shares (runs logged before those existed do not).
 std::string FakeRun(const std::string& name, const std::vector<double>& asds, int64_t total_steps,
-                    const std::string& tail = "") {
+                    const std::string& tail = "", bool endings = true) {
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data/study/" + name;
   fs::remove_all(dir);
   fs::create_directories(dir);
@@ -24,8 +25,10 @@ std::string FakeRun(const std::string& name, const std::vector<double>& asds, in
   for (size_t i = 0; i < asds.size(); ++i) {
     const int64_t steps = 1000 * static_cast<int64_t>(i + 1), episodes = 10 * static_cast<int64_t>(i + 1);
     m << nlohmann::json{{"kind", "episode"}, {"env_steps", steps - 1}, {"episodes", episodes}}.dump() << "\n";
+    nlohmann::json summary = {{"ASD", asds[i]}, {"DS", asds[i] / 2}, {"OR", 0.1}, {"collision_rate", 0.2}};
+    if (endings) summary.update({{"stuck_rate", 0.3}, {"destination_rate", 0.05 * static_cast<double>(i)}});
     m << nlohmann::json{{"kind", "eval"}, {"env_steps", steps}, {"episodes", episodes}, {"wall_s", 900.0 * (i + 1)},
-                        {"summary", {{"ASD", asds[i]}, {"DS", asds[i] / 2}, {"OR", 0.1}, {"collision_rate", 0.2}}}}
+                        {"summary", summary}}
                 .dump()
       << "\n";
   }
@@ -37,7 +40,7 @@ std::string FakeRun(const std::string& name, const std::vector<double>& asds, in
 
 TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   egads::StudyRun a{"nfrl_sc", 1, FakeRun("a", {10, 60, 40, 120}, 4000)};
-  egads::StudyRun b{"nfrl_sc", 2, FakeRun("b", {5, 20}, 4000, "{\"kind\": \"ev")};  // killed mid-line
+  egads::StudyRun b{"nfrl_sc", 2, FakeRun("b", {5, 20}, 4000, "{\"kind\": \"ev", false)};  // killed mid-line
   std::vector<egads::RunCurve> curves = {egads::ReadRunCurve(a), egads::ReadRunCurve(b)};
   REQUIRE(curves[0].evals.size() == 4);
   CHECK(curves[0].finished());
@@ -57,12 +60,18 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_THAT(md, Catch::Contains("| nfrl_sc_s1 | 4000 | 20 / 2000 / 0.50 | 40 / 4000 / 1.00 | — |"));
   CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (unfinished) | — | — | — |"));
   CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) |"));
+  // Every round, with how its episodes ended ("—": logged before the shares existed).
+  CHECK_THAT(md, Catch::Contains("| stuck | destination |") &&
+                     Catch::Contains("| nfrl_sc_s1 | 3000 | 30 | 40.0 | 0.10 | 0.20 | 0.30 | 0.10 |") &&
+                     Catch::Contains("| nfrl_sc_s2 | 2000 | 20 | 20.0 | 0.10 | 0.20 | — | — |"));
 
   const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/study";
   egads::WriteStudyReport(out, curves, {50, 100, 200});
   nlohmann::json j = nlohmann::json::parse(std::ifstream(out + "/study.json"));
   CHECK(j["runs"][0]["first_reach_asd_m"]["50"]["episodes"] == 20);
   CHECK(j["runs"][1]["first_reach_asd_m"]["50"].is_null());
+  CHECK(j["runs"][0]["evals"][1]["destination_rate"] == Approx(0.05));
+  CHECK(j["runs"][1]["evals"][0]["stuck_rate"].is_null());
   cv::Mat png = cv::imread(out + "/study.png");
   CHECK(png.cols == 640);
   CHECK(png.rows == 800);
@@ -74,6 +83,8 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   final_summary.avg_safe_distance_m = 151.3;
   final_summary.off_road_rate = 0.44;
   final_summary.collision_rate = 0.12;
+  final_summary.stuck_rate = 0.04;
+  final_summary.destination_rate = 0.38;
   std::ofstream(a.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", final_summary.ToJson()}}}}.dump();
   curves[0] = egads::ReadRunCurve(a);
   REQUIRE(curves[0].final_eval);
@@ -81,6 +92,7 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   const std::string with_final = egads::StudyMarkdown(curves, {50, 100, 200});
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | 151.3 / 0.44 / 0.12 (50) |"));  // run 1: last round, final
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | — |"));                         // run 2: none
+  CHECK_THAT(with_final, Catch::Contains("| nfrl_sc_s1 | final | 50 eval | 151.3 | 0.44 | 0.12 | 0.04 | 0.38 |"));
   CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
   nlohmann::json no_episodes = final_summary.ToJson();
   no_episodes.erase("episodes");

@@ -1,5 +1,5 @@
 // Episode records and the paper's evaluation metrics (appendix A.5): OR, ER,
-// ASD, AR, DS, plus route completion and collision rate.
+// ASD, AR, DS, plus route completion, collision rate and how episodes ended.
 //
 //   egads::EpisodeRecorder rec(/*max_steps=*/500, /*route_length_m=*/route_len);
 //   ...each step:
@@ -28,6 +28,8 @@
 //   route_completion = mean of progress along the route / route length,
 //         clamped to [0, 1] (1 when the destination was reached)
 //   collision_rate   = episodes with a collision / episodes
+//   stuck_rate       = episodes ended by standstill or the step limit / episodes
+//   destination_rate = episodes that reached their destination / episodes
 // Over zero episodes every metric is 0.
 #pragma once
 
@@ -99,9 +101,15 @@ struct Summary {
   double avg_return_f2 = 0.0;
   double route_completion = 0.0;
   double collision_rate = 0.0;
+  // How the episodes ended, beside OR and collisions: a policy that keeps its
+  // lane by standing still has a low OR and a high stuck rate.
+  double stuck_rate = 0.0;        // ended by standstill or the step limit
+  double destination_rate = 0.0;  // reached the destination
 
   // Keys "OR", "ER", "ASD", "AR", "DS", "route_completion",
-  // "collision_rate", "episodes", and "AR_f2".
+  // "collision_rate", "episodes", "AR_f2", "stuck_rate" and
+  // "destination_rate". FromJson reads a summary written before the last two
+  // existed with them NaN (unknown).
   nlohmann::json ToJson() const;
   // The inverse of ToJson (a summary another process wrote).
   static Summary FromJson(const nlohmann::json& j);
@@ -110,11 +118,11 @@ struct Summary {
 Summary Summarize(const std::vector<EpisodeRecord>& episodes);
 
 // A Markdown table, one row per (name, summary), in the given order:
-// | name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate |
+// | name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate | stuck | destination |
 std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows);
 
 // One line for progress output: "ASD 123.4 m, DS 567.8, AR 9.0, OR 0.10,
-// collisions 0.05, route 80%".
+// collisions 0.05, stuck 0.00, destination 0.60, route 80%".
 std::string FormatSummaryLine(const Summary& s);
 
 }  // namespace egads

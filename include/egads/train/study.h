@@ -29,9 +29,11 @@ struct StudyRun {
 
 // One evaluation round of a run (the "summary" of its last eval line).
 struct EvalPoint {
-  int64_t env_steps = 0, episodes = 0;
+  int64_t env_steps = 0, episodes = 0;  // training episodes so far
   double wall_s = 0.0;
   double asd_m = 0.0, ds = 0.0, ar = 0.0, off_road_rate = 0.0, collision_rate = 0.0, route_completion = 0.0;
+  // Summary::stuck_rate and destination_rate; NaN in runs logged before them.
+  double stuck_rate = 0.0, destination_rate = 0.0;
 };
 
 struct RunCurve {
@@ -62,8 +64,10 @@ std::optional<Milestone> FirstReach(const std::vector<EvalPoint>& evals, double 
 nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds_m);
 // Markdown: one row per run (episodes / env steps / wall hours to each
 // threshold, "—" when not reached; the last round's ASD, DS, OR and collision
-// rate; the final evaluation's when any run has one), then the per-config
-// medians over seeds.
+// rate; the final evaluation's when any run has one), the per-config medians
+// over seeds, then every round of every run (and its final evaluation) with
+// the shares of episodes stuck and at the destination, which tell a policy
+// that drives its routes from one that keeps its lane by standing still.
 std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds_m);
 // study.json, study.md and study.png (eval ASD and DS against env steps, all
 // runs) in dir, each written to a temporary name and renamed.
