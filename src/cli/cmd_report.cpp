@@ -2,9 +2,12 @@
 // evaluation round, and a PNG of eval ASD, DS and OR and the training
 // episodes' return against environment steps and wall hours, one colour per
 // run on shared axes; --csv writes the same series as rows.
+#include <cmath>
+#include <cstdio>
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -28,6 +31,7 @@ struct Row {
   double env_steps = 0, wall_h = 0;
   int64_t episodes = 0;
   double asd = 0, ds = 0, ar = 0, off_road = 0, collisions = 0, route = 0;  // eval rounds
+  double stuck = 0, destination = 0;  // NaN in runs logged before the summaries had them
   double return_train = 0;                                                 // training episodes
 };
 
@@ -79,6 +83,8 @@ RunSeries ReadRun(const std::string& dir) {
       r.asd = s.value("ASD", 0.0), r.ds = s.value("DS", 0.0), r.ar = s.value("AR", 0.0);
       r.off_road = s.value("OR", 0.0), r.collisions = s.value("collision_rate", 0.0);
       r.route = s.value("route_completion", 0.0);
+      r.stuck = s.value("stuck_rate", std::numeric_limits<double>::quiet_NaN());
+      r.destination = s.value("destination_rate", std::numeric_limits<double>::quiet_NaN());
       run.rows.push_back(r);
     }
   }
@@ -87,12 +93,16 @@ RunSeries ReadRun(const std::string& dir) {
 
 void PrintTable(const RunSeries& run) {
   std::printf("\n%s: evaluation rounds\n\n", run.name.c_str());
-  std::printf("| env steps | wall (h) | episodes | ASD (m) | DS | AR | OR | collision rate | route completion |\n");
-  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  std::printf(
+      "| env steps | wall (h) | episodes | ASD (m) | DS | AR | OR | collision rate | route completion | stuck | "
+      "destination |\n");
+  std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
+  auto rate = [](double v) { return std::isnan(v) ? std::string("—") : FormatFixed(v, 2); };
   for (const Row& r : run.rows)
     if (r.kind == "eval")
-      std::printf("| %.0f | %.2f | %lld | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f |\n", r.env_steps, r.wall_h,
-                  static_cast<long long>(r.episodes), r.asd, r.ds, r.ar, r.off_road, r.collisions, r.route);
+      std::printf("| %.0f | %.2f | %lld | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %s | %s |\n", r.env_steps, r.wall_h,
+                  static_cast<long long>(r.episodes), r.asd, r.ds, r.ar, r.off_road, r.collisions, r.route,
+                  rate(r.stuck).c_str(), rate(r.destination).c_str());
 }
 
 // One chart: for every run, `y` of its rows of `kind` against steps or hours.
@@ -115,13 +125,20 @@ cv::Mat Chart(const std::vector<RunSeries>& runs, const std::string& kind, doubl
 }
 
 void WriteCsv(const std::vector<RunSeries>& runs, const std::string& path) {
-  std::string out = "run,kind,env_steps,wall_h,episodes,ASD,DS,AR,OR,collision_rate,route_completion,return_train\n";
+  std::string out =
+      "run,kind,env_steps,wall_h,episodes,ASD,DS,AR,OR,collision_rate,route_completion,return_train,stuck_rate,"
+      "destination_rate\n";
   char buf[512];
+  auto rate = [](const Row& r, double v) {  // empty where unknown or not an eval row
+    char cell[32] = "";
+    if (r.kind == "eval" && !std::isnan(v)) std::snprintf(cell, sizeof cell, "%.6g", v);
+    return std::string(cell);
+  };
   for (const RunSeries& run : runs)
     for (const Row& r : run.rows) {
-      std::snprintf(buf, sizeof(buf), ",%s,%.0f,%.6f,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g\n", r.kind.c_str(),
+      std::snprintf(buf, sizeof(buf), ",%s,%.0f,%.6f,%lld,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%.6g,%s,%s\n", r.kind.c_str(),
                     r.env_steps, r.wall_h, static_cast<long long>(r.episodes), r.asd, r.ds, r.ar, r.off_road,
-                    r.collisions, r.route, r.return_train);
+                    r.collisions, r.route, r.return_train, rate(r, r.stuck).c_str(), rate(r, r.destination).c_str());
       std::string name = run.dir;  // the directory as given: unique per run, no commas expected
       if (name.find_first_of(",\"") != std::string::npos) name = "\"" + name + "\"";
       out += name + buf;

@@ -480,7 +480,8 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   RunResult report = RunEgads("report --run " + dir + "/smoke_s3 --run " + dir + "/smoke_s4 --png " + png + " --csv " + csv);
   INFO(report.out);
   REQUIRE(report.exit_code == 0);
-  CHECK_THAT(report.out, Catch::Contains("smoke_s3 (") && Catch::Contains("smoke_s4 ("));
+  CHECK_THAT(report.out, Catch::Contains("smoke_s3 (") && Catch::Contains("smoke_s4 (") &&
+                             Catch::Contains("| stuck | destination |"));
   const cv::Mat chart = cv::imread(png);
   CHECK(chart.cols == 2 * 560);
   CHECK(chart.rows == 3 * 340);
@@ -489,6 +490,7 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   std::string line;
   std::getline(in, line);
   CHECK(line.rfind("run,kind,env_steps,wall_h,episodes,ASD", 0) == 0);
+  CHECK(line.find(",stuck_rate,destination_rate") != std::string::npos);
   while (std::getline(in, line)) {
     const std::string run = line.substr(0, line.find(','));
     const std::string kind = line.substr(run.size() + 1, line.find(',', run.size() + 1) - run.size() - 1);
