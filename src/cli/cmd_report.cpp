@@ -7,7 +7,6 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
-#include <limits>
 #include <memory>
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
@@ -16,6 +15,7 @@
 #include "egads/cli/commands.h"
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
+#include "egads/env/metrics.h"
 #include "egads/train/plot.h"
 #include "egads/train/run_config.h"
 #include "egads/train/trainer.h"
@@ -83,8 +83,8 @@ RunSeries ReadRun(const std::string& dir) {
       r.asd = s.value("ASD", 0.0), r.ds = s.value("DS", 0.0), r.ar = s.value("AR", 0.0);
       r.off_road = s.value("OR", 0.0), r.collisions = s.value("collision_rate", 0.0);
       r.route = s.value("route_completion", 0.0);
-      r.stuck = s.value("stuck_rate", std::numeric_limits<double>::quiet_NaN());
-      r.destination = s.value("destination_rate", std::numeric_limits<double>::quiet_NaN());
+      r.stuck = OptionalShare(s, "stuck_rate");
+      r.destination = OptionalShare(s, "destination_rate");
       run.rows.push_back(r);
     }
   }
@@ -97,12 +97,11 @@ void PrintTable(const RunSeries& run) {
       "| env steps | wall (h) | episodes | ASD (m) | DS | AR | OR | collision rate | route completion | stuck | "
       "destination |\n");
   std::printf("|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n");
-  auto rate = [](double v) { return std::isnan(v) ? std::string("—") : FormatFixed(v, 2); };
   for (const Row& r : run.rows)
     if (r.kind == "eval")
       std::printf("| %.0f | %.2f | %lld | %.1f | %.1f | %.1f | %.2f | %.2f | %.2f | %s | %s |\n", r.env_steps, r.wall_h,
                   static_cast<long long>(r.episodes), r.asd, r.ds, r.ar, r.off_road, r.collisions, r.route,
-                  rate(r.stuck).c_str(), rate(r.destination).c_str());
+                  FormatShare(r.stuck).c_str(), FormatShare(r.destination).c_str());
 }
 
 // One chart: for every run, `y` of its rows of `kind` against steps or hours.

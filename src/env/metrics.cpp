@@ -1,6 +1,7 @@
 #include "egads/env/metrics.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <limits>
 #include <sstream>
@@ -83,14 +84,17 @@ Summary Summary::FromJson(const nlohmann::json& j) {
   s.route_completion = j.at("route_completion").get<double>();
   s.collision_rate = j.at("collision_rate").get<double>();
   s.episodes = j.at("episodes").get<int>();
-  auto optional_rate = [&](const char* key) {
-    const bool unknown = !j.contains(key) || j.at(key).is_null();  // NaN is written as null
-    return unknown ? std::numeric_limits<double>::quiet_NaN() : j.at(key).get<double>();
-  };
-  s.stuck_rate = optional_rate("stuck_rate");
-  s.destination_rate = optional_rate("destination_rate");
+  s.stuck_rate = OptionalShare(j, "stuck_rate");
+  s.destination_rate = OptionalShare(j, "destination_rate");
   return s;
 }
+
+double OptionalShare(const nlohmann::json& summary, const char* key) {
+  const bool unknown = !summary.contains(key) || summary.at(key).is_null();  // NaN is written as null
+  return unknown ? std::numeric_limits<double>::quiet_NaN() : summary.at(key).get<double>();
+}
+
+std::string FormatShare(double share) { return std::isnan(share) ? std::string("—") : FormatFixed(share, 2); }
 
 Summary Summarize(const std::vector<EpisodeRecord>& episodes) {
   Summary s;

@@ -1,11 +1,9 @@
 #include "egads/train/study.h"
 
 #include <algorithm>
-#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <limits>
 #include <map>
 #include <opencv2/imgcodecs.hpp>
 #include <sstream>
@@ -80,8 +78,8 @@ RunCurve ReadRunCurve(const StudyRun& run) {
     p.off_road_rate = s.value("OR", 0.0);
     p.collision_rate = s.value("collision_rate", 0.0);
     p.route_completion = s.value("route_completion", 0.0);
-    p.stuck_rate = s.value("stuck_rate", std::numeric_limits<double>::quiet_NaN());
-    p.destination_rate = s.value("destination_rate", std::numeric_limits<double>::quiet_NaN());
+    p.stuck_rate = OptionalShare(s, "stuck_rate");
+    p.destination_rate = OptionalShare(s, "destination_rate");
     c.evals.push_back(p);
   }
   c.final_eval = ReadFinalEval(run.dir + "/final_eval.json");
@@ -176,19 +174,22 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
     md << "\n";
   }
   // Every round: how the episodes of each ended.
-  auto rate = [](double r) { return std::isnan(r) ? std::string("—") : FormatFixed(r, 2); };
   md << "\nEvery evaluation round (episodes: training episodes so far; stuck: ended by standstill or the step limit):\n\n"
      << "| run | env steps | episodes | ASD (m) | OR | collision rate | stuck | destination |\n"
      << "|---|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto round_row = [&](const RunCurve& c, const std::string& steps, const std::string& episodes, double asd, double off_road,
+                       double collisions, double stuck, double destination) {
+    md << "| " << c.run.Name() << " | " << steps << " | " << episodes << " | " << FormatFixed(asd, 1) << " | "
+       << FormatFixed(off_road, 2) << " | " << FormatFixed(collisions, 2) << " | " << FormatShare(stuck) << " | "
+       << FormatShare(destination) << " |\n";
+  };
   for (const RunCurve& c : curves) {
     for (const EvalPoint& p : c.evals)
-      md << "| " << c.run.Name() << " | " << p.env_steps << " | " << p.episodes << " | " << FormatFixed(p.asd_m, 1) << " | "
-         << FormatFixed(p.off_road_rate, 2) << " | " << FormatFixed(p.collision_rate, 2) << " | " << rate(p.stuck_rate)
-         << " | " << rate(p.destination_rate) << " |\n";
+      round_row(c, std::to_string(p.env_steps), std::to_string(p.episodes), p.asd_m, p.off_road_rate, p.collision_rate,
+                p.stuck_rate, p.destination_rate);
     if (const std::optional<Summary>& f = c.final_eval)
-      md << "| " << c.run.Name() << " | final | " << f->episodes << " eval | " << FormatFixed(f->avg_safe_distance_m, 1)
-         << " | " << FormatFixed(f->off_road_rate, 2) << " | " << FormatFixed(f->collision_rate, 2) << " | "
-         << rate(f->stuck_rate) << " | " << rate(f->destination_rate) << " |\n";
+      round_row(c, "final", std::to_string(f->episodes) + " eval", f->avg_safe_distance_m, f->off_road_rate,
+                f->collision_rate, f->stuck_rate, f->destination_rate);
   }
   return md.str();
 }

@@ -117,6 +117,12 @@ struct Summary {
 
 Summary Summarize(const std::vector<EpisodeRecord>& episodes);
 
+// summary[key] for the shares a summary may lack (stuck_rate,
+// destination_rate: summaries written before them), NaN when absent or null.
+double OptionalShare(const nlohmann::json& summary, const char* key);
+// "0.25", or "—" for NaN (unknown).
+std::string FormatShare(double share);
+
 // A Markdown table, one row per (name, summary), in the given order:
 // | name | episodes | OR | ER | ASD (m) | AR | DS | route completion | collision rate | stuck | destination |
 std::string FormatSummaryTable(const std::vector<std::pair<std::string, Summary>>& rows);
