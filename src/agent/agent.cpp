@@ -20,6 +20,19 @@ optim::AdamOptions Options(double lr, const AgentConfig& c) {
   return {.lr = static_cast<float>(lr), .eps = static_cast<float>(c.adam_eps), .clip_norm = static_cast<float>(c.grad_clip)};
 }
 
+// slow <- slow + fraction * (fast - slow), parameter by parameter (1: a copy).
+void MoveToward(Critic& slow, Critic& fast, float fraction) {
+  std::vector<nn::NamedParameter> to = slow.Parameters(), from = fast.Parameters();
+  for (size_t i = 0; i < to.size(); ++i) {
+    float* s = to[i].param->value.data();
+    const float* f = from[i].param->value.data();
+    const int64_t n = to[i].param->value.numel();
+    if (fraction >= 1.0f) std::copy(f, f + n, s);  // exact, where s + (f - s) may round
+    else
+      for (int64_t k = 0; k < n; ++k) s[k] += fraction * (f[k] - s[k]);
+  }
+}
+
 // Posterior-sequence features of a demo batch with the actions aligned to
 // them: (T*B, F) features and (T*B, A) actions a_t (taken after o_t).
 struct DemoInputs {
@@ -70,6 +83,10 @@ Agent::Agent(const AgentConfig& config, uint64_t seed) : config_(config), engine
   world_model_ = std::make_unique<WorldModel>(config_, rng);
   actor_ = std::make_unique<Actor>(config_, rng);
   critic_ = std::make_unique<Critic>(config_, rng);
+  if (config_.slow_critic > 0.0) {
+    slow_critic_ = std::make_unique<Critic>(config_, rng);
+    MoveToward(*slow_critic_, *critic_, 1.0f);
+  }
   model_adam_ = std::make_unique<optim::Adam>(world_model_->Parameters(), Options(config_.model_lr, config_));
   actor_adam_ = std::make_unique<optim::Adam>(actor_->Parameters(), Options(config_.actor_lr, config_));
   value_adam_ = std::make_unique<optim::Adam>(critic_->Parameters(), Options(config_.value_lr, config_));
@@ -185,7 +202,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   for (int64_t i = 0; i < n; ++i) start_weight[static_cast<size_t>(i)] =
         !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] ? 0.0f : 1.0f;
   Var w0 = actor_tape_.Constant({n}, start_weight.data());
-  Imagination im = agent::Imagine(*world_model_, *actor_, *critic_, h0, s0, config_, rng, w0);
+  Imagination im = agent::Imagine(*world_model_, *actor_, target_critic(), h0, s0, config_, rng, w0);
   const float return_scale = config_.return_norm ? ReturnSpread(im) : 1.0f;
   Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale), return_scale);
   out["return_scale"] = return_scale;
@@ -228,6 +245,10 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   value_tape_.Backward(value_loss);
   out["grad_norm_value"] = value_adam_->Step();
   out["loss_value"] = value_loss.item();
+  if (slow_critic_) {
+    slow_critic_->ZeroGrad();  // the actor's backward pass reached it
+    MoveToward(*slow_critic_, *critic_, static_cast<float>(config_.slow_critic));
+  }
   const auto t3 = Clock::now();
   out["ms_model"] = ms(t0, t1);
   out["ms_actor"] = ms(t1, t2);
@@ -356,6 +377,7 @@ void Agent::Save(const std::string& dir) const {
   optim::SaveCheckpoint(dir + "/world_model.ckpt", *world_model_, *model_adam_);
   optim::SaveCheckpoint(dir + "/actor.ckpt", *actor_, *actor_adam_);
   optim::SaveCheckpoint(dir + "/value.ckpt", *critic_, *value_adam_);
+  if (slow_critic_) slow_critic_->Save(dir + "/value_slow.bin");
   std::ostringstream rng_state;
   rng_state << engine_;
   nlohmann::json meta = {{"config", config_.ToJson()}, {"rng", rng_state.str()}, {"train_steps", train_steps_}};
@@ -395,6 +417,12 @@ void Agent::Load(const std::string& dir) {
   optim::LoadCheckpoint(dir + "/world_model.ckpt", *world_model_, model_adam_.get());
   optim::LoadCheckpoint(dir + "/actor.ckpt", *actor_, actor_adam_.get());
   optim::LoadCheckpoint(dir + "/value.ckpt", *critic_, value_adam_.get());
+  if (slow_critic_) {
+    if (std::filesystem::exists(dir + "/value_slow.bin"))
+      slow_critic_->Load(dir + "/value_slow.bin");
+    else
+      MoveToward(*slow_critic_, *critic_, 1.0f);
+  }
   std::istringstream rng_state(meta["rng"].get<std::string>());
   rng_state >> engine_;
   if (!rng_state) throw IoError(meta_path, "an agent checkpoint (agent.json)", "bad rng state");

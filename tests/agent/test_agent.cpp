@@ -233,3 +233,49 @@ TEST_CASE("Expert labels on the batch's own states pull the actor toward them", 
   b.expert_actions.clear();
   CHECK_FALSE(a.Train(b).contains("loss_expert_bc"));
 }
+
+namespace {
+std::vector<float> Flat(agent::Critic& critic) {
+  std::vector<float> out;
+  for (auto& [name, p] : critic.Parameters()) out.insert(out.end(), p->value.data(), p->value.data() + p->value.numel());
+  return out;
+}
+}  // namespace
+
+TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic and is checkpointed", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  {
+    Agent plain(c, 1);
+    CHECK(&plain.target_critic() == &plain.critic());  // 0: the critic bootstraps itself
+  }
+  c.slow_critic = 0.25;
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 5);
+  Agent a(c, 3);
+  REQUIRE(&a.target_critic() != &a.critic());
+  const std::vector<float> slow0 = Flat(a.target_critic());
+  CHECK(slow0 == Flat(a.critic()));  // starts as a copy
+  a.Train(b);
+  const std::vector<float> fast1 = Flat(a.critic()), slow1 = Flat(a.target_critic());
+  REQUIRE(slow1.size() == slow0.size());
+  double moved = 0.0, max_error = 0.0;
+  for (size_t i = 0; i < slow0.size(); ++i) {
+    moved += std::fabs(fast1[i] - slow0[i]);
+    max_error = std::max(max_error, static_cast<double>(std::fabs(slow1[i] - (slow0[i] + 0.25f * (fast1[i] - slow0[i])))));
+  }
+  CHECK(moved > 0.0);  // the critic was updated ...
+  CHECK(max_error < 1e-6);  // ... and the slow copy followed a quarter of the way
+  CHECK(slow1 != fast1);
+
+  const std::string dir = TempDir("slow_critic");
+  a.Save(dir);
+  REQUIRE(std::filesystem::exists(dir + "/value_slow.bin"));
+  Agent other(c, 99);
+  other.Load(dir);
+  CHECK(Flat(other.target_critic()) == slow1);
+  // A checkpoint written without a slow critic starts it from the critic.
+  std::filesystem::remove(dir + "/value_slow.bin");
+  Agent fresh(c, 42);
+  fresh.Load(dir);
+  CHECK(Flat(fresh.target_critic()) == fast1);
+  std::filesystem::remove_all(dir);
+}

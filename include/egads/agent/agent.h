@@ -103,10 +103,13 @@ class Agent {
   PlanRollout ImagineActions(const ActState& state, const std::vector<std::vector<float>>& actions);
   // Decoded posterior (mode) states of the batch's first sequence: T frames.
   std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
-  // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state)
-  // and dir/agent.json (config, RNG state, counters); each written atomically.
+  // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state),
+  // value_slow.bin (the slow critic, when agent.slow_critic > 0) and
+  // dir/agent.json (config, RNG state, counters); each written atomically.
   void Save(const std::string& dir) const;
-  // IoError naming the file and the first mismatching parameter.
+  // IoError naming the file and the first mismatching parameter. A
+  // checkpoint without value_slow.bin starts the slow critic as a copy of
+  // the critic.
   void Load(const std::string& dir);
   int64_t NumParameters() const;
   int64_t train_steps() const { return train_steps_; }
@@ -114,6 +117,9 @@ class Agent {
   WorldModel& world_model() { return *world_model_; }
   Actor& actor() { return *actor_; }
   Critic& critic() { return *critic_; }
+  // The critic the lambda-returns bootstrap from: the slow copy when
+  // agent.slow_critic > 0, else the critic itself.
+  Critic& target_critic() { return slow_critic_ ? *slow_critic_ : *critic_; }
 
  private:
   // horizon steps in the model from state's posterior; action_at(t) gives
@@ -125,6 +131,7 @@ class Agent {
   std::unique_ptr<WorldModel> world_model_;
   std::unique_ptr<Actor> actor_;
   std::unique_ptr<Critic> critic_;
+  std::unique_ptr<Critic> slow_critic_;  // null when agent.slow_critic = 0
   std::unique_ptr<optim::Adam> model_adam_, actor_adam_, value_adam_;
   ad::Tape model_tape_, actor_tape_, value_tape_, eval_tape_;
   int64_t train_steps_ = 0;

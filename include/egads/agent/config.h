@@ -83,6 +83,11 @@ struct AgentConfig {
   // it never piles actions up at the box edge as noise clipped there would.
   double actor_init_std = 1.0, actor_min_std = 0.1, expl_noise = 0.0;
   double model_lr = 1e-3, actor_lr = 8e-5, value_lr = 8e-5, adam_eps = 1e-7, grad_clip = 100.0;
+  // > 0: the lambda-returns (the actor's objective and the critic's targets)
+  // bootstrap from a slow copy of the critic that moves this fraction of the
+  // way toward the critic after every update (Dreamer v3: 0.02), so the
+  // critic does not chase targets it has just moved. 0 = the critic itself.
+  double slow_critic = 0.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
   // Expert labels on the agent's own states (DAgger-style, not the paper's
