@@ -133,7 +133,7 @@ void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int
     }
   } else if (k >= 8 * kMinChunk) {  // small output, long inner dimension
     const int nc = chunks_for(k, 4 * kMinChunk);
-    thread_local std::vector<float> partial;
+    thread_local std::vector<float, CacheAlignedAllocator<float>> partial;  // aligned: see tensor.h
     partial.resize(static_cast<size_t>((nc - 1) * m * n));
     float* part = partial.data();
 #pragma omp parallel for schedule(dynamic, 1) num_threads(nt)

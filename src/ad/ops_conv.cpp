@@ -32,7 +32,7 @@ int64_t ChunkImages(const ConvGeom& g, int64_t n) {
 
 // Reused scratch (ops run one at a time on a thread); grows to the largest need.
 float* Scratch(int slot, int64_t n) {
-  thread_local std::vector<float> bufs[3];
+  thread_local std::vector<float, CacheAlignedAllocator<float>> bufs[3];  // aligned: see tensor.h
   auto& b = bufs[slot];
   if (static_cast<int64_t>(b.size()) < n) b.resize(static_cast<size_t>(n));
   return b.data();

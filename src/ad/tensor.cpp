@@ -37,7 +37,7 @@ bool Shape::operator==(const Shape& o) const {
   return true;
 }
 
-Tensor::Tensor(const Shape& shape, std::vector<float> data) : shape_(shape), data_(std::move(data)) {
+Tensor::Tensor(const Shape& shape, const std::vector<float>& data) : shape_(shape), data_(data.begin(), data.end()) {
   EGADS_CHECK(static_cast<int64_t>(data_.size()) == shape.numel(),
               "data size " << data_.size() << " does not match shape " << shape.ToString());
 }

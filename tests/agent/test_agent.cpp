@@ -5,6 +5,7 @@
 #include <filesystem>
 #include <fstream>
 #include <iostream>
+#include <memory>
 
 #include "egads/agent/agent.h"
 #include "egads/common/error.h"
@@ -278,4 +279,31 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   fresh.Load(dir);
   CHECK(Flat(fresh.target_critic()) == fast1);
   std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("The same seed trains the same agent wherever the heap places it", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.belief = c.hidden = c.actor_units = c.value_units = c.reward_units = 32;
+  c.batch = c.chunk = 8;
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, c.batch, c.chunk, 11);
+  // Agents built one after another, each after a block of 16 more bytes
+  // (malloc's granule), so their tensors start at every offset within a
+  // 64-byte line.
+  std::vector<std::unique_ptr<Agent>> agents;
+  std::vector<std::vector<float>> pads;
+  for (size_t k = 0; k < 4; ++k) {
+    pads.emplace_back(4 * k + 1, 0.0f);
+    agents.push_back(std::make_unique<Agent>(c, 5));
+  }
+  std::vector<std::string> losses(agents.size());
+  for (int step = 0; step < 3; ++step)
+    for (size_t k = 0; k < agents.size(); ++k) {
+      nlohmann::json l = agents[k]->Train(b);
+      for (const char* timing : {"ms_model", "ms_actor", "ms_value"}) l.erase(timing);
+      losses[k] += l.dump();
+    }
+  for (size_t k = 1; k < agents.size(); ++k) {
+    INFO("agent " << k);
+    CHECK(losses[k] == losses[0]);
+  }
 }

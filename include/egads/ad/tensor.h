@@ -12,7 +12,9 @@
 
 #include <array>
 #include <cstdint>
+#include <cstdlib>
 #include <initializer_list>
+#include <new>
 #include <random>
 #include <string>
 #include <vector>
@@ -58,13 +60,35 @@ class Rng {
   std::uniform_real_distribution<float> uniform_{0.0f, 1.0f};
 };
 
+// Allocates 64-byte aligned storage (as the tape's arena does). Eigen's
+// vectorised kernels peel an operand's unaligned head, so the order of a
+// sum depends on the operand's address; with malloc's 16-byte alignment a
+// training run's numbers would depend on where the heap placed its
+// parameters (the same seed gave different agents after different tests).
+template <class T>
+struct CacheAlignedAllocator {
+  using value_type = T;
+  CacheAlignedAllocator() = default;
+  template <class U>
+  CacheAlignedAllocator(const CacheAlignedAllocator<U>&) {}
+  T* allocate(size_t n) {
+    const size_t bytes = (n * sizeof(T) + 63) / 64 * 64;
+    void* p = std::aligned_alloc(64, bytes == 0 ? 64 : bytes);
+    if (p == nullptr) throw std::bad_alloc();
+    return static_cast<T*>(p);
+  }
+  void deallocate(T* p, size_t) { std::free(p); }
+  template <class U>
+  bool operator==(const CacheAlignedAllocator<U>&) const { return true; }
+};
+
 // Owning contiguous row-major float tensor.
 class Tensor {
  public:
   Tensor() = default;
   explicit Tensor(const Shape& shape, float fill = 0.0f)
       : shape_(shape), data_(static_cast<size_t>(shape.numel()), fill) {}
-  Tensor(const Shape& shape, std::vector<float> data);
+  Tensor(const Shape& shape, const std::vector<float>& data);
 
   static Tensor Zeros(const Shape& shape) { return Tensor(shape, 0.0f); }
   static Tensor Full(const Shape& shape, float v) { return Tensor(shape, v); }
@@ -75,8 +99,7 @@ class Tensor {
   int64_t numel() const { return static_cast<int64_t>(data_.size()); }
   float* data() { return data_.data(); }
   const float* data() const { return data_.data(); }
-  std::vector<float>& vec() { return data_; }
-  const std::vector<float>& vec() const { return data_; }
+  std::vector<float> vec() const { return {data_.begin(), data_.end()}; }  // a copy
   float& operator[](int64_t i) { return data_[static_cast<size_t>(i)]; }
   float operator[](int64_t i) const { return data_[static_cast<size_t>(i)]; }
   // Element access by full index, e.g. at(n, c, h, w).
@@ -95,7 +118,7 @@ class Tensor {
  private:
   int64_t Offset(std::initializer_list<int64_t> idx) const;
   Shape shape_;
-  std::vector<float> data_;
+  std::vector<float, CacheAlignedAllocator<float>> data_;
 };
 
 // A trainable tensor: its value and the gradient that backward passes add to.
