@@ -27,9 +27,11 @@ void MoveToward(Critic& slow, Critic& fast, float fraction) {
     float* s = to[i].param->value.data();
     const float* f = from[i].param->value.data();
     const int64_t n = to[i].param->value.numel();
-    if (fraction >= 1.0f) std::copy(f, f + n, s);  // exact, where s + (f - s) may round
-    else
-      for (int64_t k = 0; k < n; ++k) s[k] += fraction * (f[k] - s[k]);
+    if (fraction >= 1.0f) {
+      std::copy(f, f + n, s);  // exact, where s + (f - s) may round
+      continue;
+    }
+    for (int64_t k = 0; k < n; ++k) s[k] += fraction * (f[k] - s[k]);
   }
 }
 
