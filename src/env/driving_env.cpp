@@ -126,11 +126,16 @@ VehicleState DrivingEnv::StartPose() const {
   return pose;
 }
 
+void DrivingEnv::PlaceEgo() {
+  const VehicleState pose = ego_.State();
+  sumo_->PlaceVehicle(ego_id_, pose, MoveToXYMatchRadius(roads_, pose.Front()));
+}
+
 void DrivingEnv::SpawnEgo() {
   ego_id_ = ego_respawns_ == 0 ? options_.ego.id : options_.ego.id + "#" + std::to_string(ego_respawns_);
   if (options_.control == EgoControl::kAgent) {
     sumo_->AddVehicle(ego_id_, "egads_ego_route", {.type = kEgoType});
-    sumo_->PlaceVehicle(ego_id_, ego_.State());
+    PlaceEgo();
     sumo_->SetExternalControl(ego_id_);
   } else {
     sumo_->AddVehicle(ego_id_, "egads_ego_route", {.type = kEgoType, .depart_lane = "best", .depart_pos = "base"});
@@ -213,7 +218,7 @@ const StepResult& DrivingEnv::Step(double accel_action, double steer_action) {
       ++ego_respawns_;
       SpawnEgo();
     }
-    sumo_->PlaceVehicle(ego_id_, ego_.State());
+    PlaceEgo();
   }
   sumo_->Step();
   if (sumo_->time_s() > 0 && (scorer_.steps() + 1) % options_.traffic_topup_interval == 0)

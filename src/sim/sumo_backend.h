@@ -40,7 +40,8 @@ class SumoBackend {
   virtual double VehicleLength(const std::string& id) = 0;
   virtual double VehicleWidth(const std::string& id) = 0;
   virtual std::vector<std::string> VehicleRoute(const std::string& id) = 0;
-  virtual void MoveToXY(const std::string& id, double x, double y, double angle_deg) = 0;
+  // match_radius_m: how far from (x, y) SUMO looks for a lane to map the vehicle onto.
+  virtual void MoveToXY(const std::string& id, double x, double y, double angle_deg, double match_radius_m) = 0;
   virtual void SetSpeed(const std::string& id, double speed_mps) = 0;
   virtual void SetExternalControl(const std::string& id) = 0;
   virtual int PendingCount() = 0;

@@ -5,11 +5,6 @@
 namespace egads::detail {
 namespace {
 
-// moveToXY searches lanes this far from the given position to map the
-// vehicle onto; SUMO's default of 100 m makes every call scan many lanes.
-// Farther than this from every lane, the ego is out of lane anyway.
-constexpr double kMatchThresholdM = 15.0;
-
 class BACKEND_NAME final : public SumoBackend {
  public:
   void Start(const std::vector<std::string>& args) override {
@@ -63,9 +58,9 @@ class BACKEND_NAME final : public SumoBackend {
   std::vector<std::string> VehicleRoute(const std::string& id) override {
     return SUMO_API::Vehicle::getRoute(id);
   }
-  void MoveToXY(const std::string& id, double x, double y, double angle_deg) override {
+  void MoveToXY(const std::string& id, double x, double y, double angle_deg, double match_radius_m) override {
     // keepRoute=2: place the vehicle anywhere, mapped to the nearest lane.
-    SUMO_API::Vehicle::moveToXY(id, "", -1, x, y, angle_deg, 2, kMatchThresholdM);
+    SUMO_API::Vehicle::moveToXY(id, "", -1, x, y, angle_deg, 2, match_radius_m);
   }
   void SetSpeed(const std::string& id, double speed_mps) override {
     SUMO_API::Vehicle::setSpeed(id, speed_mps);

@@ -198,10 +198,22 @@ std::string SumoSession::TrafficLightState(const std::string& tls_id) {
                  [&] { return backend_->TrafficLightState(tls_id); });
 }
 
-void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose) {
+double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p) {
+  const double kRadiusM = kMoveToXYRadiusM;
+  if (roads.lanes().empty() || roads.NearestLane(p, kRadiusM - 1.0)) return kRadiusM;
+  // Past the network's box plus its diagonal every lane is within reach.
+  const Eigen::Vector2d lo = roads.min_corner(), hi = roads.max_corner();
+  const double outside = (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
+  const double reach_all = outside + (hi - lo).norm() + 1.0;
+  for (double r = 2.0 * kRadiusM; r < 2.0 * reach_all; r *= 2.0)
+    if (roads.NearestLane(p, r)) return r + 1.0;
+  return reach_all + 1.0;
+}
+
+void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose, double match_radius_m) {
   Guarded("moveToXY(" + vehicle_id + ")", [&] {
     Eigen::Vector2d front = pose.Front();
-    backend_->MoveToXY(vehicle_id, front.x(), front.y(), SumoAngleFromYaw(pose.yaw_rad));
+    backend_->MoveToXY(vehicle_id, front.x(), front.y(), SumoAngleFromYaw(pose.yaw_rad), match_radius_m);
     backend_->SetSpeed(vehicle_id, pose.speed_mps);
   });
 }

@@ -1,5 +1,6 @@
 #include <catch2/catch.hpp>
 #include <fstream>
+#include <optional>
 
 #include "egads/common/error.h"
 #include "egads/sim/net_file.h"
@@ -123,4 +124,48 @@ TEST_CASE("routes file: round trip and a route through a missing edge is rejecte
                      << " ghost_edge\"/>\n</routes>\n";
   CHECK_THROWS_WITH(egads::ReadRoutesFile(bad, planner),
                     Catch::Contains("ego_random_7") && Catch::Contains("ghost_edge") && Catch::Contains("bad.rou.xml"));
+}
+
+TEST_CASE("sumo session: the moveToXY match radius reaches a lane, and a vehicle far off the road stays where we put it") {
+  const std::string net_path = egads::testing::TownNet("town03");
+  egads::NetFile net = egads::ReadNetFile(net_path);
+  egads::RoadNetwork roads(net.DrivableLanes());
+  // Near a lane: the default radius.
+  const egads::Lane& lane = roads.lane(0);
+  CHECK(egads::MoveToXYMatchRadius(roads, lane.shape_m[0]) == egads::kMoveToXYRadiusM);
+  // A point of the network's box more than 40 m from every lane, and one far outside the box.
+  std::optional<Eigen::Vector2d> far;
+  for (double x = roads.min_corner().x(); x < roads.max_corner().x() && !far; x += 5.0)
+    for (double y = roads.min_corner().y(); y < roads.max_corner().y() && !far; y += 5.0)
+      if (!roads.NearestLane({x, y}, 40.0)) far = Eigen::Vector2d(x, y);
+  REQUIRE(far);
+  const Eigen::Vector2d outside = roads.max_corner() + Eigen::Vector2d(3000.0, 2000.0);
+  for (const Eigen::Vector2d& p : {*far, outside}) {
+    const double r = egads::MoveToXYMatchRadius(roads, p);
+    INFO("point " << p.transpose() << ", radius " << r);
+    CHECK(r > 40.0);
+    CHECK(roads.NearestLane(p, r - 0.5));
+  }
+  CHECK(egads::MoveToXYMatchRadius(egads::RoadNetwork(), *far) == egads::kMoveToXYRadiusM);
+
+  egads::RoutePlanner planner(net);
+  std::mt19937_64 rng(1);
+  auto route = planner.RandomRoute(rng, {});
+  REQUIRE(route);
+  egads::SumoSession sumo({.net_file = net_path, .seed = 3});
+  sumo.AddVehicleType("ego_type", 4.8, 1.9, 8.0);
+  sumo.AddRoute("r", route->edges);
+  sumo.AddVehicle("ego", "r", {.type = "ego_type"});
+  egads::VehicleState pose = PoseOnRoute(*route, 6.0, 0.0);
+  sumo.PlaceVehicle("ego", pose);
+  sumo.SetExternalControl("ego");
+  sumo.Step();
+  pose.center_m = *far;
+  for (int i = 0; i < 5; ++i) {
+    sumo.PlaceVehicle("ego", pose, egads::MoveToXYMatchRadius(roads, pose.Front()));
+    sumo.Step();
+  }
+  auto got = sumo.Vehicle("ego");
+  REQUIRE(got);
+  CHECK((got->center_m - pose.center_m).norm() < 0.05);
 }

@@ -136,6 +136,7 @@ class DrivingEnv {
   void Observe();
   void SelectNeighbours();
   void SpawnEgo();
+  void PlaceEgo();  // our ego's pose into SUMO
 
   EnvOptions options_;
   NetFile net_;

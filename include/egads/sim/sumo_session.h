@@ -24,6 +24,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "egads/sim/road_network.h"
 #include "egads/sim/vehicle_state.h"
 
 namespace egads {
@@ -48,6 +49,18 @@ struct VehicleSpawn {
   std::string depart_pos = "base";
   std::string depart_speed = "0";
 };
+
+inline constexpr double kMoveToXYRadiusM = 15.0;
+
+// The match radius for SumoSession::PlaceVehicle at point p:
+// kMoveToXYRadiusM (SUMO's default of 100 m makes every call scan many
+// lanes) or, where no lane of
+// roads is that close, a radius that reaches the nearest one. SUMO 1.15's
+// moveToXY reads an uninitialised lane position when no lane lies within
+// the radius, and its assertion aborts the process: a policy that drove
+// far off the road killed a training run, and again on every restart from
+// its checkpoint.
+double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p);
 
 class SumoSession {
  public:
@@ -91,8 +104,11 @@ class SumoSession {
   std::string TrafficLightState(const std::string& tls_id);
 
   // Places a vehicle at a pose of ours (moveToXY, keepRoute=2), with the
-  // speed it has there; SUMO's traffic reacts to it.
-  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose);
+  // speed it has there; SUMO's traffic reacts to it. SUMO maps the vehicle
+  // onto a lane within match_radius_m of the pose's front (see
+  // MoveToXYMatchRadius: there must be one).
+  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose,
+                    double match_radius_m = kMoveToXYRadiusM);
   // Turns off SUMO's own speed and lane-change control of a vehicle.
   void SetExternalControl(const std::string& vehicle_id);
   void TrackInGui(const std::string& vehicle_id);
