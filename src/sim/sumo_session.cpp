@@ -199,13 +199,12 @@ std::string SumoSession::TrafficLightState(const std::string& tls_id) {
 }
 
 double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p) {
-  const double kRadiusM = kMoveToXYRadiusM;
-  if (roads.lanes().empty() || roads.NearestLane(p, kRadiusM - 1.0)) return kRadiusM;
+  if (roads.lanes().empty() || roads.NearestLane(p, kMoveToXYRadiusM - 1.0)) return kMoveToXYRadiusM;
   // Past the network's box plus its diagonal every lane is within reach.
   const Eigen::Vector2d lo = roads.min_corner(), hi = roads.max_corner();
   const double outside = (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
   const double reach_all = outside + (hi - lo).norm() + 1.0;
-  for (double r = 2.0 * kRadiusM; r < 2.0 * reach_all; r *= 2.0)
+  for (double r = 2.0 * kMoveToXYRadiusM; r < 2.0 * reach_all; r *= 2.0)
     if (roads.NearestLane(p, r)) return r + 1.0;
   return reach_all + 1.0;
 }

@@ -54,12 +54,11 @@ inline constexpr double kMoveToXYRadiusM = 15.0;
 
 // The match radius for SumoSession::PlaceVehicle at point p:
 // kMoveToXYRadiusM (SUMO's default of 100 m makes every call scan many
-// lanes) or, where no lane of
-// roads is that close, a radius that reaches the nearest one. SUMO 1.15's
-// moveToXY reads an uninitialised lane position when no lane lies within
-// the radius, and its assertion aborts the process: a policy that drove
-// far off the road killed a training run, and again on every restart from
-// its checkpoint.
+// lanes) or, where no lane of roads is that close, a radius that reaches
+// the nearest one. With no lane within its radius, moveToXY (SUMO 1.15)
+// asserts on a lane position it never set and aborts the process: a
+// policy that drove far off the road killed a training run, and again on
+// every restart from its checkpoint.
 double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p);
 
 class SumoSession {
