@@ -21,6 +21,19 @@ egads::VehicleState PoseOnRoute(const egads::Route& route, double s_m, double sp
   return pose;
 }
 
+// A 4.8 x 1.9 m "ego" on route "r", placed 6 m along it at rest under our
+// control, after one step; returns the pose it was given.
+egads::VehicleState PlaceEgo(egads::SumoSession& sumo, const egads::Route& route) {
+  sumo.AddVehicleType("ego_type", 4.8, 1.9, 8.0);
+  sumo.AddRoute("r", route.edges);
+  sumo.AddVehicle("ego", "r", {.type = "ego_type"});
+  egads::VehicleState pose = PoseOnRoute(route, 6.0, 0.0);
+  sumo.PlaceVehicle("ego", pose);
+  sumo.SetExternalControl("ego");
+  sumo.Step();
+  return pose;
+}
+
 }  // namespace
 
 TEST_CASE("sumo session: a placed vehicle is where we put it, in our conventions") {
@@ -31,13 +44,7 @@ TEST_CASE("sumo session: a placed vehicle is where we put it, in our conventions
   auto route = planner.RandomRoute(rng, {});
   REQUIRE(route);
   egads::SumoSession sumo({.net_file = net_path, .seed = 3});
-  sumo.AddVehicleType("ego_type", 4.8, 1.9, 8.0);
-  sumo.AddRoute("r", route->edges);
-  sumo.AddVehicle("ego", "r", {.type = "ego_type"});
-  egads::VehicleState pose = PoseOnRoute(*route, 6.0, 0.0);
-  sumo.PlaceVehicle("ego", pose);
-  sumo.SetExternalControl("ego");
-  sumo.Step();
+  egads::VehicleState pose = PlaceEgo(sumo, *route);
   auto got = sumo.Vehicle("ego");
   REQUIRE(got);
   CHECK((got->center_m - pose.center_m).norm() < 0.05);
@@ -153,13 +160,7 @@ TEST_CASE("sumo session: the moveToXY match radius reaches a lane, and a vehicle
   auto route = planner.RandomRoute(rng, {});
   REQUIRE(route);
   egads::SumoSession sumo({.net_file = net_path, .seed = 3});
-  sumo.AddVehicleType("ego_type", 4.8, 1.9, 8.0);
-  sumo.AddRoute("r", route->edges);
-  sumo.AddVehicle("ego", "r", {.type = "ego_type"});
-  egads::VehicleState pose = PoseOnRoute(*route, 6.0, 0.0);
-  sumo.PlaceVehicle("ego", pose);
-  sumo.SetExternalControl("ego");
-  sumo.Step();
+  egads::VehicleState pose = PlaceEgo(sumo, *route);
   pose.center_m = *far;
   for (int i = 0; i < 5; ++i) {
     sumo.PlaceVehicle("ego", pose, egads::MoveToXYMatchRadius(roads, pose.Front()));
