@@ -265,6 +265,8 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
 //             y = col2im(col) + bias
 //   backward  dcol (K, nb P) = im2col(dy)          ; dbias[o] += sum dy[:, o]
 //             dX (C, nb P) = W (C, K) dcol -> dx  ; dW (C, K) += X dcol^T
+// A 1 x 1 input without padding (the decoder's first layer) skips the
+// column matrices: see StampsOneKernel.
 // ---------------------------------------------------------------------------
 namespace {
 ConvGeom ConvTGeom(const Node& node) {
@@ -273,6 +275,11 @@ ConvGeom ConvTGeom(const Node& node) {
                 p = node.iarg[7];
   return {o, (h - 1) * s - 2 * p + k, (w - 1) * s - 2 * p + k, k, s, p, h, w};
 }
+
+// A 1 x 1 input without padding stamps one kernel per image, without
+// overlap: y (N, O k k) = x (N, C) W (C, O k k), a dense layer. The general
+// path would shuffle single pixels in and out of column matrices for it.
+bool StampsOneKernel(const Node& node) { return node.iarg[2] == 1 && node.iarg[3] == 1 && node.iarg[7] == 0; }
 
 void ConvTranspose2dBackward(Tape& tape, const Node& node) {
   const Node& nx = tape.input(node, 0);
@@ -285,6 +292,12 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
   float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
   if (db != nullptr) BiasGrad(node.grad, n_total, g.c, g.h * g.w, db);
   if (dx == nullptr && dw == nullptr) return;
+  if (StampsOneKernel(node)) {  // out_img == kk
+    if (dw != nullptr) Gemm(true, false, c, kk, n_total, nx.value, c, node.grad, kk, 1.0f, dw, kk);  // dW += x^T dy
+    if (dx != nullptr) Gemm(false, true, n_total, c, kk, node.grad, kk, nw.value, kk, 1.0f, dx, c);  // dx += dy W^T
+    tape.AddFlops(2.0 * c * kk * n_total * ((dw != nullptr) + (dx != nullptr)));
+    return;
+  }
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
@@ -332,6 +345,18 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
   const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
   const float* wv = tape.node(w.id()).value;                        // W: (C, K)
   float* yv = node.value;
+  tape.AddFlops(2.0 * c * kk * pix * n_total);
+  if (StampsOneKernel(node)) {  // y (N, O k k) = x (N, C) W (C, O k k) + bias
+    Gemm(false, false, n_total, kk, c, xv, c, wv, kk, 0.0f, yv, kk);
+    if (bv != nullptr)
+      ParallelFor(n_total, n_total * kk >= (1 << 18) ? 2 : n_total + 1, [&](int64_t n) {
+        for (int64_t oc = 0; oc < o; ++oc) {
+          float* img = yv + n * out_img + oc * ho * wo;
+          for (int64_t i = 0; i < ho * wo; ++i) img[i] += bv[oc];
+        }
+      });
+    return y;
+  }
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
@@ -347,7 +372,6 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
       Col2Im(g, col, cols, n * pix, img);
     }
   }
-  tape.AddFlops(2.0 * c * kk * pix * n_total);
   return y;
 }
 

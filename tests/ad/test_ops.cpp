@@ -131,6 +131,28 @@ TEST_CASE("conv2d and conv_transpose2d pass gradcheck with stride and padding", 
   }
 }
 
+TEST_CASE("conv_transpose2d of a 1x1 input is the dense layer it stamps, with its gradients", "[ad][gradcheck][conv]") {
+  // The decoder's first layer: (N, C, 1, 1) -> (N, O, k, k), taken as one GEMM.
+  Rng rng(6);
+  for (int s : {1, 2}) {
+    INFO("stride " << s);
+    Parameter x = RandParam({3, 4, 1, 1}, rng);
+    Parameter w = RandParam({4, 2, 3, 3}, rng);
+    Parameter b = RandParam({2}, rng);
+    Check("ConvTranspose2d(1x1 input)", [&](Tape& t) { return ConvTranspose2d(t.Param(x), t.Param(w), t.Param(b), s, 0); }, {&x, &w, &b});
+    Tape t;
+    const Tensor y = ConvTranspose2d(t.Param(x), t.Param(w), t.Param(b), s, 0).ToTensor();
+    REQUIRE(y.shape() == Shape({3, 2, 3, 3}));
+    for (int64_t n = 0; n < 3; ++n)
+      for (int64_t o = 0; o < 2; ++o)
+        for (int64_t i = 0; i < 9; ++i) {
+          float want = b.value.data()[o];
+          for (int64_t c = 0; c < 4; ++c) want += x.value.data()[n * 4 + c] * w.value.data()[(c * 2 + o) * 9 + i];
+          REQUIRE(y.data()[(n * 2 + o) * 9 + i] == Approx(want).margin(1e-5));
+        }
+  }
+}
+
 TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {
   // x: (1, 1, 3, 3) = 1..9, w: (1, 1, 2, 2) = [[1, 0], [0, -1]], stride 1, no pad:
   // y[i, j] = x[i, j] - x[i+1, j+1] = -4 everywhere, plus bias 0.5.
