@@ -10,6 +10,7 @@ of standing still there: -0.1 per step for ever, -0.1 / (1 - gamma), since
 training bootstraps through the step limit (a truncation, not an end).
 
 The training reward is f2 + lane_centre_weight * r_lane + out_lane_weight * r_o
++ (steer_cost_weight - 1) * (-5 steer_sq + 0.2 r_lat)
 (train.reward = f2 and the train section's two weights).
 
   tools/corner_value.py /tmp/steps.csv --gamma 0.99,0.995
@@ -46,6 +47,7 @@ def main():
     p.add_argument("--gamma", default="0.99,0.995", help="discounts, comma-separated")
     p.add_argument("--lane-centre-weight", type=float, default=2.0, help="train.lane_centre_weight")
     p.add_argument("--out-lane-weight", type=float, default=1.0, help="train.out_lane_weight")
+    p.add_argument("--steer-cost-weight", type=float, default=1.0, help="train.steer_cost_weight")
     p.add_argument("--corner-deg", type=float, default=45.0, help="a corner: the route turns this much within 20 m")
     a = p.parse_args()
     try:
@@ -57,7 +59,9 @@ def main():
     rows, episodes = read_episodes(a.csv)
 
     def train_reward(r):
-        return float(r["f2"]) + a.lane_centre_weight * float(r["r_lane"]) + a.out_lane_weight * float(r["r_o"])
+        steering = -5.0 * float(r["steer_sq"]) + 0.2 * float(r["r_lat"])  # SteeringCost (env/reward.h)
+        return (float(r["f2"]) + a.lane_centre_weight * float(r["r_lane"]) + a.out_lane_weight * float(r["r_o"])
+                + (a.steer_cost_weight - 1.0) * steering)
 
     regions = OrderedDict([
         ("straight (turn < 20 deg)", lambda t: t < 20),

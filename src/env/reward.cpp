@@ -53,6 +53,8 @@ RewardTerms& RewardTerms::operator+=(const RewardTerms& o) {
   return *this;
 }
 
+double SteeringCost(const RewardTerms& r) { return -5.0 * r.steer_sq + 0.2 * r.r_lat; }
+
 double LongitudinalSpeed(const VehicleState& ego, const Eigen::Vector2d& direction) {
   const double norm = direction.norm();
   if (!(norm > 0.0)) return ego.speed_mps;
@@ -76,7 +78,7 @@ RewardTerms ComputeReward(const RewardInputs& in, const RewardOptions& options) 
           ? -1.0
           : 0.0;
   r.r_lane = -std::min(std::abs(in.lateral_offset_m), options.lane_centre_cap_m);
-  r.f1 = 200.0 * r.r_c + r.v_lon + 10.0 * r.r_f + r.r_o - 5.0 * r.steer_sq + 0.2 * r.r_lat - 0.1;
+  r.f1 = 200.0 * r.r_c + r.v_lon + 10.0 * r.r_f + r.r_o + SteeringCost(r) - 0.1;
   r.f2 = r.f1 + 200.0 * r.r_ft + 50.0 * r.r_lt + 2.0 * r.r_sc;
   return r;
 }

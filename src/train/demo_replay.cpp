@@ -18,6 +18,8 @@ double TrainingRewardOf(const demo::DemoEpisode& e, int k, const TrainSchedule& 
   r.f2 = term("f2");
   r.r_lane = term("r_lane");
   r.r_o = term("r_o");
+  r.steer_sq = term("steer_sq");
+  r.r_lat = term("r_lat");
   return TrainingReward(r, schedule);
 }
 

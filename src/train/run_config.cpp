@@ -119,6 +119,7 @@ const ConfigTable<RunConfig>& TrainTable() {
          [](const C& c) { return nlohmann::json(c.train.reward == RewardKind::kF1 ? "f1" : "f2"); })
         .Number("lane_centre_weight", [](C& c) -> double& { return c.train.lane_centre_weight; }, {0, 1e3})
         .Number("out_lane_weight", [](C& c) -> double& { return c.train.out_lane_weight; }, {0, 1e3})
+        .Number("steer_cost_weight", [](C& c) -> double& { return c.train.steer_cost_weight; }, {0, 1e3})
         .Integer<int64_t>("total_steps", [](C& c) -> int64_t& { return c.train.total_steps; }, kCount)
         .Integer<int64_t>("prefill_steps", [](C& c) -> int64_t& { return c.train.prefill_steps; }, kCountOrZero)
         .String("prefill_policy", [](C& c) -> std::string& { return c.train.prefill_policy; },
@@ -170,7 +171,8 @@ const ConfigTable<RunConfig>& TrainTable() {
 }  // namespace
 
 double TrainingReward(const RewardTerms& r, const TrainSchedule& t) {
-  return (t.reward == RewardKind::kF1 ? r.f1 : r.f2) + t.lane_centre_weight * r.r_lane + t.out_lane_weight * r.r_o;
+  return (t.reward == RewardKind::kF1 ? r.f1 : r.f2) + t.lane_centre_weight * r.r_lane + t.out_lane_weight * r.r_o +
+         (t.steer_cost_weight - 1.0) * SteeringCost(r);
 }
 
 nlohmann::json ReadJsonWithComments(const std::string& path) {

@@ -96,12 +96,29 @@ TEST_CASE("run config: --set overrides and bad keys or values are named") {
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.explore_noise_time_s=0.01"}),
                     Catch::Contains("train.explore_noise_time_s") && Catch::Contains("0.01"));
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.lane_centre_weight=-1"}), Catch::Contains("train.lane_centre_weight"));
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.steer_cost_weight=-0.5"}),
+                    Catch::Contains("train.steer_cost_weight") && Catch::Contains("-0.5"));
+  CHECK(egads::LoadRunConfig(smoke, {"train.steer_cost_weight=0.25"}).train.steer_cost_weight == 0.25);
   CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"env.max_lateral_offset_m=-2"}), Catch::Contains("env.max_lateral_offset_m"));
   const std::string dir = std::string(EGADS_BINARY_DIR) + "/test_data";
   fs::create_directories(dir);
   std::ofstream(dir + "/broken_config.json") << "{ \"env\": { \"mode\": } }";
   CHECK_THROWS_WITH(egads::LoadRunConfig(dir + "/broken_config.json", {}), Catch::Contains("broken_config.json"));
   CHECK_THROWS_AS(egads::LoadRunConfig(dir + "/no_such_config.json", {}), egads::IoError);
+}
+
+TEST_CASE("run config: the training reward adds the lane terms and reweighs f1's steering terms") {
+  egads::RewardTerms r;
+  r.f1 = 2.0, r.f2 = 3.0, r.r_lane = -0.5, r.r_o = -1.0, r.steer_sq = 0.04, r.r_lat = -2.0;
+  CHECK(egads::SteeringCost(r) == Approx(-5.0 * 0.04 + 0.2 * -2.0));
+  egads::TrainSchedule t;  // f2 + 2 r_lane + 1 r_o, steering as in f2
+  CHECK(egads::TrainingReward(r, t) == Approx(3.0 - 1.0 - 1.0));
+  t.steer_cost_weight = 0.0;  // f2 without its steering terms
+  CHECK(egads::TrainingReward(r, t) == Approx(3.0 - 1.0 - 1.0 + 0.6));
+  t.steer_cost_weight = 3.0;
+  CHECK(egads::TrainingReward(r, t) == Approx(3.0 - 1.0 - 1.0 - 1.2));
+  t.reward = egads::RewardKind::kF1;
+  CHECK(egads::TrainingReward(r, t) == Approx(2.0 - 1.0 - 1.0 - 1.2));
 }
 
 TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resume continues the step count") {

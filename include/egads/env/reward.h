@@ -93,6 +93,11 @@ struct RewardTerms {
   RewardTerms& operator+=(const RewardTerms& other);
 };
 
+// f1's steering terms, -5 α² + 0.2 r_lat: what a turn costs f1 (and f2)
+// beyond its speed and lane terms. The training reward can weigh them
+// differently (train.steer_cost_weight).
+double SteeringCost(const RewardTerms& r);
+
 // Ego velocity projected on a direction (normalized here; returns the speed
 // along the heading when the direction is zero).
 double LongitudinalSpeed(const VehicleState& ego, const Eigen::Vector2d& direction);

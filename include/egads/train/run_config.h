@@ -30,6 +30,12 @@ struct TrainSchedule {
   // Metrics keep the paper's f1 (AR) and f2.
   double lane_centre_weight = 2.0;
   double out_lane_weight = 1.0;
+  // The training reward counts f1's steering terms (SteeringCost: -5 α² +
+  // 0.2 r_lat) this many times instead of once; 1 = as f1 and f2. Under
+  // dynamics backpropagation their gradient pulls the wheel straight on
+  // every step, while what a turn saves (the lane terms, the episode) comes
+  // later and through the model.
+  double steer_cost_weight = 1.0;
   int64_t total_steps = 100000;    // environment steps
   int64_t prefill_steps = 5000;    // random actions before the first update
   // The random policy of the prefill. "uniform": i.i.d. U(-1, 1) per step (a
