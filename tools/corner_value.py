@@ -11,7 +11,7 @@ training bootstraps through the step limit (a truncation, not an end).
 
 The training reward is f2 + lane_centre_weight * r_lane + out_lane_weight * r_o
 + (steer_cost_weight - 1) * (-5 steer_sq + 0.2 r_lat)
-(train.reward = f2 and the train section's two weights).
+(train.reward = f2 and the train section's three weights).
 
   tools/corner_value.py /tmp/steps.csv --gamma 0.99,0.995
 """

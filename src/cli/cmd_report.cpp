@@ -45,8 +45,8 @@ std::string Describe(const RunConfig& c) {
   std::string reward = c.train.reward == RewardKind::kF1 ? "f1" : "f2";
   if (c.train.lane_centre_weight > 0) reward += " + " + FormatValue(c.train.lane_centre_weight) + " r_lane";
   if (c.train.out_lane_weight > 0) reward += " + " + FormatValue(c.train.out_lane_weight) + " r_o";
-  if (c.train.steer_cost_weight != 1.0)
-    reward += " + " + FormatValue(c.train.steer_cost_weight - 1.0) + " (-5 steer_sq + 0.2 r_lat)";
+  if (const double extra = c.train.steer_cost_weight - 1.0; extra != 0.0)  // f1's steering terms, reweighed
+    reward += (extra > 0 ? " + " : " - ") + FormatValue(std::abs(extra)) + " (-5 steer_sq + 0.2 r_lat)";
   return reward;
 }
 

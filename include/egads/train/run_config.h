@@ -31,10 +31,10 @@ struct TrainSchedule {
   double lane_centre_weight = 2.0;
   double out_lane_weight = 1.0;
   // The training reward counts f1's steering terms (SteeringCost: -5 α² +
-  // 0.2 r_lat) this many times instead of once; 1 = as f1 and f2. Under
-  // dynamics backpropagation their gradient pulls the wheel straight on
-  // every step, while what a turn saves (the lane terms, the episode) comes
-  // later and through the model.
+  // 0.2 r_lat) this many times instead of once; 1 = as f1 and f2. They are
+  // paid on every step the wheel is turned, while what a turn saves comes
+  // later; 0 was measured (docs/learning.md) and did not make the policy
+  // take the turns.
   double steer_cost_weight = 1.0;
   int64_t total_steps = 100000;    // environment steps
   int64_t prefill_steps = 5000;    // random actions before the first update
