@@ -21,6 +21,15 @@ egads::VehicleState PoseOnRoute(const egads::Route& route, double s_m, double sp
   return pose;
 }
 
+// The first random route of `net` (seed 1, default lengths).
+egads::Route FirstRandomRoute(const egads::NetFile& net) {
+  egads::RoutePlanner planner(net);
+  std::mt19937_64 rng(1);
+  auto route = planner.RandomRoute(rng, {});
+  REQUIRE(route);
+  return *route;
+}
+
 // A 4.8 x 1.9 m "ego" on route "r", placed 6 m along it at rest under our
 // control, after one step; returns the pose it was given.
 egads::VehicleState PlaceEgo(egads::SumoSession& sumo, const egads::Route& route) {
@@ -39,12 +48,9 @@ egads::VehicleState PlaceEgo(egads::SumoSession& sumo, const egads::Route& route
 TEST_CASE("sumo session: a placed vehicle is where we put it, in our conventions") {
   const std::string net_path = egads::testing::TownNet("town03");
   egads::NetFile net = egads::ReadNetFile(net_path);
-  egads::RoutePlanner planner(net);
-  std::mt19937_64 rng(1);
-  auto route = planner.RandomRoute(rng, {});
-  REQUIRE(route);
+  const egads::Route route = FirstRandomRoute(net);
   egads::SumoSession sumo({.net_file = net_path, .seed = 3});
-  egads::VehicleState pose = PlaceEgo(sumo, *route);
+  egads::VehicleState pose = PlaceEgo(sumo, route);
   auto got = sumo.Vehicle("ego");
   REQUIRE(got);
   CHECK((got->center_m - pose.center_m).norm() < 0.05);
@@ -155,12 +161,9 @@ TEST_CASE("sumo session: the moveToXY match radius reaches a lane, and a vehicle
   }
   CHECK(egads::MoveToXYMatchRadius(egads::RoadNetwork(), *far) == egads::kMoveToXYRadiusM);
 
-  egads::RoutePlanner planner(net);
-  std::mt19937_64 rng(1);
-  auto route = planner.RandomRoute(rng, {});
-  REQUIRE(route);
+  const egads::Route route = FirstRandomRoute(net);
   egads::SumoSession sumo({.net_file = net_path, .seed = 3});
-  egads::VehicleState pose = PlaceEgo(sumo, *route);
+  egads::VehicleState pose = PlaceEgo(sumo, route);
   pose.center_m = *far;
   for (int i = 0; i < 5; ++i) {
     sumo.PlaceVehicle("ego", pose, egads::MoveToXYMatchRadius(roads, pose.Front()));
