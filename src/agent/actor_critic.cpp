@@ -77,7 +77,7 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
   EGADS_CHECK(start_stoch.shape() == ad::Shape({n, c.stoch}), "start stoch must be (N, S)");
   Var h = start_belief, s = start_stoch;
   std::vector<Var> feats;
-  std::vector<Var> log_probs;
+  std::vector<Var> log_probs, pre_tanh;
   feats.reserve(static_cast<size_t>(h_len + 1));
   feats.push_back(ad::Concat({h, s}, 1));
   Imagination im;
@@ -90,6 +90,7 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
     }
     nn::TanhNormal::Draw draw = pi.Sample(rng);           // (N, A)
     log_probs.push_back(pi.LogProbPreTanh(draw.pre_tanh));  // (N)
+    pre_tanh.push_back(draw.pre_tanh);
     h = wm.Transition(h, s, draw.action);
     s = wm.SamplePrior(h, tape.Randn({n, c.stoch}, rng));
     feats.push_back(ad::Concat({h, s}, 1));
@@ -112,6 +113,7 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
   for (int64_t t = 1; t < h_len; ++t)
     for (int64_t j = 0; j < n; ++j) w[t * n + j] = w[(t - 1) * n + j] * d[(t - 1) * n + j];
   im.entropy = -ad::MeanAll(ad::Stack(log_probs, 0));
+  im.pre_tanh = ad::Stack(pre_tanh, 0);
   return im;
 }
 
@@ -127,9 +129,24 @@ float ReturnSpread(const Imagination& im) {
   return std::max(1.0f, p95 - p5);
 }
 
-Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale) {
-  Var objective = ad::MeanAll(im.weights * im.returns) * (1.0f / return_scale);
-  return -objective - im.entropy * entropy_scale;
+Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale, float reinforce, Actor* actor) {
+  Var objective = ad::MeanAll(im.weights * im.returns) * (1.0f - reinforce);
+  if (reinforce > 0.0f) {
+    EGADS_CHECK(actor != nullptr, "ActorLoss: REINFORCE needs the actor");
+    ad::Tape& tape = *im.returns.tape();
+    const int64_t h_len = im.returns.dim(0), n = im.returns.dim(1), f_dim = im.features.dim(2),
+                  a_dim = im.pre_tanh.dim(2);
+    // Everything but the actor's own output is a constant here.
+    Var states = tape.Constant({h_len * n, f_dim}, im.features.data());  // tau = 0..H-1: the first H rows
+    Var actions = tape.Constant({h_len * n, a_dim}, im.pre_tanh.data());
+    std::vector<float> advantage(static_cast<size_t>(h_len * n));
+    const float *ret = im.returns.data(), *val = im.values.data();
+    for (size_t i = 0; i < advantage.size(); ++i) advantage[i] = ret[i] - val[i];
+    Var adv = tape.Constant({h_len, n}, advantage.data());
+    Var log_pi = ad::Reshape(actor->Forward(states).LogProbPreTanh(actions), {h_len, n});
+    objective = objective + ad::MeanAll(im.weights * log_pi * adv) * reinforce;
+  }
+  return -objective * (1.0f / return_scale) - im.entropy * entropy_scale;
 }
 
 Var ValueLoss(Critic& critic, Var features, Var targets, Var weights) {

@@ -206,7 +206,8 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   Var w0 = actor_tape_.Constant({n}, start_weight.data());
   Imagination im = agent::Imagine(*world_model_, *actor_, target_critic(), h0, s0, config_, rng, w0);
   const float return_scale = config_.return_norm ? ReturnSpread(im) : 1.0f;
-  Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale), return_scale);
+  Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale), return_scale,
+                             static_cast<float>(config_.actor_reinforce), actor_.get());
   out["return_scale"] = return_scale;
   if (demos != nullptr && config_.bc_weight > 0.0) {
     DemoInputs d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);

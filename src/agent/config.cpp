@@ -50,6 +50,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Number("lambda", &C::lambda, {0, 1})
         .Number("entropy_scale", &C::entropy_scale, {0, 1e3})
         .Integer("return_norm", &C::return_norm, {0, 1})
+        .Number("actor_reinforce", &C::actor_reinforce, {0, 1})
         .Integer("actor_layers", &C::actor_layers, {0, 64})
         .Integer("actor_units", &C::actor_units, {1, 8192})
         .Integer("value_layers", &C::value_layers, {0, 64})

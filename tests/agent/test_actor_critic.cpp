@@ -143,3 +143,72 @@ TEST_CASE("Return normalization divides the returns by their P5-P95 spread, neve
   im.returns = tape.Constant({1, 101}, flat.data());
   CHECK(agent::ReturnSpread(im) == 1.0f);
 }
+
+TEST_CASE("REINFORCE: the actor loss is log pi of the sampled action times its advantage, and reaches only the actor",
+          "[agent][actor_critic]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng rng(3);
+  agent::WorldModel wm(c, rng);
+  agent::Actor actor(c, rng);
+  agent::Critic critic(c, rng);
+  ad::Tape tape;
+  const int64_t n = 4;
+  ad::Var h0 = tape.Constant(ad::Tensor::Randn({n, c.belief}, rng));
+  ad::Var s0 = tape.Constant(ad::Tensor::Randn({n, c.stoch}, rng));
+  agent::Imagination im = agent::Imagine(wm, actor, critic, h0, s0, c, rng);
+  CHECK(im.pre_tanh.shape() == ad::Shape({c.horizon, n, c.action_dim}));
+  // Only the estimator's gradient: none through the transition.
+  ad::Var loss = agent::ActorLoss(im, 0.0f, 1.0f, 1.0f, &actor);
+  actor.ZeroGrad();
+  wm.ZeroGrad();
+  tape.Backward(loss);
+  double actor_norm = 0, gru_norm = 0;
+  for (auto& p : actor.Parameters())
+    for (int64_t i = 0; i < p.param->grad.numel(); ++i) actor_norm += std::abs(p.param->grad[i]);
+  for (auto& p : wm.Parameters())
+    if (p.name.rfind("rssm.gru.", 0) == 0)
+      for (int64_t i = 0; i < p.param->grad.numel(); ++i) gru_norm += std::abs(p.param->grad[i]);
+  CHECK(actor_norm > 0.0);
+  CHECK(gru_norm == 0.0);
+  // The mix is the weighted sum of the two objectives.
+  const float dyn = agent::ActorLoss(im, 0.0f).item(), rf = loss.item();
+  CHECK(agent::ActorLoss(im, 0.0f, 1.0f, 0.25f, &actor).item() == Approx(0.75f * dyn + 0.25f * rf));
+
+  // One start, one step, by hand: loss = -(return - value) log pi(u | s).
+  // Each case on a fresh tape (a tape's node gradients accumulate).
+  const int64_t f_dim = c.belief + c.stoch;
+  const std::vector<float> start(im.features.data(), im.features.data() + f_dim),
+      next(im.features.data() + n * f_dim, im.features.data() + (n + 1) * f_dim),
+      u(im.pre_tanh.data(), im.pre_tanh.data() + c.action_dim);
+  for (float ret : {5.0f, -1.0f}) {
+    auto log_pi = [&]() {
+      ad::Tape t;
+      return actor.Forward(t.Constant({1, f_dim}, start.data())).LogProbPreTanh(t.Constant({1, c.action_dim}, u.data())).item();
+    };
+    const float before = log_pi();
+    ad::Tape t;
+    agent::Imagination one;
+    std::vector<float> feats = start;
+    feats.insert(feats.end(), next.begin(), next.end());
+    one.features = t.Constant({2, 1, f_dim}, feats.data());
+    one.pre_tanh = t.Constant({1, 1, c.action_dim}, u.data());
+    one.returns = t.Full({1, 1}, ret);
+    const std::vector<float> v = {2.0f, 0.0f};
+    one.values = t.Constant({2, 1}, v.data());
+    one.weights = t.Full({1, 1}, 1.0f);
+    one.entropy = ad::MeanAll(t.Full({1}, 0.0f));
+    ad::Var l = agent::ActorLoss(one, 0.0f, 1.0f, 1.0f, &actor);
+    CHECK(l.item() == Approx(-(ret - 2.0f) * before).epsilon(1e-4));
+    // A small step down the loss makes the action more likely when its
+    // advantage is positive, less likely when it is negative.
+    actor.ZeroGrad();
+    t.Backward(l);
+    for (auto& p : actor.Parameters())
+      for (int64_t i = 0; i < p.param->value.numel(); ++i) p.param->value[i] -= 1e-4f * p.param->grad[i];
+    const float after = log_pi();
+    if (ret > 2.0f)
+      CHECK(after > before);
+    else
+      CHECK(after < before);
+  }
+}

@@ -72,6 +72,7 @@ struct Imagination {
   ad::Var discounts;  // (H, N) d_tau = gamma p(continue | s_{tau+1}) (gamma without a continuation head)
   ad::Var weights;   // (H, N) constant w_tau (the chance of reaching step tau)
   ad::Var entropy;   // () mean one-sample policy entropy -log pi(a_tau | s_tau)
+  ad::Var pre_tanh;  // (H, N, A) the sampled actions before the tanh
   std::vector<double> actor_std;  // (A) mean policy std at the start states
 };
 
@@ -85,8 +86,15 @@ Imagination Imagine(WorldModel& world_model, Actor& actor, Critic& critic, ad::V
 // divides the returns by when the config asks for return_norm.
 float ReturnSpread(const Imagination& imagination);
 
-// () = -mean(weights * returns) / return_scale - entropy_scale * entropy.
-ad::Var ActorLoss(const Imagination& imagination, float entropy_scale, float return_scale = 1.0f);
+// () = -[(1 - x) mean(weights * returns) + x mean(weights * log pi(a | s) * A)]
+//        / return_scale - entropy_scale * entropy,   x = reinforce,
+// the second term REINFORCE: log pi of the sampled pre-tanh actions (as
+// constants) under the actor re-run on the imagined states (as constants),
+// times the constant advantage A_tau = returns_tau - values_tau. Its gradient
+// reaches only the actor; the first term's reaches it through the dynamics.
+// actor may be null when reinforce = 0.
+ad::Var ActorLoss(const Imagination& imagination, float entropy_scale, float return_scale = 1.0f,
+                  float reinforce = 0.0f, Actor* actor = nullptr);
 
 // features: (M, F), targets: (M), weights: (M), all constants -> () =
 // 0.5 mean(weights * (v(features) - targets)^2).

@@ -76,6 +76,14 @@ struct AgentConfig {
   // against returns of order 1 whatever the reward's scale (f2's returns
   // span hundreds, where 1e-3 of entropy is nothing and the std collapses).
   int return_norm = 0;
+  // How the actor's gradient is estimated, as a mix: 0 = through the world
+  // model's dynamics (Dreamer v1, the paper: d(lambda-return)/d(action)
+  // backpropagated through the RSSM, reward and value heads); 1 = REINFORCE
+  // with the critic as baseline (Dreamer v2's "reinforce": grad log pi(a_tau
+  // | s_tau) times the detached advantage V_tau - v(s_tau)), which needs only
+  // the model's predictions, not its derivative with respect to the action;
+  // between: (1 - x) dynamics + x REINFORCE (Dreamer v2's "both").
+  double actor_reinforce = 0.0;
   int actor_layers = 4, actor_units = 400, value_layers = 3, value_units = 400, reward_layers = 2,
       reward_units = 400;
   // Actor std = softplus(raw + c) + actor_min_std, c such that std = actor_init_std
