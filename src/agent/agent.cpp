@@ -343,6 +343,7 @@ PlanRollout Agent::Rollout(const ActState& state, int horizon,
     out.discounts.push_back(d);
     out.ret += w * r;
     w *= d;
+    if (t + 1 == horizon) out.bootstrap = w * target_critic().Forward(f).item();
   }
   return out;
 }

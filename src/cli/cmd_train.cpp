@@ -234,7 +234,7 @@ struct ProbeArgs {
   std::string checkpoint, net, prefix = "policy", at = "anywhere";
   ProbeOptions options;
   int episodes = 0;  // 0: 8 with --open-loop, 30 with --features
-  bool json = false, open_loop = false, features = false;
+  bool json = false, open_loop = false, features = false, turns = false, horizon_given = false;
 };
 
 void RunProbe(const ProbeArgs& a) {
@@ -254,6 +254,15 @@ void RunProbe(const ProbeArgs& a) {
   o.at_corners = a.at == "corners";
   o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
   DrivingEnv env(env_opts);
+  if (a.turns) {
+    if (a.features || a.open_loop) throw egads::ConfigError("--turns", a.features ? "--features" : "--open-loop", "one of --turns, --features and --open-loop");
+    if (a.at != "anywhere" || a.prefix != "policy")
+      throw egads::ConfigError("--at/--prefix", a.at + "/" + a.prefix, "no value with --turns (the route follower drives to the turns)");
+    const TurnProbeReport r = ProbeTurns(env, *agent, config.train,
+                                         {.states = a.options.states, .horizon = a.horizon_given ? a.options.horizon : 40, .seed = o.seed});
+    std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
+    return;
+  }
   if (a.features) {
     if (a.open_loop) throw egads::ConfigError("--features", "--open-loop", "one of --features and --open-loop");
     if (a.at != "anywhere" || a.prefix != "policy")
@@ -348,10 +357,17 @@ void AddTrainCommands(CLI::App& app) {
   probe->add_flag("--features", pr->features,
                   "Instead: how well a linear read-out of the latent state tells the route's turn ahead, the lane offset "
                   "and the speed (held-out R^2 over the route follower's episodes)");
+  probe->add_flag("--turns", pr->turns,
+                  "Instead: before left and right turns, the actor's objective (imagined return + value) and the real "
+                  "return of the follower's way, its mirror (steer negated) and straight on; --states per direction, "
+                  "--horizon SUMO steps (default 40)");
   probe->add_option("--episodes", pr->episodes, "With --open-loop or --features: episodes driven (default 8 and 30)")
       ->check(kPositiveInt);
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");
-  probe->callback([pr] { RunProbe(*pr); });
+  probe->callback([pr, probe] {
+    pr->horizon_given = probe->count("--horizon") > 0;
+    RunProbe(*pr);
+  });
 }
 
 }  // namespace egads::cli

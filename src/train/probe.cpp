@@ -442,4 +442,148 @@ nlohmann::json FeatureProbeReport::ToJson() const {
                      {"policy_toward", turn_policy_toward}, {"steer_correlation", turn_steer_correlation}}}};
 }
 
+TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
+                           const TurnProbeOptions& o) {
+  RequireStepPerAction(agent);
+  RequirePositive("--states", o.states);
+  RequirePositive("--horizon", o.horizon);
+  const std::string type = env.options().obs.types.at(0);
+  const double gamma = agent.config().gamma;
+  const int imagined = agent.config().horizon;
+  const RouteFollower follower;
+  TurnProbeReport report;
+  report.horizon = o.horizon;
+  report.imagined_horizon = imagined;
+  report.corner_turn_deg = o.corner_turn_deg;
+  constexpr int kMinPrefix = 10;  // a few frames for the posterior before the probe state
+  constexpr int kSteerSteps = 20;  // the steer toward the turn is averaged over the first 2 s
+  auto drive = [&](uint64_t seed, const std::vector<std::vector<float>>& prefix,
+                   const std::vector<std::vector<float>>& plan) {
+    env.Reset(seed);
+    for (const auto& a : prefix) env.Step(a[0], a[1]);
+    double ret = 0.0, discount = 1.0;
+    for (const auto& a : plan) {
+      const StepResult& r = env.Step(a[0], a[1]);
+      ret += discount * TrainingReward(r.reward, schedule);
+      discount *= gamma;
+      if (r.done) break;
+    }
+    return ret;
+  };
+  for (uint64_t attempt = 0; report.left.states < o.states || report.right.states < o.states; ++attempt) {
+    if (attempt > static_cast<uint64_t>(40 * o.states))
+      throw SimError("egads probe --turns: found " + std::to_string(report.left.states) + " left and " +
+                     std::to_string(report.right.states) + " right turns of >= " + FormatFixed(o.corner_turn_deg, 0) +
+                     " deg in " + std::to_string(attempt) + " episodes; ask for fewer --states");
+    // The follower drives to the first turn of the route (filtered into the posterior).
+    const uint64_t seed = MixSeed(o.seed * 6151ULL + attempt);
+    const Observation* obs = &env.Reset(seed);
+    agent::ActState state = agent.InitialState();
+    std::vector<std::vector<float>> prefix;
+    double turn = 0.0;
+    bool ended = false;
+    for (int t = 0; t < 400 && !ended; ++t) {
+      turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m);
+      if (t >= kMinPrefix && std::abs(turn) >= o.corner_turn_deg) break;
+      agent.Act(ViewOf(obs->Get(type)), &state, false);
+      const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+      std::vector<float> a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
+      state.prev_action = a;  // the model is fed the action taken
+      prefix.push_back(a);
+      const StepResult& r = env.Step(a[0], a[1]);
+      obs = r.obs;
+      ended = r.done;
+    }
+    if (ended || std::abs(turn) < o.corner_turn_deg) continue;
+    TurnGroup& g = turn > 0 ? report.left : report.right;
+    if (g.states >= o.states) continue;
+    const float side = turn > 0 ? 1.0f : -1.0f;
+    const float policy_steer = agent.Act(ViewOf(obs->Get(type)), &state, false)[1];  // the posterior of the probe state
+    // The follower's way on from here, closed loop: its actions are the
+    // plan. Along its first kSteerSteps steps, the policy's mode on the same
+    // states (filtered with the follower's actions) is set beside its steer.
+    std::vector<std::vector<float>> plans[3];
+    double real[3] = {0.0, 0.0, 0.0};
+    {
+      agent::ActState along = state;
+      double discount = 1.0, policy_toward = 0.0, follower_toward = 0.0;
+      int steer_steps = 0;
+      for (int t = 0; t < o.horizon; ++t) {
+        if (t < kSteerSteps) {
+          policy_toward += side * (t == 0 ? policy_steer : agent.Act(ViewOf(obs->Get(type)), &along, false)[1]);
+          ++steer_steps;
+        }
+        const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+        plans[0].push_back({static_cast<float>(f.x()), static_cast<float>(f.y())});
+        along.prev_action = plans[0].back();
+        if (t < kSteerSteps) follower_toward += side * plans[0].back()[1];
+        const StepResult& r = env.Step(plans[0].back()[0], plans[0].back()[1]);
+        real[0] += discount * TrainingReward(r.reward, schedule);
+        discount *= gamma;
+        obs = r.obs;
+        if (r.done) break;
+      }
+      g.policy_toward += (policy_toward / steer_steps - g.policy_toward) / (g.states + 1);
+      g.follower_toward += (follower_toward / steer_steps - g.follower_toward) / (g.states + 1);
+      // An episode that ended holds its last action (the model needs H of them).
+      while (static_cast<int>(plans[0].size()) < std::max(o.horizon, imagined)) plans[0].push_back(plans[0].back());
+    }
+    for (const auto& a : plans[0]) {
+      plans[1].push_back({a[0], -a[1]});
+      plans[2].push_back({a[0], 0.0f});
+    }
+    std::array<double, 3> objective{};
+    for (int p = 0; p < 3; ++p) {
+      if (p > 0) real[p] = drive(seed, prefix, {plans[p].begin(), plans[p].begin() + o.horizon});
+      const agent::PlanRollout ro = agent.ImagineActions(state, {plans[p].begin(), plans[p].begin() + imagined});
+      objective[static_cast<size_t>(p)] = ro.ret + ro.bootstrap;
+    }
+    const double n = ++g.states;
+    for (size_t p = 0; p < 3; ++p) {
+      g.objective[p] += (objective[p] - g.objective[p]) / n;
+      g.real[p] += (real[p] - g.real[p]) / n;
+    }
+    g.objective_prefers_follower += ((objective[0] > objective[1] ? 1.0 : 0.0) - g.objective_prefers_follower) / n;
+    g.real_prefers_follower += ((real[0] > real[1] ? 1.0 : 0.0) - g.real_prefers_follower) / n;
+  }
+  return report;
+}
+
+std::string TurnProbeReport::Table() const {
+  std::ostringstream md;
+  md << "States just before the route turns >= " << FormatFixed(corner_turn_deg, 0)
+     << " deg within 20 m, reached by the route follower. Plans: the follower's next actions, their mirror (steer "
+        "negated) and straight on (steer 0). Objective = the imagined return over "
+     << imagined_horizon << " steps plus the critic's value there (what the actor climbs); real = SUMO over " << horizon
+     << " steps (training reward, discounted):\n\n";
+  md << "| turn | states | objective: follower | mirror | straight | real: follower | mirror | straight | follower > "
+        "mirror: objective | real | steer toward the turn: policy | follower |\n";
+  md << "|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|\n";
+  auto row = [&](const char* name, const TurnGroup& g) {
+    md << "| " << name << " | " << g.states;
+    for (double v : g.objective) md << " | " << FormatFixed(v, 1);
+    for (double v : g.real) md << " | " << FormatFixed(v, 1);
+    md << " | " << FormatFixed(g.objective_prefers_follower, 2) << " | " << FormatFixed(g.real_prefers_follower, 2)
+       << " | " << FormatFixed(g.policy_toward, 3) << " | " << FormatFixed(g.follower_toward, 3) << " |\n";
+  };
+  row("left", left);
+  row("right", right);
+  md << "\nSteer actions in [-1, 1], mean over the first 2 s of the follower's way (the policy's mode on the same states); toward the turn > 0.\n";
+  return md.str();
+}
+
+nlohmann::json TurnProbeReport::ToJson() const {
+  auto group = [](const TurnGroup& g) {
+    return nlohmann::json{{"states", g.states},
+                          {"objective", {{"follower", g.objective[0]}, {"mirror", g.objective[1]}, {"straight", g.objective[2]}}},
+                          {"real", {{"follower", g.real[0]}, {"mirror", g.real[1]}, {"straight", g.real[2]}}},
+                          {"objective_prefers_follower", g.objective_prefers_follower},
+                          {"real_prefers_follower", g.real_prefers_follower},
+                          {"policy_toward", g.policy_toward},
+                          {"follower_toward", g.follower_toward}};
+  };
+  return {{"horizon", horizon}, {"imagined_horizon", imagined_horizon}, {"turn_deg", corner_turn_deg},
+          {"left", group(left)}, {"right", group(right)}};
+}
+
 }  // namespace egads

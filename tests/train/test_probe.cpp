@@ -53,3 +53,35 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   CHECK(c.plans[4].real.size() == 2);
   CHECK_THROWS_AS(egads::ProbePlans(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }
+
+TEST_CASE("probe --turns: left and right turns apart; in SUMO the follower's way beats its mirror and steers into the turn") {
+  egads::RunConfig config = egads::LoadRunConfig(Source("configs/smoke.json"), {"env.vehicles=30"});
+  config.env.net_file = Source("networks/town05/town05.net.xml");
+  config.agent.belief = 16;
+  config.agent.stoch = 4;
+  config.agent.hidden = 16;
+  config.agent.cnn_depth = 4;
+  config.agent.threads = 1;
+  egads::agent::Agent agent(config.agent, 3);
+  egads::DrivingEnv env(config.env);
+  const egads::TurnProbeOptions options{.states = 2, .horizon = 30, .seed = 2};
+  const egads::TurnProbeReport r = egads::ProbeTurns(env, agent, config.train, options);
+  INFO(r.Table());
+  for (const egads::TurnGroup* g : {&r.left, &r.right}) {
+    CHECK(g->states == 2);
+    for (double v : g->objective) CHECK(std::isfinite(v));
+    // The follower takes the turn; steering the same amount the other way leaves the lane.
+    CHECK(g->real_prefers_follower == 1.0);
+    CHECK(g->real[0] > g->real[1]);
+    CHECK(g->follower_toward > 0.0);  // the groups are named by the side the follower turns to
+    CHECK(std::abs(g->policy_toward) <= 1.0);
+  }
+  CHECK(r.imagined_horizon == config.agent.horizon);
+  // Reproducible: the same states and real returns again.
+  const egads::TurnProbeReport again = egads::ProbeTurns(env, agent, config.train, options);
+  CHECK(again.left.real == r.left.real);
+  CHECK(again.right.real == r.right.real);
+  CHECK_THAT(r.Table(), Catch::Contains("| left | 2 |") && Catch::Contains("| right | 2 |"));
+  CHECK(r.ToJson()["right"]["real"]["mirror"].get<double>() == r.right.real[1]);
+  CHECK_THROWS_AS(egads::ProbeTurns(env, agent, config.train, {.states = 0}), egads::ConfigError);
+}

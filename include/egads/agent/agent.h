@@ -52,6 +52,7 @@ struct PlanRollout {
   std::vector<double> rewards;    // (H) r_hat(s_{tau+1})
   std::vector<double> discounts;  // (H) gamma p(continue | s_{tau+1})
   double ret = 0.0;               // sum_tau w_tau r_tau, w_0 = 1, w_{tau+1} = w_tau d_tau
+  double bootstrap = 0.0;         // w_H v(s_H): the critic (the one the returns bootstrap from) where the plan ends
 };
 
 class Agent {

@@ -23,6 +23,7 @@
 //   std::cout << o.Table();                 // reward error by steps ahead, corners vs elsewhere
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -141,5 +142,45 @@ struct FeatureProbeReport {
 };
 
 FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& options);
+
+// Does what the actor climbs tell a left turn from a right one? The route
+// follower drives to states just before the route turns >= corner_turn_deg
+// within corner_ahead_m, and on from there for `horizon` steps: its actions
+// are the "follower" plan. "mirror" is the same actions with the steer
+// negated (the same wheel work, the other way), "straight" the same with
+// the steer 0. Each plan is imagined from the state's posterior for the
+// agent's horizon H, and scored as the actor's objective scores it: the
+// imagined return plus the critic's value where it ends (PlanRollout ret +
+// bootstrap); and driven in SUMO open loop for `horizon` steps (the
+// discounted training reward, up to the episode's end). States are grouped
+// by the turn's direction; per group the probe reports how often each side
+// ranks the follower above its mirror, and how far the follower and the
+// policy's mode on the follower's states steer toward the turn over the
+// first 2 s from the state.
+struct TurnProbeOptions {
+  int states = 16;    // probe states per turn direction
+  int horizon = 40;   // steps each plan is driven in SUMO (4 s: long enough to leave the lane)
+  uint64_t seed = 1;
+  double corner_turn_deg = 45.0, corner_ahead_m = kCornerLookAheadM;
+};
+
+struct TurnGroup {
+  int states = 0;
+  // Means over the group's states, by plan: follower, mirror, straight.
+  std::array<double, 3> objective{}, real{};
+  double objective_prefers_follower = 0.0, real_prefers_follower = 0.0;  // share of states: follower > mirror
+  double policy_toward = 0.0, follower_toward = 0.0;  // mean steer action toward the turn, first 20 steps
+};
+
+struct TurnProbeReport {
+  int horizon = 0, imagined_horizon = 0;
+  double corner_turn_deg = 0.0;
+  TurnGroup left, right;
+  std::string Table() const;  // Markdown
+  nlohmann::json ToJson() const;
+};
+
+TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSchedule& schedule,
+                           const TurnProbeOptions& options);
 
 }  // namespace egads
