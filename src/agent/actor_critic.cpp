@@ -149,6 +149,25 @@ Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale, fl
   return -objective * (1.0f / return_scale) - im.entropy * entropy_scale;
 }
 
+std::vector<float> ReplayLambdaReturns(const std::vector<float>& rewards, const std::vector<float>& values,
+                                       const std::vector<uint8_t>& first, const std::vector<uint8_t>& terminal,
+                                       int chunk, int batch, float gamma, float lambda, std::vector<float>* weights) {
+  const size_t n = static_cast<size_t>(chunk) * batch;
+  EGADS_CHECK(rewards.size() == n && values.size() == n && first.size() == n && (terminal.empty() || terminal.size() == n),
+              "ReplayLambdaReturns: rewards, values, first (and terminal) must all be (T, B) = (" << chunk << ", " << batch << ")");
+  std::vector<float> g(values);  // G = v where nothing follows
+  weights->assign(n, 0.0f);
+  for (int t = chunk - 2; t >= 0; --t)
+    for (int b = 0; b < batch; ++b) {
+      const size_t i = static_cast<size_t>(t) * batch + b, next = i + batch;
+      if (first[next]) continue;  // o_t ends an episode: G_t = v_t, no target
+      const float cont = !terminal.empty() && terminal[next] ? 0.0f : 1.0f;
+      g[i] = rewards[i] + gamma * cont * ((1.0f - lambda) * values[next] + lambda * g[next]);
+      (*weights)[i] = 1.0f;
+    }
+  return g;
+}
+
 Var ValueLoss(Critic& critic, Var features, Var targets, Var weights) {
   Var v = critic.Forward(features);
   return ad::MeanAll(weights * ad::Square(v - targets)) * 0.5f;

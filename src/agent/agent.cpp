@@ -244,6 +244,27 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   Var targets = value_tape_.Constant({h_len * n}, im.returns.data());
   Var weights = value_tape_.Constant({h_len * n}, im.weights.data());
   Var value_loss = ValueLoss(*critic_, feats, targets, weights);
+  if (config_.replay_value_scale > 0.0) {
+    // The same critic on the batch's posterior states, toward the replay's own returns.
+    Var post = ad::Concat({value_tape_.Constant({n, config_.belief}, wm.beliefs.data()),
+                           value_tape_.Constant({n, config_.stoch}, wm.stochs.data())}, 1);
+    std::vector<float> v(static_cast<size_t>(n)), replay_weights;
+    {
+      ad::NoGradGuard no_grad;
+      Var tv = target_critic().Forward(post);
+      std::copy(tv.data(), tv.data() + n, v.begin());
+    }
+    const std::vector<float> g = ReplayLambdaReturns(batch.rewards, v, batch.first, batch.terminal, batch.chunk, batch.batch,
+                                                     static_cast<float>(config_.gamma), static_cast<float>(config_.lambda),
+                                                     &replay_weights);
+    Var replay_loss = ValueLoss(*critic_, post, value_tape_.Constant({n}, g.data()),
+                                value_tape_.Constant({n}, replay_weights.data()));
+    out["loss_value_replay"] = replay_loss.item();
+    double sum = 0.0, count = 0.0;
+    for (size_t i = 0; i < g.size(); ++i) sum += replay_weights[i] * g[i], count += replay_weights[i];
+    out["replay_return"] = count > 0 ? sum / count : 0.0;
+    value_loss = value_loss + replay_loss * static_cast<float>(config_.replay_value_scale);
+  }
   value_adam_->ZeroGrad();
   value_tape_.Backward(value_loss);
   out["grad_norm_value"] = value_adam_->Step();

@@ -532,15 +532,17 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       plans[1].push_back({a[0], -a[1]});
       plans[2].push_back({a[0], 0.0f});
     }
-    std::array<double, 3> objective{};
+    std::array<double, 3> objective{}, imagined_return{};
     for (int p = 0; p < 3; ++p) {
       if (p > 0) real[p] = drive(seed, prefix, {plans[p].begin(), plans[p].begin() + o.horizon});
       const agent::PlanRollout ro = agent.ImagineActions(state, {plans[p].begin(), plans[p].begin() + imagined});
       objective[static_cast<size_t>(p)] = ro.ret + ro.bootstrap;
+      imagined_return[static_cast<size_t>(p)] = ro.ret;
     }
     const double n = ++g.states;
     for (size_t p = 0; p < 3; ++p) {
       g.objective[p] += (objective[p] - g.objective[p]) / n;
+      g.imagined[p] += (imagined_return[p] - g.imagined[p]) / n;
       g.real[p] += (real[p] - g.real[p]) / n;
     }
     g.objective_prefers_follower += ((objective[0] > objective[1] ? 1.0 : 0.0) - g.objective_prefers_follower) / n;
@@ -569,6 +571,15 @@ std::string TurnProbeReport::Table() const {
   row("left", left);
   row("right", right);
   md << "\nSteer actions in [-1, 1], mean over the first 2 s of the follower's way (the policy's mode on the same states); toward the turn > 0.\n";
+  md << "\nThe objective's two parts, imagined return over " << imagined_horizon
+     << " steps + the critic's value there, by plan (follower | mirror | straight):\n\n| turn | imagined return | value |\n|---|---|---|\n";
+  for (const auto& [name, g] : {std::pair<const char*, const TurnGroup&>{"left", left}, {"right", right}}) {
+    md << "| " << name << " |";
+    for (size_t p = 0; p < 3; ++p) md << (p ? " / " : " ") << FormatFixed(g.imagined[p], 1);
+    md << " |";
+    for (size_t p = 0; p < 3; ++p) md << (p ? " / " : " ") << FormatFixed(g.objective[p] - g.imagined[p], 1);
+    md << " |\n";
+  }
   return md.str();
 }
 
@@ -576,6 +587,7 @@ nlohmann::json TurnProbeReport::ToJson() const {
   auto group = [](const TurnGroup& g) {
     return nlohmann::json{{"states", g.states},
                           {"objective", {{"follower", g.objective[0]}, {"mirror", g.objective[1]}, {"straight", g.objective[2]}}},
+                          {"imagined_return", {{"follower", g.imagined[0]}, {"mirror", g.imagined[1]}, {"straight", g.imagined[2]}}},
                           {"real", {{"follower", g.real[0]}, {"mirror", g.real[1]}, {"straight", g.real[2]}}},
                           {"objective_prefers_follower", g.objective_prefers_follower},
                           {"real_prefers_follower", g.real_prefers_follower},

@@ -212,3 +212,33 @@ TEST_CASE("REINFORCE: the actor loss is log pi of the sampled action times its a
       CHECK(after < before);
   }
 }
+
+TEST_CASE("Replay lambda-returns: real rewards, cut at terminations, bootstrapped where an episode is truncated",
+          "[agent][actor_critic]") {
+  // (T, B) = (4, 3), time-major. Column 0 runs through; column 1 ends in a
+  // terminal state at t = 1 and a new episode starts at t = 2; column 2 is
+  // the same, truncated (not terminal) at t = 1.
+  const float gamma = 0.5f, lambda = 0.5f;
+  const std::vector<float> rewards = {1, 5, 5, 2, 0, 0, 3, 7, 7, 4, 8, 8};
+  const std::vector<float> values = {10, 1, 1, 20, 2, 2, 30, 3, 3, 40, 4, 4};
+  const std::vector<uint8_t> first = {1, 1, 1, 0, 0, 0, 0, 1, 1, 0, 0, 0};
+  const std::vector<uint8_t> terminal = {0, 0, 0, 0, 1, 0, 0, 0, 0, 0, 0, 0};
+  std::vector<float> w;
+  const std::vector<float> g = agent::ReplayLambdaReturns(rewards, values, first, terminal, 4, 3, gamma, lambda, &w);
+  auto at = [&](const std::vector<float>& v, int t, int b) { return v[static_cast<size_t>(t * 3 + b)]; };
+  // Column 0: G3 = v3 = 40; G2 = 3 + 0.5 (0.5 40 + 0.5 40) = 23; G1 = 2 + 0.5 (0.5 30 + 0.5 23) = 15.25;
+  // G0 = 1 + 0.5 (0.5 20 + 0.5 15.25) = 9.8125.
+  CHECK(at(g, 3, 0) == Approx(40.0f));
+  CHECK(at(g, 2, 0) == Approx(23.0f));
+  CHECK(at(g, 1, 0) == Approx(15.25f));
+  CHECK(at(g, 0, 0) == Approx(9.8125f));
+  // Column 1: the step into the terminal state earns its reward and nothing after it.
+  CHECK(at(g, 0, 1) == Approx(5.0f));
+  CHECK(at(g, 2, 1) == Approx(7.0f + 0.5f * 4.0f));
+  // Column 2: the truncated end bootstraps from its value: 5 + 0.5 (0.5 2 + 0.5 2) = 6.
+  CHECK(at(g, 0, 2) == Approx(6.0f));
+  // Targets everywhere but the chunk's last step and the steps episodes end in.
+  const std::vector<float> expected_w = {1, 1, 1, 1, 0, 0, 1, 1, 1, 0, 0, 0};
+  CHECK(w == expected_w);
+  CHECK_THROWS(agent::ReplayLambdaReturns(rewards, values, first, terminal, 3, 3, gamma, lambda, &w));
+}

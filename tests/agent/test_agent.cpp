@@ -281,6 +281,26 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("The replay value loss trains the critic toward the replay's own returns", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 6, 7);
+  for (float& r : b.rewards) r = 4.0f;  // every replayed step pays 4 ...
+  c.gamma = 0.0;                         // ... and that is its whole return: G_t = r_t
+  c.value_lr = 1e-2;
+  Agent plain(c, 5);
+  const nlohmann::json l0 = plain.Train(b);
+  CHECK_FALSE(l0.contains("loss_value_replay"));
+  c.replay_value_scale = 50.0;  // far above the imagined term, so the replay's returns lead
+  Agent a(c, 5);
+  const nlohmann::json l1 = a.Train(b);
+  REQUIRE(l1.contains("loss_value_replay"));
+  CHECK(l1["replay_return"].get<double>() == Approx(4.0));
+  CHECK(Flat(a.critic()) != Flat(plain.critic()));
+  double first_loss = l1["loss_value_replay"].get<double>(), last_loss = first_loss;
+  for (int i = 0; i < 30; ++i) last_loss = a.Train(b)["loss_value_replay"].get<double>();
+  CHECK(last_loss < 0.5 * first_loss);
+}
+
 TEST_CASE("The same seed trains the same agent wherever the heap places it", "[agent]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.belief = c.hidden = c.actor_units = c.value_units = c.reward_units = 32;

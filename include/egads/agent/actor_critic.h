@@ -96,6 +96,18 @@ float ReturnSpread(const Imagination& imagination);
 ad::Var ActorLoss(const Imagination& imagination, float entropy_scale, float return_scale = 1.0f,
                   float reinforce = 0.0f, Actor* actor = nullptr);
 
+// Lambda-returns along replayed sequences (agent.replay_value_scale), from
+// the stored rewards (r_t for the action taken at o_t, replay.h) and the
+// critic's values v_t on the posterior states, all (T, B) time-major:
+//   G_t = r_t + gamma (1 - terminal_{t+1}) ((1 - lambda) v_{t+1} + lambda G_{t+1}),
+// with G = v where nothing follows inside the chunk. weights (out) is 1 where
+// G_t is a target: not at the chunk's last step, and not at the step an
+// episode ends in (the next row starts another episode: that step's action
+// and reward are empty; a truncated end bootstraps from its value).
+std::vector<float> ReplayLambdaReturns(const std::vector<float>& rewards, const std::vector<float>& values,
+                                       const std::vector<uint8_t>& first, const std::vector<uint8_t>& terminal,
+                                       int chunk, int batch, float gamma, float lambda, std::vector<float>* weights);
+
 // features: (M, F), targets: (M), weights: (M), all constants -> () =
 // 0.5 mean(weights * (v(features) - targets)^2).
 ad::Var ValueLoss(Critic& critic, ad::Var features, ad::Var targets, ad::Var weights);

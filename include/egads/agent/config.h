@@ -96,6 +96,14 @@ struct AgentConfig {
   // way toward the critic after every update (Dreamer v3: 0.02), so the
   // critic does not chase targets it has just moved. 0 = the critic itself.
   double slow_critic = 0.0;
+  // > 0: the critic is also regressed, scaled by this, toward lambda-returns
+  // along the replayed sequences themselves: real rewards and terminations,
+  // bootstrapped from the critic on their posterior states (Dreamer v3's
+  // replay value loss, 0.3 there). Imagined returns come from the reward and
+  // continuation heads, so where those are wrong the critic learns their
+  // error; the replay's returns tie it to what happened after the state.
+  // 0 = off (the paper).
+  double replay_value_scale = 0.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
   // Expert labels on the agent's own states (DAgger-style, not the paper's

@@ -166,8 +166,9 @@ struct TurnProbeOptions {
 
 struct TurnGroup {
   int states = 0;
-  // Means over the group's states, by plan: follower, mirror, straight.
-  std::array<double, 3> objective{}, real{};
+  // Means over the group's states, by plan: follower, mirror, straight;
+  // objective = imagined (the H-step return) + the critic's value at H.
+  std::array<double, 3> objective{}, imagined{}, real{};
   double objective_prefers_follower = 0.0, real_prefers_follower = 0.0;  // share of states: follower > mirror
   double policy_toward = 0.0, follower_toward = 0.0;  // mean steer action toward the turn, first 20 steps
 };
