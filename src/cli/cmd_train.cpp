@@ -235,6 +235,7 @@ struct ProbeArgs {
   ProbeOptions options;
   int episodes = 0;  // 0: 8 with --open-loop, 30 with --features
   bool json = false, open_loop = false, features = false, turns = false, horizon_given = false;
+  double min_steer = TurnProbeOptions{}.min_steer;
 };
 
 void RunProbe(const ProbeArgs& a) {
@@ -259,7 +260,8 @@ void RunProbe(const ProbeArgs& a) {
     if (a.at != "anywhere" || a.prefix != "policy")
       throw egads::ConfigError("--at/--prefix", a.at + "/" + a.prefix, "no value with --turns (the route follower drives to the turns)");
     const TurnProbeReport r = ProbeTurns(env, *agent, config.train,
-                                         {.states = a.options.states, .horizon = a.horizon_given ? a.options.horizon : 40, .seed = o.seed});
+                                         {.states = a.options.states, .horizon = a.horizon_given ? a.options.horizon : 40,
+                                          .min_steer = a.min_steer, .seed = o.seed});
     std::cout << (a.json ? r.ToJson().dump(2) + "\n" : r.Table());
     return;
   }
@@ -361,6 +363,10 @@ void AddTrainCommands(CLI::App& app) {
                   "Instead: before left and right turns, the actor's objective (imagined return + value) and the real "
                   "return of the follower's way, its mirror (steer negated) and straight on; --states per direction, "
                   "--horizon SUMO steps (default 40)");
+  probe->add_option("--min-steer", pr->min_steer,
+                    "With --turns: probe where the follower steers toward the turn by at least this (steer action; 0 = at first sight of the turn)")
+      ->check(CLI::Range(0.0, 1.0))
+      ->capture_default_str();
   probe->add_option("--episodes", pr->episodes, "With --open-loop or --features: episodes driven (default 8 and 30)")
       ->check(kPositiveInt);
   probe->add_flag("--json", pr->json, "Print JSON (imagined and real return per plan and state)");

@@ -455,6 +455,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
   report.horizon = o.horizon;
   report.imagined_horizon = imagined;
   report.corner_turn_deg = o.corner_turn_deg;
+  report.min_steer = o.min_steer;
   constexpr int kMinPrefix = 10;  // a few frames for the posterior before the probe state
   constexpr int kSteerSteps = 20;  // the steer toward the turn is averaged over the first 2 s
   auto drive = [&](uint64_t seed, const std::vector<std::vector<float>>& prefix,
@@ -484,9 +485,9 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
     bool ended = false;
     for (int t = 0; t < 400 && !ended; ++t) {
       turn = RouteTurnAheadSignedDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m);
-      if (t >= kMinPrefix && std::abs(turn) >= o.corner_turn_deg) break;
-      agent.Act(ViewOf(obs->Get(type)), &state, false);
       const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
+      if (t >= kMinPrefix && std::abs(turn) >= o.corner_turn_deg && (turn > 0 ? f.y() : -f.y()) >= o.min_steer) break;
+      agent.Act(ViewOf(obs->Get(type)), &state, false);
       std::vector<float> a = {static_cast<float>(f.x()), static_cast<float>(f.y())};
       state.prev_action = a;  // the model is fed the action taken
       prefix.push_back(a);
@@ -494,7 +495,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       obs = r.obs;
       ended = r.done;
     }
-    if (ended || std::abs(turn) < o.corner_turn_deg) continue;
+    if (ended || std::abs(turn) < o.corner_turn_deg || prefix.size() >= 400) continue;
     TurnGroup& g = turn > 0 ? report.left : report.right;
     if (g.states >= o.states) continue;
     const float side = turn > 0 ? 1.0f : -1.0f;
@@ -553,8 +554,9 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
 
 std::string TurnProbeReport::Table() const {
   std::ostringstream md;
-  md << "States just before the route turns >= " << FormatFixed(corner_turn_deg, 0)
-     << " deg within 20 m, reached by the route follower. Plans: the follower's next actions, their mirror (steer "
+  md << "States where the route turns >= " << FormatFixed(corner_turn_deg, 0)
+     << " deg within 20 m and the route follower, which drives there, steers toward the turn by >= "
+     << FormatFixed(min_steer, 2) << ". Plans: the follower's next actions, their mirror (steer "
         "negated) and straight on (steer 0). Objective = the imagined return over "
      << imagined_horizon << " steps plus the critic's value there (what the actor climbs); real = SUMO over " << horizon
      << " steps (training reward, discounted):\n\n";
@@ -594,7 +596,7 @@ nlohmann::json TurnProbeReport::ToJson() const {
                           {"policy_toward", g.policy_toward},
                           {"follower_toward", g.follower_toward}};
   };
-  return {{"horizon", horizon}, {"imagined_horizon", imagined_horizon}, {"turn_deg", corner_turn_deg},
+  return {{"horizon", horizon}, {"imagined_horizon", imagined_horizon}, {"turn_deg", corner_turn_deg}, {"min_steer", min_steer},
           {"left", group(left)}, {"right", group(right)}};
 }
 

@@ -144,8 +144,10 @@ struct FeatureProbeReport {
 FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& options);
 
 // Does what the actor climbs tell a left turn from a right one? The route
-// follower drives to states just before the route turns >= corner_turn_deg
-// within corner_ahead_m, and on from there for `horizon` steps: its actions
+// follower drives to the first state where the route turns >= corner_turn_deg
+// within corner_ahead_m and the follower steers toward the turn by at least
+// min_steer (where its way and the others part within the imagination
+// horizon), and on from there for `horizon` steps: its actions
 // are the "follower" plan. "mirror" is the same actions with the steer
 // negated (the same wheel work, the other way), "straight" the same with
 // the steer 0. Each plan is imagined from the state's posterior for the
@@ -160,6 +162,7 @@ FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const Fea
 struct TurnProbeOptions {
   int states = 16;    // probe states per turn direction
   int horizon = 40;   // steps each plan is driven in SUMO (4 s: long enough to leave the lane)
+  double min_steer = 0.2;  // the follower's steer action toward the turn at the state (0: at first sight of the turn)
   uint64_t seed = 1;
   double corner_turn_deg = 45.0, corner_ahead_m = kCornerLookAheadM;
 };
@@ -175,7 +178,7 @@ struct TurnGroup {
 
 struct TurnProbeReport {
   int horizon = 0, imagined_horizon = 0;
-  double corner_turn_deg = 0.0;
+  double corner_turn_deg = 0.0, min_steer = 0.0;
   TurnGroup left, right;
   std::string Table() const;  // Markdown
   nlohmann::json ToJson() const;
