@@ -1,10 +1,51 @@
 #include <catch2/catch.hpp>
+#include <string>
+#include <utility>
 
 #include "egads/ad/gradcheck.h"
 #include "egads/agent/actor_critic.h"
 #include "test_helpers.h"
 
 using namespace egads;
+
+namespace {
+
+// Sum of |grad| over a module's parameters whose names start with prefix.
+double AbsGradSum(nn::Module& m, const std::string& prefix = "") {
+  double sum = 0.0;
+  for (auto& p : m.Parameters())
+    if (p.name.rfind(prefix, 0) == 0)
+      for (int64_t i = 0; i < p.param->grad.numel(); ++i) sum += std::abs(p.param->grad[i]);
+  return sum;
+}
+
+// The actor loss's gradient into the actor and into the RSSM's transition (the GRU).
+std::pair<double, double> ActorAndTransitionGrads(ad::Tape& tape, ad::Var loss, agent::Actor& actor,
+                                                  agent::WorldModel& wm) {
+  actor.ZeroGrad();
+  wm.ZeroGrad();
+  tape.Backward(loss);
+  return {AbsGradSum(actor), AbsGradSum(wm, "rssm.gru.")};
+}
+
+// A tiny world model, actor and critic, and H steps imagined from n random start states.
+struct TinyImagination {
+  TinyImagination(uint64_t seed, int64_t n)
+      : rng(seed), wm(c, rng), actor(c, rng), critic(c, rng),
+        h0(tape.Constant(ad::Tensor::Randn({n, c.belief}, rng))),
+        s0(tape.Constant(ad::Tensor::Randn({n, c.stoch}, rng))),
+        im(agent::Imagine(wm, actor, critic, h0, s0, c, rng)) {}
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng rng;
+  agent::WorldModel wm;
+  agent::Actor actor;
+  agent::Critic critic;
+  ad::Tape tape;
+  ad::Var h0, s0;
+  agent::Imagination im;
+};
+
+}  // namespace
 
 TEST_CASE("Lambda-returns match a hand-computed case", "[agent][actor_critic]") {
   ad::Tape tape;
@@ -73,16 +114,9 @@ TEST_CASE("Actor starts at init_std and the BC term sends gradient to the actor"
 }
 
 TEST_CASE("Imagination shapes, and the actor loss reaches the actor through the dynamics", "[agent][actor_critic]") {
-  agent::AgentConfig c = agent::testing::TinyConfig();
-  ad::Rng rng(2);
-  agent::WorldModel wm(c, rng);
-  agent::Actor actor(c, rng);
-  agent::Critic critic(c, rng);
-  ad::Tape tape;
   const int64_t n = 5;
-  ad::Var h0 = tape.Constant(ad::Tensor::Randn({n, c.belief}, rng));
-  ad::Var s0 = tape.Constant(ad::Tensor::Randn({n, c.stoch}, rng));
-  agent::Imagination im = agent::Imagine(wm, actor, critic, h0, s0, c, rng);
+  TinyImagination t(2, n);
+  auto& [c, rng, wm, actor, critic, tape, h0, s0, im] = t;
   CHECK(im.features.shape() == ad::Shape({c.horizon + 1, n, c.belief + c.stoch}));
   CHECK(im.rewards.shape() == ad::Shape({c.horizon, n}));
   CHECK(im.values.shape() == ad::Shape({c.horizon + 1, n}));
@@ -109,16 +143,7 @@ TEST_CASE("Imagination shapes, and the actor loss reaches the actor through the 
     CHECK(im2.weights.data()[2 * n] == Approx(c.gamma * c.gamma));
     for (int64_t t = 0; t < c.horizon; ++t) CHECK(im2.weights.data()[t * n + 1] == 0.0f);
   }
-  ad::Var loss = agent::ActorLoss(im, 1e-3f);
-  actor.ZeroGrad();
-  wm.ZeroGrad();
-  tape.Backward(loss);
-  double actor_norm = 0, gru_norm = 0;
-  for (auto& p : actor.Parameters())
-    for (int64_t i = 0; i < p.param->grad.numel(); ++i) actor_norm += std::abs(p.param->grad[i]);
-  for (auto& p : wm.Parameters())
-    if (p.name.rfind("rssm.gru.", 0) == 0)
-      for (int64_t i = 0; i < p.param->grad.numel(); ++i) gru_norm += std::abs(p.param->grad[i]);
+  const auto [actor_norm, gru_norm] = ActorAndTransitionGrads(tape, agent::ActorLoss(im, 1e-3f), actor, wm);
   CHECK(actor_norm > 0.0);
   CHECK(gru_norm > 0.0);  // the gradient went through the transition
 }
@@ -146,28 +171,13 @@ TEST_CASE("Return normalization divides the returns by their P5-P95 spread, neve
 
 TEST_CASE("REINFORCE: the actor loss is log pi of the sampled action times its advantage, and reaches only the actor",
           "[agent][actor_critic]") {
-  agent::AgentConfig c = agent::testing::TinyConfig();
-  ad::Rng rng(3);
-  agent::WorldModel wm(c, rng);
-  agent::Actor actor(c, rng);
-  agent::Critic critic(c, rng);
-  ad::Tape tape;
   const int64_t n = 4;
-  ad::Var h0 = tape.Constant(ad::Tensor::Randn({n, c.belief}, rng));
-  ad::Var s0 = tape.Constant(ad::Tensor::Randn({n, c.stoch}, rng));
-  agent::Imagination im = agent::Imagine(wm, actor, critic, h0, s0, c, rng);
+  TinyImagination t(3, n);
+  auto& [c, rng, wm, actor, critic, tape, h0, s0, im] = t;
   CHECK(im.pre_tanh.shape() == ad::Shape({c.horizon, n, c.action_dim}));
   // Only the estimator's gradient: none through the transition.
   ad::Var loss = agent::ActorLoss(im, 0.0f, 1.0f, 1.0f, &actor);
-  actor.ZeroGrad();
-  wm.ZeroGrad();
-  tape.Backward(loss);
-  double actor_norm = 0, gru_norm = 0;
-  for (auto& p : actor.Parameters())
-    for (int64_t i = 0; i < p.param->grad.numel(); ++i) actor_norm += std::abs(p.param->grad[i]);
-  for (auto& p : wm.Parameters())
-    if (p.name.rfind("rssm.gru.", 0) == 0)
-      for (int64_t i = 0; i < p.param->grad.numel(); ++i) gru_norm += std::abs(p.param->grad[i]);
+  const auto [actor_norm, gru_norm] = ActorAndTransitionGrads(tape, loss, actor, wm);
   CHECK(actor_norm > 0.0);
   CHECK(gru_norm == 0.0);
   // The mix is the weighted sum of the two objectives.

@@ -9,9 +9,9 @@ namespace {
 
 std::string Source(const std::string& rel) { return std::string(EGADS_SOURCE_DIR) + "/" + rel; }
 
-}  // namespace
-
-TEST_CASE("probe: every plan imagined and driven from the same states, reproducibly") {
+// The smoke config on town05 with light traffic and a tiny, untrained agent:
+// the probes' mechanics, not what a trained model knows.
+egads::RunConfig TinyAgentOnTown05() {
   egads::RunConfig config = egads::LoadRunConfig(Source("configs/smoke.json"), {"env.vehicles=30"});
   config.env.net_file = Source("networks/town05/town05.net.xml");
   config.agent.belief = 16;
@@ -19,6 +19,13 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   config.agent.hidden = 16;
   config.agent.cnn_depth = 4;
   config.agent.threads = 1;
+  return config;
+}
+
+}  // namespace
+
+TEST_CASE("probe: every plan imagined and driven from the same states, reproducibly") {
+  const egads::RunConfig config = TinyAgentOnTown05();
   egads::agent::Agent agent(config.agent, 3);
   egads::DrivingEnv env(config.env);
   const egads::ProbeOptions options{.states = 2, .prefix_min = 5, .prefix_max = 10, .horizon = 6, .seed = 4,
@@ -55,13 +62,7 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
 }
 
 TEST_CASE("probe --turns: left and right turns apart; in SUMO the follower's way beats its mirror and steers into the turn") {
-  egads::RunConfig config = egads::LoadRunConfig(Source("configs/smoke.json"), {"env.vehicles=30"});
-  config.env.net_file = Source("networks/town05/town05.net.xml");
-  config.agent.belief = 16;
-  config.agent.stoch = 4;
-  config.agent.hidden = 16;
-  config.agent.cnn_depth = 4;
-  config.agent.threads = 1;
+  const egads::RunConfig config = TinyAgentOnTown05();
   egads::agent::Agent agent(config.agent, 3);
   egads::DrivingEnv env(config.env);
   const egads::TurnProbeOptions options{.states = 2, .horizon = 30, .seed = 2};
