@@ -476,7 +476,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       throw SimError("egads probe --turns: found " + std::to_string(report.left.states) + " left and " +
                      std::to_string(report.right.states) + " right turns of >= " + FormatFixed(o.corner_turn_deg, 0) +
                      " deg in " + std::to_string(attempt) + " episodes; ask for fewer --states");
-    // The follower drives to the first turn of the route (filtered into the posterior).
+    // The follower drives to where it steers into a turn (filtered into the posterior).
     const uint64_t seed = MixSeed(o.seed * 6151ULL + attempt);
     const Observation* obs = &env.Reset(seed);
     agent::ActState state = agent.InitialState();
