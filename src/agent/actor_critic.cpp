@@ -130,7 +130,10 @@ float ReturnSpread(const Imagination& im) {
 }
 
 Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale, float reinforce, Actor* actor) {
-  Var objective = ad::MeanAll(im.weights * im.returns) * (1.0f - reinforce);
+  // At reinforce = 1 the dynamics term weighs nothing: leaving it out spares
+  // the backward pass through the imagined rewards, values and returns.
+  Var objective;
+  if (reinforce < 1.0f) objective = ad::MeanAll(im.weights * im.returns) * (1.0f - reinforce);
   if (reinforce > 0.0f) {
     EGADS_CHECK(actor != nullptr, "ActorLoss: REINFORCE needs the actor");
     ad::Tape& tape = *im.returns.tape();
@@ -144,7 +147,8 @@ Var ActorLoss(const Imagination& im, float entropy_scale, float return_scale, fl
     for (size_t i = 0; i < advantage.size(); ++i) advantage[i] = ret[i] - val[i];
     Var adv = tape.Constant({h_len, n}, advantage.data());
     Var log_pi = ad::Reshape(actor->Forward(states).LogProbPreTanh(actions), {h_len, n});
-    objective = objective + ad::MeanAll(im.weights * log_pi * adv) * reinforce;
+    Var estimate = ad::MeanAll(im.weights * log_pi * adv) * reinforce;
+    objective = objective.valid() ? objective + estimate : estimate;
   }
   return -objective * (1.0f / return_scale) - im.entropy * entropy_scale;
 }
