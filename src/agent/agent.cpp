@@ -209,8 +209,12 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   Var actor_loss = ActorLoss(im, static_cast<float>(config_.entropy_scale), return_scale,
                              static_cast<float>(config_.actor_reinforce), actor_.get());
   out["return_scale"] = return_scale;
+  // The demos' posterior states: for the BC term here and the critic's demo
+  // returns below (their values stay on the actor tape until its next Reset).
+  DemoInputs d;
+  if (demos != nullptr && (config_.bc_weight > 0.0 || config_.demo_value_scale > 0.0))
+    d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);
   if (demos != nullptr && config_.bc_weight > 0.0) {
-    DemoInputs d = DemoFeatures(actor_tape_, *world_model_, *demos, rng);
     Var log_pi = BcLogProb(*actor_, d.features, d.actions);
     out["loss_bc"] = -log_pi.item();
     actor_loss = actor_loss - log_pi * static_cast<float>(config_.bc_weight);
@@ -264,6 +268,22 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     for (size_t i = 0; i < g.size(); ++i) sum += replay_weights[i] * g[i], count += replay_weights[i];
     out["replay_return"] = count > 0 ? sum / count : 0.0;
     value_loss = value_loss + replay_loss * static_cast<float>(config_.replay_value_scale);
+  }
+  if (d.features.valid() && config_.demo_value_scale > 0.0 && !demos->returns_to_go.empty()) {
+    // The same critic on the demos' posterior states, toward the expert's returns to go.
+    const int64_t m = static_cast<int64_t>(demos->chunk) * demos->batch;
+    std::vector<float> demo_weights(demos->return_valid.begin(), demos->return_valid.end());
+    Var demo_feats = value_tape_.Constant({m, f_dim}, d.features.data());
+    Var demo_loss = ValueLoss(*critic_, demo_feats, value_tape_.Constant({m}, demos->returns_to_go.data()),
+                              value_tape_.Constant({m}, demo_weights.data()));
+    double sum = 0.0, count = 0.0;
+    for (size_t i = 0; i < demo_weights.size(); ++i) {
+      sum += demo_weights[i] * demos->returns_to_go[i];
+      count += demo_weights[i];
+    }
+    out["loss_value_demo"] = demo_loss.item();
+    out["demo_return"] = count > 0 ? sum / count : 0.0;
+    value_loss = value_loss + demo_loss * static_cast<float>(config_.demo_value_scale);
   }
   value_adam_->ZeroGrad();
   value_tape_.Backward(value_loss);

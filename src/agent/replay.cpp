@@ -132,6 +132,9 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   c.route_valid.assign(rd > 0 ? c.rewards.size() : 0, 0);
   const bool expert = !a.expert_actions.empty() || !b.expert_actions.empty();
   c.expert_actions.assign(expert ? c.actions.size() : 0, 0.0f);
+  const bool returns = !a.returns_to_go.empty() || !b.returns_to_go.empty();
+  c.returns_to_go.assign(returns ? c.rewards.size() : 0, 0.0f);
+  c.return_valid.assign(returns ? c.rewards.size() : 0, 0);
   // (T, B) layout: row t holds a's B_a sequences, then b's B_b.
   for (int t = 0; t < a.chunk; ++t) {
     for (int j = 0; j < c.batch; ++j) {
@@ -143,6 +146,10 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
       c.rewards[to] = src.rewards[from];
       c.first[to] = src.first[from];
       if (terminal) c.terminal[to] = src.terminal.empty() ? 0 : src.terminal[from];
+      if (returns && !src.returns_to_go.empty()) {
+        c.returns_to_go[to] = src.returns_to_go[from];
+        c.return_valid[to] = src.return_valid[from];
+      }
       if (expert) {
         const std::vector<float>& labels = src.expert_actions.empty() ? src.actions : src.expert_actions;
         std::memcpy(&c.expert_actions[to * ad], &labels[from * ad], sizeof(float) * ad);
@@ -156,7 +163,8 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   return c;
 }
 
-SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction) const {
+SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction,
+                                   std::vector<int64_t>* starts) const {
   EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
   EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");
   SequenceBatch b;
@@ -181,8 +189,10 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
     const int64_t f = focus_[std::uniform_int_distribution<size_t>(0, focus_.size() - 1)(rng)] - oldest;
     return std::uniform_int_distribution<int64_t>(std::max<int64_t>(0, f - chunk + 1), std::min(f, size_ - chunk))(rng);
   };
+  if (starts != nullptr) starts->resize(static_cast<size_t>(batch));
   for (int j = 0; j < batch; ++j) {
     const int64_t start = j < focused ? focused_start() : start_dist(rng);
+    if (starts != nullptr) (*starts)[static_cast<size_t>(j)] = start;
     for (int t = 0; t < chunk; ++t) {
       const int64_t logical = start + t;
       const int64_t p = Physical(logical);

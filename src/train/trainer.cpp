@@ -62,6 +62,9 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
     if (config_.agent.bc_weight > 0.0)
       throw ConfigError("agent.bc_weight", FormatValue(config_.agent.bc_weight),
                         "0 without demonstrations (--demos D.h5)");
+    if (config_.agent.demo_value_scale > 0.0)
+      throw ConfigError("agent.demo_value_scale", FormatValue(config_.agent.demo_value_scale),
+                        "0 without demonstrations (--demos D.h5)");
     if (config_.train.bc_only) throw ConfigError("train.bc_only", "true", "false without demonstrations (--demos D.h5)");
   }
   CreateDirectories(out_dir_, "the run directory, --out");
@@ -145,12 +148,12 @@ agent::SequenceBatch Trainer::SampleBatch() {
   const int from_demos = std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1);
   agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_, focus);
   if (from_demos == 0) return own;
-  return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
+  return agent::ConcatBatches(own, demos_.Sample(from_demos, chunk, rng_));
 }
 
 // A full batch of demo sequences (pretraining and the BC term).
 agent::SequenceBatch Trainer::SampleDemos() {
-  return demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_);
+  return demos_.Sample(config_.agent.batch, config_.agent.chunk, rng_);
 }
 
 // Before the first environment step: the world model learns the demos, then
@@ -201,7 +204,7 @@ void Trainer::TrainUpdates() {
       nlohmann::json l = agent_->Train(batch, nullptr, /*behaviour=*/false);
       l.update(agent_->TrainBehaviourCloning(SampleDemos()));
       losses.push_back(l);
-    } else if (demos_.buffer && config_.agent.bc_weight > 0.0) {
+    } else if (demos_.buffer && (config_.agent.bc_weight > 0.0 || config_.agent.demo_value_scale > 0.0)) {
       const agent::SequenceBatch demo_batch = SampleDemos();
       losses.push_back(agent_->Train(batch, &demo_batch));
     } else {

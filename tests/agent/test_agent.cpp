@@ -301,6 +301,31 @@ TEST_CASE("The replay value loss trains the critic toward the replay's own retur
   CHECK(last_loss < 0.5 * first_loss);
 }
 
+TEST_CASE("The demo value loss trains the critic toward the demos' returns to go, where they are known", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 6, 7);
+  agent::SequenceBatch demos = agent::testing::SyntheticBatch(c, 2, 6, 8);
+  demos.returns_to_go.assign(demos.rewards.size(), 30.0f);
+  demos.return_valid.assign(demos.rewards.size(), 1);
+  demos.returns_to_go[0] = 1e6f;  // a row without a known return is no target
+  demos.return_valid[0] = 0;
+  c.value_lr = 1e-2;
+  Agent plain(c, 5);
+  CHECK_FALSE(plain.Train(b, &demos).contains("loss_value_demo"));  // demo_value_scale 0: off
+  c.demo_value_scale = 50.0;
+  Agent a(c, 5);
+  const nlohmann::json l1 = a.Train(b, &demos);
+  REQUIRE(l1.contains("loss_value_demo"));
+  CHECK(l1["demo_return"].get<double>() == Approx(30.0));
+  CHECK_FALSE(l1.contains("loss_bc"));  // bc_weight 0: the demos feed the critic alone
+  double first_loss = l1["loss_value_demo"].get<double>(), last_loss = first_loss;
+  for (int i = 0; i < 30; ++i) last_loss = a.Train(b, &demos)["loss_value_demo"].get<double>();
+  CHECK(last_loss < 0.5 * first_loss);
+  // Demos without returns to go (none known) add no term.
+  agent::SequenceBatch bare = agent::testing::SyntheticBatch(c, 2, 6, 8);
+  CHECK_FALSE(a.Train(b, &bare).contains("loss_value_demo"));
+}
+
 TEST_CASE("The same seed trains the same agent wherever the heap places it", "[agent]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.belief = c.hidden = c.actor_units = c.value_units = c.reward_units = 32;

@@ -85,6 +85,15 @@ TEST_CASE("Replay evicts the oldest steps and never splices across the write pos
   }
   CHECK(saw_oldest);
   CHECK(saw_newest);
+  // Asked for, each sequence's start comes back as a logical step (0 = the
+  // oldest retained, step 45), and the draws are the same as without.
+  std::mt19937_64 a(8), b(8);
+  std::vector<int64_t> starts;
+  const SequenceBatch with = r.Sample(4, 10, a, 0.0, &starts);
+  const SequenceBatch without = r.Sample(4, 10, b);
+  REQUIRE(starts.size() == 4);
+  CHECK(with.rewards == without.rewards);
+  for (int j = 0; j < 4; ++j) CHECK(with.rewards[static_cast<size_t>(j)] == Approx(45 + starts[static_cast<size_t>(j)]));
 }
 
 TEST_CASE("Replay save/load round trip and corruption errors", "[agent][replay]") {

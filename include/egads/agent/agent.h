@@ -5,7 +5,7 @@
 //   egads::agent::Agent agent(config, /*seed=*/1);
 //   egads::agent::ActState state = agent.InitialState();   // at every episode start
 //   std::vector<float> a = agent.Act({m.data, m.rows, m.cols, m.channels()}, &state, /*explore=*/true);
-//   nlohmann::json losses = agent.Train(replay.Sample(32, 32, rng));   // + &demo_batch with bc_weight > 0
+//   nlohmann::json losses = agent.Train(replay.Sample(32, 32, rng));   // + &demo_batch with bc_weight or demo_value_scale > 0
 //   agent.Save("run/agent");  agent.Load("run/agent");
 //
 // One Train call: (1) the world model's ELBO on the batch, one Adam step;

@@ -104,6 +104,13 @@ struct AgentConfig {
   // error; the replay's returns tie it to what happened after the state.
   // 0 = off (the paper).
   double replay_value_scale = 0.0;
+  // > 0: the critic is also regressed, scaled by this, toward the
+  // demonstrations' own discounted returns to go (the expert's drive to its
+  // destination, demo_replay.h) on their posterior states. Imagination under
+  // a policy that fails a turn values the inside of that turn by the
+  // failure; the expert's return says what finishing it is worth. Needs
+  // demonstrations (--demos). 0 = off (the paper).
+  double demo_value_scale = 0.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
   // Expert labels on the agent's own states (DAgger-style, not the paper's

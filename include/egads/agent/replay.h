@@ -63,6 +63,8 @@ struct SequenceBatch {
   std::vector<float> route;        // (T, B, route_dim); empty = no route targets
   std::vector<uint8_t> route_valid;  // (T, B); whether a row's route target is real
   std::vector<float> expert_actions;  // (T, B, A); empty = no expert labels
+  std::vector<float> returns_to_go;    // (T, B) discounted returns to the episode's end; empty = none (demos only)
+  std::vector<uint8_t> return_valid;   // (T, B); whether a row's return is a target
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
   int route_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(route.size() / (chunk * batch)); }
 };
@@ -96,8 +98,10 @@ class ReplayBuffer {
   // at which the buffer's retained history begins is always marked first.
   // With focus_fraction > 0, round(focus_fraction * batch) of the sequences
   // each contain a retained focus step (uniform over those steps), when there
-  // are any.
-  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0) const;
+  // are any. starts (out, optional): each sequence's first logical step
+  // (0 = the oldest retained one).
+  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0,
+                       std::vector<int64_t>* starts = nullptr) const;
   // Binary file of the retained steps (oldest first), written to path.tmp and
   // renamed into place.
   void Save(const std::string& path) const;
