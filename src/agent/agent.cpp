@@ -359,6 +359,17 @@ PlanRollout Agent::ImagineActions(const ActState& state, const std::vector<std::
   return Rollout(state, static_cast<int>(actions.size()), [&](int t) { return actions[static_cast<size_t>(t)]; });
 }
 
+double Agent::StateValue(const ActState& state) {
+  EGADS_CHECK(state.belief.size() == static_cast<size_t>(config_.belief) &&
+                  state.stoch.size() == static_cast<size_t>(config_.stoch),
+              "ActState does not match the agent (use InitialState() and Act())");
+  ad::NoGradGuard no_grad;
+  eval_tape_.Reset();
+  Var f = ad::Concat({eval_tape_.Constant({1, config_.belief}, state.belief.data()),
+                      eval_tape_.Constant({1, config_.stoch}, state.stoch.data())}, 1);
+  return target_critic().Forward(f).item();
+}
+
 PlanRollout Agent::Rollout(const ActState& state, int horizon,
                            const std::function<std::vector<float>(int)>& action_at) {
   const int64_t a_dim = config_.action_dim;

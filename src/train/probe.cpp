@@ -458,18 +458,34 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
   report.min_steer = o.min_steer;
   constexpr int kMinPrefix = 10;  // a few frames for the posterior before the probe state
   constexpr int kSteerSteps = 20;  // the steer toward the turn is averaged over the first 2 s
-  auto drive = [&](uint64_t seed, const std::vector<std::vector<float>>& prefix,
-                   const std::vector<std::vector<float>>& plan) {
+  // A plan driven in SUMO from the probe state (its episode replayed from
+  // the seed), the observations filtered into the posterior from `start`:
+  // the discounted return over the first `return_steps` actions, and
+  // gamma^H times the critic's value at the posterior H = imagined steps in
+  // (0 when the episode ended before), beside the objective's w_H v(s_H).
+  struct Driven {
+    double ret = 0.0, value = 0.0;
+  };
+  auto drive = [&](uint64_t seed, const std::vector<std::vector<float>>& prefix, const agent::ActState& start,
+                   const std::vector<std::vector<float>>& plan, int return_steps) {
     env.Reset(seed);
     for (const auto& a : prefix) env.Step(a[0], a[1]);
-    double ret = 0.0, discount = 1.0;
-    for (const auto& a : plan) {
+    Driven out;
+    agent::ActState filtered = start;
+    double discount = 1.0;
+    for (int t = 0; t < static_cast<int>(plan.size()) && t < std::max(return_steps, imagined); ++t) {
+      const std::vector<float>& a = plan[static_cast<size_t>(t)];
+      filtered.prev_action = a;  // the model is fed the action taken
       const StepResult& r = env.Step(a[0], a[1]);
-      ret += discount * TrainingReward(r.reward, schedule);
+      if (t < return_steps) out.ret += discount * TrainingReward(r.reward, schedule);
       discount *= gamma;
       if (r.done) break;
+      if (t < imagined) {
+        agent.Act(ViewOf(r.obs->Get(type)), &filtered, false);
+        if (t + 1 == imagined) out.value = discount * agent.StateValue(filtered);
+      }
     }
-    return ret;
+    return out;
   };
   for (uint64_t attempt = 0; report.left.states < o.states || report.right.states < o.states; ++attempt) {
     if (attempt > static_cast<uint64_t>(40 * o.states))
@@ -533,9 +549,12 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       plans[1].push_back({a[0], -a[1]});
       plans[2].push_back({a[0], 0.0f});
     }
-    std::array<double, 3> objective{}, imagined_return{};
+    std::array<double, 3> objective{}, imagined_return{}, real_value{};
     for (int p = 0; p < 3; ++p) {
-      if (p > 0) real[p] = drive(seed, prefix, {plans[p].begin(), plans[p].begin() + o.horizon});
+      // The follower's way again too (the same states: its actions replayed), for the value where it leads.
+      const Driven d = drive(seed, prefix, state, plans[p], o.horizon);
+      if (p > 0) real[p] = d.ret;
+      real_value[static_cast<size_t>(p)] = d.value;
       const agent::PlanRollout ro = agent.ImagineActions(state, {plans[p].begin(), plans[p].begin() + imagined});
       objective[static_cast<size_t>(p)] = ro.ret + ro.bootstrap;
       imagined_return[static_cast<size_t>(p)] = ro.ret;
@@ -545,6 +564,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       g.objective[p] += (objective[p] - g.objective[p]) / n;
       g.imagined[p] += (imagined_return[p] - g.imagined[p]) / n;
       g.real[p] += (real[p] - g.real[p]) / n;
+      g.real_value[p] += (real_value[p] - g.real_value[p]) / n;
     }
     g.objective_prefers_follower += ((objective[0] > objective[1] ? 1.0 : 0.0) - g.objective_prefers_follower) / n;
     g.real_prefers_follower += ((real[0] > real[1] ? 1.0 : 0.0) - g.real_prefers_follower) / n;
@@ -574,12 +594,16 @@ std::string TurnProbeReport::Table() const {
   row("right", right);
   md << "\nSteer actions in [-1, 1], mean over the first 2 s of the follower's way (the policy's mode on the same states); toward the turn > 0.\n";
   md << "\nThe objective's two parts, imagined return over " << imagined_horizon
-     << " steps + the critic's value there, by plan (follower | mirror | straight):\n\n| turn | imagined return | value |\n|---|---|---|\n";
+     << " steps + the critic's value there, by plan (follower | mirror | straight), and the same critic on the "
+        "state SUMO reaches after those steps (filtered from the real images, discounted alike; 0 where the episode "
+        "ended):\n\n| turn | imagined return | value | value where SUMO goes |\n|---|---|---|---|\n";
   for (const auto& [name, g] : {std::pair<const char*, const TurnGroup&>{"left", left}, {"right", right}}) {
     md << "| " << name << " |";
     for (size_t p = 0; p < 3; ++p) md << (p ? " / " : " ") << FormatFixed(g.imagined[p], 1);
     md << " |";
     for (size_t p = 0; p < 3; ++p) md << (p ? " / " : " ") << FormatFixed(g.objective[p] - g.imagined[p], 1);
+    md << " |";
+    for (size_t p = 0; p < 3; ++p) md << (p ? " / " : " ") << FormatFixed(g.real_value[p], 1);
     md << " |\n";
   }
   return md.str();
@@ -591,6 +615,7 @@ nlohmann::json TurnProbeReport::ToJson() const {
                           {"objective", {{"follower", g.objective[0]}, {"mirror", g.objective[1]}, {"straight", g.objective[2]}}},
                           {"imagined_return", {{"follower", g.imagined[0]}, {"mirror", g.imagined[1]}, {"straight", g.imagined[2]}}},
                           {"real", {{"follower", g.real[0]}, {"mirror", g.real[1]}, {"straight", g.real[2]}}},
+                          {"real_value", {{"follower", g.real_value[0]}, {"mirror", g.real_value[1]}, {"straight", g.real_value[2]}}},
                           {"objective_prefers_follower", g.objective_prefers_follower},
                           {"real_prefers_follower", g.real_prefers_follower},
                           {"policy_toward", g.policy_toward},

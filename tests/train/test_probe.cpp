@@ -76,13 +76,19 @@ TEST_CASE("probe --turns: left and right turns apart; in SUMO the follower's way
     CHECK(g->real[0] > g->real[1]);
     CHECK(g->follower_toward > 0.0);  // the groups are named by the side the follower turns to
     CHECK(std::abs(g->policy_toward) <= 1.0);
+    // The critic where SUMO goes: the follower's way is still driving after H steps.
+    for (double v : g->real_value) CHECK(std::isfinite(v));
+    CHECK(g->real_value[0] != 0.0);
   }
   CHECK(r.imagined_horizon == config.agent.horizon);
   // Reproducible: the same states and real returns again.
   const egads::TurnProbeReport again = egads::ProbeTurns(env, agent, config.train, options);
   CHECK(again.left.real == r.left.real);
   CHECK(again.right.real == r.right.real);
+  CHECK(again.left.real_value == r.left.real_value);
   CHECK_THAT(r.Table(), Catch::Contains("| left | 2 |") && Catch::Contains("| right | 2 |"));
   CHECK(r.ToJson()["right"]["real"]["mirror"].get<double>() == r.right.real[1]);
+  CHECK(r.ToJson()["left"]["real_value"]["follower"].get<double>() == r.left.real_value[0]);
+  CHECK_THAT(r.Table(), Catch::Contains("value where SUMO goes"));
   CHECK_THROWS_AS(egads::ProbeTurns(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }

@@ -102,6 +102,9 @@ class Agent {
   // The same with one action per step (actions.size() steps): an
   // open-loop replay of what a closed-loop driver did.
   PlanRollout ImagineActions(const ActState& state, const std::vector<std::vector<float>>& actions);
+  // The critic the returns bootstrap from (target_critic()) at the posterior
+  // of `state`, as Act left it: what the actor's objective says the state is worth.
+  double StateValue(const ActState& state);
   // Decoded posterior (mode) states of the batch's first sequence: T frames.
   std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
   // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state),

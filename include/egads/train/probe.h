@@ -172,6 +172,9 @@ struct TurnGroup {
   // Means over the group's states, by plan: follower, mirror, straight;
   // objective = imagined (the H-step return) + the critic's value at H.
   std::array<double, 3> objective{}, imagined{}, real{};
+  // gamma^H times the critic's value at the posterior of the state SUMO
+  // reaches H = imagined steps into the plan (0 where the episode ended).
+  std::array<double, 3> real_value{};
   double objective_prefers_follower = 0.0, real_prefers_follower = 0.0;  // share of states: follower > mirror
   double policy_toward = 0.0, follower_toward = 0.0;  // mean steer action toward the turn, first 20 steps
 };
