@@ -52,6 +52,22 @@ DemoInputs DemoFeatures(ad::Tape& tape, WorldModel& wm, const SequenceBatch& dem
   return d;
 }
 
+// The critic's squared error toward a batch's Monte-Carlo returns to go on
+// its posterior states `features` (T*B, F, on `tape`), on the rows where
+// they are known; out[mean_key] = their mean there.
+Var ReturnToGoLoss(Critic& critic, ad::Tape& tape, Var features, const SequenceBatch& batch, const char* mean_key,
+                   nlohmann::json* out) {
+  const int64_t m = static_cast<int64_t>(batch.chunk) * batch.batch;
+  std::vector<float> weights(batch.return_valid.begin(), batch.return_valid.end());
+  double sum = 0.0, count = 0.0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    sum += weights[i] * batch.returns_to_go[i];
+    count += weights[i];
+  }
+  (*out)[mean_key] = count > 0 ? sum / count : 0.0;
+  return ValueLoss(critic, features, tape.Constant({m}, batch.returns_to_go.data()), tape.Constant({m}, weights.data()));
+}
+
 // How well the policy's mode fits the expert's steer (action 1) on a batch:
 // the log-probability alone does not say, since the tanh's Jacobian rewards
 // labels at the box edge. expert_steer_mae over all rows; over the rows
@@ -248,10 +264,12 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   Var targets = value_tape_.Constant({h_len * n}, im.returns.data());
   Var weights = value_tape_.Constant({h_len * n}, im.weights.data());
   Var value_loss = ValueLoss(*critic_, feats, targets, weights);
+  Var post;  // the batch's posterior states, for the replay terms below
+  if (config_.replay_value_scale > 0.0 || config_.return_value_scale > 0.0)
+    post = ad::Concat({value_tape_.Constant({n, config_.belief}, wm.beliefs.data()),
+                       value_tape_.Constant({n, config_.stoch}, wm.stochs.data())}, 1);
   if (config_.replay_value_scale > 0.0) {
     // The same critic on the batch's posterior states, toward the replay's own returns.
-    Var post = ad::Concat({value_tape_.Constant({n, config_.belief}, wm.beliefs.data()),
-                           value_tape_.Constant({n, config_.stoch}, wm.stochs.data())}, 1);
     std::vector<float> v(static_cast<size_t>(n)), replay_weights;
     {
       ad::NoGradGuard no_grad;
@@ -269,21 +287,18 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     out["replay_return"] = count > 0 ? sum / count : 0.0;
     value_loss = value_loss + replay_loss * static_cast<float>(config_.replay_value_scale);
   }
+  if (config_.return_value_scale > 0.0 && !batch.returns_to_go.empty()) {
+    // The same critic on the batch's posterior states, toward what really followed them.
+    Var loss = ReturnToGoLoss(*critic_, value_tape_, post, batch, "batch_return", &out);
+    out["loss_value_return"] = loss.item();
+    value_loss = value_loss + loss * static_cast<float>(config_.return_value_scale);
+  }
   if (d.features.valid() && config_.demo_value_scale > 0.0 && !demos->returns_to_go.empty()) {
     // The same critic on the demos' posterior states, toward the expert's returns to go.
-    const int64_t m = static_cast<int64_t>(demos->chunk) * demos->batch;
-    std::vector<float> demo_weights(demos->return_valid.begin(), demos->return_valid.end());
-    Var demo_feats = value_tape_.Constant({m, f_dim}, d.features.data());
-    Var demo_loss = ValueLoss(*critic_, demo_feats, value_tape_.Constant({m}, demos->returns_to_go.data()),
-                              value_tape_.Constant({m}, demo_weights.data()));
-    double sum = 0.0, count = 0.0;
-    for (size_t i = 0; i < demo_weights.size(); ++i) {
-      sum += demo_weights[i] * demos->returns_to_go[i];
-      count += demo_weights[i];
-    }
-    out["loss_value_demo"] = demo_loss.item();
-    out["demo_return"] = count > 0 ? sum / count : 0.0;
-    value_loss = value_loss + demo_loss * static_cast<float>(config_.demo_value_scale);
+    Var feats = value_tape_.Constant({d.features.shape()[0], f_dim}, d.features.data());
+    Var loss = ReturnToGoLoss(*critic_, value_tape_, feats, *demos, "demo_return", &out);
+    out["loss_value_demo"] = loss.item();
+    value_loss = value_loss + loss * static_cast<float>(config_.demo_value_scale);
   }
   value_adam_->ZeroGrad();
   value_tape_.Backward(value_loss);

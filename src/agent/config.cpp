@@ -69,6 +69,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Number("slow_critic", &C::slow_critic, {0, 1})
         .Number("replay_value_scale", &C::replay_value_scale, {0, 1e3})
         .Number("demo_value_scale", &C::demo_value_scale, {0, 1e3})
+        .Number("return_value_scale", &C::return_value_scale, {0, 1e3})
         .Number("adam_eps", &C::adam_eps, {0, 1, true})
         .Number("grad_clip", &C::grad_clip, {0, 1e9})
         .Integer("batch", &C::batch, {1, 4096})

@@ -106,6 +106,10 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   flags_[static_cast<size_t>(slot)] = (terminal ? kTerminal : 0) | (focus ? kFocus : 0);
   if (focus) focus_.push_back(total_added_);
   ++total_added_;
+  if (tracks_returns()) {
+    return_valid_[static_cast<size_t>(slot)] = 0;
+    if (terminal) BackfillReturns(size_ - 1);
+  }
   while (!focus_.empty() && focus_.front() < total_added_ - size_) focus_.pop_front();  // evicted
 }
 
@@ -163,8 +167,7 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   return c;
 }
 
-SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction,
-                                   std::vector<int64_t>* starts) const {
+SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction) const {
   EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
   EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");
   SequenceBatch b;
@@ -189,10 +192,12 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
     const int64_t f = focus_[std::uniform_int_distribution<size_t>(0, focus_.size() - 1)(rng)] - oldest;
     return std::uniform_int_distribution<int64_t>(std::max<int64_t>(0, f - chunk + 1), std::min(f, size_ - chunk))(rng);
   };
-  if (starts != nullptr) starts->resize(static_cast<size_t>(batch));
+  if (tracks_returns()) {
+    b.returns_to_go.resize(tb);
+    b.return_valid.resize(tb);
+  }
   for (int j = 0; j < batch; ++j) {
     const int64_t start = j < focused ? focused_start() : start_dist(rng);
-    if (starts != nullptr) (*starts)[static_cast<size_t>(j)] = start;
     for (int t = 0; t < chunk; ++t) {
       const int64_t logical = start + t;
       const int64_t p = Physical(logical);
@@ -211,9 +216,41 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
       // it still starts the retained history.
       b.first[o] = (first_[static_cast<size_t>(p)] || logical == 0) ? 1 : 0;
       b.terminal[o] = (flags_[static_cast<size_t>(p)] & kTerminal) ? 1 : 0;
+      if (tracks_returns()) {
+        b.returns_to_go[o] = returns_[static_cast<size_t>(p)];
+        b.return_valid[o] = return_valid_[static_cast<size_t>(p)];
+      }
     }
   }
   return b;
+}
+
+void ReplayBuffer::TrackReturns(double gamma) {
+  EGADS_CHECK(gamma >= 0.0 && gamma <= 1.0, "return discount must be in [0, 1], got " << gamma);
+  return_gamma_ = gamma;
+  returns_.assign(static_cast<size_t>(capacity_), 0.0f);
+  return_valid_.assign(static_cast<size_t>(capacity_), 0);
+  RecomputeReturns();
+}
+
+void ReplayBuffer::RecomputeReturns() {
+  std::fill(return_valid_.begin(), return_valid_.end(), 0);
+  for (int64_t k = 0; k < size_; ++k)
+    if (flags_[static_cast<size_t>(Physical(k))] & kTerminal) BackfillReturns(k);
+}
+
+void ReplayBuffer::BackfillReturns(int64_t last) {
+  // The terminal observation's own row holds no step (zero action and reward).
+  // An episode of no steps starts at it: nothing before it is this episode's.
+  if (first_[static_cast<size_t>(Physical(last))]) return;
+  double g = 0.0;
+  for (int64_t k = last - 1; k >= 0; --k) {
+    const size_t p = static_cast<size_t>(Physical(k));
+    g = rewards_[p] + return_gamma_ * g;
+    returns_[p] = static_cast<float>(g);
+    return_valid_[p] = 1;
+    if (first_[p]) break;  // the episode's first step (or, below, the oldest retained one)
+  }
 }
 
 void ReplayBuffer::Save(const std::string& path) const {
@@ -335,6 +372,7 @@ void ReplayBuffer::Load(const std::string& path) {
   focus_.clear();
   for (int64_t i = 0; i < size_; ++i)
     if (flags_[static_cast<size_t>(i)] & kFocus) focus_.push_back(total_added_ - size_ + i);
+  if (tracks_returns()) RecomputeReturns();
 }
 
 }  // namespace egads::agent

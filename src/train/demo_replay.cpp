@@ -62,53 +62,23 @@ DemoReplay LoadDemoReplay(const std::vector<std::string>& paths, const RunConfig
                     "episode_" + std::to_string(index) + " has " + FormatValue(m->has));
     const int n = e.steps();
     double ret = 0.0;
-    std::vector<float> rewards(static_cast<size_t>(n));
     for (int k = 0; k < n; ++k) {
       const float reward = static_cast<float>(TrainingRewardOf(e, k, config.train));
-      rewards[static_cast<size_t>(k)] = reward;
       ret += reward;
       out.buffer->Add(obs->second.data() + k * frame, &e.actions[static_cast<size_t>(2 * k)], reward, k == 0);
     }
     const float no_action[2] = {0.0f, 0.0f};
     const bool terminal = n > 0 && e.terminations[static_cast<size_t>(n - 1)];
     out.buffer->Add(obs->second.data() + n * frame, no_action, 0.0f, n == 0, terminal);
-    // Returns to go, backwards from the final observation (value 0 there
-    // when the episode terminated; unknown when it was truncated).
-    const size_t begin = out.returns_to_go.size();
-    out.returns_to_go.resize(begin + static_cast<size_t>(n) + 1, 0.0f);
-    out.return_valid.resize(begin + static_cast<size_t>(n) + 1, 0);
-    double g = 0.0;
-    for (int k = n - 1; k >= 0 && terminal; --k) {
-      g = rewards[static_cast<size_t>(k)] + config.agent.gamma * g;
-      out.returns_to_go[begin + static_cast<size_t>(k)] = static_cast<float>(g);
-      out.return_valid[begin + static_cast<size_t>(k)] = 1;
-    }
     ++out.episodes;
     out.steps += n;
     out.mean_return += ret;
   }
   out.mean_return /= out.episodes;
+  out.buffer->TrackReturns(config.agent.gamma);
   if (!out.buffer->CanSample(config.agent.chunk))
     throw IoError(paths.front(), "at least agent.chunk = " + std::to_string(config.agent.chunk) + " demo steps");
   return out;
-}
-
-agent::SequenceBatch DemoReplay::Sample(int batch, int chunk, std::mt19937_64& rng) const {
-  EGADS_CHECK(buffer && buffer->total_added() == buffer->size() &&
-                  returns_to_go.size() == static_cast<size_t>(buffer->size()),
-              "a demo replay holds its whole dataset");
-  std::vector<int64_t> starts;
-  agent::SequenceBatch b = buffer->Sample(batch, chunk, rng, 0.0, &starts);
-  b.returns_to_go.resize(static_cast<size_t>(chunk) * batch);
-  b.return_valid.resize(b.returns_to_go.size());
-  for (int t = 0; t < chunk; ++t)
-    for (int j = 0; j < batch; ++j) {
-      const size_t from = static_cast<size_t>(starts[static_cast<size_t>(j)] + t);
-      const size_t to = static_cast<size_t>(t) * batch + j;
-      b.returns_to_go[to] = returns_to_go[from];
-      b.return_valid[to] = return_valid[from];
-    }
-  return b;
 }
 
 }  // namespace egads

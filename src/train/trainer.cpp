@@ -81,6 +81,7 @@ Trainer::Trainer(RunConfig config, std::string out_dir, TrainerOptions options)
   replay_ = std::make_unique<agent::ReplayBuffer>(config_.train.replay_capacity, s, s, config_.agent.channels,
                                                   config_.agent.action_dim, 2 * config_.agent.route_points,
                                                   /*expert_labels=*/config_.agent.expert_bc_weight > 0.0);
+  if (config_.agent.return_value_scale > 0.0) replay_->TrackReturns(config_.agent.gamma);
   if (!config_.train.demos.empty()) demos_ = LoadDemoReplay(config_.train.demos, config_);
   if (!options_.resume) WriteFileAtomically(out_dir_ + "/config.json", config_.ToJson().dump(2) + "\n");
   next_eval_ = config_.train.eval_every;
@@ -148,12 +149,12 @@ agent::SequenceBatch Trainer::SampleBatch() {
   const int from_demos = std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1);
   agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_, focus);
   if (from_demos == 0) return own;
-  return agent::ConcatBatches(own, demos_.Sample(from_demos, chunk, rng_));
+  return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
 }
 
 // A full batch of demo sequences (pretraining and the BC term).
 agent::SequenceBatch Trainer::SampleDemos() {
-  return demos_.Sample(config_.agent.batch, config_.agent.chunk, rng_);
+  return demos_.buffer->Sample(config_.agent.batch, config_.agent.chunk, rng_);
 }
 
 // Before the first environment step: the world model learns the demos, then

@@ -301,7 +301,7 @@ TEST_CASE("The replay value loss trains the critic toward the replay's own retur
   CHECK(last_loss < 0.5 * first_loss);
 }
 
-TEST_CASE("The demo value loss trains the critic toward the demos' returns to go, where they are known", "[agent]") {
+TEST_CASE("The demo and return value losses train the critic toward returns to go, where they are known", "[agent]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 6, 7);
   agent::SequenceBatch demos = agent::testing::SyntheticBatch(c, 2, 6, 8);
@@ -324,6 +324,18 @@ TEST_CASE("The demo value loss trains the critic toward the demos' returns to go
   // Demos without returns to go (none known) add no term.
   agent::SequenceBatch bare = agent::testing::SyntheticBatch(c, 2, 6, 8);
   CHECK_FALSE(a.Train(b, &bare).contains("loss_value_demo"));
+
+  // agent.return_value_scale: the same on the world-model batch's own rows.
+  c.demo_value_scale = 0.0;
+  c.return_value_scale = 50.0;
+  Agent r(c, 5);
+  CHECK_FALSE(r.Train(b).contains("loss_value_return"));  // a batch without returns to go
+  const nlohmann::json l2 = r.Train(demos);
+  REQUIRE(l2.contains("loss_value_return"));
+  CHECK(l2["batch_return"].get<double>() == Approx(30.0));
+  first_loss = last_loss = l2["loss_value_return"].get<double>();
+  for (int i = 0; i < 30; ++i) last_loss = r.Train(demos)["loss_value_return"].get<double>();
+  CHECK(last_loss < 0.5 * first_loss);
 }
 
 TEST_CASE("The same seed trains the same agent wherever the heap places it", "[agent]") {

@@ -85,15 +85,62 @@ TEST_CASE("Replay evicts the oldest steps and never splices across the write pos
   }
   CHECK(saw_oldest);
   CHECK(saw_newest);
-  // Asked for, each sequence's start comes back as a logical step (0 = the
-  // oldest retained, step 45), and the draws are the same as without.
-  std::mt19937_64 a(8), b(8);
-  std::vector<int64_t> starts;
-  const SequenceBatch with = r.Sample(4, 10, a, 0.0, &starts);
-  const SequenceBatch without = r.Sample(4, 10, b);
-  REQUIRE(starts.size() == 4);
-  CHECK(with.rewards == without.rewards);
-  for (int j = 0; j < 4; ++j) CHECK(with.rewards[static_cast<size_t>(j)] == Approx(45 + starts[static_cast<size_t>(j)]));
+}
+
+TEST_CASE("Replay returns to go: along episodes that terminated, none where the end is unknown", "[agent][replay]") {
+  // Episode A: 3 steps (rewards 1, 2, 3), terminal observation. Episode B: 2
+  // steps, truncated. Episode C: 2 steps so far, still running.
+  ReplayBuffer r(100, 4, 4, 3, 2);
+  std::vector<uint8_t> img(4 * 4 * 3, 0);
+  const float a[2] = {0.0f, 0.0f};
+  auto add = [&](float reward, bool first, bool terminal = false) { r.Add(img.data(), a, reward, first, terminal); };
+  add(1, true), add(2, false), add(3, false), add(0, false, /*terminal=*/true);
+  add(5, true), add(6, false), add(0, false);  // truncated: its last observation is not terminal
+  add(7, true);
+  r.TrackReturns(0.5);  // computed for what is there
+  add(8, false);
+  std::mt19937_64 rng(1);
+  auto all = [&] { return r.Sample(1, static_cast<int>(r.size()), rng); };
+  SequenceBatch b = all();
+  REQUIRE(b.returns_to_go.size() == 9);
+  const std::vector<uint8_t> valid = {1, 1, 1, 0, 0, 0, 0, 0, 0};
+  CHECK(b.return_valid == valid);
+  CHECK(b.returns_to_go[2] == Approx(3.0));
+  CHECK(b.returns_to_go[1] == Approx(2.0 + 0.5 * 3.0));
+  CHECK(b.returns_to_go[0] == Approx(1.0 + 0.5 * 3.5));
+  // C terminates: its steps get returns as it ends.
+  add(0, false, /*terminal=*/true);
+  b = all();
+  CHECK(b.return_valid[7] == 1);
+  CHECK(b.returns_to_go[7] == Approx(7.0 + 0.5 * 8.0));
+  CHECK(b.returns_to_go[8] == Approx(8.0));
+  CHECK(b.return_valid[9] == 0);  // the terminal observation itself is no target
+  // Not stored in the file: recomputed on Load by a buffer that tracks them.
+  const std::string path = TempPath("returns.bin");
+  r.Save(path);
+  ReplayBuffer q(100, 4, 4, 3, 2);
+  q.TrackReturns(0.5);
+  q.Load(path);
+  std::mt19937_64 rng2(1);
+  const SequenceBatch c = q.Sample(1, static_cast<int>(q.size()), rng2);
+  CHECK(c.returns_to_go == b.returns_to_go);
+  CHECK(c.return_valid == b.return_valid);
+  std::filesystem::remove(path);
+  // An episode whose first steps were evicted still gets returns for the rest.
+  ReplayBuffer small(4, 4, 4, 3, 2);
+  small.TrackReturns(1.0);
+  small.Add(img.data(), a, 1, true), small.Add(img.data(), a, 1, false), small.Add(img.data(), a, 1, false);
+  small.Add(img.data(), a, 1, false), small.Add(img.data(), a, 1, false);  // the first step is gone
+  small.Add(img.data(), a, 0, false, /*terminal=*/true);
+  std::mt19937_64 rng3(1);
+  const SequenceBatch e = small.Sample(1, 4, rng3);
+  CHECK(e.returns_to_go[0] == Approx(3.0));
+  CHECK(e.return_valid == std::vector<uint8_t>{1, 1, 1, 0});
+  // A buffer that does not track them gives batches without them.
+  ReplayBuffer plain(100, 4, 4, 3, 2);
+  AddSteps(&plain, 0, 20);
+  CHECK_FALSE(plain.tracks_returns());
+  CHECK(plain.Sample(2, 5, rng).returns_to_go.empty());
 }
 
 TEST_CASE("Replay save/load round trip and corruption errors", "[agent][replay]") {

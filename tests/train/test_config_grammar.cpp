@@ -68,6 +68,7 @@ TEST_CASE("config errors name the key as written, the value and what was expecte
   CHECK_THROWS_WITH(load({"agent.batch=0"}), Contains("agent.batch") && Contains("[1, 4096]"));
   CHECK_THROWS_WITH(load({"agent.action_repeat=9"}), Contains("agent.action_repeat") && Contains("[1, 8]"));
   CHECK_THROWS_WITH(load({"agent.actor_reinforce=1.5"}), Contains("agent.actor_reinforce") && Contains("1.5") && Contains("[0, 1]"));
+  CHECK_THROWS_WITH(load({"agent.return_value_scale=-1"}), Contains("agent.return_value_scale") && Contains("-1"));
   CHECK_THROWS_WITH(load({"train.explore_turn_deg=200"}), Contains("train.explore_turn_deg") && Contains("[0, 180]"));
   CHECK_THROWS_WITH(load({"agent.action_repeat=2", "train.demos=\"d.h5\""}),
                     Contains("agent.action_repeat") && Contains("train.demos"));

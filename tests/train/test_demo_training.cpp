@@ -79,9 +79,9 @@ TEST_CASE("train --demos: pretraining, demo rows in the batches and the BC term 
   // lanes in one step.
   CHECK(replay.episodes >= 1);
   CHECK(replay.buffer->size() == replay.steps + replay.episodes);  // N steps and the final observation, per episode
-  // Returns to go: G_k = r_k + gamma G_{k+1} along each terminated episode,
-  // 0 past its end; none on final observations.
-  REQUIRE(replay.returns_to_go.size() == static_cast<size_t>(replay.buffer->size()));
+  // The demo replay tracks returns to go: G_k = r_k + gamma G_{k+1} along
+  // each terminated episode, 0 past its end; none on final observations.
+  REQUIRE(replay.buffer->tracks_returns());
   {
     std::mt19937_64 rng(3);
     const int64_t n = replay.buffer->size();
@@ -89,27 +89,16 @@ TEST_CASE("train --demos: pretraining, demo rows in the batches and the BC term 
     int valid = 0;
     for (int64_t k = 0; k < n; ++k) {
       const size_t i = static_cast<size_t>(k);
-      if (!replay.return_valid[i]) continue;
+      if (!all.return_valid[i]) continue;
       ++valid;
-      const bool last = k + 1 == n || all.first[i + 1];  // the next row is this episode's final observation
-      CHECK_FALSE(last);
-      const double next = replay.return_valid[i + 1] ? replay.returns_to_go[i + 1] : 0.0;
-      CHECK(replay.returns_to_go[i] == Approx(all.rewards[i] + run.agent.gamma * next).margin(1e-3));
+      CHECK_FALSE((k + 1 == n || all.first[i + 1]));  // the next row is this episode's (its final observation at the end)
+      const double next = all.return_valid[i + 1] ? all.returns_to_go[i + 1] : 0.0;
+      CHECK(all.returns_to_go[i] == Approx(all.rewards[i] + run.agent.gamma * next).margin(1e-3));
     }
     CHECK(valid > 0);  // the expert reached its destination
-    const egads::agent::SequenceBatch b = replay.Sample(64, run.agent.chunk, rng);
-    REQUIRE(b.returns_to_go.size() == b.rewards.size());
-    int pairs = 0;  // consecutive rows of one episode in a sampled sequence keep the recursion
-    for (int t = 0; t + 1 < b.chunk; ++t)
-      for (int j = 0; j < b.batch; ++j) {
-        const size_t o = static_cast<size_t>(t) * b.batch + j, next = o + b.batch;
-        if (!b.return_valid[o] || !b.return_valid[next] || b.first[next]) continue;
-        ++pairs;
-        CHECK(b.returns_to_go[o] == Approx(b.rewards[o] + run.agent.gamma * b.returns_to_go[next]).margin(1e-3));
-      }
-    CHECK(pairs > 0);
   }
-  run.agent.demo_value_scale = 1.0;  // the critic also learns the expert's returns
+  run.agent.demo_value_scale = 1.0;    // the critic also learns the expert's returns ...
+  run.agent.return_value_scale = 1.0;  // ... and those of every batch row whose episode ended
 
   {
     egads::Trainer trainer(run, dir + "/run", {.quiet = true});
@@ -125,6 +114,7 @@ TEST_CASE("train --demos: pretraining, demo rows in the batches and the BC term 
   CHECK(train.back().contains("loss_bc"));
   CHECK(train.back().contains("imag_return"));
   CHECK(train.back().contains("loss_value_demo"));
+  CHECK(train.back().contains("loss_value_return"));
 
   // Resuming does not pretrain again.
   run.train.total_steps = 300;

@@ -111,6 +111,12 @@ struct AgentConfig {
   // failure; the expert's return says what finishing it is worth. Needs
   // demonstrations (--demos). 0 = off (the paper).
   double demo_value_scale = 0.0;
+  // > 0: the critic is also regressed, scaled by this, toward the
+  // Monte-Carlo return to go of every world-model batch row whose episode
+  // ended in a terminal state (the agent's own and the demos'; replay.h):
+  // what really followed the state, to the episode's end, with no bootstrap
+  // from the critic or the model. 0 = off (the paper).
+  double return_value_scale = 0.0;
   int batch = 32, chunk = 32;
   double bc_weight = 0.0;  // k in actor loss = -lambda-returns - k * log pi(a_expert | s_expert)
   // Expert labels on the agent's own states (DAgger-style, not the paper's

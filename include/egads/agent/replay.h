@@ -39,6 +39,13 @@
 // without them joined by ConcatBatches gets its own actions as labels
 // (demonstrations are expert actions).
 //
+// Returns to go: after TrackReturns(gamma), every step of an episode that
+// ended in a terminal state carries its Monte-Carlo return
+// G_t = r_t + gamma G_{t+1} to the episode's end (G = 0 at the terminal
+// observation, itself no target); batches carry them as `returns_to_go`
+// with `return_valid` = 1. Steps of an episode that is still running or was
+// truncated carry none (return_valid = 0): what followed is unknown.
+//
 // Focus steps: a step added with focus = true (e.g. the route turns just
 // ahead) can be asked for: Sample(..., focus_fraction) draws that share of
 // its sequences so that each contains a focus step, the rest uniformly.
@@ -98,10 +105,13 @@ class ReplayBuffer {
   // at which the buffer's retained history begins is always marked first.
   // With focus_fraction > 0, round(focus_fraction * batch) of the sequences
   // each contain a retained focus step (uniform over those steps), when there
-  // are any. starts (out, optional): each sequence's first logical step
-  // (0 = the oldest retained one).
-  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0,
-                       std::vector<int64_t>* starts = nullptr) const;
+  // are any.
+  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0) const;
+  // From now on the buffer keeps every step's return to go (see the file
+  // comment), computed at once for the steps it holds; Load recomputes them
+  // (they are not stored in the file). gamma in [0, 1].
+  void TrackReturns(double gamma);
+  bool tracks_returns() const { return return_gamma_ >= 0.0; }
   // Binary file of the retained steps (oldest first), written to path.tmp and
   // renamed into place.
   void Save(const std::string& path) const;
@@ -112,6 +122,9 @@ class ReplayBuffer {
 
  private:
   int64_t Physical(int64_t logical) const { return (head_ + logical) % capacity_; }  // logical 0 = oldest
+  // Returns to go of the episode whose terminal observation is logical step `last`.
+  void BackfillReturns(int64_t last);
+  void RecomputeReturns();
   int64_t capacity_;
   int height_, width_, channels_, action_dim_, route_dim_;
   bool expert_labels_;
@@ -123,6 +136,9 @@ class ReplayBuffer {
   static constexpr uint8_t kTerminal = 1, kFocus = 2;
   std::vector<uint8_t> first_, flags_;
   std::deque<int64_t> focus_;  // focus steps' numbers in the order added (total_added_ at their Add)
+  double return_gamma_ = -1.0;  // < 0: returns to go not tracked
+  std::vector<float> returns_;
+  std::vector<uint8_t> return_valid_;
   int64_t head_ = 0;  // physical index of the oldest step
   int64_t size_ = 0, total_added_ = 0;
 };

@@ -10,11 +10,10 @@
 // stored reward terms with the run's own training reward (train.reward and
 // the lane weights), so one dataset serves f1 and f2 runs alike.
 //
-// Returns to go (for agent.demo_value_scale): every step of an episode that
-// terminated (the expert reached its destination) carries
-// G_k = r_k + gamma G_{k+1}, G_N = 0, the discounted return of the expert's
-// own drive from there on, with gamma = agent.gamma. Steps of a truncated
-// episode, whose tail is unknown, and final observations carry none.
+// The buffer tracks returns to go with gamma = agent.gamma (replay.h): every
+// step of an episode that terminated (the expert reached its destination)
+// carries the discounted return of the expert's own drive from there on,
+// for agent.demo_value_scale and agent.return_value_scale.
 #pragma once
 
 #include <memory>
@@ -31,12 +30,6 @@ struct DemoReplay {
   int episodes = 0;
   int64_t steps = 0;
   double mean_return = 0.0;  // of the training reward, per episode
-  // Per buffer step (the buffer never wraps: it holds the whole dataset).
-  std::vector<float> returns_to_go;
-  std::vector<uint8_t> return_valid;
-
-  // B sequences of T steps from the buffer, with their returns to go.
-  agent::SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng) const;
 };
 
 // IoError naming the dataset when it lacks the run's observation type at the
