@@ -81,7 +81,8 @@ struct SequenceBatch {
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
 
 // Ring buffer of steps. Memory: capacity * (H W C + 4 A + 4 R + 6) bytes, and
-// 4 A more with expert labels, all allocated up front.
+// 4 A more with expert labels (5 more when tracking returns), all allocated
+// up front.
 class ReplayBuffer {
  public:
   ReplayBuffer(int64_t capacity_steps, int height, int width, int channels, int action_dim, int route_dim = 0,
