@@ -249,7 +249,7 @@ void ReplayBuffer::BackfillReturns(int64_t last) {
     g = rewards_[p] + return_gamma_ * g;
     returns_[p] = static_cast<float>(g);
     return_valid_[p] = 1;
-    if (first_[p]) break;  // the episode's first step (or, below, the oldest retained one)
+    if (first_[p]) break;  // the episode's first step; one whose start was evicted runs to the oldest retained
   }
 }
 

@@ -70,7 +70,7 @@ struct SequenceBatch {
   std::vector<float> route;        // (T, B, route_dim); empty = no route targets
   std::vector<uint8_t> route_valid;  // (T, B); whether a row's route target is real
   std::vector<float> expert_actions;  // (T, B, A); empty = no expert labels
-  std::vector<float> returns_to_go;    // (T, B) discounted returns to the episode's end; empty = none (demos only)
+  std::vector<float> returns_to_go;    // (T, B) discounted returns to the episode's end; empty = not tracked
   std::vector<uint8_t> return_valid;   // (T, B); whether a row's return is a target
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
   int route_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(route.size() / (chunk * batch)); }
