@@ -6,6 +6,7 @@
 #include <cmath>
 #include <cstdio>
 #include <numeric>
+#include <optional>
 #include <random>
 #include <sstream>
 
@@ -518,18 +519,25 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
     const float policy_steer = agent.Act(ViewOf(obs->Get(type)), &state, false)[1];  // the posterior of the probe state
     // The follower's way on from here, closed loop: its actions are the
     // plan. Along its first kSteerSteps steps, the policy's mode on the same
-    // states (filtered with the follower's actions) is set beside its steer.
+    // states (filtered with the follower's actions) is set beside its steer;
+    // filtered on to step H = imagined, they also give the value where the
+    // follower's way leads (as `drive` does for the other plans).
     std::vector<std::vector<float>> plans[3];
     double real[3] = {0.0, 0.0, 0.0};
+    std::optional<double> follower_value;  // unset when the way is driven fewer than H steps
     {
       agent::ActState along = state;
       double discount = 1.0, policy_toward = 0.0, follower_toward = 0.0;
       int steer_steps = 0;
       for (int t = 0; t < o.horizon; ++t) {
+        const float steer = t == 0 ? policy_steer
+                            : t < std::max(kSteerSteps, imagined + 1) ? agent.Act(ViewOf(obs->Get(type)), &along, false)[1]
+                                                                      : 0.0f;
         if (t < kSteerSteps) {
-          policy_toward += side * (t == 0 ? policy_steer : agent.Act(ViewOf(obs->Get(type)), &along, false)[1]);
+          policy_toward += side * steer;
           ++steer_steps;
         }
+        if (t == imagined) follower_value = discount * agent.StateValue(along);
         const Eigen::Vector2d f = follower.Action(env.ego(), env.route().polyline_m, env.options().ego);
         plans[0].push_back({static_cast<float>(f.x()), static_cast<float>(f.y())});
         along.prev_action = plans[0].back();
@@ -538,7 +546,10 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
         real[0] += discount * TrainingReward(r.reward, schedule);
         discount *= gamma;
         obs = r.obs;
-        if (r.done) break;
+        if (r.done) {
+          if (t < imagined) follower_value = 0.0;  // ended before step H
+          break;
+        }
       }
       g.policy_toward += (policy_toward / steer_steps - g.policy_toward) / (g.states + 1);
       g.follower_toward += (follower_toward / steer_steps - g.follower_toward) / (g.states + 1);
@@ -551,10 +562,14 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
     }
     std::array<double, 3> objective{}, imagined_return{}, real_value{};
     for (int p = 0; p < 3; ++p) {
-      // The follower's way again too (the same states: its actions replayed), for the value where it leads.
-      const Driven d = drive(seed, prefix, state, plans[p], o.horizon);
-      if (p > 0) real[p] = d.ret;
-      real_value[static_cast<size_t>(p)] = d.value;
+      if (p > 0 || !follower_value) {
+        // The follower's way is driven again only when its first pass stopped short of step H.
+        const Driven d = drive(seed, prefix, state, plans[p], o.horizon);
+        if (p > 0) real[p] = d.ret;
+        real_value[static_cast<size_t>(p)] = d.value;
+      } else {
+        real_value[0] = *follower_value;
+      }
       const agent::PlanRollout ro = agent.ImagineActions(state, {plans[p].begin(), plans[p].begin() + imagined});
       objective[static_cast<size_t>(p)] = ro.ret + ro.bootstrap;
       imagined_return[static_cast<size_t>(p)] = ro.ret;
