@@ -52,6 +52,16 @@ DemoInputs DemoFeatures(ad::Tape& tape, WorldModel& wm, const SequenceBatch& dem
   return d;
 }
 
+// sum(weights * values) / sum(weights); 0 when the weights are all 0.
+double WeightedMean(const std::vector<float>& values, const std::vector<float>& weights) {
+  double sum = 0.0, count = 0.0;
+  for (size_t i = 0; i < weights.size(); ++i) {
+    sum += weights[i] * values[i];
+    count += weights[i];
+  }
+  return count > 0 ? sum / count : 0.0;
+}
+
 // The critic's squared error toward a batch's Monte-Carlo returns to go on
 // its posterior states `features` (T*B, F, on `tape`), on the rows where
 // they are known; out[mean_key] = their mean there.
@@ -59,12 +69,7 @@ Var ReturnToGoLoss(Critic& critic, ad::Tape& tape, Var features, const SequenceB
                    nlohmann::json* out) {
   const int64_t m = static_cast<int64_t>(batch.chunk) * batch.batch;
   std::vector<float> weights(batch.return_valid.begin(), batch.return_valid.end());
-  double sum = 0.0, count = 0.0;
-  for (size_t i = 0; i < weights.size(); ++i) {
-    sum += weights[i] * batch.returns_to_go[i];
-    count += weights[i];
-  }
-  (*out)[mean_key] = count > 0 ? sum / count : 0.0;
+  (*out)[mean_key] = WeightedMean(batch.returns_to_go, weights);
   return ValueLoss(critic, features, tape.Constant({m}, batch.returns_to_go.data()), tape.Constant({m}, weights.data()));
 }
 
@@ -282,9 +287,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
     Var replay_loss = ValueLoss(*critic_, post, value_tape_.Constant({n}, g.data()),
                                 value_tape_.Constant({n}, replay_weights.data()));
     out["loss_value_replay"] = replay_loss.item();
-    double sum = 0.0, count = 0.0;
-    for (size_t i = 0; i < g.size(); ++i) sum += replay_weights[i] * g[i], count += replay_weights[i];
-    out["replay_return"] = count > 0 ? sum / count : 0.0;
+    out["replay_return"] = WeightedMean(g, replay_weights);
     value_loss = value_loss + replay_loss * static_cast<float>(config_.replay_value_scale);
   }
   if (config_.return_value_scale > 0.0 && !batch.returns_to_go.empty()) {
