@@ -124,9 +124,27 @@ void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* col
     for (int64_t c = 0; c < ch; ++c)
       std::memcpy(cols + c * nb * pix + n * pix, x + (n * ch + c) * pix, static_cast<size_t>(pix) * 4);
 }
-// x[n, c, :] (+)= cols[c, n*P:] (+ bias[c]).
-template <bool kAccumulate>
+// The same for the gradient of a fused ReLU's output: cols = dy where the
+// output y > 0, else 0 (ReLU's backward folded into the copy). part[n * ch +
+// c] gets the float sum of that row, for the bias gradient (BiasFromParts).
+void MaskedGradToCols(const float* dy, const float* y, int64_t nb, int64_t ch, int64_t pix, float* cols,
+                      float* part) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t n = 0; n < nb; ++n)
+    for (int64_t c = 0; c < ch; ++c) {
+      const float* g = dy + (n * ch + c) * pix;
+      const float* v = y + (n * ch + c) * pix;
+      float* dst = cols + c * nb * pix + n * pix;
+      for (int64_t i = 0; i < pix; ++i) dst[i] = v[i] > 0.0f ? g[i] : 0.0f;
+      float s = 0.0f;
+      for (int64_t i = 0; i < pix; ++i) s += dst[i];
+      part[n * ch + c] = s;
+    }
+}
+// x[n, c, :] (+)= cols[c, n*P:] (+ bias[c]), then max(0, .) when kRelu.
+template <bool kAccumulate, bool kRelu = false>
 void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const float* bias, float* x) {
+  static_assert(!(kAccumulate && kRelu), "a fused ReLU follows a plain write");
 #pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     for (int64_t c = 0; c < ch; ++c) {
@@ -136,11 +154,33 @@ void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const f
       for (int64_t i = 0; i < pix; ++i) {
         if constexpr (kAccumulate) {
           dst[i] += src[i] + b;
+        } else if constexpr (kRelu) {
+          const float v = src[i] + b;
+          dst[i] = v > 0.0f ? v : 0.0f;
         } else {
           dst[i] = src[i] + b;
         }
       }
     }
+}
+
+// dy[i] where y[i] > 0, else 0, for one image of pix floats per channel;
+// part[c] gets each channel's float sum.
+void MaskImageGrad(const float* dy, const float* y, int64_t ch, int64_t pix, float* out, float* part) {
+  for (int64_t c = 0; c < ch; ++c) {
+    float s = 0.0f;
+    for (int64_t i = 0; i < pix; ++i) {
+      const float g = y[c * pix + i] > 0.0f ? dy[c * pix + i] : 0.0f;
+      out[c * pix + i] = g;
+      s += g;
+    }
+    part[c] = s;
+  }
+}
+
+// y = max(0, y) in place, for one image.
+void ReluInPlace(float* y, int64_t n) {
+  for (int64_t i = 0; i < n; ++i) y[i] = y[i] > 0.0f ? y[i] : 0.0f;
 }
 
 // dbias[c] += sum_{n, i} dy[n, c, i]; dy: (n, ch, pix). Fixed order.
@@ -156,6 +196,18 @@ void BiasGrad(const float* dy, int64_t n, int64_t ch, int64_t pix, float* db) {
     db[c] += static_cast<float>(s);
   });
 }
+// The same from per-(image, channel) float sums part (n, ch), summed in the
+// order BiasGrad sums them, so a fused ReLU gives BiasGrad's bits.
+void BiasFromParts(const float* part, int64_t n, int64_t ch, float* db) {
+  for (int64_t c = 0; c < ch; ++c) {
+    double s = 0.0;
+    for (int64_t i = 0; i < n; ++i) s += part[i * ch + c];
+    db[c] += static_cast<float>(s);
+  }
+}
+
+// A conv node's fused activation (farg[0]: 1 = ReLU on the output).
+bool FusedRelu(const Node& node) { return node.farg[0] != 0.0f; }
 
 // iarg layout shared by both convs: {N, C, H, W, O, k, stride, pad}.
 ConvGeom Conv2dGeom(const Node& node) {
@@ -184,14 +236,22 @@ void Conv2dBackward(Tape& tape, const Node& node) {
   float* dx = tape.InputGrad(node, 0);
   float* dw = tape.InputGrad(node, 1);
   float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
-  if (db != nullptr) BiasGrad(node.grad, n_total, o, pix, db);
-  if (dx == nullptr && dw == nullptr) return;
+  const bool relu = FusedRelu(node);
+  if (db != nullptr && !relu) BiasGrad(node.grad, n_total, o, pix, db);
+  if (dx == nullptr && dw == nullptr && (db == nullptr || !relu)) return;
+  // With a fused ReLU, dY is masked by the output while it is copied into
+  // the GEMM layout, and the bias gradient is summed from the masked rows.
+  float* parts = relu ? tape.AllocFloats(n_total * o) : nullptr;
   const int64_t chunk = ChunkImages(g, n_total);
   for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
     const int64_t nb = std::min(chunk, n_total - n0);
     const int64_t cols = nb * pix;
     float* dyc = Scratch(0, o * cols);                              // dY: (O, nb P)
-    BatchToCols(node.grad + n0 * o * pix, nb, o, pix, dyc);
+    if (relu) {
+      MaskedGradToCols(node.grad + n0 * o * pix, node.value + n0 * o * pix, nb, o, pix, dyc, parts + n0 * o);
+    } else {
+      BatchToCols(node.grad + n0 * o * pix, nb, o, pix, dyc);
+    }
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     if (dw != nullptr) {
       const float* xcol = node.saved != nullptr ? node.saved + n0 * kk * pix : col;  // saved by forward
@@ -209,10 +269,11 @@ void Conv2dBackward(Tape& tape, const Node& node) {
       for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * g.c * g.h * g.w);
     }
   }
+  if (db != nullptr && relu) BiasFromParts(parts, n_total, o, db);
 }
 }  // namespace
 
-Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
+Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activation) {
   const Shape& sx = x.shape();
   const Shape& sw = w.shape();
   EGADS_CHECK(sx.ndim() == 4, "Conv2d x must be (N, C, H, W), got " << sx.ToString());
@@ -232,6 +293,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
                        : tape.AddNode(out_shape, {x, w}, &Conv2dBackward);
   Node& node = tape.node(y.id());
   node.iarg = {n_total, g.c, g.h, g.w, o, k, stride, pad};
+  node.farg[0] = activation == ConvActivation::kRelu ? 1.0f : 0.0f;
   const float* xv = tape.node(x.id()).value;
   const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
   const float* wv = tape.node(w.id()).value;                        // W: (O, K)
@@ -250,7 +312,11 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad) {
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
     Gemm(false, false, o, cols, kk, wv, kk, col, cols, 0.0f, yc, cols);  // Y (O, nb P) = W col
-    ColsToBatch<false>(yc, nb, o, pix, bv, yv + n0 * o * pix);      // y: (nb, O, Ho, Wo)
+    if (activation == ConvActivation::kRelu) {
+      ColsToBatch<false, true>(yc, nb, o, pix, bv, yv + n0 * o * pix);  // y: (nb, O, Ho, Wo)
+    } else {
+      ColsToBatch<false>(yc, nb, o, pix, bv, yv + n0 * o * pix);
+    }
   }
   tape.AddFlops(2.0 * o * kk * pix * n_total);
   return y;
@@ -290,11 +356,24 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
   float* dx = tape.InputGrad(node, 0);
   float* dw = tape.InputGrad(node, 1);
   float* db = node.num_inputs > 2 ? tape.InputGrad(node, 2) : nullptr;
-  if (db != nullptr) BiasGrad(node.grad, n_total, g.c, g.h * g.w, db);
-  if (dx == nullptr && dw == nullptr) return;
+  const bool relu = FusedRelu(node);
+  if (db != nullptr && !relu) BiasGrad(node.grad, n_total, g.c, g.h * g.w, db);
+  if (dx == nullptr && dw == nullptr && (db == nullptr || !relu)) return;
+  // With a fused ReLU, each image's dy is first masked by the output (in a
+  // per-thread buffer of one image, so it stays in cache for im2col).
+  float* parts = relu ? tape.AllocFloats(n_total * g.c) : nullptr;
   if (StampsOneKernel(node)) {  // out_img == kk
-    if (dw != nullptr) Gemm(true, false, c, kk, n_total, nx.value, c, node.grad, kk, 1.0f, dw, kk);  // dW += x^T dy
-    if (dx != nullptr) Gemm(false, true, n_total, c, kk, node.grad, kk, nw.value, kk, 1.0f, dx, c);  // dx += dy W^T
+    const float* dy = node.grad;
+    if (relu) {
+      float* masked = tape.AllocFloats(n_total * kk);
+      ParallelFor(n_total, n_total * kk >= (1 << 18) ? 2 : n_total + 1, [&](int64_t n) {
+        MaskImageGrad(node.grad + n * kk, node.value + n * kk, g.c, g.h * g.w, masked + n * kk, parts + n * g.c);
+      });
+      if (db != nullptr) BiasFromParts(parts, n_total, g.c, db);
+      dy = masked;
+    }
+    if (dw != nullptr) Gemm(true, false, c, kk, n_total, nx.value, c, dy, kk, 1.0f, dw, kk);  // dW += x^T dy
+    if (dx != nullptr) Gemm(false, true, n_total, c, kk, dy, kk, nw.value, kk, 1.0f, dx, c);  // dx += dy W^T
     tape.AddFlops(2.0 * c * kk * n_total * ((dw != nullptr) + (dx != nullptr)));
     return;
   }
@@ -304,7 +383,15 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     const int64_t cols = nb * pix;
     float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int64_t n = 0; n < nb; ++n) Im2Col(g, node.grad + (n0 + n) * out_img, dcol, cols, n * pix);
+    for (int64_t n = 0; n < nb; ++n) {
+      const float* dy = node.grad + (n0 + n) * out_img;
+      if (relu) {
+        float* masked = Scratch(2, out_img);  // this thread's
+        MaskImageGrad(dy, node.value + (n0 + n) * out_img, g.c, g.h * g.w, masked, parts + (n0 + n) * g.c);
+        dy = masked;
+      }
+      Im2Col(g, dy, dcol, cols, n * pix);
+    }
     float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
     if (dw != nullptr) {
       BatchToCols(nx.value + n0 * c * pix, nb, c, pix, xc);
@@ -317,10 +404,11 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
       ColsToBatch<true>(xc, nb, c, pix, nullptr, dx + n0 * c * pix);
     }
   }
+  if (db != nullptr && relu) BiasFromParts(parts, n_total, g.c, db);
 }
 }  // namespace
 
-Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
+Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activation) {
   const Shape& sx = x.shape();
   const Shape& sw = w.shape();
   EGADS_CHECK(sx.ndim() == 4, "ConvTranspose2d x must be (N, C, H, W), got " << sx.ToString());
@@ -339,6 +427,8 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
                        : tape.AddNode(out_shape, {x, w}, &ConvTranspose2dBackward);
   Node& node = tape.node(y.id());
   node.iarg = {n_total, c, sx[2], sx[3], o, k, stride, pad};
+  const bool relu = activation == ConvActivation::kRelu;
+  node.farg[0] = relu ? 1.0f : 0.0f;
   const ConvGeom g = ConvTGeom(node);
   const int64_t kk = g.rows(), pix = g.pixels(), out_img = o * ho * wo;
   const float* xv = tape.node(x.id()).value;
@@ -348,12 +438,14 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
   tape.AddFlops(2.0 * c * kk * pix * n_total);
   if (StampsOneKernel(node)) {  // y (N, O k k) = x (N, C) W (C, O k k) + bias
     Gemm(false, false, n_total, kk, c, xv, c, wv, kk, 0.0f, yv, kk);
-    if (bv != nullptr)
+    if (bv != nullptr || relu)
       ParallelFor(n_total, n_total * kk >= (1 << 18) ? 2 : n_total + 1, [&](int64_t n) {
-        for (int64_t oc = 0; oc < o; ++oc) {
-          float* img = yv + n * out_img + oc * ho * wo;
-          for (int64_t i = 0; i < ho * wo; ++i) img[i] += bv[oc];
-        }
+        if (bv != nullptr)
+          for (int64_t oc = 0; oc < o; ++oc) {
+            float* img = yv + n * out_img + oc * ho * wo;
+            for (int64_t i = 0; i < ho * wo; ++i) img[i] += bv[oc];
+          }
+        if (relu) ReluInPlace(yv + n * out_img, out_img);
       });
     return y;
   }
@@ -370,6 +462,7 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad) {
       float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)
       for (int64_t oc = 0; oc < o; ++oc) std::fill(img + oc * ho * wo, img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);
       Col2Im(g, col, cols, n * pix, img);
+      if (relu) ReluInPlace(img, out_img);                          // while the image is in cache
     }
   }
   return y;

@@ -153,16 +153,14 @@ Var WorldModel::Encode(Var images) {
               "encoder input must be (N, " << c_.channels << ", " << c_.image_size << ", " << c_.image_size
                                            << "), got " << images.shape().ToString());
   Var x = images;
-  for (auto& conv : encoder_) x = ad::Relu(conv->Forward(x));
+  for (auto& conv : encoder_) x = conv->Forward(x, ad::ConvActivation::kRelu);
   return ad::Reshape(x, {images.dim(0), -1});
 }
 
 Var WorldModel::Decode(Var features) {
   Var d = ad::Reshape(dec_fc_.Forward(features), {features.dim(0), dec_input_, 1, 1});
-  for (size_t i = 0; i < decoder_.size(); ++i) {
-    d = decoder_[i]->Forward(d);
-    if (i + 1 < decoder_.size()) d = ad::Relu(d);
-  }
+  for (size_t i = 0; i < decoder_.size(); ++i)
+    d = decoder_[i]->Forward(d, i + 1 < decoder_.size() ? ad::ConvActivation::kRelu : ad::ConvActivation::kNone);
   return d;
 }
 

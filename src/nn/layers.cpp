@@ -48,9 +48,9 @@ Conv2d::Conv2d(int64_t in, int64_t out, int kernel, int stride, int pad, ad::Rng
   InitUniform(*bias_, bound, rng);
 }
 
-Var Conv2d::Forward(Var x) {
+Var Conv2d::Forward(Var x, ad::ConvActivation activation) {
   ad::Tape& t = *x.tape();
-  return ad::Conv2d(x, t.Param(*weight_), t.Param(*bias_), stride_, pad_);
+  return ad::Conv2d(x, t.Param(*weight_), t.Param(*bias_), stride_, pad_, activation);
 }
 
 // ---- ConvTranspose2d: x (N, in, H, W) -> (N, out, Ho, Wo) ----
@@ -64,9 +64,9 @@ ConvTranspose2d::ConvTranspose2d(int64_t in, int64_t out, int kernel, int stride
   InitUniform(*bias_, bound, rng);
 }
 
-Var ConvTranspose2d::Forward(Var x) {
+Var ConvTranspose2d::Forward(Var x, ad::ConvActivation activation) {
   ad::Tape& t = *x.tape();
-  return ad::ConvTranspose2d(x, t.Param(*weight_), t.Param(*bias_), stride_, pad_);
+  return ad::ConvTranspose2d(x, t.Param(*weight_), t.Param(*bias_), stride_, pad_, activation);
 }
 
 // ---- GRUCell: x (B, in), h (B, H) -> (B, H) ----

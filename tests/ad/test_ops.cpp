@@ -1,4 +1,5 @@
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cmath>
 
 #include "egads/ad/gradcheck.h"
@@ -151,6 +152,50 @@ TEST_CASE("conv_transpose2d of a 1x1 input is the dense layer it stamps, with it
           REQUIRE(y.data()[(n * 2 + o) * 9 + i] == Approx(want).margin(1e-5));
         }
   }
+}
+
+TEST_CASE("a ReLU fused into a convolution gives Relu(conv)'s values and gradients bit for bit", "[ad][conv]") {
+  // Shapes of two column chunks (so the masked bias sums cross a chunk),
+  // the decoder's 1x1-input layer, with and without bias, 1 and 2 threads.
+  Rng rng(12);
+  const int threads_before = NumThreads();
+  struct Case {
+    const char* name;
+    bool transposed;
+    Shape x, w;
+    int stride, pad;
+  };
+  const Case cases[] = {{"conv2d, two chunks", false, {6, 64, 40, 40}, {4, 64, 4, 4}, 1, 0},
+                        {"conv2d, stride 2, pad 1", false, {3, 2, 9, 8}, {5, 2, 3, 3}, 2, 1},
+                        {"conv_transpose2d, two chunks", true, {6, 4, 37, 37}, {4, 64, 4, 4}, 1, 0},
+                        {"conv_transpose2d, stride 2", true, {3, 3, 5, 4}, {3, 2, 4, 4}, 2, 1},
+                        {"conv_transpose2d, 1x1 input", true, {5, 6, 1, 1}, {6, 3, 5, 5}, 2, 0}};
+  for (const Case& c : cases)
+    for (bool with_bias : {true, false})
+      for (int threads : {1, 2}) {
+        INFO(c.name << ", bias " << with_bias << ", " << threads << " threads");
+        SetNumThreads(threads);
+        Parameter x = RandParam(c.x, rng), w = RandParam(c.w, rng), b = RandParam({c.w[c.transposed ? 1 : 0]}, rng);
+        auto run = [&](bool fused) {
+          for (Parameter* p : {&x, &w, &b}) p->grad.Fill(0.0f);
+          Tape t;
+          const Var bias = with_bias ? t.Param(b) : Var();
+          const ConvActivation a = fused ? ConvActivation::kRelu : ConvActivation::kNone;
+          Var y = c.transposed ? ConvTranspose2d(t.Param(x), t.Param(w), bias, c.stride, c.pad, a)
+                               : Conv2d(t.Param(x), t.Param(w), bias, c.stride, c.pad, a);
+          if (!fused) y = Relu(y);
+          Rng weights(7);  // the same loss weights for both
+          t.Backward(SumAll(Mul(y, t.Constant(Tensor::Uniform(y.shape(), weights, -1.0f, 1.0f)))));
+          return std::vector<std::vector<float>>{y.ToTensor().vec(), x.grad.vec(), w.grad.vec(), b.grad.vec()};
+        };
+        const auto separate = run(false), fused = run(true);
+        REQUIRE(std::count(separate[0].begin(), separate[0].end(), 0.0f) > 0);  // the ReLU cuts somewhere
+        CHECK(fused[0] == separate[0]);
+        CHECK(fused[1] == separate[1]);
+        CHECK(fused[2] == separate[2]);
+        CHECK(fused[3] == separate[3]);
+      }
+  SetNumThreads(threads_before);
 }
 
 TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {

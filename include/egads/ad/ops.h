@@ -98,12 +98,16 @@ Var Linear(Var x, Var w, Var bias = Var());
 Var Inverse(Var a);
 
 // ---- Convolution (NCHW, square kernels, im2col + GEMM) ----
+// An activation fused into a convolution: kRelu gives Relu(Conv2d(...))'s
+// values and gradients bit for bit, without the separate passes over the
+// (large) output and its gradient.
+enum class ConvActivation { kNone, kRelu };
 // x: (N, C, H, W), w: (O, C, k, k), bias: (O) or invalid
 //   -> (N, O, (H + 2p - k)/s + 1, (W + 2p - k)/s + 1).
-Var Conv2d(Var x, Var w, Var bias, int stride, int pad);
+Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activation = ConvActivation::kNone);
 // x: (N, C, H, W), w: (C, O, k, k) (PyTorch layout), bias: (O) or invalid
 //   -> (N, O, (H - 1)s - 2p + k, (W - 1)s - 2p + k).
-Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad);
+Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activation = ConvActivation::kNone);
 
 // Broadcast result shape of a and b (checks compatibility).
 Shape BroadcastShape(const Shape& a, const Shape& b);

@@ -37,7 +37,8 @@ class Linear : public Module {
 class Conv2d : public Module {
  public:
   Conv2d(int64_t in, int64_t out, int kernel, int stride, int pad, ad::Rng& rng);
-  ad::Var Forward(ad::Var x);
+  // activation: a ReLU fused into the convolution (see ad::ConvActivation).
+  ad::Var Forward(ad::Var x, ad::ConvActivation activation = ad::ConvActivation::kNone);
 
  private:
   ad::Parameter* weight_;
@@ -49,7 +50,8 @@ class Conv2d : public Module {
 class ConvTranspose2d : public Module {
  public:
   ConvTranspose2d(int64_t in, int64_t out, int kernel, int stride, int pad, ad::Rng& rng);
-  ad::Var Forward(ad::Var x);
+  // activation: a ReLU fused into the convolution (see ad::ConvActivation).
+  ad::Var Forward(ad::Var x, ad::ConvActivation activation = ad::ConvActivation::kNone);
 
  private:
   ad::Parameter* weight_;
