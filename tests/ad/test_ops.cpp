@@ -198,6 +198,33 @@ TEST_CASE("a ReLU fused into a convolution gives Relu(conv)'s values and gradien
   SetNumThreads(threads_before);
 }
 
+TEST_CASE("convolutions read their sizes before the tape's node list grows", "[ad][conv]") {
+  // The op's node is the one that makes the tape's node list reallocate
+  // (it reserves 1024 and doubles): the inputs' shapes must not be read
+  // through references into the old list after that.
+  Rng rng(13);
+  Parameter x = RandParam({2, 3, 4, 4}, rng), w = RandParam({3, 2, 3, 3}, rng);  // w: (C, O, k, k) or (O, C, k, k)
+  Parameter w_conv = RandParam({2, 3, 3, 3}, rng);
+  Tensor want_t, want;
+  {
+    Tape t;
+    want_t = ConvTranspose2d(t.Param(x), t.Param(w), Var(), 2, 0).ToTensor();
+    want = Conv2d(t.Param(x), t.Param(w_conv), Var(), 1, 1).ToTensor();
+  }
+  for (int op_id : {1024, 2048}) {
+    INFO("op node " << op_id);
+    for (bool transposed : {true, false}) {
+      Tape t;
+      Var xv = t.Param(x), wv = t.Param(transposed ? w : w_conv);
+      while (t.Constant(Tensor::Full({1}, 0.0f)).id() < op_id - 1) {
+      }
+      Var y = transposed ? ConvTranspose2d(xv, wv, Var(), 2, 0) : Conv2d(xv, wv, Var(), 1, 1);
+      REQUIRE(y.id() == op_id);
+      CHECK(y.ToTensor().vec() == (transposed ? want_t : want).vec());
+    }
+  }
+}
+
 TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {
   // x: (1, 1, 3, 3) = 1..9, w: (1, 1, 2, 2) = [[1, 0], [0, -1]], stride 1, no pad:
   // y[i, j] = x[i, j] - x[i+1, j+1] = -4 everywhere, plus bias 0.5.
