@@ -124,23 +124,6 @@ void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* col
     for (int64_t c = 0; c < ch; ++c)
       std::memcpy(cols + c * nb * pix + n * pix, x + (n * ch + c) * pix, static_cast<size_t>(pix) * 4);
 }
-// The same for the gradient of a fused ReLU's output: cols = dy where the
-// output y > 0, else 0 (ReLU's backward folded into the copy). part[n * ch +
-// c] gets the float sum of that row, for the bias gradient (BiasFromParts).
-void MaskedGradToCols(const float* dy, const float* y, int64_t nb, int64_t ch, int64_t pix, float* cols,
-                      float* part) {
-#pragma omp parallel for schedule(dynamic, 1)
-  for (int64_t n = 0; n < nb; ++n)
-    for (int64_t c = 0; c < ch; ++c) {
-      const float* g = dy + (n * ch + c) * pix;
-      const float* v = y + (n * ch + c) * pix;
-      float* dst = cols + c * nb * pix + n * pix;
-      for (int64_t i = 0; i < pix; ++i) dst[i] = v[i] > 0.0f ? g[i] : 0.0f;
-      float s = 0.0f;
-      for (int64_t i = 0; i < pix; ++i) s += dst[i];
-      part[n * ch + c] = s;
-    }
-}
 // x[n, c, :] (+)= cols[c, n*P:] (+ bias[c]), then max(0, .) when kRelu.
 template <bool kAccumulate, bool kRelu = false>
 void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const float* bias, float* x) {
@@ -164,18 +147,28 @@ void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const f
     }
 }
 
-// dy[i] where y[i] > 0, else 0, for one image of pix floats per channel;
-// part[c] gets each channel's float sum.
-void MaskImageGrad(const float* dy, const float* y, int64_t ch, int64_t pix, float* out, float* part) {
+// ReLU's backward for one image: out[c * out_stride + i] = dy[c, i] where
+// y[c, i] > 0, else 0 (dy, y: (ch, pix)); part[c] gets each channel's float
+// sum, for the bias gradient (BiasFromParts).
+void MaskImageGrad(const float* dy, const float* y, int64_t ch, int64_t pix, float* out, int64_t out_stride,
+                   float* part) {
   for (int64_t c = 0; c < ch; ++c) {
     float s = 0.0f;
     for (int64_t i = 0; i < pix; ++i) {
       const float g = y[c * pix + i] > 0.0f ? dy[c * pix + i] : 0.0f;
-      out[c * pix + i] = g;
+      out[c * out_stride + i] = g;
       s += g;
     }
     part[c] = s;
   }
+}
+// The same for a (nb, ch, P) block, written in the (ch, nb*P) GEMM layout as
+// BatchToCols does; part: (nb, ch).
+void MaskedGradToCols(const float* dy, const float* y, int64_t nb, int64_t ch, int64_t pix, float* cols,
+                      float* part) {
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int64_t n = 0; n < nb; ++n)
+    MaskImageGrad(dy + n * ch * pix, y + n * ch * pix, ch, pix, cols + n * pix, nb * pix, part + n * ch);
 }
 
 // y = max(0, y) in place, for one image.
@@ -367,7 +360,8 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     if (relu) {
       float* masked = tape.AllocFloats(n_total * kk);
       ParallelFor(n_total, n_total * kk >= (1 << 18) ? 2 : n_total + 1, [&](int64_t n) {
-        MaskImageGrad(node.grad + n * kk, node.value + n * kk, g.c, g.h * g.w, masked + n * kk, parts + n * g.c);
+        MaskImageGrad(node.grad + n * kk, node.value + n * kk, g.c, g.h * g.w, masked + n * kk, g.h * g.w,
+                      parts + n * g.c);
       });
       if (db != nullptr) BiasFromParts(parts, n_total, g.c, db);
       dy = masked;
@@ -387,7 +381,7 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
       const float* dy = node.grad + (n0 + n) * out_img;
       if (relu) {
         float* masked = Scratch(2, out_img);  // this thread's
-        MaskImageGrad(dy, node.value + (n0 + n) * out_img, g.c, g.h * g.w, masked, parts + (n0 + n) * g.c);
+        MaskImageGrad(dy, node.value + (n0 + n) * out_img, g.c, g.h * g.w, masked, g.h * g.w, parts + (n0 + n) * g.c);
         dy = masked;
       }
       Im2Col(g, dy, dcol, cols, n * pix);
