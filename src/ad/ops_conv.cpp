@@ -413,8 +413,6 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation 
     EGADS_CHECK(bias.shape().ndim() == 1 && bias.shape()[0] == sw[1],
                 "ConvTranspose2d bias must be (" << sw[1] << "), got " << bias.shape().ToString());
   Tape& tape = *x.tape();
-  // sx and sw refer into the tape's node list, which AddNode may move: read
-  // every size before it.
   const int64_t n_total = sx[0], c = sx[1], h = sx[2], w_in = sx[3], o = sw[1], k = sw[2];
   const int64_t ho = (h - 1) * stride - 2 * pad + k, wo = (w_in - 1) * stride - 2 * pad + k;
   EGADS_CHECK(ho >= 1 && wo >= 1, "ConvTranspose2d output would be empty");

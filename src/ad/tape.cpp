@@ -104,9 +104,13 @@ int NumThreads() { return omp_get_max_threads(); }
 
 // ---- Tape ----
 
+void Tape::NodeList::push_back(const Node& n) {
+  if ((size_ >> kBlockBits) == blocks_.size()) blocks_.push_back(std::make_unique<Node[]>(kBlockMask + 1));
+  (*this)[size_++] = n;
+}
+
 Tape::Tape() : arena_(std::make_unique<Arena>()) {
   Eigen::setNbThreads(1);
-  nodes_.reserve(1024);
   input_ids_.reserve(2048);
 }
 

@@ -198,10 +198,28 @@ TEST_CASE("a ReLU fused into a convolution gives Relu(conv)'s values and gradien
   SetNumThreads(threads_before);
 }
 
+TEST_CASE("a node's shape stays where it is while the tape grows", "[ad]") {
+  // Ops hold Var::shape() and Node& references across AddNode; the list must
+  // not move its nodes when it grows past any block or capacity boundary.
+  Tape t;
+  Var first = t.Constant(Tensor::Full({3, 2}, 1.0f));
+  const Shape* shape = &first.shape();
+  const Node* node = &t.node(first.id());
+  for (int i = 0; i < 5000; ++i) t.Constant(Tensor::Full({1}, 0.0f));
+  CHECK(&first.shape() == shape);
+  CHECK(&t.node(first.id()) == node);
+  CHECK(*shape == Shape({3, 2}));
+  t.Reset();
+  Var again = t.Constant(Tensor::Full({4}, 2.0f));
+  CHECK(again.id() == 0);
+  CHECK(again.shape() == Shape({4}));
+  CHECK(t.num_nodes() == 1);
+}
+
 TEST_CASE("convolutions read their sizes before the tape's node list grows", "[ad][conv]") {
-  // The op's node is the one that makes the tape's node list reallocate
-  // (it reserves 1024 and doubles): the inputs' shapes must not be read
-  // through references into the old list after that.
+  // The op's node is the one that starts a new block of the tape's node list
+  // (1024, 2048): the inputs' shapes are read through references taken
+  // before AddNode.
   Rng rng(13);
   Parameter x = RandParam({2, 3, 4, 4}, rng), w = RandParam({3, 2, 3, 3}, rng);  // w: (C, O, k, k) or (O, C, k, k)
   Parameter w_conv = RandParam({2, 3, 3, 3}, rng);

@@ -186,8 +186,25 @@ class Tape {
   // Both AddNode overloads: one node over the inputs [begin, end).
   Var AppendNode(const Shape& shape, const Var* begin, const Var* end, BackwardFn backward, bool alias_value,
                  bool skip_empty);
+  // Nodes in fixed-size blocks that never move: a Node& or Var::shape()
+  // taken before an op appends its node stays valid (a std::vector would
+  // move every node when it grows). Reset keeps the blocks.
+  class NodeList {
+   public:
+    Node& operator[](size_t i) { return blocks_[i >> kBlockBits][i & kBlockMask]; }
+    const Node& operator[](size_t i) const { return blocks_[i >> kBlockBits][i & kBlockMask]; }
+    size_t size() const { return size_; }
+    void push_back(const Node& n);
+    void clear() { size_ = 0; }
+
+   private:
+    static constexpr size_t kBlockBits = 10;
+    static constexpr size_t kBlockMask = (size_t{1} << kBlockBits) - 1;
+    std::vector<std::unique_ptr<Node[]>> blocks_;
+    size_t size_ = 0;
+  };
   class Arena;
-  std::vector<Node> nodes_;
+  NodeList nodes_;
   std::vector<int> input_ids_;
   std::unique_ptr<Arena> arena_;
   double flops_ = 0.0;
