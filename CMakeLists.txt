@@ -80,8 +80,10 @@ function(egads_subsystem name)
       EGADS_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
       EGADS_BINARY_DIR="${PROJECT_BINARY_DIR}")
     # Each test case runs in its own process: libsumo holds one simulation
-    # per process.
-    catch_discover_tests(test_${name} PROPERTIES TIMEOUT 300)
+    # per process. A test name with a ';' would be split into names that
+    # match no test case and pass without running: that output fails.
+    catch_discover_tests(test_${name} PROPERTIES TIMEOUT 300
+      FAIL_REGULAR_EXPRESSION "No test cases matched")
   endif()
 endfunction()
 

@@ -341,7 +341,7 @@ TEST_CASE("KL balancing scales the KL gradient by a on the prior side and 1 - a 
   }
 }
 
-TEST_CASE("Twohot weights put their mean on the reward; the bins span +-symexp(8)", "[agent][world_model]") {
+TEST_CASE("Twohot weights put their mean on the reward and the bins span +-symexp(8)", "[agent][world_model]") {
   const std::vector<float> bins = agent::RewardBinValues(41);
   REQUIRE(bins.size() == 41);
   CHECK(bins[20] == 0.0f);
@@ -395,7 +395,7 @@ static double FittedMeanOfSpikyReward(int reward_bins) {
   return ad::MeanAll(wm.Reward(out.features)).item();
 }
 
-TEST_CASE("A twohot reward head predicts the mean of f2-like spikes; a symlog head overrates it",
+TEST_CASE("A twohot reward head predicts the mean of f2-like spikes where a symlog head overrates it",
           "[agent][world_model]") {
   const double twohot = FittedMeanOfSpikyReward(41), symlog = FittedMeanOfSpikyReward(0);
   INFO("twohot " << twohot << ", symlog " << symlog << ", true mean -1.3");

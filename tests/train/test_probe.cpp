@@ -61,7 +61,7 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   CHECK_THROWS_AS(egads::ProbePlans(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }
 
-TEST_CASE("probe --turns: left and right turns apart; in SUMO the follower's way beats its mirror and steers into the turn") {
+TEST_CASE("probe --turns: left and right turns apart, and in SUMO the follower's way beats its mirror and steers into the turn") {
   const egads::RunConfig config = TinyAgentOnTown05();
   egads::agent::Agent agent(config.agent, 3);
   egads::DrivingEnv env(config.env);
