@@ -81,7 +81,7 @@ Var ReturnToGoLoss(Critic& critic, ad::Tape& tape, Var features, const SequenceB
 // (1: as hard the same way, 0: straight, < 0: the other way).
 void AddSteerFit(const std::vector<float>& mode, const std::vector<float>& labels, size_t action_dim,
                  nlohmann::json* out) {
-  constexpr size_t kSteer = 1;
+  constexpr size_t kSteer = kSteerAction;
   if (action_dim <= kSteer || mode.size() != labels.size()) return;
   double abs_error = 0.0, toward = 0.0;
   size_t rows = 0, hard = 0;

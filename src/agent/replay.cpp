@@ -113,6 +113,31 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   while (!focus_.empty() && focus_.front() < total_added_ - size_) focus_.pop_front();  // evicted
 }
 
+void MirrorSequences(SequenceBatch& b, const std::vector<uint8_t>& mirror, int steer_dim, int keep_edge_px) {
+  EGADS_CHECK(static_cast<int>(mirror.size()) == b.batch,
+              "mirror flags: " << mirror.size() << " for a batch of " << b.batch << " sequences");
+  const int ad = b.action_dim(), rd = b.route_dim();
+  EGADS_CHECK(steer_dim >= 0 && steer_dim < ad, "steer dimension " << steer_dim << " of a " << ad << "-d action");
+  EGADS_CHECK(keep_edge_px >= 0 && 2 * keep_edge_px <= b.width,
+              "keep " << keep_edge_px << " px at each edge of a " << b.width << " px wide image");
+  const size_t C = static_cast<size_t>(b.channels), row = b.width * C, frame = b.height * row;
+  for (int t = 0; t < b.chunk; ++t) {
+    for (int j = 0; j < b.batch; ++j) {
+      if (!mirror[static_cast<size_t>(j)]) continue;
+      const size_t at = static_cast<size_t>(t) * b.batch + j;
+      uint8_t* image = &b.images[at * frame];
+      for (int y = 0; y < b.height; ++y) {
+        uint8_t* r = image + y * row;
+        for (int x = keep_edge_px; x < b.width / 2; ++x)
+          std::swap_ranges(r + x * C, r + (x + 1) * C, r + (b.width - 1 - x) * C);
+      }
+      b.actions[at * ad + steer_dim] = -b.actions[at * ad + steer_dim];
+      if (!b.expert_actions.empty()) b.expert_actions[at * ad + steer_dim] = -b.expert_actions[at * ad + steer_dim];
+      for (int k = 1; k < rd; k += 2) b.route[at * rd + k] = -b.route[at * rd + k];
+    }
+  }
+}
+
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   EGADS_CHECK(a.chunk == b.chunk && a.height == b.height && a.width == b.width && a.channels == b.channels &&
                   a.action_dim() == b.action_dim(),

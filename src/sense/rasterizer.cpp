@@ -93,6 +93,12 @@ void Interleave(const unsigned char* const* src, int C, int n, unsigned char* ds
   }
 }
 
+}  // namespace
+
+int SpeedGaugeWidthPx(int image_size_px) { return std::max(2, image_size_px / 32); }
+
+namespace {
+
 std::string FileName(const std::string& name) {
   std::string s = name;
   for (char& ch : s) {
@@ -104,7 +110,7 @@ std::string FileName(const std::string& name) {
 // The speed gauge (ObservationOptions::speed_gauge_mps): a white bar up the
 // left edge, every channel 255, `fraction` (clamped to [0, 1]) of the height.
 void DrawSpeedGauge(cv::Mat& image, double fraction) {
-  const int S = image.rows, width = std::max(2, S / 32);
+  const int S = image.rows, width = SpeedGaugeWidthPx(S);
   const int height = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * S));
   if (height > 0) image(cv::Rect(0, S - height, width, height)).setTo(cv::Scalar::all(255));
 }

@@ -141,15 +141,28 @@ void Trainer::Progress(bool force) {
 }
 
 // A world-model batch: with demos, train.demo_fraction of its sequences
-// come from them.
+// come from them; with train.mirror_fraction, that share of all of them is
+// mirrored.
 agent::SequenceBatch Trainer::SampleBatch() {
   const int batch = config_.agent.batch, chunk = config_.agent.chunk;
   const double focus = config_.train.focus_turn_deg > 0.0 ? config_.train.focus_fraction : 0.0;
-  if (!demos_.buffer) return replay_->Sample(batch, chunk, rng_, focus);
-  const int from_demos = std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1);
-  agent::SequenceBatch own = replay_->Sample(batch - from_demos, chunk, rng_, focus);
-  if (from_demos == 0) return own;
-  return agent::ConcatBatches(own, demos_.buffer->Sample(from_demos, chunk, rng_));
+  const int from_demos =
+      demos_.buffer ? std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1) : 0;
+  agent::SequenceBatch b = replay_->Sample(batch - from_demos, chunk, rng_, focus);
+  if (from_demos > 0) b = agent::ConcatBatches(b, demos_.buffer->Sample(from_demos, chunk, rng_));
+  if (config_.train.mirror_fraction > 0.0) MirrorShare(b);
+  return b;
+}
+
+// Mirrors round(train.mirror_fraction * B) of the batch's sequences, drawn
+// at random.
+void Trainer::MirrorShare(agent::SequenceBatch& b) {
+  const int n = std::clamp(static_cast<int>(std::lround(config_.train.mirror_fraction * b.batch)), 0, b.batch);
+  std::vector<uint8_t> mirror(static_cast<size_t>(b.batch), 0);
+  std::fill_n(mirror.begin(), n, 1);
+  std::shuffle(mirror.begin(), mirror.end(), rng_);
+  const int keep = config_.env.obs.speed_gauge_mps > 0.0 ? SpeedGaugeWidthPx(config_.env.obs.image_size_px) : 0;
+  agent::MirrorSequences(b, mirror, agent::kSteerAction, keep);
 }
 
 // A full batch of demo sequences (pretraining and the BC term).

@@ -327,3 +327,55 @@ TEST_CASE("Replay expert labels: stored per step, saved, and a demo batch's own 
       CHECK(c.expert_actions[o * 2 + 1] == demo.actions[from * 2 + 1]);
     }
 }
+
+TEST_CASE("Mirrored sequences are flipped about the ego's axis with the gauge kept and steer negated",
+          "[agent][replay]") {
+  // T = 2, B = 2, 2 x 6 images of 2 channels; pixel (y, x) channel c holds
+  // 100 y + 10 x + c. Action (accel, steer), an expert label, one route point.
+  SequenceBatch b;
+  b.chunk = 2, b.batch = 2, b.height = 2, b.width = 6, b.channels = 2;
+  for (int o = 0; o < 4; ++o)
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 6; ++x)
+        for (int c = 0; c < 2; ++c) b.images.push_back(static_cast<uint8_t>(100 * y + 10 * x + c + o));
+  b.actions = {0.5f, 0.25f, -0.5f, -1.0f, 0.1f, 0.7f, 0.2f, 0.0f};
+  b.expert_actions = {0.0f, 0.3f, 0.0f, -0.4f, 0.0f, 0.5f, 0.0f, -0.6f};
+  b.rewards = {1, 2, 3, 4};
+  b.first = {1, 0, 0, 1};
+  b.terminal = {0, 0, 1, 0};
+  b.route = {10, 2, 11, -3, 12, 4, 13, -5};
+  b.route_valid = {1, 1, 1, 1};
+  const SequenceBatch before = b;
+  egads::agent::MirrorSequences(b, /*mirror=*/{0, 1}, /*steer_dim=*/1, /*keep_edge_px=*/1);
+  auto px = [](const SequenceBatch& s, int o, int y, int x, int c) {
+    return s.images[((static_cast<size_t>(o) * s.height + y) * s.width + x) * s.channels + c];
+  };
+  for (int t = 0; t < 2; ++t) {
+    const int kept = t * 2, mirrored = t * 2 + 1;  // (T, B) rows: sequence 0 untouched, 1 mirrored
+    for (int y = 0; y < 2; ++y)
+      for (int x = 0; x < 6; ++x)
+        for (int c = 0; c < 2; ++c) {
+          CHECK(px(b, kept, y, x, c) == px(before, kept, y, x, c));
+          const int from = (x == 0 || x == 5) ? x : 5 - x;  // the edge columns stay
+          CHECK(px(b, mirrored, y, x, c) == px(before, mirrored, y, from, c));
+        }
+    CHECK(b.actions[kept * 2 + 1] == before.actions[kept * 2 + 1]);
+    CHECK(b.actions[mirrored * 2] == before.actions[mirrored * 2]);  // accel
+    CHECK(b.actions[mirrored * 2 + 1] == -before.actions[mirrored * 2 + 1]);
+    CHECK(b.expert_actions[mirrored * 2 + 1] == -before.expert_actions[mirrored * 2 + 1]);
+    CHECK(b.route[mirrored * 2] == before.route[mirrored * 2]);  // forward
+    CHECK(b.route[mirrored * 2 + 1] == -before.route[mirrored * 2 + 1]);  // left
+    CHECK(b.route[kept * 2 + 1] == before.route[kept * 2 + 1]);
+  }
+  CHECK(b.rewards == before.rewards);
+  CHECK(b.first == before.first);
+  CHECK(b.terminal == before.terminal);
+  // Mirroring twice gives the batch back; wrong arguments name what is wrong.
+  egads::agent::MirrorSequences(b, {0, 1}, 1, 1);
+  CHECK(b.images == before.images);
+  CHECK(b.actions == before.actions);
+  CHECK(b.route == before.route);
+  CHECK_THROWS_WITH(egads::agent::MirrorSequences(b, {1}, 1, 0), Catch::Contains("mirror flags"));
+  CHECK_THROWS_WITH(egads::agent::MirrorSequences(b, {1, 1}, 2, 0), Catch::Contains("steer dimension"));
+  CHECK_THROWS_WITH(egads::agent::MirrorSequences(b, {1, 1}, 1, 4), Catch::Contains("keep 4 px"));
+}

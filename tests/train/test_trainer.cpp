@@ -438,3 +438,20 @@ TEST_CASE("trainer: with train.follower_turns the route follower drives and the 
   for (const nlohmann::json& l : ReadLines(RunShort("follower_turns_off", &plain) + "/metrics.jsonl"))
     if (l["kind"] == "episode") CHECK_FALSE(l.contains("follower_steps"));
 }
+
+TEST_CASE("trainer: train.mirror_fraction trains on mirrored batches and is refused out of [0, 1]") {
+  egads::RunConfig config = TinyRun();
+  config.train.mirror_fraction = 1.0;
+  config.env.obs.speed_gauge_mps = 16.0;
+  const std::string out = RunShort("mirror", &config);
+  int train_lines = 0;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+    if (l["kind"] == "train") {
+      ++train_lines;
+      CHECK(std::isfinite(l["loss_model"].get<double>()));
+    }
+  CHECK(train_lines > 0);
+  nlohmann::json j = config.ToJson();
+  j["train"]["mirror_fraction"] = 1.5;
+  CHECK_THROWS_WITH(egads::RunConfigFromJson(j), Catch::Contains("train.mirror_fraction"));
+}

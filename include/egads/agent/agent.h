@@ -34,6 +34,9 @@
 
 namespace egads::agent {
 
+// The action's layout: (accel, steer), both in [-1, 1].
+inline constexpr int kAccelAction = 0, kSteerAction = 1;
+
 // One observation as the agent takes it: uint8 HWC, contiguous rows. Act
 // checks its size and channels against the agent's (a lidar image given to a
 // birdeye agent, or a 128 px frame to a 64 px one, is an error, not noise).

@@ -80,6 +80,18 @@ struct SequenceBatch {
 // action size): how demonstration sequences join a world-model batch.
 SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b);
 
+// Mirrors the sequences j of b (0 <= j < B) with mirror[j] != 0 left to
+// right, in place: every image flipped about its vertical centre line (the
+// ego's axis in every view), except `keep_edge_px` columns at each edge left
+// as they are (the speed gauge up the left edge stays there, and so do the
+// scene's pixels in those columns); action
+// `steer_dim` and its expert label negated; the route targets' lateral
+// coordinates (the odd ones of each (forward, left) pair) negated. Rewards,
+// episode starts, terminal flags and returns to go are the same in a mirrored
+// world. train.mirror_fraction uses it so that a left turn learnt is a right
+// turn learnt.
+void MirrorSequences(SequenceBatch& b, const std::vector<uint8_t>& mirror, int steer_dim, int keep_edge_px);
+
 // Ring buffer of steps. Memory: capacity * (H W C + 4 A + 4 R + 6) bytes, and
 // 4 A more with expert labels (5 more when tracking returns), all allocated
 // up front.

@@ -48,6 +48,9 @@ enum class SemanticClass : unsigned char {
   kEgo = 5,       // (220, 20, 60)
 };
 
+// Width in pixels of the speed gauge's bar up the left edge of an S x S image.
+int SpeedGaugeWidthPx(int image_size_px);
+
 struct ObservationOptions {
   std::vector<std::string> types;  // empty: no images at all
   int image_size_px = 128;         // S: images are S x S; a positive multiple of 8

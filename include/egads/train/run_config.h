@@ -71,6 +71,13 @@ struct TrainSchedule {
   // imagination starts from their states too). 0 = uniform sampling.
   double focus_turn_deg = 0.0;
   double focus_fraction = 0.5;
+  // Mirrored replay: this share of every world-model batch's sequences is
+  // mirrored left to right (agent::MirrorSequences: images flipped about the
+  // ego's axis, the speed gauge kept on the left edge, steer negated). The
+  // policy takes one side of every junction well and fails the other; a
+  // mirrored right turn is a left turn the model and the imagination then
+  // see succeed (in a world that drives on the left). 0 = off.
+  double mirror_fraction = 0.0;
   // Training episodes end after this many metres driven out of lane
   // (0 = env.max_out_of_lane_m, as evaluation always does): a longer leash
   // lets the replay hold the way back to a route that turned.

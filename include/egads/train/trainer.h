@@ -62,6 +62,7 @@ class Trainer {
   void TrainUpdates();
   void PretrainOnDemos();
   agent::SequenceBatch SampleBatch();
+  void MirrorShare(agent::SequenceBatch& b);
   agent::SequenceBatch SampleDemos();
   // One evaluation round; false (nothing logged) when a stop request cut it
   // short, so that the resumed run does the round again.
