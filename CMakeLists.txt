@@ -138,6 +138,15 @@ if(EGADS_BUILD_PYTHON AND TARGET egads_train)
   endif()
 endif()
 
+# The tools' scripts (tools/*.py) on hand-made input.
+if(EGADS_BUILD_TESTS)
+  find_package(Python3 COMPONENTS Interpreter)
+  if(Python3_Interpreter_FOUND)
+    add_test(NAME "tools: departures.py puts each departure at the turn before it and names a bad CSV"
+             COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/test_departures.py ${PROJECT_SOURCE_DIR})
+  endif()
+endif()
+
 # The CLI tests run the binary.
 if(TARGET test_cli AND TARGET egads)
   add_dependencies(test_cli egads)

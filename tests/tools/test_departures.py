@@ -1,0 +1,40 @@
+#!/usr/bin/env python3
+"""tools/departures.py on a hand-made steps CSV: each departure is put at
+the turn before it, and a CSV without the columns is refused naming the file.
+Usage: test_departures.py SOURCE_DIR"""
+import os
+import subprocess
+import sys
+import tempfile
+
+source = sys.argv[1]
+tool = [sys.executable, os.path.join(source, "tools", "departures.py")]
+header = "episode,step,speed_mps,lateral_offset_m,turn_ahead_deg,termination\n"
+rows = []
+# Episode 1 leaves the lane 10 steps after a 60-degree left turn ahead, at 6 m/s.
+for t in range(20):
+    rows.append(f"1,{t},6,{0.3 * t if t > 10 else 0.1},{60 if t < 5 else 0},{'out_of_lane' if t == 19 else ''}")
+# Episode 2 leaves it on straight road at 9 m/s; episode 3 reaches its destination.
+for t in range(20):
+    rows.append(f"2,{t},9,{0.3 * t if t > 10 else 0.1},0,{'out_of_lane' if t == 19 else ''}")
+for t in range(5):
+    rows.append(f"3,{t},7,0.2,-80,{'destination' if t == 4 else ''}")
+with tempfile.TemporaryDirectory() as d:
+    good = os.path.join(d, "town.csv")
+    with open(good, "w") as f:
+        f.write(header + "\n".join(rows) + "\n")
+    out = subprocess.run(tool + [good], capture_output=True, text=True)
+    assert out.returncode == 0, out.stderr
+    assert "3 episodes; ended: destination 1, out_of_lane 2" in out.stdout, out.stdout
+    assert "| left | 1 | 6.0 |" in out.stdout, out.stdout
+    assert "| right | 0 | — |" in out.stdout, out.stdout
+    assert "| straight | 1 | 9.0 |" in out.stdout, out.stdout
+    # A window that ends before the turn comes into view: straight road.
+    out = subprocess.run(tool + [good, "--window", "3"], capture_output=True, text=True)
+    assert "| left | 0 | — |" in out.stdout and "| straight | 2 | 7.5 |" in out.stdout, out.stdout
+    bad = os.path.join(d, "bad.csv")
+    with open(bad, "w") as f:
+        f.write("a,b\n1,2\n")
+    out = subprocess.run(tool + [bad], capture_output=True, text=True)
+    assert out.returncode != 0 and bad in out.stderr and "missing episode" in out.stderr, out.stderr
+print("ok")

@@ -1,0 +1,85 @@
+#!/usr/bin/env python3
+"""Where evaluation episodes leave the lane: at a left turn, a right turn or on straight road.
+
+Reads the per-step CSV of `egads eval --steps-csv DIR` (DIR/<net>.csv) or
+`egads drive --steps-csv FILE`. For every episode that ended out of lane,
+the departure is the first step whose |lateral offset| exceeds --offset
+(2 m, env.lane_departure_m); it is put at the largest route turn
+(turn_ahead_deg, + = left) over the --window steps up to it: a left turn
+at >= --turn degrees, a right turn at <= -turn, straight road otherwise.
+Prints how the episodes ended, then per kind of departure the count and
+the mean speed at the departure step.
+
+  tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30]
+"""
+import argparse
+import csv
+import sys
+from collections import defaultdict
+
+REQUIRED = ["episode", "speed_mps", "lateral_offset_m", "turn_ahead_deg", "termination"]
+
+
+def read_episodes(path):
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        sys.exit(f"{path}: cannot read ({e.strerror})")
+    if not rows:
+        sys.exit(f"{path}: expected the CSV of egads eval/drive --steps-csv, found no rows")
+    missing = [k for k in REQUIRED if k not in rows[0]]
+    if missing:
+        sys.exit(f"{path}: expected the columns of egads eval/drive --steps-csv, missing {', '.join(missing)}")
+    episodes = defaultdict(list)
+    for line, r in enumerate(rows, start=2):
+        try:
+            r["_offset"] = abs(float(r["lateral_offset_m"]))
+            r["_turn"] = float(r["turn_ahead_deg"])
+            r["_speed"] = float(r["speed_mps"])
+        except ValueError:
+            sys.exit(f"{path}: line {line}: expected numbers in lateral_offset_m, turn_ahead_deg, speed_mps")
+        episodes[r["episode"]].append(r)
+    return episodes
+
+
+def classify(rows, offset, window, turn):
+    first = next((i for i, r in enumerate(rows) if r["_offset"] > offset), None)
+    if first is None:
+        return None, None
+    largest = max((r["_turn"] for r in rows[max(0, first - window):first + 1]), key=abs)
+    kind = "left" if largest >= turn else "right" if largest <= -turn else "straight"
+    return kind, rows[first]["_speed"]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    p.add_argument("csv", nargs="+", help="per-step CSV of egads eval/drive --steps-csv")
+    p.add_argument("--offset", type=float, default=2.0, help="lateral offset (m) that marks the departure")
+    p.add_argument("--window", type=int, default=30, help="steps up to the departure searched for the route's turn")
+    p.add_argument("--turn", type=float, default=30.0, help="route turn (deg within 20 m) that counts as a turn")
+    a = p.parse_args()
+    if a.offset <= 0 or a.window < 0 or a.turn <= 0:
+        sys.exit("--offset and --turn must be > 0 and --window >= 0")
+    for path in a.csv:
+        episodes = read_episodes(path)
+        ends = defaultdict(int)
+        kinds = defaultdict(list)
+        for rows in episodes.values():
+            end = rows[-1]["termination"] or "running"
+            ends[end] += 1
+            if end != "out_of_lane":
+                continue
+            kind, speed = classify(rows, a.offset, a.window, a.turn)
+            if kind is not None:
+                kinds[kind].append(speed)
+        print(f"{path}: {len(episodes)} episodes; ended: " + ", ".join(f"{k} {v}" for k, v in sorted(ends.items())))
+        print("| departure at | episodes | mean speed there (m/s) |")
+        print("|---|---:|---:|")
+        for kind in ("left", "right", "straight"):
+            s = kinds.get(kind, [])
+            print(f"| {kind} | {len(s)} | {sum(s) / len(s):.1f} |" if s else f"| {kind} | 0 | — |")
+
+
+if __name__ == "__main__":
+    main()
