@@ -16,29 +16,13 @@ The training reward is f2 + lane_centre_weight * r_lane + out_lane_weight * r_o
   tools/corner_value.py /tmp/steps.csv --gamma 0.99,0.995
 """
 import argparse
-import csv
 import statistics
 import sys
-from collections import OrderedDict, defaultdict
+from collections import OrderedDict
+
+from steps_csv import read_steps
 
 REQUIRED = ["episode", "turn_ahead_deg", "speed_mps", "f1", "f2", "r_ft", "r_lt", "r_lane", "r_o"]
-
-
-def read_episodes(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        sys.exit(f"{path}: cannot read ({e.strerror})")
-    if not rows:
-        sys.exit(f"{path}: expected the CSV of egads drive --steps-csv, found no rows")
-    missing = [k for k in REQUIRED if k not in rows[0]]
-    if missing:
-        sys.exit(f"{path}: expected the columns of egads drive --steps-csv, missing {', '.join(missing)}")
-    episodes = defaultdict(list)
-    for r in rows:
-        episodes[r["episode"]].append(r)
-    return rows, list(episodes.values())
 
 
 def main():
@@ -56,7 +40,7 @@ def main():
         sys.exit(f"--gamma = '{a.gamma}' is invalid: expected numbers in (0, 1), comma-separated")
     if not all(0.0 < g < 1.0 for g in gammas):
         sys.exit(f"--gamma = '{a.gamma}' is invalid: expected numbers in (0, 1), comma-separated")
-    rows, episodes = read_episodes(a.csv)
+    rows, episodes = read_steps(a.csv, REQUIRED)
 
     def train_reward(r):
         steering = -5.0 * float(r["steer_sq"]) + 0.2 * float(r["r_lat"])  # SteeringCost (env/reward.h)

@@ -13,25 +13,17 @@ the mean speed at the departure step.
   tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30]
 """
 import argparse
-import csv
 import sys
 from collections import defaultdict
+
+from steps_csv import read_steps
 
 REQUIRED = ["episode", "speed_mps", "lateral_offset_m", "turn_ahead_deg", "termination"]
 
 
 def read_episodes(path):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        sys.exit(f"{path}: cannot read ({e.strerror})")
-    if not rows:
-        sys.exit(f"{path}: expected the CSV of egads eval/drive --steps-csv, found no rows")
-    missing = [k for k in REQUIRED if k not in rows[0]]
-    if missing:
-        sys.exit(f"{path}: expected the columns of egads eval/drive --steps-csv, missing {', '.join(missing)}")
-    episodes = defaultdict(list)
+    """The steps grouped by episode, with the offset, turn and speed as numbers."""
+    rows, episodes = read_steps(path, REQUIRED)
     for line, r in enumerate(rows, start=2):
         try:
             r["_offset"] = abs(float(r["lateral_offset_m"]))
@@ -39,7 +31,6 @@ def read_episodes(path):
             r["_speed"] = float(r["speed_mps"])
         except ValueError:
             sys.exit(f"{path}: line {line}: expected numbers in lateral_offset_m, turn_ahead_deg, speed_mps")
-        episodes[r["episode"]].append(r)
     return episodes
 
 
@@ -65,7 +56,7 @@ def main():
         episodes = read_episodes(path)
         ends = defaultdict(int)
         kinds = defaultdict(list)
-        for rows in episodes.values():
+        for rows in episodes:
             end = rows[-1]["termination"] or "running"
             ends[end] += 1
             if end != "out_of_lane":

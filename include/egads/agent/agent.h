@@ -34,8 +34,8 @@
 
 namespace egads::agent {
 
-// The action's layout: (accel, steer), both in [-1, 1].
-inline constexpr int kAccelAction = 0, kSteerAction = 1;
+// The action is (accel, steer), both in [-1, 1]: the steer's index.
+inline constexpr int kSteerAction = 1;
 
 // One observation as the agent takes it: uint8 HWC, contiguous rows. Act
 // checks its size and channels against the agent's (a lidar image given to a
