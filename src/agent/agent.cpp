@@ -21,7 +21,7 @@ optim::AdamOptions Options(double lr, const AgentConfig& c) {
 }
 
 // slow <- slow + fraction * (fast - slow), parameter by parameter (1: a copy).
-void MoveToward(Critic& slow, Critic& fast, float fraction) {
+void MoveToward(nn::Module& slow, nn::Module& fast, float fraction) {
   std::vector<nn::NamedParameter> to = slow.Parameters(), from = fast.Parameters();
   for (size_t i = 0; i < to.size(); ++i) {
     float* s = to[i].param->value.data();
@@ -110,9 +110,17 @@ Agent::Agent(const AgentConfig& config, uint64_t seed) : config_(config), engine
     slow_critic_ = std::make_unique<Critic>(config_, rng);
     MoveToward(*slow_critic_, *critic_, 1.0f);
   }
+  if (config_.actor_ema > 0.0) {
+    actor_ema_ = std::make_unique<Actor>(config_, rng);
+    MoveToward(*actor_ema_, *actor_, 1.0f);
+  }
   model_adam_ = std::make_unique<optim::Adam>(world_model_->Parameters(), Options(config_.model_lr, config_));
   actor_adam_ = std::make_unique<optim::Adam>(actor_->Parameters(), Options(config_.actor_lr, config_));
   value_adam_ = std::make_unique<optim::Adam>(critic_->Parameters(), Options(config_.value_lr, config_));
+}
+
+void Agent::FollowActor() {
+  if (actor_ema_) MoveToward(*actor_ema_, *actor_, static_cast<float>(config_.actor_ema));
 }
 
 ActState Agent::InitialState() const {
@@ -148,7 +156,7 @@ std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
   h = world_model_->Transition(h, s, a);
   Var eps = explore ? tape.Randn({1, config_.stoch}, rng) : Var();
   s = world_model_->Posterior(h, embed, eps, /*want_kl=*/false).stoch;
-  nn::TanhNormal pi = actor_->Forward(ad::Concat({h, s}, 1));
+  nn::TanhNormal pi = (explore ? *actor_ : eval_actor()).Forward(ad::Concat({h, s}, 1));
   std::vector<float> action(static_cast<size_t>(a_dim));
   if (explore) {
     // A policy sample with N(0, expl_noise^2) added before the tanh: symmetric
@@ -253,6 +261,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   actor_adam_->ZeroGrad();
   actor_tape_.Backward(actor_loss);  // also reaches world-model and critic grads: not stepped, zeroed before use
   out["grad_norm_actor"] = actor_adam_->Step();
+  FollowActor();
   out["loss_actor"] = actor_loss.item();
   out["entropy"] = im.entropy.item();
   out["imag_return"] = ad::MeanAll(im.returns).item();
@@ -327,6 +336,7 @@ nlohmann::json Agent::TrainBehaviourCloning(const SequenceBatch& demos) {
   actor_adam_->ZeroGrad();
   actor_tape_.Backward(loss);
   const float norm = actor_adam_->Step();
+  FollowActor();
   return {{"loss_bc", loss.item()}, {"grad_norm_actor", norm}};
 }
 
@@ -403,7 +413,7 @@ PlanRollout Agent::Rollout(const ActState& state, int horizon,
   double w = 1.0;
   for (int t = 0; t < horizon; ++t) {
     const std::vector<float> fixed = action_at(t);  // empty: the policy's mode
-    Var a = fixed.empty() ? actor_->Forward(ad::Concat({h, s}, 1)).Mode() : tape.Constant({1, a_dim}, fixed.data());
+    Var a = fixed.empty() ? eval_actor().Forward(ad::Concat({h, s}, 1)).Mode() : tape.Constant({1, a_dim}, fixed.data());
     h = world_model_->Transition(h, s, a);
     s = world_model_->SamplePrior(h, tape.Zeros({1, config_.stoch}));
     Var f = ad::Concat({h, s}, 1);
@@ -452,6 +462,7 @@ void Agent::Save(const std::string& dir) const {
   optim::SaveCheckpoint(dir + "/actor.ckpt", *actor_, *actor_adam_);
   optim::SaveCheckpoint(dir + "/value.ckpt", *critic_, *value_adam_);
   if (slow_critic_) slow_critic_->Save(dir + "/value_slow.bin");
+  if (actor_ema_) actor_ema_->Save(dir + "/actor_ema.bin");
   std::ostringstream rng_state;
   rng_state << engine_;
   nlohmann::json meta = {{"config", config_.ToJson()}, {"rng", rng_state.str()}, {"train_steps", train_steps_}};
@@ -496,6 +507,12 @@ void Agent::Load(const std::string& dir) {
       slow_critic_->Load(dir + "/value_slow.bin");
     else
       MoveToward(*slow_critic_, *critic_, 1.0f);
+  }
+  if (actor_ema_) {
+    if (std::filesystem::exists(dir + "/actor_ema.bin"))
+      actor_ema_->Load(dir + "/actor_ema.bin");
+    else
+      MoveToward(*actor_ema_, *actor_, 1.0f);
   }
   std::istringstream rng_state(meta["rng"].get<std::string>());
   rng_state >> engine_;

@@ -236,10 +236,29 @@ TEST_CASE("Expert labels on the batch's own states pull the actor toward them", 
 }
 
 namespace {
-std::vector<float> Flat(agent::Critic& critic) {
+std::vector<float> Flat(nn::Module& module) {
   std::vector<float> out;
-  for (auto& [name, p] : critic.Parameters()) out.insert(out.end(), p->value.data(), p->value.data() + p->value.numel());
+  for (auto& [name, p] : module.Parameters()) out.insert(out.end(), p->value.data(), p->value.data() + p->value.numel());
   return out;
+}
+
+// A copy that follows `fast` a fraction of the way: how far fast moved from
+// the copy's old weights, and the largest deviation of the copy's new weights
+// from old + fraction (fast - old).
+struct Follow {
+  double moved = 0.0, max_error = 0.0;
+};
+Follow Followed(const std::vector<float>& old_copy, const std::vector<float>& fast, const std::vector<float>& new_copy,
+                float fraction) {
+  REQUIRE(new_copy.size() == old_copy.size());
+  REQUIRE(fast.size() == old_copy.size());
+  Follow f;
+  for (size_t i = 0; i < old_copy.size(); ++i) {
+    f.moved += std::fabs(fast[i] - old_copy[i]);
+    const float expected = old_copy[i] + fraction * (fast[i] - old_copy[i]);
+    f.max_error = std::max(f.max_error, static_cast<double>(std::fabs(new_copy[i] - expected)));
+  }
+  return f;
 }
 }  // namespace
 
@@ -257,14 +276,9 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   CHECK(slow0 == Flat(a.critic()));  // starts as a copy
   a.Train(b);
   const std::vector<float> fast1 = Flat(a.critic()), slow1 = Flat(a.target_critic());
-  REQUIRE(slow1.size() == slow0.size());
-  double moved = 0.0, max_error = 0.0;
-  for (size_t i = 0; i < slow0.size(); ++i) {
-    moved += std::fabs(fast1[i] - slow0[i]);
-    max_error = std::max(max_error, static_cast<double>(std::fabs(slow1[i] - (slow0[i] + 0.25f * (fast1[i] - slow0[i])))));
-  }
-  CHECK(moved > 0.0);  // the critic was updated ...
-  CHECK(max_error < 1e-6);  // ... and the slow copy followed a quarter of the way
+  const Follow f = Followed(slow0, fast1, slow1, 0.25f);
+  CHECK(f.moved > 0.0);       // the critic was updated ...
+  CHECK(f.max_error < 1e-6);  // ... and the slow copy followed a quarter of the way
   CHECK(slow1 != fast1);
 
   const std::string dir = TempDir("slow_critic");
@@ -278,6 +292,56 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   Agent fresh(c, 42);
   fresh.Load(dir);
   CHECK(Flat(fresh.target_critic()) == fast1);
+  std::filesystem::remove_all(dir);
+}
+
+TEST_CASE("An averaged actor follows agent.actor_ema of the way, drives evaluation and is checkpointed", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  {
+    Agent plain(c, 1);
+    CHECK(&plain.eval_actor() == &plain.actor());  // 0: evaluation drives the actor
+  }
+  c.actor_ema = 0.25;
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 5);
+  Agent a(c, 3);
+  REQUIRE(&a.eval_actor() != &a.actor());
+  const std::vector<float> ema0 = Flat(a.eval_actor());
+  CHECK(ema0 == Flat(a.actor()));  // starts as a copy
+  a.Train(b);
+  const std::vector<float> fast1 = Flat(a.actor()), ema1 = Flat(a.eval_actor());
+  const Follow f = Followed(ema0, fast1, ema1, 0.25f);
+  CHECK(f.moved > 0.0);       // the actor was updated ...
+  CHECK(f.max_error < 1e-6);  // ... and the average followed a quarter of the way
+  for (int i = 0; i < 3; ++i) a.Train(b);
+
+  // Without exploring the agent drives the average: the same checkpoint
+  // loaded into an agent without one acts like it only once its actor holds
+  // the averaged weights.
+  const std::string dir = TempDir("actor_ema");
+  a.Save(dir);
+  REQUIRE(std::filesystem::exists(dir + "/actor_ema.bin"));
+  agent::AgentConfig c0 = c;
+  c0.actor_ema = 0.0;
+  Agent trained(c0, 7), averaged(c0, 8);
+  trained.Load(dir);
+  averaged.Load(dir);
+  std::vector<nn::NamedParameter> to = averaged.actor().Parameters(), from = a.eval_actor().Parameters();
+  for (size_t i = 0; i < to.size(); ++i) to[i].param->value = from[i].param->value;
+  const std::vector<uint8_t> img(static_cast<size_t>(c.image_size * c.image_size * c.channels), 90);
+  const agent::ImageView view{img.data(), c.image_size, c.image_size, c.channels};
+  agent::ActState sa = a.InitialState(), st = trained.InitialState(), sv = averaged.InitialState();
+  const std::vector<float> act_a = a.Act(view, &sa, false);
+  CHECK(act_a == averaged.Act(view, &sv, false));
+  CHECK(act_a != trained.Act(view, &st, false));
+
+  Agent other(c, 99);
+  other.Load(dir);
+  CHECK(Flat(other.eval_actor()) == Flat(a.eval_actor()));
+  // A checkpoint written without the average starts it from the actor.
+  std::filesystem::remove(dir + "/actor_ema.bin");
+  Agent fresh(c, 42);
+  fresh.Load(dir);
+  CHECK(Flat(fresh.eval_actor()) == Flat(a.actor()));
   std::filesystem::remove_all(dir);
 }
 

@@ -111,12 +111,14 @@ class Agent {
   // Decoded posterior (mode) states of the batch's first sequence: T frames.
   std::vector<std::vector<uint8_t>> Reconstruct(const SequenceBatch& batch);
   // dir/world_model.ckpt, actor.ckpt, value.ckpt (parameters + Adam state),
-  // value_slow.bin (the slow critic, when agent.slow_critic > 0) and
+  // value_slow.bin (the slow critic, when agent.slow_critic > 0),
+  // actor_ema.bin (the averaged actor, when agent.actor_ema > 0) and
   // dir/agent.json (config, RNG state, counters); each written atomically.
   void Save(const std::string& dir) const;
   // IoError naming the file and the first mismatching parameter. A
   // checkpoint without value_slow.bin starts the slow critic as a copy of
-  // the critic.
+  // the critic, one without actor_ema.bin the averaged actor as a copy of
+  // the actor.
   void Load(const std::string& dir);
   int64_t NumParameters() const;
   int64_t train_steps() const { return train_steps_; }
@@ -127,10 +129,18 @@ class Agent {
   // The critic the lambda-returns bootstrap from: the slow copy when
   // agent.slow_critic > 0, else the critic itself.
   Critic& target_critic() { return slow_critic_ ? *slow_critic_ : *critic_; }
+  // The actor that drives without exploring (evaluation, the probe's
+  // policy plan): the average of the actor's recent weights when
+  // agent.actor_ema > 0, else the actor itself. Exploring, the agent
+  // always samples from the actor being trained.
+  Actor& eval_actor() { return actor_ema_ ? *actor_ema_ : *actor_; }
 
  private:
   // horizon steps in the model from state's posterior; action_at(t) gives
   // step t's action, empty for the policy's mode.
+  // The averaged actor moves agent.actor_ema of the way toward the actor
+  // (after every actor step).
+  void FollowActor();
   PlanRollout Rollout(const ActState& state, int horizon, const std::function<std::vector<float>(int)>& action_at);
 
   AgentConfig config_;
@@ -139,6 +149,7 @@ class Agent {
   std::unique_ptr<Actor> actor_;
   std::unique_ptr<Critic> critic_;
   std::unique_ptr<Critic> slow_critic_;  // null when agent.slow_critic = 0
+  std::unique_ptr<Actor> actor_ema_;     // null when agent.actor_ema = 0
   std::unique_ptr<optim::Adam> model_adam_, actor_adam_, value_adam_;
   ad::Tape model_tape_, actor_tape_, value_tape_, eval_tape_;
   int64_t train_steps_ = 0;

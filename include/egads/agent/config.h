@@ -96,6 +96,13 @@ struct AgentConfig {
   // way toward the critic after every update (Dreamer v3: 0.02), so the
   // critic does not chase targets it has just moved. 0 = the critic itself.
   double slow_critic = 0.0;
+  // > 0: the agent drives without exploring (evaluation) with an average of
+  // the actor's weights, moved this fraction of the way toward the actor
+  // after every actor update (0.005: about the last 200 updates). The policy
+  // the actor is at after its last update is one draw from a policy that
+  // still moves between evaluation rounds; the average is steadier. Training
+  // episodes sample from the actor itself. 0 = the actor (the paper).
+  double actor_ema = 0.0;
   // > 0: the critic is also regressed, scaled by this, toward lambda-returns
   // along the replayed sequences themselves: real rewards and terminations,
   // bootstrapped from the critic on their posterior states (Dreamer v3's
