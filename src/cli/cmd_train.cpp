@@ -75,7 +75,7 @@ struct EvalArgs {
   std::vector<std::string> nets, sets;
   int episodes = 10, threads = 0;
   uint64_t seed = 1;
-  bool json = false, sample_actions = false;
+  bool json = false, sample_actions = false, trained_actor = false;
   ScenarioFlags scenario;
   GuiFlags gui;
 };
@@ -84,6 +84,10 @@ void RunEval(const EvalArgs& a) {
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
   RunConfig config = WithEnvOverrides(LoadRunDirConfig(a.checkpoint), a.sets);
   if (a.threads > 0) config.agent.threads = a.threads;
+  if (config.agent.actor_ema > 0.0)
+    std::cerr << "[eval] driving the " << (a.trained_actor ? "trained actor" : "actor's weight average")
+              << " (agent.actor_ema " << config.agent.actor_ema << ")\n";
+  if (a.trained_actor) config.agent.actor_ema = 0.0;  // an agent without the average loads the actor alone
   EnvOptions scenario_env;
   ApplyScenarioFlags(a.scenario, JoinList(a.nets), &scenario_env);
   std::vector<std::string> nets = !a.scenario.sumocfg.empty() ? std::vector<std::string>{scenario_env.net_file}
@@ -323,6 +327,8 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_option("--seed", e->seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
   eval->add_option("--frames", e->frames, "Write every observation as PNG under this directory");
   eval->add_flag("--sample-actions", e->sample_actions, "Act with policy samples, as in training, instead of the policy's mode");
+  eval->add_flag("--trained-actor", e->trained_actor,
+                 "With agent.actor_ema > 0: drive the actor as trained, not the average of its weights");
   eval->add_option("--steps-csv", e->steps_csv, "Write every step as DIR/<net>.csv (as egads drive --steps-csv)");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
   AddGuiFlags(eval, &e->gui);

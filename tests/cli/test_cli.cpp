@@ -283,7 +283,8 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
       " --set agent.flow_steps=1 --set agent.flow_hidden=8 --set agent.horizon=3 --set agent.actor_units=16"
       " --set agent.value_units=16 --set agent.reward_units=16 --set agent.batch=2 --set agent.chunk=4"
       " --set env.vehicles=20 --set train.prefill_steps=100 --set train.train_every=50 --set train.train_iters=2"
-      " --set train.eval_every=200 --set train.eval_episodes=1 --set train.checkpoint_every=200";
+      " --set train.eval_every=200 --set train.eval_episodes=1 --set train.checkpoint_every=200"
+      " --set agent.actor_ema=0.2";
   RunResult train = RunEgads("train --net " + Town("town05") + " --config " + std::string(EGADS_SOURCE_DIR) +
                              "/configs/smoke.json --steps 200 --quiet --out " + dir + tiny);
   INFO(train.out);
@@ -386,6 +387,25 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
         line.find("= 0") != std::string::npos)
       ++gui_starts;
   CHECK(gui_starts == 1);
+  // Evaluation drives the actor's weight average (agent.actor_ema), or with
+  // --trained-actor the actor itself: the same episode, other actions.
+  auto first_actions = [&](const std::string& flag, const std::string& out) {
+    RunResult r = RunEgads("eval --run " + dir + " --net " + Town("town03") + " --episodes 1 --set env.max_steps=5 " +
+                           flag + " --steps-csv " + out);
+    INFO(r.out);
+    REQUIRE(r.exit_code == 0);
+    CHECK_THAT(r.out, Catch::Contains(flag.empty() ? "driving the actor's weight average" : "driving the trained actor"));
+    std::ifstream csv(out + "/town03.csv");
+    std::string header, row;
+    std::getline(csv, header);
+    std::getline(csv, row);
+    std::vector<std::string> cells;
+    std::stringstream cells_in(row);
+    for (std::string cell; std::getline(cells_in, cell, ',');) cells.push_back(cell);
+    REQUIRE(cells.size() > 6);
+    return cells[5] + "," + cells[6];  // accel_action, steer_action
+  };
+  CHECK(first_actions("", dir + "/steps_average") != first_actions("--trained-actor", dir + "/steps_trained"));
   RunResult agent_key = RunEgads("eval --run " + dir + " --set agent.batch=3");
   CHECK(agent_key.exit_code == 2);
   CHECK_THAT(agent_key.out, Catch::Contains("--set") && Catch::Contains("agent.batch=3"));
