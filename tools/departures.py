@@ -8,7 +8,11 @@ the departure is the first step whose |lateral offset| exceeds --offset
 (turn_ahead_deg, + = left) over the --window steps up to it: a left turn
 at >= --turn degrees, a right turn at <= -turn, straight road otherwise.
 Prints how the episodes ended, then per kind of departure the count and
-the mean speed at the departure step.
+the mean speed at the departure step; for the turns also how many left
+on the outside of the turn (too little steer) rather than the inside (cut
+it), the mean steer action toward the turn over the window (+1: full lock
+into it) and how much the speed changed over it (> 0: speeding up into the
+turn).
 
   tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30]
 """
@@ -18,7 +22,7 @@ from collections import defaultdict
 
 from steps_csv import read_steps
 
-REQUIRED = ["episode", "speed_mps", "lateral_offset_m", "turn_ahead_deg", "termination"]
+REQUIRED = ["episode", "speed_mps", "steer_action", "lateral_offset_m", "turn_ahead_deg", "termination"]
 
 
 def read_episodes(path):
@@ -26,21 +30,36 @@ def read_episodes(path):
     rows, episodes = read_steps(path, REQUIRED)
     for line, r in enumerate(rows, start=2):
         try:
-            r["_offset"] = abs(float(r["lateral_offset_m"]))
+            r["_signed_offset"] = float(r["lateral_offset_m"])  # + = left of the lane centre
+            r["_offset"] = abs(r["_signed_offset"])
             r["_turn"] = float(r["turn_ahead_deg"])
             r["_speed"] = float(r["speed_mps"])
+            r["_steer"] = float(r["steer_action"])  # + = left
         except ValueError:
-            sys.exit(f"{path}: line {line}: expected numbers in lateral_offset_m, turn_ahead_deg, speed_mps")
+            sys.exit(f"{path}: line {line}: expected numbers in lateral_offset_m, turn_ahead_deg, speed_mps, steer_action")
     return episodes
 
 
 def classify(rows, offset, window, turn):
+    """The departure's kind (left, right, straight) and what led to it, or None."""
     first = next((i for i, r in enumerate(rows) if r["_offset"] > offset), None)
     if first is None:
         return None, None
-    largest = max((r["_turn"] for r in rows[max(0, first - window):first + 1]), key=abs)
+    before = rows[max(0, first - window):first + 1]
+    largest = max((r["_turn"] for r in before), key=abs)
     kind = "left" if largest >= turn else "right" if largest <= -turn else "straight"
-    return kind, rows[first]["_speed"]
+    side = 1.0 if largest > 0 else -1.0
+    return kind, {
+        "speed": rows[first]["_speed"],
+        "speed_change": rows[first]["_speed"] - before[0]["_speed"],
+        # Off to the right of a left turn, or to the left of a right one.
+        "outside": rows[first]["_signed_offset"] * side < 0,
+        "steer_toward": sum(r["_steer"] for r in before) * side / len(before),
+    }
+
+
+def mean(values):
+    return sum(values) / len(values)
 
 
 def main():
@@ -61,15 +80,25 @@ def main():
             ends[end] += 1
             if end != "out_of_lane":
                 continue
-            kind, speed = classify(rows, a.offset, a.window, a.turn)
+            kind, found = classify(rows, a.offset, a.window, a.turn)
             if kind is not None:
-                kinds[kind].append(speed)
+                kinds[kind].append(found)
         print(f"{path}: {len(episodes)} episodes; ended: " + ", ".join(f"{k} {v}" for k, v in sorted(ends.items())))
-        print("| departure at | episodes | mean speed there (m/s) |")
-        print("|---|---:|---:|")
+        print("| departure at | episodes | mean speed there (m/s) | outside the turn | steer toward the turn | speed change (m/s) |")
+        print("|---|---:|---:|---:|---:|---:|")
         for kind in ("left", "right", "straight"):
-            s = kinds.get(kind, [])
-            print(f"| {kind} | {len(s)} | {sum(s) / len(s):.1f} |" if s else f"| {kind} | 0 | — |")
+            d = kinds.get(kind, [])
+            if not d:
+                print(f"| {kind} | 0 | — | — | — | — |")
+                continue
+            speed = mean([x["speed"] for x in d])
+            change = mean([x["speed_change"] for x in d])
+            if kind == "straight":
+                print(f"| {kind} | {len(d)} | {speed:.1f} | — | — | {change:+.1f} |")
+                continue
+            outside = sum(x["outside"] for x in d)
+            toward = mean([x["steer_toward"] for x in d])
+            print(f"| {kind} | {len(d)} | {speed:.1f} | {outside} | {toward:+.2f} | {change:+.1f} |")
 
 
 if __name__ == "__main__":
