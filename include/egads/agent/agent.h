@@ -136,11 +136,11 @@ class Agent {
   Actor& eval_actor() { return actor_ema_ ? *actor_ema_ : *actor_; }
 
  private:
-  // horizon steps in the model from state's posterior; action_at(t) gives
-  // step t's action, empty for the policy's mode.
   // The averaged actor moves agent.actor_ema of the way toward the actor
   // (after every actor step).
   void FollowActor();
+  // horizon steps in the model from state's posterior; action_at(t) gives
+  // step t's action, empty for the policy's mode (of eval_actor()).
   PlanRollout Rollout(const ActState& state, int horizon, const std::function<std::vector<float>(int)>& action_at);
 
   AgentConfig config_;
