@@ -35,6 +35,15 @@ void MoveToward(nn::Module& slow, nn::Module& fast, float fraction) {
   }
 }
 
+// A follower copy's own file (value_slow.bin, actor_ema.bin) if the
+// checkpoint has one, else a copy of what it follows.
+void LoadOrCopy(nn::Module& copy, nn::Module& source, const std::string& path) {
+  if (std::filesystem::exists(path))
+    copy.Load(path);
+  else
+    MoveToward(copy, source, 1.0f);
+}
+
 // Posterior-sequence features of a demo batch with the actions aligned to
 // them: (T*B, F) features and (T*B, A) actions a_t (taken after o_t).
 struct DemoInputs {
@@ -502,18 +511,8 @@ void Agent::Load(const std::string& dir) {
   optim::LoadCheckpoint(dir + "/world_model.ckpt", *world_model_, model_adam_.get());
   optim::LoadCheckpoint(dir + "/actor.ckpt", *actor_, actor_adam_.get());
   optim::LoadCheckpoint(dir + "/value.ckpt", *critic_, value_adam_.get());
-  if (slow_critic_) {
-    if (std::filesystem::exists(dir + "/value_slow.bin"))
-      slow_critic_->Load(dir + "/value_slow.bin");
-    else
-      MoveToward(*slow_critic_, *critic_, 1.0f);
-  }
-  if (actor_ema_) {
-    if (std::filesystem::exists(dir + "/actor_ema.bin"))
-      actor_ema_->Load(dir + "/actor_ema.bin");
-    else
-      MoveToward(*actor_ema_, *actor_, 1.0f);
-  }
+  if (slow_critic_) LoadOrCopy(*slow_critic_, *critic_, dir + "/value_slow.bin");
+  if (actor_ema_) LoadOrCopy(*actor_ema_, *actor_, dir + "/actor_ema.bin");
   std::istringstream rng_state(meta["rng"].get<std::string>());
   rng_state >> engine_;
   if (!rng_state) throw IoError(meta_path, "an agent checkpoint (agent.json)", "bad rng state");
