@@ -118,7 +118,8 @@ void RunStudy(const StudyArgs& a) {
   struct Job {
     size_t run;
     std::vector<std::string> args;
-    bool final_eval = false;  // egads eval of the finished run, stdout to final_eval.json
+    std::string eval_out;  // a final evaluation (egads eval of the finished run): the JSON file its stdout makes
+    bool final_eval() const { return !eval_out.empty(); }
   };
   std::vector<Job> jobs;
   // Seed-major order: with fewer slots than runs, every config gets its
@@ -159,23 +160,33 @@ void RunStudy(const StudyArgs& a) {
     }
     jobs.push_back({i, args});
   }
-  // The final evaluation of a finished run: the final checkpoint on the
+  // The final evaluations of a finished run: its last checkpoint
+  // (final_eval.json) and its best one (final_eval_best.json, --best) on the
   // training network, deterministic actions, JSON written to a temporary
   // name and renamed once complete. One seed for every run, so that all of
   // them drive the same episodes, and not a training round's.
   constexpr int kFinalEvalSeed = 1000;
-  auto final_eval_job = [&](size_t run) {
+  auto final_eval_job = [&](size_t run, bool best) {
     std::vector<std::string> args = {"eval",   "--run", runs[run].dir, "--episodes", std::to_string(a.final_episodes),
                                      "--seed", std::to_string(kFinalEvalSeed), "--json"};
+    if (best) args.push_back("--best");
     if (a.threads > 0) args.insert(args.end(), {"--threads", std::to_string(a.threads)});
-    return Job{run, args, true};
+    return Job{run, args, runs[run].dir + (best ? "/final_eval_best.json" : "/final_eval.json")};
+  };
+  // Those of the final evaluations not written yet.
+  auto queue_final_evals = [&](size_t run) {
+    for (bool best : {false, true}) {
+      Job j = final_eval_job(run, best);
+      const bool has_best = fs::exists(runs[run].dir + "/best/state.json");  // runs of earlier versions lack it
+      if (!fs::exists(j.eval_out) && (!best || has_best)) jobs.push_back(j);
+    }
   };
   const size_t train_jobs = jobs.size();
   if (a.final_episodes > 0)
     for (size_t i : order) {
       const bool queued = std::any_of(jobs.begin(), jobs.begin() + static_cast<std::ptrdiff_t>(train_jobs),
                                       [&](const Job& j) { return j.run == i; });
-      if (!queued && !fs::exists(runs[i].dir + "/final_eval.json")) jobs.push_back(final_eval_job(i));
+      if (!queued) queue_final_evals(i);
     }
   std::cerr << "[study] " << runs.size() << " runs, " << train_jobs << " to run, ";
   if (jobs.size() > train_jobs) std::cerr << jobs.size() - train_jobs << " final evaluation(s) to run, ";
@@ -195,9 +206,10 @@ void RunStudy(const StudyArgs& a) {
     while (!g_study_stop && next < jobs.size() && static_cast<int>(running.size()) < a.parallel) {
       const Job j = jobs[next++];
       CreateDirectories(runs[j.run].dir, "a run of the study");
-      const std::string out = j.final_eval ? runs[j.run].dir + "/final_eval.json.tmp" : "";
+      const std::string out = j.final_eval() ? j.eval_out + ".tmp" : "";
       running[Launch(exe, j.args, runs[j.run].dir + "/train.log", out)] = j;
-      std::cerr << "[study] " << (j.final_eval ? "final evaluation of " : "started ") << runs[j.run].Name() << "\n";
+      std::cerr << "[study] " << (j.final_eval() ? "final evaluation of " : "started ") << runs[j.run].Name()
+                << (j.final_eval() ? " (" + fs::path(j.eval_out).filename().string() + ")" : std::string()) << "\n";
     }
     if (running.empty()) break;
     int status = 0;
@@ -220,8 +232,8 @@ void RunStudy(const StudyArgs& a) {
     const size_t run = job.run;
     running.erase(it);
     const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0;
-    if (job.final_eval) {
-      const std::string path = runs[run].dir + "/final_eval.json";
+    if (job.final_eval()) {
+      const std::string& path = job.eval_out;
       std::error_code ignored;
       if (ok)
         fs::rename(path + ".tmp", path);
@@ -247,7 +259,7 @@ void RunStudy(const StudyArgs& a) {
     if (ok && a.final_episodes > 0 && !g_study_stop) {
       RunCurve curve = ReadRunCurve(runs[run]);
       if (a.steps > 0) curve.total_steps = a.steps;
-      if (curve.finished()) jobs.push_back(final_eval_job(run));  // not for a run stopped before its budget
+      if (curve.finished()) queue_final_evals(run);  // not for a run stopped before its budget
     }
     report();  // a fresh table after every run
   }
@@ -285,7 +297,8 @@ void AddStudyCommand(CLI::App& app) {
       ->capture_default_str();
   cmd->add_option("--final-episodes", a->final_episodes,
                   "After a run reaches its budget, evaluate its final checkpoint on this many episodes into "
-                  "RUN/final_eval.json; the tables gain its ASD, OR and collision rate (0 = off)")
+                  "RUN/final_eval.json, and its best one (egads eval --best) into RUN/final_eval_best.json; the "
+                  "tables gain their ASD, OR and collision rate (0 = off)")
       ->check(kNonNegativeInt)
       ->capture_default_str();
   cmd->add_option("--set", a->sets, "Config override for every new run: section.key=value (repeatable)");

@@ -75,7 +75,7 @@ struct EvalArgs {
   std::vector<std::string> nets, sets;
   int episodes = 10, threads = 0;
   uint64_t seed = 1;
-  bool json = false, sample_actions = false, trained_actor = false;
+  bool json = false, sample_actions = false, trained_actor = false, best = false;
   ScenarioFlags scenario;
   GuiFlags gui;
 };
@@ -97,7 +97,8 @@ void RunEval(const EvalArgs& a) {
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
   // Loaded here so that a bad checkpoint fails at once; it runs no parallel
   // region, so the children below may fork from it (RunInChild).
-  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config);
+  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config, a.best ? "best" : "checkpoint");
+  if (a.best) std::cerr << "[eval] " << DescribeBest(a.checkpoint) << "\n";
   nlohmann::json out = nlohmann::json::object();
   std::vector<std::pair<std::string, Summary>> rows;
   // Each network in a child process of its own: a failure on one, even a
@@ -329,6 +330,9 @@ void AddTrainCommands(CLI::App& app) {
   eval->add_flag("--sample-actions", e->sample_actions, "Act with policy samples, as in training, instead of the policy's mode");
   eval->add_flag("--trained-actor", e->trained_actor,
                  "With agent.actor_ema > 0: drive the actor as trained, not the average of its weights");
+  eval->add_flag("--best", e->best,
+                 "Drive RUN/best, the agent of the training evaluation round with the highest ASD x (1 - OR) x "
+                 "(1 - collision rate), instead of the last checkpoint");
   eval->add_option("--steps-csv", e->steps_csv, "Write every step as DIR/<net>.csv (as egads drive --steps-csv)");
   eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
   AddGuiFlags(eval, &e->gui);

@@ -94,6 +94,10 @@ double OptionalShare(const nlohmann::json& summary, const char* key) {
   return unknown ? std::numeric_limits<double>::quiet_NaN() : summary.at(key).get<double>();
 }
 
+double SafeDrivingScore(const Summary& s) {
+  return s.avg_safe_distance_m * (1.0 - s.off_road_rate) * (1.0 - s.collision_rate);
+}
+
 std::string FormatShare(double share) { return std::isnan(share) ? std::string("—") : FormatFixed(share, 2); }
 
 Summary Summarize(const std::vector<EpisodeRecord>& episodes) {

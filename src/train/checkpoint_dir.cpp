@@ -16,8 +16,6 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr const char* kPrefix = "checkpoint-";
-
 void FsyncPath(const std::string& path) {
   const int fd = ::open(path.c_str(), O_RDONLY);
   if (fd < 0) throw IoError(path, "a file or directory to sync");
@@ -26,15 +24,14 @@ void FsyncPath(const std::string& path) {
   if (rc != 0) throw IoError(path, "a file or directory to sync", "fsync failed");
 }
 
-std::string SlotName(int64_t step) {
+std::string SlotName(const std::string& prefix, int64_t step) {
   char buf[32];
-  std::snprintf(buf, sizeof(buf), "%s%09lld", kPrefix, static_cast<long long>(step));
-  return buf;
+  std::snprintf(buf, sizeof(buf), "%09lld", static_cast<long long>(step));
+  return prefix + buf;
 }
 
-// The step of a slot directory name "checkpoint-000001234", if it is one.
-std::optional<int64_t> SlotStep(const std::string& name) {
-  const std::string prefix = kPrefix;
+// The step of a slot directory name "<prefix>000001234", if it is one.
+std::optional<int64_t> SlotStep(const std::string& prefix, const std::string& name) {
   if (name.rfind(prefix, 0) != 0 || name.size() == prefix.size()) return std::nullopt;
   const std::string digits = name.substr(prefix.size());
   for (char c : digits)
@@ -68,7 +65,8 @@ void FsyncTree(const std::string& path) {
   FsyncPath(path);
 }
 
-CheckpointDir::CheckpointDir(std::string run_dir) : run_dir_(std::move(run_dir)) {}
+CheckpointDir::CheckpointDir(std::string run_dir, std::string name)
+    : run_dir_(std::move(run_dir)), name_(std::move(name)), prefix_(name_ + "-") {}
 
 std::optional<std::string> CheckpointDir::NewestComplete() const {
   std::optional<std::string> best;
@@ -77,23 +75,31 @@ std::optional<std::string> CheckpointDir::NewestComplete() const {
   if (!fs::is_directory(run_dir_, ec)) return std::nullopt;
   for (const auto& e : fs::directory_iterator(run_dir_)) {
     const std::string name = e.path().filename().string();
-    std::optional<int64_t> step = SlotStep(name);
+    std::optional<int64_t> step = SlotStep(prefix_, name);
     if (step && e.is_directory() && fs::exists(e.path() / "state.json") && *step > best_step)
       best_step = *step, best = name;
   }
   return best;
 }
 
+// Layouts of earlier versions, for the training checkpoint only: a real
+// checkpoint/ directory, and the checkpoint.old/ + checkpoint.tmp/ pair a
+// kill between two renames left.
+std::vector<std::string> CheckpointDir::LegacyNames() const {
+  if (name_ != "checkpoint") return {};
+  return {name_, name_ + ".old", name_ + ".tmp"};
+}
+
 bool CheckpointDir::HasAny() const {
   if (NewestComplete()) return true;
-  for (const char* legacy : {"checkpoint", "checkpoint.old", "checkpoint.tmp"})
+  for (const std::string& legacy : LegacyNames())
     if (LegacyStep(fs::path(run_dir_) / legacy)) return true;
   std::error_code ec;
   return fs::exists(path() + "/state.json", ec);
 }
 
 void CheckpointDir::PointAt(const std::string& name) {
-  const std::string link_tmp = run_dir_ + "/checkpoint.link.tmp";
+  const std::string link_tmp = run_dir_ + "/" + name_ + ".link.tmp";
   std::error_code ec;
   fs::remove(link_tmp, ec);
   fs::create_directory_symlink(name, link_tmp, ec);
@@ -109,17 +115,16 @@ std::optional<std::string> CheckpointDir::Recover() {
   // Half-written saves.
   for (const auto& e : fs::directory_iterator(run_dir_)) {
     const std::string name = e.path().filename().string();
-    if (name.rfind(kPrefix, 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".tmp")
+    if (name.rfind(prefix_, 0) == 0 && name.size() > 4 && name.substr(name.size() - 4) == ".tmp")
       fs::remove_all(e.path());
   }
-  fs::remove(run_dir_ + "/checkpoint.link.tmp", ec);
-  // Earlier layouts become slots: a real checkpoint/ directory, and the
-  // checkpoint.old/ + checkpoint.tmp/ pair a kill between two renames left.
-  for (const char* legacy : {"checkpoint", "checkpoint.old", "checkpoint.tmp"}) {
+  fs::remove(run_dir_ + "/" + name_ + ".link.tmp", ec);
+  // Earlier layouts become slots.
+  for (const std::string& legacy : LegacyNames()) {
     const fs::path p = fs::path(run_dir_) / legacy;
     if (fs::is_symlink(p, ec)) continue;
     if (std::optional<int64_t> step = LegacyStep(p)) {
-      const fs::path slot = fs::path(run_dir_) / SlotName(*step);
+      const fs::path slot = fs::path(run_dir_) / SlotName(prefix_, *step);
       if (fs::exists(slot)) fs::remove_all(p);
       else fs::rename(p, slot);
     } else if (fs::exists(p, ec)) {
@@ -137,7 +142,7 @@ std::optional<std::string> CheckpointDir::Recover() {
 }
 
 std::string CheckpointDir::BeginSave(int64_t step) {
-  const std::string tmp = run_dir_ + "/" + SlotName(step) + ".tmp";
+  const std::string tmp = run_dir_ + "/" + SlotName(prefix_, step) + ".tmp";
   fs::remove_all(tmp);
   std::error_code ec;
   fs::create_directories(tmp, ec);
@@ -145,9 +150,9 @@ std::string CheckpointDir::BeginSave(int64_t step) {
   return tmp;
 }
 
-void CheckpointDir::Commit(const std::string& tmp, int64_t step) {
+void CheckpointDir::Commit(const std::string& tmp, int64_t step, std::optional<int64_t> also_keep) {
   FsyncTree(tmp);
-  const std::string name = SlotName(step), slot = run_dir_ + "/" + name;
+  const std::string name = SlotName(prefix_, step), slot = run_dir_ + "/" + name;
   std::error_code ec;
   if (fs::exists(slot)) {
     // Saved at this step already (stopped again right after a resume): the
@@ -162,9 +167,26 @@ void CheckpointDir::Commit(const std::string& tmp, int64_t step) {
   if (!fs::is_symlink(path(), ec) && fs::exists(path(), ec)) Recover();
   PointAt(name);
   // Only now the older slots go.
+  DropSlotsExcept({step, also_keep.value_or(step)});
+}
+
+void CheckpointDir::KeepOnly(std::optional<int64_t> step) {
+  std::error_code ec;
+  if (!fs::is_directory(run_dir_, ec)) return;
+  if (step && fs::exists(fs::path(run_dir_) / SlotName(prefix_, *step) / "state.json")) {
+    if (!fs::is_symlink(path(), ec) || fs::read_symlink(path(), ec).string() != SlotName(prefix_, *step))
+      PointAt(SlotName(prefix_, *step));
+    DropSlotsExcept({*step, *step});
+    return;
+  }
+  fs::remove(path(), ec);
+  DropSlotsExcept({-1, -1});
+}
+
+void CheckpointDir::DropSlotsExcept(std::pair<int64_t, int64_t> keep) {
   for (const auto& e : fs::directory_iterator(run_dir_)) {
-    const std::string other = e.path().filename().string();
-    if (SlotStep(other) && other != name) fs::remove_all(e.path());
+    const std::optional<int64_t> other = SlotStep(prefix_, e.path().filename().string());
+    if (other && *other != keep.first && *other != keep.second) fs::remove_all(e.path());
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <filesystem>
 #include <opencv2/imgproc.hpp>
+#include <sstream>
 
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
@@ -107,12 +108,28 @@ RunConfig LoadRunDirConfig(const std::string& run_dir) {
   return RunConfigFromJson(ReadJsonWithComments(path));
 }
 
-std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const RunConfig& config) {
+std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const RunConfig& config,
+                                           const std::string& checkpoint) {
   auto agent = std::make_unique<agent::Agent>(config.agent, config.seed);
-  const std::string dir = run_dir + "/checkpoint/agent";
-  if (!fs::exists(dir)) throw IoError(dir, "a checkpoint written by egads train");
+  const std::string dir = run_dir + "/" + checkpoint + "/agent";
+  if (!fs::exists(dir))
+    throw IoError(dir, checkpoint == "best" ? "the best checkpoint of a run (written after its first evaluation round)"
+                                            : "a checkpoint written by egads train");
   agent->Load(dir);
   return agent;
+}
+
+std::string DescribeBest(const std::string& run_dir) {
+  const std::string path = run_dir + "/best/state.json";
+  const nlohmann::json state = ReadJsonWithComments(path);
+  try {
+    std::ostringstream os;
+    os << "best checkpoint: step " << state.at("env_steps").get<int64_t>() << ", evaluation round "
+       << state.at("eval_round").get<int>() << ", " << FormatSummaryLine(Summary::FromJson(state.at("summary")));
+    return os.str();
+  } catch (const nlohmann::json::exception& e) {
+    throw IoError(path, "the state.json of a best checkpoint (env_steps, eval_round, summary)", e.what());
+  }
 }
 
 std::string NetName(const std::string& net_file) {

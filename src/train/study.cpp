@@ -11,6 +11,7 @@
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
 #include "egads/train/plot.h"
+#include "egads/train/run_config.h"
 
 namespace egads {
 namespace {
@@ -83,6 +84,15 @@ RunCurve ReadRunCurve(const StudyRun& run) {
     c.evals.push_back(p);
   }
   c.final_eval = ReadFinalEval(run.dir + "/final_eval.json");
+  c.final_eval_best = ReadFinalEval(run.dir + "/final_eval_best.json");
+  const std::string best_state = run.dir + "/best/state.json";
+  if (fs::exists(best_state)) {
+    try {
+      c.best_env_steps = ReadJsonWithComments(best_state).at("env_steps").get<int64_t>();
+    } catch (const nlohmann::json::exception& e) {
+      throw IoError(best_state, "the state.json of a best checkpoint (env_steps)", e.what());
+    }
+  }
   return c;
 }
 
@@ -112,6 +122,8 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
     }
     r["first_reach_asd_m"] = reach;
     r["final_eval"] = c.final_eval ? c.final_eval->ToJson() : nlohmann::json(nullptr);
+    r["final_eval_best"] = c.final_eval_best ? c.final_eval_best->ToJson() : nlohmann::json(nullptr);
+    r["best_env_steps"] = c.best_env_steps ? nlohmann::json(*c.best_env_steps) : nlohmann::json(nullptr);
     runs.push_back(r);
   }
   return {{"thresholds_m", thresholds}, {"runs", runs}};
@@ -123,19 +135,28 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   md << "| run | env steps |";
   for (double t : thresholds) md << " ASD " << FormatFixed(t, 0) << " m |";
   const bool any_final = std::any_of(curves.begin(), curves.end(), [](const RunCurve& c) { return c.final_eval.has_value(); });
+  const bool any_best =
+      std::any_of(curves.begin(), curves.end(), [](const RunCurve& c) { return c.final_eval_best.has_value(); });
   md << " last ASD (m) | last DS | last OR | last collision rate |";
   if (any_final) md << " final eval: ASD (m) / OR / collision rate (episodes) |";
+  if (any_best) md << " best checkpoint (env steps): ASD (m) / OR / collision rate (episodes) |";
   md << "\n|---|---:|";
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
-  md << "---:|---:|---:|---:|" << (any_final ? "---:|" : "") << "\n";
-  auto final_cell = [&](const RunCurve& c) {
-    if (!any_final) return std::string();
-    if (!c.final_eval) return std::string(" — |");
-    const Summary& f = *c.final_eval;
+  md << "---:|---:|---:|---:|" << (any_final ? "---:|" : "") << (any_best ? "---:|" : "") << "\n";
+  auto summary_cell = [](const std::optional<Summary>& s) {
+    if (!s) return std::string(" — |");
     std::ostringstream cell;
-    cell << " " << FormatFixed(f.avg_safe_distance_m, 1) << " / " << FormatFixed(f.off_road_rate, 2) << " / "
-         << FormatFixed(f.collision_rate, 2) << " (" << f.episodes << ") |";
+    cell << " " << FormatFixed(s->avg_safe_distance_m, 1) << " / " << FormatFixed(s->off_road_rate, 2) << " / "
+         << FormatFixed(s->collision_rate, 2) << " (" << s->episodes << ") |";
     return cell.str();
+  };
+  auto final_cell = [&](const RunCurve& c) {
+    std::string cells = any_final ? summary_cell(c.final_eval) : "";
+    if (any_best) {
+      const std::string best = summary_cell(c.final_eval_best);
+      cells += c.final_eval_best && c.best_env_steps ? " (" + std::to_string(*c.best_env_steps) + ")" + best : best;
+    }
+    return cells;
   };
   for (const RunCurve& c : curves) {
     const char* status = c.finished() ? "" : c.env_steps == 0 ? " (not started)" : " (unfinished)";
@@ -190,6 +211,10 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
     if (const std::optional<Summary>& f = c.final_eval)
       round_row(c, "final", std::to_string(f->episodes) + " eval", f->avg_safe_distance_m, f->off_road_rate,
                 f->collision_rate, f->stuck_rate, f->destination_rate);
+    if (const std::optional<Summary>& f = c.final_eval_best)
+      round_row(c, "final, best" + (c.best_env_steps ? " (" + std::to_string(*c.best_env_steps) + ")" : std::string()),
+                std::to_string(f->episodes) + " eval", f->avg_safe_distance_m, f->off_road_rate, f->collision_rate,
+                f->stuck_rate, f->destination_rate);
   }
   return md.str();
 }

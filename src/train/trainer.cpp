@@ -463,7 +463,26 @@ bool Trainer::Evaluate() {
   if (!options_.quiet)
     std::fprintf(stderr, "[eval] %lld steps: %s\n", static_cast<long long>(env_steps_),
                  FormatSummaryLine(r.summary).c_str());
+  const double score = SafeDrivingScore(r.summary);
+  if (!best_step_ || score > best_score_) SaveBest(score, r.summary);
   return true;
+}
+
+void Trainer::SaveBest(double score, const Summary& summary) {
+  CheckpointDir best(out_dir_, "best");
+  const std::string tmp = best.BeginSave(env_steps_);
+  fs::create_directories(tmp + "/agent");
+  agent_->Save(tmp + "/agent");
+  const nlohmann::json state = {{"env_steps", env_steps_},      {"episodes", episodes_},
+                                {"eval_round", eval_rounds_ - 1}, {"safe_driving_score", score},
+                                {"summary", summary.ToJson()}};
+  WriteFileAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
+  best.Commit(tmp, env_steps_, best_checkpointed_);
+  best_score_ = score;
+  best_step_ = env_steps_;
+  if (!options_.quiet)
+    std::fprintf(stderr, "[eval] best so far (ASD x (1 - OR) x (1 - collisions) = %.1f): %s\n", score,
+                 best.path().c_str());
 }
 
 void Trainer::SaveCheckpoint() {
@@ -487,9 +506,12 @@ void Trainer::SaveCheckpoint() {
                           {"next_preview", next_preview_}, {"wall_s", WallSeconds()},
                           {"rng", rng_state.str()},    {"env_s", env_s_},
                           {"act_s", act_s_},           {"update_s", update_s_},
-                          {"sim_errors", sim_errors_}};
+                          {"sim_errors", sim_errors_}, {"best_score", best_score_},
+                          {"best_step", best_step_ ? nlohmann::json(*best_step_) : nlohmann::json(nullptr)}};
   WriteFileAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
   slots.Commit(tmp, env_steps_);
+  best_checkpointed_ = best_step_;
+  CheckpointDir(out_dir_, "best").KeepOnly(best_checkpointed_);  // bests of rounds before it are history now
 }
 
 void Trainer::LoadCheckpoint() {
@@ -513,6 +535,12 @@ void Trainer::LoadCheckpoint() {
     act_s_ = state.at("act_s");
     update_s_ = state.at("update_s");
     sim_errors_ = state.value("sim_errors", int64_t{0});
+    best_score_ = state.value("best_score", 0.0);
+    if (state.contains("best_step") && !state["best_step"].is_null()) best_step_ = state["best_step"].get<int64_t>();
+    best_checkpointed_ = best_step_;
+    // A best written after this checkpoint (before a kill) belongs to rounds
+    // that will be run again.
+    CheckpointDir(out_dir_, "best").KeepOnly(best_step_);
     // Lines logged after this checkpoint (before a kill) are history that
     // will be lived again: cut them.
     const std::string metrics = out_dir_ + "/metrics.jsonl";

@@ -406,6 +406,16 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
     return cells[5] + "," + cells[6];  // accel_action, steer_action
   };
   CHECK(first_actions("", dir + "/steps_average") != first_actions("--trained-actor", dir + "/steps_trained"));
+  // --best drives RUN/best, the agent of the best evaluation round, and says which round that was.
+  RunResult best = RunEgads("eval --run " + dir + " --net " + Town("town03") + " --episodes 1 --set env.max_steps=5 --best --json");
+  INFO(best.out);
+  REQUIRE(best.exit_code == 0);
+  CHECK_THAT(best.out, Catch::Contains("best checkpoint: step") && Catch::Contains("evaluation round"));
+  std::filesystem::create_directories(dir + "/no_best");  // a run without a best: its config only
+  std::filesystem::copy_file(dir + "/config.json", dir + "/no_best/config.json", std::filesystem::copy_options::overwrite_existing);
+  RunResult no_best = RunEgads("eval --run " + dir + "/no_best --best");
+  CHECK(no_best.exit_code != 0);
+  CHECK_THAT(no_best.out, Catch::Contains("no_best/best/agent") && Catch::Contains("best checkpoint"));
   RunResult agent_key = RunEgads("eval --run " + dir + " --set agent.batch=3");
   CHECK(agent_key.exit_code == 2);
   CHECK_THAT(agent_key.out, Catch::Contains("--set") && Catch::Contains("agent.batch=3"));
@@ -460,7 +470,8 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   INFO(first.out);
   REQUIRE(first.exit_code == 0);
   for (const char* f : {"study.json", "study.md", "study.png", "smoke_s3/metrics.jsonl", "smoke_s4/train.log",
-                        "smoke_s3/final_eval.json", "smoke_s4/final_eval.json"})
+                        "smoke_s3/final_eval.json", "smoke_s4/final_eval.json", "smoke_s3/final_eval_best.json",
+                        "smoke_s4/final_eval_best.json"})
     CHECK(std::filesystem::exists(dir + "/" + f));
   CHECK_FALSE(std::filesystem::exists(dir + "/smoke_s3/final_eval.json.tmp"));
   nlohmann::json j = nlohmann::json::parse(std::ifstream(dir + "/study.json"));
@@ -469,6 +480,8 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   CHECK(j["runs"][0]["finished"] == true);
   CHECK(j["runs"][0]["evals"].size() >= 1);
   CHECK(j["runs"][1]["final_eval"]["episodes"] == 2);  // the final checkpoint, on more episodes than a round's 1
+  CHECK(j["runs"][1]["final_eval_best"]["episodes"] == 2);  // and the best one (egads eval --best)
+  CHECK(j["runs"][1]["best_env_steps"].get<int64_t>() == 120);
   CHECK_THAT(first.out, Catch::Contains("| smoke_s3 |") && Catch::Contains("ASD 50 m") &&
                             Catch::Contains("final eval: ASD (m) / OR / collision rate (episodes)") &&
                             Catch::Contains(" (2) |"));
@@ -484,7 +497,8 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   RunResult evaluated = RunEgads(args + " --resume");
   INFO(evaluated.out);
   CHECK(evaluated.exit_code == 0);
-  CHECK_THAT(evaluated.out, Catch::Contains("0 to run, 1 final evaluation(s) to run"));
+  CHECK_THAT(evaluated.out, Catch::Contains("0 to run, 1 final evaluation(s) to run") &&
+                                Catch::Contains("final evaluation of smoke_s4 (final_eval.json)"));
   CHECK(std::filesystem::exists(dir + "/smoke_s4/final_eval.json"));
 
   // study.md: every round of each run and its final evaluation, with the
@@ -492,7 +506,8 @@ TEST_CASE("cli: study runs configs x seeds as train processes, tabulates them, a
   std::ifstream md_file(dir + "/study.md");
   const std::string md((std::istreambuf_iterator<char>(md_file)), std::istreambuf_iterator<char>());
   CHECK_THAT(md, Catch::Contains("| stuck | destination |") && Catch::Contains("| smoke_s3 | final | 2 eval |") &&
-                     Catch::Contains("| smoke_s4 | final | 2 eval |"));
+                     Catch::Contains("| smoke_s4 | final | 2 eval |") &&
+                     Catch::Contains("| smoke_s4 | final, best (120) | 2 eval |"));
 
   // Both runs in one report: a PNG of six charts, and a CSV with one row per
   // evaluation round and training episode of each run.

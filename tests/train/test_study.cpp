@@ -94,6 +94,26 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | — |"));                         // run 2: none
   CHECK_THAT(with_final, Catch::Contains("| nfrl_sc_s1 | final | 50 eval | 151.3 | 0.44 | 0.12 | 0.04 | 0.38 |"));
   CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
+  // The best checkpoint's final evaluation (egads eval --best) gets a column and a row of its own.
+  egads::Summary best_summary = final_summary;
+  best_summary.avg_safe_distance_m = 170.5;
+  best_summary.off_road_rate = 0.06;
+  fs::create_directories(a.dir + "/best");
+  std::ofstream(a.dir + "/best/state.json") << nlohmann::json{{"env_steps", 3000}}.dump();
+  std::ofstream(a.dir + "/final_eval_best.json") << nlohmann::json{{"town03.net.xml", {{"summary", best_summary.ToJson()}}}}.dump();
+  curves[0] = egads::ReadRunCurve(a);
+  REQUIRE(curves[0].final_eval_best);
+  CHECK(curves[0].best_env_steps == 3000);
+  const std::string with_best = egads::StudyMarkdown(curves, {50, 100, 200});
+  CHECK_THAT(with_best, Catch::Contains("best checkpoint (env steps)") &&
+                            Catch::Contains("| 151.3 / 0.44 / 0.12 (50) | (3000) 170.5 / 0.06 / 0.12 (50) |") &&
+                            Catch::Contains("| nfrl_sc_s1 | final, best (3000) | 50 eval | 170.5 | 0.06 |"));
+  CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval_best"]["OR"] == Approx(0.06));
+  CHECK(egads::StudyToJson(curves, {50})["runs"][1]["final_eval_best"].is_null());
+  std::ofstream(a.dir + "/best/state.json") << "{}";
+  CHECK_THROWS_WITH(egads::ReadRunCurve(a), Catch::Contains("best/state.json") && Catch::Contains("env_steps"));
+  fs::remove_all(a.dir + "/best");
+  fs::remove(a.dir + "/final_eval_best.json");
   nlohmann::json no_episodes = final_summary.ToJson();
   no_episodes.erase("episodes");
   std::ofstream(a.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", no_episodes}}}}.dump();

@@ -248,6 +248,72 @@ TEST_CASE("trainer: resume recovers from whatever a kill leaves, cuts metrics ba
   CHECK_THROWS_WITH(egads::Trainer(config, out, {.resume = false, .quiet = true}), Catch::Contains("--resume"));
 }
 
+TEST_CASE("trainer: the best evaluation round's agent is kept as RUN/best, and resume returns to the one the checkpoint knows") {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/best_run";
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.train.total_steps = 400;
+  config.train.eval_every = 100;
+  config.train.checkpoint_every = 400;
+  config.env.termination.max_steps = 40;  // rounds come after an episode: short ones, a round every 100 steps
+  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  // The round with the highest score (the first of equals) is the one kept.
+  double best_score = -1.0;
+  int64_t best_step = -1;
+  int rounds = 0;
+  for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl")) {
+    if (l["kind"] != "eval" || !l.contains("summary")) continue;
+    ++rounds;
+    const double score = egads::SafeDrivingScore(egads::Summary::FromJson(l["summary"]));
+    if (score > best_score) best_score = score, best_step = l["env_steps"].get<int64_t>();
+  }
+  REQUIRE(rounds >= 4);
+  REQUIRE(fs::is_symlink(out + "/best"));
+  const nlohmann::json state = egads::ReadJsonWithComments(out + "/best/state.json");
+  CHECK(state["env_steps"].get<int64_t>() == best_step);
+  CHECK(state["safe_driving_score"].get<double>() == Approx(best_score));
+  int slots = 0;
+  for (const auto& e : fs::directory_iterator(out)) slots += e.path().filename().string().rfind("best-", 0) == 0 ? 1 : 0;
+  CHECK(slots == 1);
+  const egads::RunConfig loaded = egads::LoadRunDirConfig(out);
+  CHECK(egads::LoadRunAgent(out, loaded, "best") != nullptr);
+  CHECK_THAT(egads::DescribeBest(out), Catch::Contains("step " + std::to_string(best_step)));
+
+  // A best written after the last checkpoint (a kill before the next one)
+  // belongs to rounds the resumed run does again: resume drops it and points
+  // RUN/best back at the one the checkpoint recorded.
+  const std::string kept = fs::read_symlink(out + "/best").string();
+  fs::copy(out + "/" + kept, out + "/best-000999999", fs::copy_options::recursive);
+  fs::remove(out + "/best");
+  fs::create_directory_symlink("best-000999999", out + "/best");
+  {
+    egads::RunConfig again = loaded;
+    again.train.total_steps = 400;
+    egads::Trainer trainer(again, out, {.resume = true, .quiet = true});
+  }
+  CHECK(fs::read_symlink(out + "/best").string() == kept);
+  CHECK_FALSE(fs::exists(out + "/best-000999999"));
+
+  // Later rounds replace it only when they score higher (here: a recorded
+  // score above every possible one, then below every one).
+  auto resume_with_best_score = [&](double score, int64_t steps) {
+    nlohmann::json s = egads::ReadJsonWithComments(out + "/checkpoint/state.json");
+    s["best_score"] = score;
+    std::ofstream(out + "/checkpoint/state.json") << s.dump();
+    egads::RunConfig again = loaded;
+    again.train.total_steps = steps;
+    egads::Trainer(again, out, {.resume = true, .quiet = true}).Run();
+    return egads::ReadJsonWithComments(out + "/best/state.json")["env_steps"].get<int64_t>();
+  };
+  CHECK(resume_with_best_score(1e9, 500) == best_step);
+  CHECK(resume_with_best_score(-1.0, 600) > 500);
+  slots = 0;
+  for (const auto& e : fs::directory_iterator(out)) slots += e.path().filename().string().rfind("best-", 0) == 0 ? 1 : 0;
+  CHECK(slots == 1);
+  // A run without one says what is missing.
+  CHECK_THROWS_WITH(egads::LoadRunAgent(out + "/nowhere", loaded, "best"), Catch::Contains("best checkpoint"));
+}
+
 TEST_CASE("trainer: a SUMO failure mid-episode ends that episode, SUMO restarts and the run goes on") {
   // The 150th SUMO step of this process fails once (see sim/sumo_session.h).
   setenv("EGADS_FAULT_SIM_STEP", "150", 1);

@@ -117,6 +117,12 @@ struct Summary {
 
 Summary Summarize(const std::vector<EpisodeRecord>& episodes);
 
+// What training keeps its best checkpoint by: ASD × (1 − OR) × (1 − collision
+// rate), metres driven safely, discounted by how often the episodes ended
+// in an incident. A policy that stands still scores 0 however safe it is,
+// one that drives far and leaves the lane in half the episodes half its ASD.
+double SafeDrivingScore(const Summary& s);
+
 // summary[key] for the shares a summary may lack (stuck_rate,
 // destination_rate: summaries written before them), NaN when absent or null.
 double OptionalShare(const nlohmann::json& summary, const char* key);

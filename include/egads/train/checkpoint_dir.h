@@ -17,20 +17,28 @@
 // (points it at the newest complete slot), .tmp directories (deleted), and
 // the layout of earlier versions (a real checkpoint/ directory, or
 // checkpoint.old/ and checkpoint.tmp/ left between two renames).
+//
+// The same layout under another name holds other snapshots of a run:
+// CheckpointDir(run, "best") is RUN/best -> RUN/best-<step>/, the agent of
+// the best evaluation round so far (see Trainer). Its Commit can keep one
+// older slot (the one the training checkpoint refers to), and KeepOnly puts
+// the set back to that one on resume.
 #pragma once
 
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 namespace egads {
 
 class CheckpointDir {
  public:
-  explicit CheckpointDir(std::string run_dir);
+  explicit CheckpointDir(std::string run_dir, std::string name = "checkpoint");
 
-  // The link readers use: RUN/checkpoint.
-  std::string path() const { return run_dir_ + "/checkpoint"; }
+  // The link readers use: RUN/checkpoint (RUN/<name>).
+  std::string path() const { return run_dir_ + "/" + name_; }
   // True when a complete checkpoint exists in any form Recover accepts.
   bool HasAny() const;
   // Repairs leftovers (see above); afterwards path() is the newest complete
@@ -38,13 +46,19 @@ class CheckpointDir {
   std::optional<std::string> Recover();
   // A fresh, empty directory to write the checkpoint of `step` into.
   std::string BeginSave(int64_t step);
-  // Makes the checkpoint in `tmp` (from BeginSave) the current one.
-  void Commit(const std::string& tmp, int64_t step);
+  // Makes the checkpoint in `tmp` (from BeginSave) the current one; the
+  // older slots go, except the one of step `also_keep`.
+  void Commit(const std::string& tmp, int64_t step, std::optional<int64_t> also_keep = std::nullopt);
+  // Leaves only the slot of `step` (the link pointing at it); with no step,
+  // or when that slot is not complete, no slot and no link.
+  void KeepOnly(std::optional<int64_t> step);
 
  private:
   std::optional<std::string> NewestComplete() const;  // directory name in run_dir_
+  std::vector<std::string> LegacyNames() const;
   void PointAt(const std::string& name);              // atomically replaces the link
-  std::string run_dir_;
+  void DropSlotsExcept(std::pair<int64_t, int64_t> keep);
+  std::string run_dir_, name_, prefix_;
 };
 
 // fsync every file and directory under path, then path itself.

@@ -70,8 +70,13 @@ cv::Mat LabelledRows(const std::vector<cv::Mat>& rows, const std::vector<std::st
 
 // Reads RUN/config.json of a training run.
 RunConfig LoadRunDirConfig(const std::string& run_dir);
-// The agent of RUN/checkpoint/agent, built from the run's config.
-std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const RunConfig& config);
+// The agent of RUN/<checkpoint>/agent, built from the run's config:
+// "checkpoint" (the last one) or "best" (Trainer::SaveBest).
+std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const RunConfig& config,
+                                           const std::string& checkpoint = "checkpoint");
+// "best checkpoint: step 12 345, evaluation round 4, ASD 170.2 m, OR 0.05, ..."
+// from RUN/best/state.json.
+std::string DescribeBest(const std::string& run_dir);
 
 // The bundled towns keep their route pools beside them:
 // networks/<name>/<name>.net.xml goes with routes/<name>.rou.xml. Returns that

@@ -43,13 +43,18 @@ struct RunCurve {
   // (`egads study --final-episodes`): RUN/final_eval.json, the JSON of
   // `egads eval --json` on the training network, when present.
   std::optional<Summary> final_eval;
+  // The same for the run's best checkpoint (RUN/best, `egads eval --best`):
+  // RUN/final_eval_best.json, and the env steps it was saved at.
+  std::optional<Summary> final_eval_best;
+  std::optional<int64_t> best_env_steps;
   int64_t env_steps = 0;         // the last line's count
   int64_t total_steps = 0;       // the run's target (config.json), 0 when unknown
   bool finished() const { return total_steps > 0 && env_steps >= total_steps; }
 };
 
 // Reads DIR/metrics.jsonl (and DIR/config.json for the target step count,
-// DIR/final_eval.json when present). A missing metrics file gives an empty
+// DIR/final_eval.json, final_eval_best.json and best/state.json when
+// present). A missing metrics file gives an empty
 // curve; a malformed line is an IoError naming the file and line, a
 // malformed final_eval.json one naming that file.
 RunCurve ReadRunCurve(const StudyRun& run);

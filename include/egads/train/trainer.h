@@ -20,6 +20,7 @@
 #include <chrono>
 #include <fstream>
 #include <memory>
+#include <optional>
 #include <opencv2/core.hpp>
 #include <random>
 #include <string>
@@ -67,6 +68,11 @@ class Trainer {
   // One evaluation round; false (nothing logged) when a stop request cut it
   // short, so that the resumed run does the round again.
   bool Evaluate();
+  // RUN/best: the agent after the round with the highest SafeDrivingScore so
+  // far, with that round's summary in its state.json. The training
+  // checkpoint records which one it is; a kill between the two leaves the
+  // older best in place, and resuming returns to it.
+  void SaveBest(double score, const Summary& summary);
   TerminationOptions TrainingTermination() const;
   void LockOutDir();
   void SaveCheckpoint();
@@ -99,6 +105,9 @@ class Trainer {
   bool demo_pretrained_ = false;
   int64_t next_eval_ = 0, next_checkpoint_ = 0, next_preview_ = 0;
   int eval_rounds_ = 0;
+  double best_score_ = 0.0;
+  std::optional<int64_t> best_step_;        // env steps of RUN/best, none before the first round
+  std::optional<int64_t> best_checkpointed_;  // best_step_ as the training checkpoint last recorded it
   double wall_before_s_ = 0.0;  // wall time of earlier sessions (resume)
   std::chrono::steady_clock::time_point start_, last_progress_;
   int64_t steps_at_start_ = 0;
