@@ -272,9 +272,12 @@ TEST_CASE("trainer: the best evaluation round's agent is kept as RUN/best, and r
   const nlohmann::json state = egads::ReadJsonWithComments(out + "/best/state.json");
   CHECK(state["env_steps"].get<int64_t>() == best_step);
   CHECK(state["safe_driving_score"].get<double>() == Approx(best_score));
-  int slots = 0;
-  for (const auto& e : fs::directory_iterator(out)) slots += e.path().filename().string().rfind("best-", 0) == 0 ? 1 : 0;
-  CHECK(slots == 1);
+  auto best_slots = [&] {
+    int slots = 0;
+    for (const auto& e : fs::directory_iterator(out)) slots += e.path().filename().string().rfind("best-", 0) == 0 ? 1 : 0;
+    return slots;
+  };
+  CHECK(best_slots() == 1);
   const egads::RunConfig loaded = egads::LoadRunDirConfig(out);
   CHECK(egads::LoadRunAgent(out, loaded, "best") != nullptr);
   CHECK_THAT(egads::DescribeBest(out), Catch::Contains("step " + std::to_string(best_step)));
@@ -307,9 +310,7 @@ TEST_CASE("trainer: the best evaluation round's agent is kept as RUN/best, and r
   };
   CHECK(resume_with_best_score(1e9, 500) == best_step);
   CHECK(resume_with_best_score(-1.0, 600) > 500);
-  slots = 0;
-  for (const auto& e : fs::directory_iterator(out)) slots += e.path().filename().string().rfind("best-", 0) == 0 ? 1 : 0;
-  CHECK(slots == 1);
+  CHECK(best_slots() == 1);
   // A run without one says what is missing.
   CHECK_THROWS_WITH(egads::LoadRunAgent(out + "/nowhere", loaded, "best"), Catch::Contains("best checkpoint"));
 }
