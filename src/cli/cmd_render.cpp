@@ -21,7 +21,7 @@ struct RenderArgs {
   std::vector<std::string> sets;
   int image_size = 128, steps = 1000, episodes = 1, video_px = 512, vehicles = TrafficOptions{}.vehicles;
   uint64_t seed = 1;
-  bool no_png = false;
+  bool no_png = false, best = false;
   ScenarioFlags scenario;
   GuiFlags gui;
 };
@@ -36,12 +36,14 @@ void RunRender(const RenderArgs& a) {
   if (a.steps < 1) throw egads::ConfigError("--steps", std::to_string(a.steps), "an integer >= 1");
   if (a.episodes < 1) throw egads::ConfigError("--episodes", std::to_string(a.episodes), "an integer >= 1");
   const bool use_policy = !a.run.empty();
+  if (a.best && !use_policy) throw egads::ConfigError("--best", "", "--run as well: the best checkpoint of a run");
   EnvOptions opts;
   std::unique_ptr<agent::Agent> agent;
   std::string reward_name = "f2";
   if (use_policy) {
     const RunConfig config = WithEnvOverrides(LoadRunDirConfig(a.run), a.sets);
-    agent = LoadRunAgent(a.run, config);
+    agent = LoadRunAgent(a.run, config, a.best ? "best" : "checkpoint");
+    if (a.best) std::cerr << "[render] " << DescribeBest(a.run) << "\n";
     opts = config.env;
     if (!a.net.empty()) {
       opts.net_file = a.net;
@@ -129,6 +131,7 @@ void AddRenderCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "render", "Watch a drive: H.264 video with a HUD and PNG frames per observation type (a trained policy, SUMO or random)");
   cmd->add_option("--run,--checkpoint", args->run, "Run directory of egads train: its policy drives (deterministic)");
+  cmd->add_flag("--best", args->best, "With --run: its best checkpoint drives (egads eval --best), not the last one");
   cmd->add_option("--net", args->net, "SUMO network (.net.xml); with --run, default the training network");
   cmd->add_option("--routes", args->routes, "Routes file");
   cmd->add_option("--set", args->sets, "Override an env key as a config file would (with --run: of the run's config), env.key=value (repeatable)");

@@ -428,6 +428,13 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   CHECK(codec == "avc1");
   CHECK(frames == 9);
   CHECK_THAT(render.out, Catch::Contains("3 episode(s)") && Catch::Contains("episode 2: max_steps after 4 steps"));  // 4 + 4 + 1 frames
+  RunResult render_best = RunEgads("render --run " + dir + " --best --steps 2 --no-png --video-size 64 --out " + dir + "/watch_best");
+  INFO(render_best.out);
+  CHECK(render_best.exit_code == 0);
+  CHECK_THAT(render_best.out, Catch::Contains("best checkpoint: step"));
+  RunResult best_alone = RunEgads("render --best --out " + dir + "/never");
+  CHECK(best_alone.exit_code == 2);
+  CHECK_THAT(best_alone.out, Catch::Contains("--best") && Catch::Contains("--run"));
   CHECK(RunEgads("render --run " + dir + " --obs lidar --out " + dir + "/watch2").exit_code == 2);
   RunResult report = RunEgads("report --run " + dir);
   CHECK(report.exit_code == 0);
