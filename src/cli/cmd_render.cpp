@@ -42,7 +42,7 @@ void RunRender(const RenderArgs& a) {
   std::string reward_name = "f2";
   if (use_policy) {
     const RunConfig config = WithEnvOverrides(LoadRunDirConfig(a.run), a.sets);
-    agent = LoadRunAgent(a.run, config, a.best ? "best" : "checkpoint");
+    agent = LoadRunAgent(a.run, config, a.best ? kBestCheckpoint : "checkpoint");
     if (a.best) std::cerr << "[render] " << DescribeBest(a.run) << "\n";
     opts = config.env;
     if (!a.net.empty()) {

@@ -21,6 +21,7 @@
 #include "egads/cli/commands.h"
 #include "egads/common/error.h"
 #include "egads/train/checkpoint_dir.h"
+#include "egads/train/evaluate.h"
 #include "egads/train/study.h"
 
 extern char** environ;
@@ -175,9 +176,9 @@ void RunStudy(const StudyArgs& a) {
   };
   // Those of the final evaluations not written yet.
   auto queue_final_evals = [&](size_t run) {
+    const bool has_best = ReadBestCheckpoint(runs[run].dir).has_value();  // runs of earlier versions lack it
     for (bool best : {false, true}) {
       Job j = final_eval_job(run, best);
-      const bool has_best = fs::exists(runs[run].dir + "/best/state.json");  // runs of earlier versions lack it
       if (!fs::exists(j.eval_out) && (!best || has_best)) jobs.push_back(j);
     }
   };

@@ -97,7 +97,7 @@ void RunEval(const EvalArgs& a) {
     if (!fs::exists(n)) throw egads::IoError(n, "an existing SUMO .net.xml file");
   // Loaded here so that a bad checkpoint fails at once; it runs no parallel
   // region, so the children below may fork from it (RunInChild).
-  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config, a.best ? "best" : "checkpoint");
+  std::unique_ptr<agent::Agent> agent = LoadRunAgent(a.checkpoint, config, a.best ? kBestCheckpoint : "checkpoint");
   if (a.best) std::cerr << "[eval] " << DescribeBest(a.checkpoint) << "\n";
   nlohmann::json out = nlohmann::json::object();
   std::vector<std::pair<std::string, Summary>> rows;

@@ -113,23 +113,31 @@ std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const Run
   auto agent = std::make_unique<agent::Agent>(config.agent, config.seed);
   const std::string dir = run_dir + "/" + checkpoint + "/agent";
   if (!fs::exists(dir))
-    throw IoError(dir, checkpoint == "best" ? "the best checkpoint of a run (written after its first evaluation round)"
+    throw IoError(dir, checkpoint == kBestCheckpoint ? "the best checkpoint of a run (written after its first evaluation round)"
                                             : "a checkpoint written by egads train");
   agent->Load(dir);
   return agent;
 }
 
-std::string DescribeBest(const std::string& run_dir) {
-  const std::string path = run_dir + "/best/state.json";
+std::optional<BestCheckpoint> ReadBestCheckpoint(const std::string& run_dir) {
+  const std::string path = run_dir + "/" + kBestCheckpoint + "/state.json";
+  if (!fs::exists(path)) return std::nullopt;
   const nlohmann::json state = ReadJsonWithComments(path);
   try {
-    std::ostringstream os;
-    os << "best checkpoint: step " << state.at("env_steps").get<int64_t>() << ", evaluation round "
-       << state.at("eval_round").get<int>() << ", " << FormatSummaryLine(Summary::FromJson(state.at("summary")));
-    return os.str();
+    return BestCheckpoint{state.at("env_steps").get<int64_t>(), state.at("eval_round").get<int>(),
+                          Summary::FromJson(state.at("summary"))};
   } catch (const nlohmann::json::exception& e) {
     throw IoError(path, "the state.json of a best checkpoint (env_steps, eval_round, summary)", e.what());
   }
+}
+
+std::string DescribeBest(const std::string& run_dir) {
+  const std::optional<BestCheckpoint> best = ReadBestCheckpoint(run_dir);
+  if (!best) throw IoError(run_dir + "/" + kBestCheckpoint + "/state.json", "the state.json of a best checkpoint");
+  std::ostringstream os;
+  os << "best checkpoint: step " << best->env_steps << ", evaluation round " << best->eval_round << ", "
+     << FormatSummaryLine(best->summary);
+  return os.str();
 }
 
 std::string NetName(const std::string& net_file) {

@@ -10,8 +10,8 @@
 
 #include "egads/common/atomic_file.h"
 #include "egads/common/error.h"
+#include "egads/train/evaluate.h"
 #include "egads/train/plot.h"
-#include "egads/train/run_config.h"
 
 namespace egads {
 namespace {
@@ -85,14 +85,7 @@ RunCurve ReadRunCurve(const StudyRun& run) {
   }
   c.final_eval = ReadFinalEval(run.dir + "/final_eval.json");
   c.final_eval_best = ReadFinalEval(run.dir + "/final_eval_best.json");
-  const std::string best_state = run.dir + "/best/state.json";
-  if (fs::exists(best_state)) {
-    try {
-      c.best_env_steps = ReadJsonWithComments(best_state).at("env_steps").get<int64_t>();
-    } catch (const nlohmann::json::exception& e) {
-      throw IoError(best_state, "the state.json of a best checkpoint (env_steps)", e.what());
-    }
-  }
+  if (const std::optional<BestCheckpoint> best = ReadBestCheckpoint(run.dir)) c.best_env_steps = best->env_steps;
   return c;
 }
 

@@ -469,7 +469,7 @@ bool Trainer::Evaluate() {
 }
 
 void Trainer::SaveBest(double score, const Summary& summary) {
-  CheckpointDir best(out_dir_, "best");
+  CheckpointDir best(out_dir_, kBestCheckpoint);
   const std::string tmp = best.BeginSave(env_steps_);
   fs::create_directories(tmp + "/agent");
   agent_->Save(tmp + "/agent");
@@ -511,7 +511,7 @@ void Trainer::SaveCheckpoint() {
   WriteFileAtomically(tmp + "/state.json", state.dump(2));  // last: marks the directory complete
   slots.Commit(tmp, env_steps_);
   best_checkpointed_ = best_step_;
-  CheckpointDir(out_dir_, "best").KeepOnly(best_checkpointed_);  // bests of rounds before it are history now
+  CheckpointDir(out_dir_, kBestCheckpoint).KeepOnly(best_checkpointed_);  // bests of rounds before it are history now
 }
 
 void Trainer::LoadCheckpoint() {
@@ -540,7 +540,7 @@ void Trainer::LoadCheckpoint() {
     best_checkpointed_ = best_step_;
     // A best written after this checkpoint (before a kill) belongs to rounds
     // that will be run again.
-    CheckpointDir(out_dir_, "best").KeepOnly(best_step_);
+    CheckpointDir(out_dir_, kBestCheckpoint).KeepOnly(best_step_);
     // Lines logged after this checkpoint (before a kill) are history that
     // will be lived again: cut them.
     const std::string metrics = out_dir_ + "/metrics.jsonl";

@@ -99,7 +99,8 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   best_summary.avg_safe_distance_m = 170.5;
   best_summary.off_road_rate = 0.06;
   fs::create_directories(a.dir + "/best");
-  std::ofstream(a.dir + "/best/state.json") << nlohmann::json{{"env_steps", 3000}}.dump();
+  std::ofstream(a.dir + "/best/state.json")
+      << nlohmann::json{{"env_steps", 3000}, {"eval_round", 2}, {"summary", best_summary.ToJson()}}.dump();
   std::ofstream(a.dir + "/final_eval_best.json") << nlohmann::json{{"town03.net.xml", {{"summary", best_summary.ToJson()}}}}.dump();
   curves[0] = egads::ReadRunCurve(a);
   REQUIRE(curves[0].final_eval_best);

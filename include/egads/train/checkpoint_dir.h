@@ -33,6 +33,9 @@
 
 namespace egads {
 
+// The name of a run's best-round snapshot: RUN/best -> RUN/best-<step>/.
+inline constexpr const char* kBestCheckpoint = "best";
+
 class CheckpointDir {
  public:
   explicit CheckpointDir(std::string run_dir, std::string name = "checkpoint");

@@ -13,11 +13,13 @@
 #include <functional>
 #include <memory>
 #include <opencv2/core.hpp>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "egads/agent/agent.h"
 #include "egads/env/driving_env.h"
+#include "egads/train/checkpoint_dir.h"
 #include "egads/train/run_config.h"
 
 namespace egads {
@@ -74,8 +76,16 @@ RunConfig LoadRunDirConfig(const std::string& run_dir);
 // "checkpoint" (the last one) or "best" (Trainer::SaveBest).
 std::unique_ptr<agent::Agent> LoadRunAgent(const std::string& run_dir, const RunConfig& config,
                                            const std::string& checkpoint = "checkpoint");
+// Where a run's best checkpoint (Trainer::SaveBest) stood: RUN/best/state.json.
+struct BestCheckpoint {
+  int64_t env_steps = 0;
+  int eval_round = 0;
+  Summary summary;  // its evaluation round's
+};
+// nullopt when the run has no best checkpoint; an IoError naming the file
+// when its state.json lacks a field.
+std::optional<BestCheckpoint> ReadBestCheckpoint(const std::string& run_dir);
 // "best checkpoint: step 12 345, evaluation round 4, ASD 170.2 m, OR 0.05, ..."
-// from RUN/best/state.json.
 std::string DescribeBest(const std::string& run_dir);
 
 // The bundled towns keep their route pools beside them:
