@@ -209,7 +209,9 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
   const double c = options.lateral_c_s;
 
   std::optional<RouteAhead> ahead;
-  if (options.front_corridor == FrontCorridor::kRoute && frame.segment >= 0)
+  const bool along_route = options.front_corridor == FrontCorridor::kRoute ||
+                           options.front_corridor == FrontCorridor::kRouteYield;
+  if (along_route && frame.segment >= 0)
     ahead.emplace(route_m, frame.segment, ego.center_m, options.range_m);
 
   double best_front = kInf, best_lateral = kInf;
@@ -238,7 +240,9 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
       if (std::abs(p.offset - ahead->ego().offset) - h_n <= options.front_corridor_margin_m) {
         const double along = p.s - ahead->ego().s;
         if (along <= 0.0) continue;
-        const double closing = v_ego.dot(ahead->ego().tangent) - o.Velocity().dot(p.tangent);
+        double other_along = o.Velocity().dot(p.tangent);
+        if (options.front_corridor == FrontCorridor::kRouteYield) other_along = std::max(0.0, other_along);
+        const double closing = v_ego.dot(ahead->ego().tangent) - other_along;
         if (closing > 0.0) offer_front(std::max(0.0, along - h_t) / closing, o.id);
         continue;
       }

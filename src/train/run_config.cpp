@@ -69,12 +69,18 @@ const ConfigTable<RunConfig>& EnvTable() {
         .Custom(
             "front_ttc",
             [](const nlohmann::json& v, C* c) {
-              if (!v.is_string() || (v != "straight" && v != "route"))
-                throw ConfigError("env.front_ttc", v.dump(), "straight or route");
-              c->env.ttc.front_corridor = v == "route" ? FrontCorridor::kRoute : FrontCorridor::kStraight;
+              if (!v.is_string() || (v != "straight" && v != "route" && v != "route_yield"))
+                throw ConfigError("env.front_ttc", v.dump(), "straight, route or route_yield");
+              c->env.ttc.front_corridor = v == "route"         ? FrontCorridor::kRoute
+                                          : v == "route_yield" ? FrontCorridor::kRouteYield
+                                                               : FrontCorridor::kStraight;
             },
             [](const C& c) {
-              return nlohmann::json(c.env.ttc.front_corridor == FrontCorridor::kRoute ? "route" : "straight");
+              switch (c.env.ttc.front_corridor) {
+                case FrontCorridor::kRoute: return nlohmann::json("route");
+                case FrontCorridor::kRouteYield: return nlohmann::json("route_yield");
+                default: return nlohmann::json("straight");
+              }
             })
         .Number("desired_speed_mps", [](C& c) -> double& { return c.env.reward.desired_speed_mps; }, kPositive)
         .Number("max_steer_rad", [](C& c) -> double& { return c.env.ego.max_steer_rad; }, {0, 1.5, true})

@@ -132,7 +132,7 @@ TEST_CASE("cli: drive --steps-csv writes one row per step, with its reward terms
 
   RunResult bad = RunEgads("drive --net " + Town("town03") + " --set env.front_ttc=curved");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.out, Catch::Contains("env.front_ttc") && Catch::Contains("straight or route"));
+  CHECK_THAT(bad.out, Catch::Contains("env.front_ttc") && Catch::Contains("straight, route or route_yield"));
   RunResult unwritable = RunEgads("drive --net " + Town("town03") + " --episodes 1 --steps-csv /nonexistent/dir/s.csv");
   CHECK(unwritable.exit_code == 2);
   CHECK_THAT(unwritable.out, Catch::Contains("/nonexistent/dir/s.csv"));

@@ -251,6 +251,45 @@ TEST_CASE("Front TTC along the route's path: a turn leaves the street ahead and 
         Approx(*ComputeTtc(ego, {lead}, route).front_ttc_s));
 }
 
+TEST_CASE("Front TTC along the route, yielding: traffic moving against the route counts as standing", "[safety]") {
+  // Along +x to (20, 0), then a left turn up +y, as above.
+  std::vector<Eigen::Vector2d> route;
+  for (int x = -20; x < 20; x += 2) route.push_back({x, 0.0});
+  for (int y = 0; y <= 40; y += 2) route.push_back({20.0, y});
+  TtcOptions along_route, yielding;
+  along_route.front_corridor = egads::FrontCorridor::kRoute;
+  yielding.front_corridor = egads::FrontCorridor::kRouteYield;
+
+  // An oncoming car coming down the street the route turns into, 8 m up it
+  // (28 m along the route), at 8 m/s against the route's direction there.
+  const VehicleState oncoming = Car("oncoming", 20, 8, 0, -8);
+
+  // The ego waits before the turn: under kRoute the oncoming car closes in
+  // at its own speed (23.2 / 8 = 2.9 s, a penalty); yielding, it counts as
+  // standing and nobody closes in.
+  const VehicleState waiting = Car("ego", 0, 0, 0, 0);
+  SafetyResult r = ComputeTtc(waiting, {oncoming}, route, along_route);
+  REQUIRE(r.front_ttc_s);
+  CHECK(*r.front_ttc_s == Approx((28.0 - 4.8) / 8.0));
+  CHECK(r.front_penalty == -0.4);
+  r = ComputeTtc(waiting, {oncoming}, route, yielding);
+  CHECK_FALSE(r.front_ttc_s);
+  CHECK(r.front_penalty == 0.0);
+
+  // Driving toward it at 10 m/s it still counts, as a car standing 28 m on.
+  const VehicleState driving = Car("ego", 0, 0, 10, 0);
+  r = ComputeTtc(driving, {oncoming}, route, yielding);
+  REQUIRE(r.front_ttc_s);
+  CHECK(*r.front_ttc_s == Approx((28.0 - 4.8) / 10.0));
+  CHECK(r.front_penalty == -0.4);
+  CHECK(*ComputeTtc(driving, {oncoming}, route, along_route).front_ttc_s == Approx((28.0 - 4.8) / 18.0));
+
+  // A car moving with the route is the same under both.
+  const VehicleState lead = Car("lead", 10, 0.4, 5, 0);
+  CHECK(*ComputeTtc(driving, {lead}, route, yielding).front_ttc_s ==
+        Approx(*ComputeTtc(driving, {lead}, route, along_route).front_ttc_s));
+}
+
 TEST_CASE("TTC falls back to the ego heading without a route", "[safety]") {
   VehicleState ego = Car("ego", 0, 0, 0, 8);  // heading north
   SafetyResult r = ComputeTtc(ego, {Car("lead", 0, 10, 0, 5)}, {});

@@ -47,6 +47,12 @@ TEST_CASE("every shipped config loads and round-trips") {
       ++configs;
     }
   CHECK(configs >= 4);
+
+  for (const char* corridor : {"straight", "route", "route_yield"}) {
+    const egads::RunConfig c = egads::LoadRunConfig("", {std::string("env.front_ttc=") + corridor});
+    CHECK(c.ToJson()["env"]["front_ttc"] == corridor);
+    CHECK(egads::RunConfigFromJson(c.ToJson()).ToJson() == c.ToJson());
+  }
 }
 
 TEST_CASE("config errors name the key as written, the value and what was expected") {

@@ -43,6 +43,13 @@
 // "in front", and a car on the road the route turns into is. Vehicles
 // outside that corridor go to the lateral test below, in the frame t, n.
 //
+// kRouteYield is that corridor with closing = v_ego·t_ego - max(0,
+// v_other·t_other): a vehicle moving against the route where it stands
+// (oncoming traffic crossing the path of a left turn) counts as standing
+// still. Under kRoute such a car closes in on an ego that waits for it,
+// so yielding before a left turn costs as much as driving into it; here
+// waiting costs nothing and driving toward the crossing point still does.
+//
 // Lateral TTC. Vehicles outside the corridor, with lateral gap
 // g_n = |d·n| - h_n <= max_lateral_gap_m (1.2 m, the EGADS condition) and
 // beside or nearly so (|d·t| - h_t <= lateral_window_m). Per axis we solve
@@ -101,6 +108,7 @@ std::optional<RouteFrame> RouteFrameAt(const std::vector<Eigen::Vector2d>& route
 enum class FrontCorridor {
   kStraight,  // along the route's tangent at the ego, a straight line (the paper's two-waypoint direction)
   kRoute,     // along the route's path ahead
+  kRouteYield,  // kRoute, with vehicles moving against the route counted as standing
 };
 
 struct TtcOptions {
