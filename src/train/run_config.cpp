@@ -139,6 +139,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("focus_fraction", [](C& c) -> double& { return c.train.focus_fraction; }, {0, 1})
         .Number("mirror_fraction", [](C& c) -> double& { return c.train.mirror_fraction; }, {0, 1})
         .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})
+        .Number("train_max_offset_m", [](C& c) -> double& { return c.train.train_max_offset_m; }, {0, 1e6})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)

@@ -436,10 +436,12 @@ void Trainer::RunEpisode() {
 }
 
 // The termination rule of training episodes: the env's, with
-// train.train_out_of_lane_m as the out-of-lane distance when set.
+// train.train_out_of_lane_m as the out-of-lane distance and
+// train.train_max_offset_m as the largest offset when set.
 TerminationOptions Trainer::TrainingTermination() const {
   TerminationOptions t = config_.env.termination;
   if (config_.train.train_out_of_lane_m > 0.0) t.max_out_of_lane_distance_m = config_.train.train_out_of_lane_m;
+  if (config_.train.train_max_offset_m > 0.0) t.max_lateral_offset_m = config_.train.train_max_offset_m;
   return t;
 }
 

@@ -423,6 +423,31 @@ TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' l
   for (const nlohmann::json& e : leashed) CHECK(e["termination"] != "out_of_lane");
 }
 
+TEST_CASE("trainer: train.train_max_offset_m ends training episodes at an offset, not evaluation ones") {
+  auto run = [](double max_offset) {
+    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/max_offset_" + std::to_string(static_cast<int>(max_offset * 10));
+    fs::remove_all(out);
+    egads::RunConfig config = TinyRun();
+    config.train.prefill_policy = "uniform";
+    config.train.prefill_steps = 300;
+    config.train.eval_every = 300;
+    config.train.eval_episodes = 1;
+    config.env.termination.max_out_of_lane_distance_m = 100000.0;  // the distance rule never ends them
+    config.train.train_max_offset_m = max_offset;
+    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+    return ReadLines(out + "/metrics.jsonl");
+  };
+  int out_of_lane = 0, episodes = 0;
+  for (const nlohmann::json& l : run(2.5)) {
+    if (l["kind"] == "episode") ++episodes, out_of_lane += l["termination"] == "out_of_lane";
+    if (l["kind"] == "eval") CHECK(l["termination"] != "out_of_lane");  // evaluation keeps the env's rule
+  }
+  INFO(episodes << " training episodes, " << out_of_lane << " out of lane");
+  CHECK(out_of_lane > 0);
+  for (const nlohmann::json& l : run(0.0))
+    if (l["kind"] == "episode") CHECK(l["termination"] != "out_of_lane");
+}
+
 TEST_CASE("trainer: with agent.route_points the replay holds the route ahead and train lines its error") {
   egads::RunConfig config = TinyRun();
   config.agent.route_points = 2;

@@ -82,6 +82,11 @@ struct TrainSchedule {
   // (0 = env.max_out_of_lane_m, as evaluation always does): a longer leash
   // lets the replay hold the way back to a route that turned.
   double train_out_of_lane_m = 0.0;
+  // > 0: training episodes also end the moment the ego is more than this
+  // far from the lane centre (evaluation keeps env.max_lateral_offset_m).
+  // The out-of-lane distance is history the image does not show; an
+  // offset is, so the continuation head can tell where such an end is.
+  double train_max_offset_m = 0.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
