@@ -171,11 +171,12 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
   // Per config: medians over seeds of the runs that reached each threshold.
   std::map<std::string, std::vector<const RunCurve*>> by_config;
   for (const RunCurve& c : curves) by_config[c.run.config].push_back(&c);
-  md << "\nPer config (median over the seeds that reached it; reached/seeds):\n\n| config |";
+  md << "\nPer config (median over the seeds that reached it; reached/seeds; final eval: the mean over the "
+        "seeds that have one):\n\n| config |";
   for (double t : thresholds) md << " episodes to ASD " << FormatFixed(t, 0) << " m |";
-  md << "\n|---|";
+  md << " final eval, mean: ASD (m) / OR / collision rate / stuck (seeds) |\n|---|";
   for (size_t i = 0; i < thresholds.size(); ++i) md << "---:|";
-  md << "\n";
+  md << "---:|\n";
   for (const auto& [config, runs] : by_config) {
     md << "| " << config << " |";
     for (double t : thresholds) {
@@ -185,7 +186,19 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
       md << " " << (eps.empty() ? std::string("—") : FormatFixed(Median(eps), 0)) << " (" << eps.size() << "/"
          << runs.size() << ") |";
     }
-    md << "\n";
+    double asd = 0.0, off_road = 0.0, collisions = 0.0, stuck = 0.0;
+    int finals = 0;
+    for (const RunCurve* c : runs)
+      if (const std::optional<Summary>& f = c->final_eval) {
+        asd += f->avg_safe_distance_m, off_road += f->off_road_rate, collisions += f->collision_rate;
+        stuck += f->stuck_rate, ++finals;
+      }
+    if (finals == 0) {
+      md << " — |\n";
+    } else {
+      md << " " << FormatFixed(asd / finals, 1) << " / " << FormatFixed(off_road / finals, 2) << " / "
+         << FormatFixed(collisions / finals, 2) << " / " << FormatFixed(stuck / finals, 2) << " (" << finals << ") |\n";
+    }
   }
   // Every round: how the episodes of each ended.
   md << "\nEvery evaluation round (episodes: training episodes so far; stuck: ended by standstill or the step limit):\n\n"

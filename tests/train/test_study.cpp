@@ -59,7 +59,7 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   const std::string md = egads::StudyMarkdown(curves, {50, 100, 200});
   CHECK_THAT(md, Catch::Contains("| nfrl_sc_s1 | 4000 | 20 / 2000 / 0.50 | 40 / 4000 / 1.00 | — |"));
   CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (unfinished) | — | — | — |"));
-  CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) |"));
+  CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | — |"));  // no final evaluation yet
   // Every round, with how its episodes ended ("—": logged before the shares existed).
   CHECK_THAT(md, Catch::Contains("| stuck | destination |") &&
                      Catch::Contains("| nfrl_sc_s1 | 3000 | 30 | 40.0 | 0.10 | 0.20 | 0.30 | 0.10 |") &&
@@ -94,6 +94,19 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_THAT(with_final, Catch::Contains("| 0.10 | 0.20 | — |"));                         // run 2: none
   CHECK_THAT(with_final, Catch::Contains("| nfrl_sc_s1 | final | 50 eval | 151.3 | 0.44 | 0.12 | 0.04 | 0.38 |"));
   CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
+  // Per config, the mean of the final evaluations there are.
+  CHECK_THAT(with_final, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | 151.3 / 0.44 / 0.12 / 0.04 (1) |"));
+  egads::Summary other = final_summary;
+  other.avg_safe_distance_m = 101.3;
+  other.off_road_rate = 0.10;
+  other.collision_rate = 0.20;
+  other.stuck_rate = 0.0;
+  std::ofstream(b.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", other.ToJson()}}}}.dump();
+  curves[1] = egads::ReadRunCurve(b);
+  CHECK_THAT(egads::StudyMarkdown(curves, {50, 100, 200}),
+             Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | 126.3 / 0.27 / 0.16 / 0.02 (2) |"));
+  fs::remove(b.dir + "/final_eval.json");
+  curves[1] = egads::ReadRunCurve(b);
   // The best checkpoint's final evaluation (egads eval --best) gets a column and a row of its own.
   egads::Summary best_summary = final_summary;
   best_summary.avg_safe_distance_m = 170.5;
