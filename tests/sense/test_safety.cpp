@@ -28,6 +28,14 @@ std::vector<Eigen::Vector2d> StraightRoute() {
   return r;
 }
 
+// Along +x to (20, 0), then a left turn up +y; a waypoint every 2 m.
+std::vector<Eigen::Vector2d> LeftTurnRoute() {
+  std::vector<Eigen::Vector2d> r;
+  for (int x = -20; x < 20; x += 2) r.push_back({x, 0.0});
+  for (int y = 0; y <= 40; y += 2) r.push_back({20.0, y});
+  return r;
+}
+
 }  // namespace
 
 TEST_CASE("BoxesOverlap uses the separating axis test on both boxes", "[safety]") {
@@ -210,10 +218,7 @@ TEST_CASE("TTC on a curved route uses the direction of the nearest waypoints", "
 }
 
 TEST_CASE("Front TTC along the route's path: a turn leaves the street ahead and enters the next", "[safety]") {
-  // Along +x to (20, 0), then a left turn up +y; a waypoint every 2 m.
-  std::vector<Eigen::Vector2d> route;
-  for (int x = -20; x < 20; x += 2) route.push_back({x, 0.0});
-  for (int y = 0; y <= 40; y += 2) route.push_back({20.0, y});
+  const std::vector<Eigen::Vector2d> route = LeftTurnRoute();
   const VehicleState ego = Car("ego", 0, 0, 7, 0);
   TtcOptions along_route;
   along_route.front_corridor = egads::FrontCorridor::kRoute;
@@ -252,10 +257,7 @@ TEST_CASE("Front TTC along the route's path: a turn leaves the street ahead and 
 }
 
 TEST_CASE("Front TTC along the route, yielding: traffic moving against the route counts as standing", "[safety]") {
-  // Along +x to (20, 0), then a left turn up +y, as above.
-  std::vector<Eigen::Vector2d> route;
-  for (int x = -20; x < 20; x += 2) route.push_back({x, 0.0});
-  for (int y = 0; y <= 40; y += 2) route.push_back({20.0, y});
+  const std::vector<Eigen::Vector2d> route = LeftTurnRoute();
   TtcOptions along_route, yielding;
   along_route.front_corridor = egads::FrontCorridor::kRoute;
   yielding.front_corridor = egads::FrontCorridor::kRouteYield;
