@@ -23,6 +23,10 @@ std::vector<std::string> ReadList(const nlohmann::json& v, const std::string& ke
 // A length, speed or time that must be > 0 and finite.
 constexpr ConfigRange kPositive{0, 1e6, true};
 
+// env.front_ttc's names, both ways.
+constexpr std::pair<const char*, FrontCorridor> kFrontCorridors[] = {
+    {"straight", FrontCorridor::kStraight}, {"route", FrontCorridor::kRoute}, {"route_yield", FrontCorridor::kRouteYield}};
+
 // The "env" section: the environment, observation, termination and reward
 // options, as the config file spells them.
 const ConfigTable<RunConfig>& EnvTable() {
@@ -69,18 +73,17 @@ const ConfigTable<RunConfig>& EnvTable() {
         .Custom(
             "front_ttc",
             [](const nlohmann::json& v, C* c) {
-              if (!v.is_string() || (v != "straight" && v != "route" && v != "route_yield"))
-                throw ConfigError("env.front_ttc", v.dump(), "straight, route or route_yield");
-              c->env.ttc.front_corridor = v == "route"         ? FrontCorridor::kRoute
-                                          : v == "route_yield" ? FrontCorridor::kRouteYield
-                                                               : FrontCorridor::kStraight;
+              for (const auto& [name, corridor] : kFrontCorridors)
+                if (v.is_string() && v == name) {
+                  c->env.ttc.front_corridor = corridor;
+                  return;
+                }
+              throw ConfigError("env.front_ttc", v.dump(), "straight, route or route_yield");
             },
             [](const C& c) {
-              switch (c.env.ttc.front_corridor) {
-                case FrontCorridor::kRoute: return nlohmann::json("route");
-                case FrontCorridor::kRouteYield: return nlohmann::json("route_yield");
-                default: return nlohmann::json("straight");
-              }
+              for (const auto& [name, corridor] : kFrontCorridors)
+                if (c.env.ttc.front_corridor == corridor) return nlohmann::json(name);
+              return nlohmann::json("straight");
             })
         .Number("desired_speed_mps", [](C& c) -> double& { return c.env.reward.desired_speed_mps; }, kPositive)
         .Number("max_steer_rad", [](C& c) -> double& { return c.env.ego.max_steer_rad; }, {0, 1.5, true})
