@@ -6,6 +6,7 @@
 #include <fstream>
 #include <limits>
 #include <sstream>
+#include <utility>
 
 #include "egads/common/config_table.h"
 #include "egads/common/error.h"
