@@ -314,6 +314,7 @@ class Converter {
       info("fit_position_error_m", fit.position_error_m[k + 1]);
       info("accel_mps2", act.accel_mps2);
       info("steer_rad", act.steer_rad);
+      info("out_of_lane_m", scorer.out_of_lane_distance_m());
       info("termination_reason", static_cast<double>(r.reason));
       if (r.done) break;
     }
@@ -323,11 +324,16 @@ class Converter {
     auto t0 = Clock::now();
     raster_.Reset();
     e->height = e->width = options_.env.obs.image_size_px;
-    // The wheel angle the steer gauge shows at frame k: the fitted one after step k - 1.
+    // What the gauges show at frame k: the fitted wheel angle and the
+    // distance out of lane after step k - 1.
     const std::vector<float>& steer = e->infos["steer_rad"];
+    const std::vector<float>& out_of_lane = e->infos["out_of_lane_m"];
+    auto after_step = [&](const std::vector<float>& v, int k) {
+      return k == 0 || v.empty() ? 0.0 : double(v[std::min<size_t>(k - 1, v.size() - 1)]);
+    };
     for (int k = 0; k <= steps; ++k) {
-      const double steer_rad = k == 0 || steer.empty() ? 0.0 : steer[std::min<size_t>(k - 1, steer.size() - 1)];
-      const Observation& obs = raster_.Render(t.states[k], t.neighbours[k], route.polyline_m, {}, steer_rad);
+      const EgoGauges gauges{.steer_rad = after_step(steer, k), .out_of_lane_m = after_step(out_of_lane, k)};
+      const Observation& obs = raster_.Render(t.states[k], t.neighbours[k], route.polyline_m, {}, gauges);
       for (const NamedImage& img : obs.images) {
         e->channels[img.name] = img.image.channels();
         auto& bytes = e->observations[img.name];

@@ -30,6 +30,7 @@ const FrameKey kFrameKeys[] = {
     {"speed_gauge_mps", [](const ObservationOptions& o) { return nlohmann::json(o.speed_gauge_mps); }},
     {"steer_gauge_rad", [](const ObservationOptions& o) { return nlohmann::json(o.steer_gauge_rad); }},
     {"route_gauge_m", [](const ObservationOptions& o) { return nlohmann::json(o.route_gauge_m); }},
+    {"out_of_lane_gauge_m", [](const ObservationOptions& o) { return nlohmann::json(o.out_of_lane_gauge_m); }},
     {"route_width_m", [](const ObservationOptions& o) { return nlohmann::json(o.route_width_m); }},
     {"traffic_lights", [](const ObservationOptions& o) { return nlohmann::json(o.traffic_lights); }},
 };

@@ -196,7 +196,8 @@ void DrivingEnv::Observe() {
     signals_->Marks(ego_state_.center_m, options_.obs.range_m, route_.corridor_lane_ids,
                     [&](const std::string& tls) { return sumo_->TrafficLightState(tls); }, &signal_marks_);
   }
-  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m, signal_marks_, observed_steer_rad_);
+  result_.obs = &raster_->Render(ego_state_, neighbours_, route_.polyline_m, signal_marks_,
+                                 {.steer_rad = observed_steer_rad_, .out_of_lane_m = scorer_.out_of_lane_distance_m()});
   timing_.raster_s += SecondsSince(t0);
 }
 

@@ -116,6 +116,9 @@ void ObservationOptions::Validate() const {
     throw ConfigError("obs.route_width_m", FormatValue(route_width_m), "a width in (0, 10] m");
   if (!(route_gauge_m >= 0.0 && route_gauge_m <= 100.0))
     throw ConfigError("obs.route_gauge_m", FormatValue(route_gauge_m), "a look-ahead in [0, 100] m (0 = no gauge)");
+  if (!(out_of_lane_gauge_m >= 0.0 && out_of_lane_gauge_m <= 1000.0))
+    throw ConfigError("obs.out_of_lane_gauge_m", FormatValue(out_of_lane_gauge_m),
+                      "a distance in [0, 1000] m shown as a full gauge (0 = no gauge)");
   if (!(steer_gauge_rad >= 0.0 && steer_gauge_rad <= 10.0)) {
     throw ConfigError("obs.steer_gauge_rad", FormatValue(steer_gauge_rad), "a number of radians in [0, 10] (0 = no gauge)");
   }

@@ -107,12 +107,13 @@ std::string FileName(const std::string& name) {
   return s;
 }
 
-// The speed gauge (ObservationOptions::speed_gauge_mps): a white bar up the
-// left edge, every channel 255, `fraction` (clamped to [0, 1]) of the height.
-void DrawSpeedGauge(cv::Mat& image, double fraction) {
+// The speed and out-of-lane gauges (ObservationOptions::speed_gauge_mps,
+// out_of_lane_gauge_m): a white bar up the left (speed) or right edge, every
+// channel 255, `fraction` (clamped to [0, 1]) of the height.
+void DrawUprightBar(cv::Mat& image, double fraction, bool left) {
   const int S = image.rows, width = SpeedGaugeWidthPx(S);
   const int height = static_cast<int>(std::lround(std::clamp(fraction, 0.0, 1.0) * S));
-  if (height > 0) image(cv::Rect(0, S - height, width, height)).setTo(cv::Scalar::all(255));
+  if (height > 0) image(cv::Rect(left ? 0 : S - width, S - height, width, height)).setTo(cv::Scalar::all(255));
 }
 
 // The steer and route gauges: a white bar along the bottom (steer) or top
@@ -305,7 +306,7 @@ void Rasterizer::DrawRoute(cv::Mat& canvas, const ViewFrame& view,
 
 const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector<VehicleState>& others,
                                       const std::vector<Eigen::Vector2d>& route,
-                                      const std::vector<SignalMark>& signals, double ego_steer_rad) {
+                                      const std::vector<SignalMark>& signals, const EgoGauges& gauges) {
   if (outputs_.empty()) return obs_;
   const ViewFrame view(ego, options_);
 
@@ -331,10 +332,13 @@ const Observation& Rasterizer::Render(const VehicleState& ego, const std::vector
   }
   if (options_.speed_gauge_mps > 0.0)
     for (int b = 0; b < 4; ++b)
-      if (need_[b]) DrawSpeedGauge(base_[b], ego.speed_mps / options_.speed_gauge_mps);
+      if (need_[b]) DrawUprightBar(base_[b], ego.speed_mps / options_.speed_gauge_mps, /*left=*/true);
+  if (options_.out_of_lane_gauge_m > 0.0)
+    for (int b = 0; b < 4; ++b)
+      if (need_[b]) DrawUprightBar(base_[b], gauges.out_of_lane_m / options_.out_of_lane_gauge_m, /*left=*/false);
   if (options_.steer_gauge_rad > 0.0)
     for (int b = 0; b < 4; ++b)
-      if (need_[b]) DrawCentredBar(base_[b], ego_steer_rad / options_.steer_gauge_rad, /*top=*/false);
+      if (need_[b]) DrawCentredBar(base_[b], gauges.steer_rad / options_.steer_gauge_rad, /*top=*/false);
   if (options_.route_gauge_m > 0.0 && route.size() >= 2) {
     const double fraction = RouteBearingRad(route, ego, options_.route_gauge_m) / (M_PI / 4);
     for (int b = 0; b < 4; ++b)

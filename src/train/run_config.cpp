@@ -107,6 +107,7 @@ const ConfigTable<RunConfig>& EnvTable() {
         .Number("speed_gauge_mps", [](C& c) -> double& { return c.env.obs.speed_gauge_mps; }, {0, 1000})
         .Number("steer_gauge_rad", [](C& c) -> double& { return c.env.obs.steer_gauge_rad; }, {0, 10})
         .Number("route_gauge_m", [](C& c) -> double& { return c.env.obs.route_gauge_m; }, {0, 100})
+        .Number("out_of_lane_gauge_m", [](C& c) -> double& { return c.env.obs.out_of_lane_gauge_m; }, {0, 1000})
         .Number("route_width_m", [](C& c) -> double& { return c.env.obs.route_width_m; }, {0, 10, true})
         .Integer<int>("traffic_lights", [](C& c) -> int& { return c.env.obs.traffic_lights; }, {0, 1});
     return t;

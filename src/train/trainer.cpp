@@ -161,7 +161,9 @@ void Trainer::MirrorShare(agent::SequenceBatch& b) {
   std::vector<uint8_t> mirror(static_cast<size_t>(b.batch), 0);
   std::fill_n(mirror.begin(), n, 1);
   std::shuffle(mirror.begin(), mirror.end(), rng_);
-  const int keep = config_.env.obs.speed_gauge_mps > 0.0 ? SpeedGaugeWidthPx(config_.env.obs.image_size_px) : 0;
+  // The speed and out-of-lane gauges stay on their edges.
+  const ObservationOptions& o = config_.env.obs;
+  const int keep = o.speed_gauge_mps > 0.0 || o.out_of_lane_gauge_m > 0.0 ? SpeedGaugeWidthPx(o.image_size_px) : 0;
   agent::MirrorSequences(b, mirror, agent::kSteerAction, keep);
 }
 

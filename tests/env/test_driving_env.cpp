@@ -1,6 +1,7 @@
 // End-to-end environment tests on the bundled towns and on a network the
 // project has never seen. Each TEST_CASE is its own process (libsumo).
 #include <catch2/catch.hpp>
+#include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 
@@ -228,4 +229,38 @@ TEST_CASE("env: with obs.steer_gauge_rad the images show the ego's actual wheel 
   // Back through the centre to the right.
   for (int i = 0; i < 5; ++i) env.Step(0.0, -1.0);
   CHECK(bar(env.Step(0.0, -1.0).obs->Get("birdeye")).second == 32);
+}
+
+TEST_CASE("env: with obs.out_of_lane_gauge_m the images show the distance driven out of lane, full where the episode ends") {
+  egads::EnvOptions opts;
+  opts.net_file = TownNet("town03");
+  opts.traffic.vehicles = 0;
+  opts.obs.types = {"birdeye"};
+  opts.obs.image_size_px = 64;
+  opts.obs.out_of_lane_gauge_m = opts.termination.max_out_of_lane_distance_m;
+  egads::DrivingEnv env(opts);
+  // White pixels of the rightmost column.
+  auto height = [](const cv::Mat& m) {
+    int n = 0;
+    for (int y = 0; y < m.rows; ++y) {
+      const cv::Vec3b p = m.at<cv::Vec3b>(y, m.cols - 1);
+      n += p[0] == 255 && p[1] == 255 && p[2] == 255;
+    }
+    return n;
+  };
+  CHECK(height(env.Reset(7).Get("birdeye")) == 0);
+  // Full left at a walking pace: in the lane at first, then the bar grows
+  // step by step and fills the edge on the step that ends the episode.
+  std::vector<int> heights;
+  const egads::StepResult* r = nullptr;
+  do {
+    r = &env.Step(0.1, 1.0);
+    heights.push_back(height(r->obs->Get("birdeye")));
+  } while (!r->done);
+  INFO(env.episode().ToJson().dump());
+  REQUIRE(r->reason == egads::TerminationReason::kOutOfLane);
+  CHECK(heights.front() == 0);
+  CHECK(heights.back() == 64);
+  CHECK(std::is_sorted(heights.begin(), heights.end()));
+  CHECK(std::count_if(heights.begin(), heights.end(), [](int h) { return h > 0 && h < 64; }) >= 10);
 }

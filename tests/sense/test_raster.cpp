@@ -479,6 +479,39 @@ TEST_CASE("raster: the speed gauge is a white bar up the left edge, its height t
   CHECK_THROWS_WITH(off.Validate(), Catch::Contains("obs.speed_gauge_mps"));
 }
 
+TEST_CASE("raster: the out-of-lane gauge is a white bar up the right edge, its height the distance out of lane",
+          "[sense][raster]") {
+  RoadNetwork net = StraightRoad();
+  const VehicleState ego = Car({0, -1.6}, 0.0);
+  for (const char* type : {"birdeye", "lidar", "semantic"}) {
+    INFO(type);
+    ObservationOptions o = Opts({type}, 64);
+    o.out_of_lane_gauge_m = 4.0;
+    Rasterizer r(net, o);
+    // 1 m of 4: a quarter, 16 of 64 rows, in the 2 rightmost columns.
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, {.out_of_lane_m = 1.0}).Get(type), 255, 255, 255) ==
+          cv::Rect(62, 48, 2, 16));
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, {.out_of_lane_m = 9.0}).Get(type), 255, 255, 255) ==
+          cv::Rect(62, 0, 2, 64));
+    CHECK(CountRgb(r.Render(ego, {}, kNoRoute).Get(type), 255, 255, 255) == 0);
+  }
+  // Beside the speed gauge: each on its own edge.
+  ObservationOptions both = Opts({"birdeye"}, 64);
+  both.out_of_lane_gauge_m = 4.0;
+  both.speed_gauge_mps = 20.0;
+  Rasterizer r(net, both);
+  VehicleState moving = ego;
+  moving.speed_mps = 10.0;
+  const cv::Mat& bev = r.Render(moving, {}, kNoRoute, {}, {.out_of_lane_m = 2.0}).Get("birdeye");
+  CHECK(BoundsOf(bev(cv::Rect(0, 0, 32, 64)), 255, 255, 255) == cv::Rect(0, 32, 2, 32));
+  CHECK(BoundsOf(bev(cv::Rect(32, 0, 32, 64)), 255, 255, 255) == cv::Rect(30, 32, 2, 32));
+  Rasterizer plain(net, Opts({"birdeye"}, 64));
+  CHECK(CountRgb(plain.Render(ego, {}, kNoRoute, {}, {.out_of_lane_m = 5.0}).Get("birdeye"), 255, 255, 255) == 0);
+  ObservationOptions bad = Opts({"birdeye"}, 64);
+  bad.out_of_lane_gauge_m = -2.0;
+  CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.out_of_lane_gauge_m"));
+}
+
 TEST_CASE("raster: the steer gauge is a white bar along the bottom edge, left of centre for a left wheel", "[sense][raster]") {
   RoadNetwork net = StraightRoad();
   for (const char* type : {"birdeye", "lidar", "semantic"}) {
@@ -488,13 +521,13 @@ TEST_CASE("raster: the steer gauge is a white bar along the bottom edge, left of
     Rasterizer r(net, o);
     const VehicleState ego = Car({0, -1.6}, 0.0);
     // 0.1 rad left: a quarter of the half width, 8 px left of column 32, 2 rows high.
-    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, 0.1).Get(type), 255, 255, 255) == cv::Rect(24, 62, 8, 2));
-    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, -0.2).Get(type), 255, 255, 255) == cv::Rect(32, 62, 16, 2));
-    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, -3.0).Get(type), 255, 255, 255) == cv::Rect(32, 62, 32, 2));
-    CHECK(CountRgb(r.Render(ego, {}, kNoRoute, {}, 0.0).Get(type), 255, 255, 255) == 0);
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, {.steer_rad = 0.1}).Get(type), 255, 255, 255) == cv::Rect(24, 62, 8, 2));
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, {.steer_rad = -0.2}).Get(type), 255, 255, 255) == cv::Rect(32, 62, 16, 2));
+    CHECK(BoundsOf(r.Render(ego, {}, kNoRoute, {}, {.steer_rad = -3.0}).Get(type), 255, 255, 255) == cv::Rect(32, 62, 32, 2));
+    CHECK(CountRgb(r.Render(ego, {}, kNoRoute, {}, {.steer_rad = 0.0}).Get(type), 255, 255, 255) == 0);
   }
   Rasterizer plain(net, Opts({"birdeye"}, 64));
-  CHECK(CountRgb(plain.Render(Car({0, -1.6}, 0.0), {}, kNoRoute, {}, 0.3).Get("birdeye"), 255, 255, 255) == 0);
+  CHECK(CountRgb(plain.Render(Car({0, -1.6}, 0.0), {}, kNoRoute, {}, {.steer_rad = 0.3}).Get("birdeye"), 255, 255, 255) == 0);
   ObservationOptions bad = Opts({"birdeye"}, 64);
   bad.steer_gauge_rad = -0.1;
   CHECK_THROWS_WITH(bad.Validate(), Catch::Contains("obs.steer_gauge_rad"));

@@ -80,6 +80,9 @@ class StepScorer {
   bool done() const { return termination_.done(); }
   TerminationReason reason() const { return termination_.reason(); }
   int steps() const { return termination_.steps(); }
+  // Distance driven out of lane so far this episode (what the out-of-lane
+  // termination counts).
+  double out_of_lane_distance_m() const { return termination_.out_of_lane_distance_m(); }
   bool started() const { return recorder_.has_value(); }
   EpisodeRecord episode() const;
   const Route& route() const { return route_; }

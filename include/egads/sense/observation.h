@@ -48,7 +48,8 @@ enum class SemanticClass : unsigned char {
   kEgo = 5,       // (220, 20, 60)
 };
 
-// Width in pixels of the speed gauge's bar up the left edge of an S x S image.
+// Width in pixels of the speed gauge's bar up the left edge of an S x S image
+// (and of the out-of-lane gauge's up the right edge).
 int SpeedGaugeWidthPx(int image_size_px);
 
 struct ObservationOptions {
@@ -76,6 +77,13 @@ struct ObservationOptions {
   // latent state reads the turn ahead from it poorly; the gauge is what a
   // pure-pursuit driver steers by. 0 = no gauge.
   double route_gauge_m = 0.0;
+  // How far the ego has driven out of lane this episode as a gauge: a white
+  // bar up the right edge (as wide as the speed gauge), full at this many
+  // metres. The rule that ends an episode counts metres already driven out
+  // of lane (env.max_out_of_lane_m, train.train_out_of_lane_m), history no
+  // single frame shows; with the gauge the continuation head can see the
+  // end coming. 0 = no gauge.
+  double out_of_lane_gauge_m = 0.0;
   // Width of the route line (birdeye, semantic, the lidar route channel).
   // At 64 px over 32 m the default is 2 px: a thin feature for the world
   // model's reconstruction loss to care about.

@@ -45,6 +45,12 @@ struct Observation {
   const cv::Mat& Get(const std::string& name) const;  // throws std::out_of_range
 };
 
+// What the gauges show besides the ego's own state (ObservationOptions).
+struct EgoGauges {
+  double steer_rad = 0.0;      // the actual wheel angle (steer_gauge_rad)
+  double out_of_lane_m = 0.0;  // distance driven out of lane this episode (out_of_lane_gauge_m)
+};
+
 class Rasterizer {
  public:
   // Throws ConfigError when options do not validate.
@@ -61,11 +67,11 @@ class Rasterizer {
   // skipped, and so is one with the ego's id (when the id is not empty). `route_polyline`: world points the ego should follow.
   // `signals`: stop bars of red and yellow lights (TrafficSignals::Marks),
   // drawn in birdeye and semantic under the vehicles, and in lidar_noground's
-  // empty first channel (red 255, yellow 128). `ego_steer_rad`: the ego's
-  // actual wheel angle, drawn only by the steer gauge (steer_gauge_rad > 0).
+  // empty first channel (red 255, yellow 128). `gauges`: drawn only by the
+  // gauges that are on (steer_gauge_rad, out_of_lane_gauge_m > 0).
   const Observation& Render(const VehicleState& ego, const std::vector<VehicleState>& others,
                             const std::vector<Eigen::Vector2d>& route_polyline,
-                            const std::vector<SignalMark>& signals = {}, double ego_steer_rad = 0.0);
+                            const std::vector<SignalMark>& signals = {}, const EgoGauges& gauges = {});
 
   // The last Render's images as PNG files path_prefix + <name> + ".png"
   // (fusion names with ':' and '+' replaced by '_'). Images with other than
