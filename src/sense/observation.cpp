@@ -86,6 +86,10 @@ int ObservationChannels(const std::string& type, const std::string& key) {
   return channels;
 }
 
+int ObservationOptions::UprightGaugeEdgePx() const {
+  return speed_gauge_mps > 0.0 || out_of_lane_gauge_m > 0.0 ? SpeedGaugeWidthPx(image_size_px) : 0;
+}
+
 void ObservationOptions::Validate() const {
   std::vector<std::string> seen;
   for (const auto& t : types) {

@@ -161,10 +161,7 @@ void Trainer::MirrorShare(agent::SequenceBatch& b) {
   std::vector<uint8_t> mirror(static_cast<size_t>(b.batch), 0);
   std::fill_n(mirror.begin(), n, 1);
   std::shuffle(mirror.begin(), mirror.end(), rng_);
-  // The speed and out-of-lane gauges stay on their edges.
-  const ObservationOptions& o = config_.env.obs;
-  const int keep = o.speed_gauge_mps > 0.0 || o.out_of_lane_gauge_m > 0.0 ? SpeedGaugeWidthPx(o.image_size_px) : 0;
-  agent::MirrorSequences(b, mirror, agent::kSteerAction, keep);
+  agent::MirrorSequences(b, mirror, agent::kSteerAction, config_.env.obs.UprightGaugeEdgePx());
 }
 
 // A full batch of demo sequences (pretraining and the BC term).

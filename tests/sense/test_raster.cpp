@@ -505,7 +505,12 @@ TEST_CASE("raster: the out-of-lane gauge is a white bar up the right edge, its h
   const cv::Mat& bev = r.Render(moving, {}, kNoRoute, {}, {.out_of_lane_m = 2.0}).Get("birdeye");
   CHECK(BoundsOf(bev(cv::Rect(0, 0, 32, 64)), 255, 255, 255) == cv::Rect(0, 32, 2, 32));
   CHECK(BoundsOf(bev(cv::Rect(32, 0, 32, 64)), 255, 255, 255) == cv::Rect(30, 32, 2, 32));
+  // Mirroring (train.mirror_fraction) leaves both gauges' columns in place.
+  CHECK(both.UprightGaugeEdgePx() == 2);
+  both.speed_gauge_mps = 0.0;
+  CHECK(both.UprightGaugeEdgePx() == 2);
   Rasterizer plain(net, Opts({"birdeye"}, 64));
+  CHECK(plain.options().UprightGaugeEdgePx() == 0);
   CHECK(CountRgb(plain.Render(ego, {}, kNoRoute, {}, {.out_of_lane_m = 5.0}).Get("birdeye"), 255, 255, 255) == 0);
   ObservationOptions bad = Opts({"birdeye"}, 64);
   bad.out_of_lane_gauge_m = -2.0;

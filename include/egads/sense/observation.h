@@ -98,6 +98,9 @@ struct ObservationOptions {
   double lidar_range_m = 32.0;     // maximum ray length
 
   double pixels_per_m() const { return image_size_px / range_m; }
+  // Columns at each edge that a left-right mirror of the images leaves in
+  // place: the speed and out-of-lane gauges (0 when both are off).
+  int UprightGaugeEdgePx() const;
 
   // Throws egads::ConfigError naming the key ("obs.image_size", ...), the
   // bad value and what is allowed.
