@@ -109,21 +109,27 @@ TEST_CASE("cli: drive --steps-csv writes one row per step, with its reward terms
   std::ifstream in(csv);
   std::string header, line, last;
   REQUIRE(std::getline(in, header));
-  for (const char* column : {"episode", "turn_ahead_deg", "front_ttc_s", "front_vehicle", "r_ft", "r_lt", "f2", "termination"})
+  for (const char* column : {"episode", "turn_ahead_deg", "front_ttc_s", "front_vehicle", "collision_vehicle",
+                             "collision_bearing_deg", "r_ft", "r_lt", "f2", "termination"})
     CHECK_THAT(header, Catch::Contains(column));
   int rows = 0, ended = 0;
   double f2_sum = 0.0;
-  const auto f2_column = [&] {
+  // The index of a column that is not the first.
+  const auto column = [&](const std::string& name) {
     int k = 0;
-    for (size_t at = 0; at < header.find(",f2,"); at = header.find(',', at + 1)) ++k;
+    for (size_t at = 0; at < header.find("," + name + ","); at = header.find(',', at + 1)) ++k;
     return k;
-  }();
+  };
+  const int f2_column = column("f2"), collision_column = column("collision_vehicle");
   while (std::getline(in, line)) {
     ++rows;
     std::vector<std::string> cells;
     std::stringstream ss(line);
     for (std::string c; std::getline(ss, c, ',');) cells.push_back(c);
     if (line.back() != ',') ++ended;  // the termination column is filled on an episode's last step only
+    // The collision columns are filled on a collision's step only.
+    const bool collided = line.size() >= 10 && line.compare(line.size() - 10, 10, ",collision") == 0;
+    CHECK(cells.at(collision_column).empty() == !collided);
     if (cells.at(0) == "1") f2_sum += std::stod(cells.at(f2_column));
   }
   CHECK(rows == j["episodes"][0]["steps"].get<int>() + j["episodes"][1]["steps"].get<int>());
