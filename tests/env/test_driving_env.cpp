@@ -27,6 +27,16 @@ std::vector<egads::EpisodeRecord> Drive(egads::DrivingEnv& env, int episodes, ui
   return out;
 }
 
+// A town without background traffic, seen as 64 px birdeye images.
+egads::EnvOptions EmptyTownBirdeye(const std::string& town) {
+  egads::EnvOptions opts;
+  opts.net_file = TownNet(town);
+  opts.traffic.vehicles = 0;
+  opts.obs.types = {"birdeye"};
+  opts.obs.image_size_px = 64;
+  return opts;
+}
+
 void CheckExpert(const std::string& town) {
   egads::EnvOptions opts;
   opts.net_file = TownNet(town);
@@ -203,11 +213,7 @@ TEST_CASE("env: with obs.traffic_lights the SUMO expert sees red and yellow stop
 }
 
 TEST_CASE("env: with obs.steer_gauge_rad the images show the ego's actual wheel angle, lagging the command") {
-  egads::EnvOptions opts;
-  opts.net_file = TownNet("town05");
-  opts.traffic.vehicles = 0;
-  opts.obs.types = {"birdeye"};
-  opts.obs.image_size_px = 64;
+  egads::EnvOptions opts = EmptyTownBirdeye("town05");
   opts.obs.steer_gauge_rad = 0.3;  // = ego.max_steer_rad: full steer fills half the bottom edge
   egads::DrivingEnv env(opts);
   // White pixels of the bottom row left and right of the centre column.
@@ -232,11 +238,7 @@ TEST_CASE("env: with obs.steer_gauge_rad the images show the ego's actual wheel 
 }
 
 TEST_CASE("env: with obs.out_of_lane_gauge_m the images show the distance driven out of lane, full where the episode ends") {
-  egads::EnvOptions opts;
-  opts.net_file = TownNet("town03");
-  opts.traffic.vehicles = 0;
-  opts.obs.types = {"birdeye"};
-  opts.obs.image_size_px = 64;
+  egads::EnvOptions opts = EmptyTownBirdeye("town03");
   opts.obs.out_of_lane_gauge_m = opts.termination.max_out_of_lane_distance_m;
   egads::DrivingEnv env(opts);
   // White pixels of the rightmost column.
