@@ -249,11 +249,18 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
     g->real.assign(H, 0.0);
     g->imagined.assign(H, 0.0);
   }
+  for (int k = 1; k <= H; k = k < 5 ? k + 2 : k + 5) report.end_leads.push_back(k);
+  if (report.end_leads.back() != H) report.end_leads.push_back(H);
+  const int leads = static_cast<int>(report.end_leads.size());
+  for (const char* reason : {"out_of_lane", "collision", "other"})
+    report.ends.push_back({reason, 0, std::vector<double>(leads, 0.0), std::vector<double>(leads, 0.0)});
+  const double gamma = agent.config().gamma;
   for (int e = 0; e < o.episodes; ++e) {
     std::vector<agent::ActState> states;  // posterior before each action
     std::vector<std::vector<float>> actions;
     std::vector<double> rewards;
     std::vector<bool> at_corner;
+    TerminationReason end = TerminationReason::kNone;
     DriveFiltered(
         env, agent, &env.Reset(MixSeed(o.seed * 7919ULL + e)), o.follower,
         [&](const agent::ActState& state, const std::vector<float>& a, const std::vector<float>&) {
@@ -262,7 +269,10 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
           at_corner.push_back(RouteTurnAheadDeg(env.route().polyline_m, env.ego().center_m, o.corner_ahead_m) >=
                               o.corner_turn_deg);
         },
-        [&](const StepResult& r) { rewards.push_back(TrainingReward(r.reward, schedule)); });
+        [&](const StepResult& r) {
+          rewards.push_back(TrainingReward(r.reward, schedule));
+          end = r.reason;
+        });
     // states[t] is the posterior of o_t; imagining actions[t..t+H) from it
     // predicts rewards[t..t+H) (r_hat(s_{t+1}) is the reward of a_t).
     const int n = static_cast<int>(rewards.size());
@@ -283,7 +293,35 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
       g.sum_real += sum_r;
       g.sum_imagined += sum_i;
       ++g.starts;
+      // Imagined state k + 1 stands for real state t + k + 1; state n is the end.
+      for (int k = 0; k < H; ++k) {
+        if (t + k + 1 == n && end != TerminationReason::kMaxSteps) continue;
+        const double p = ro.discounts[k] / gamma;
+        report.other_mean_p += p;
+        report.other_below_half += p < 0.5 ? 1.0 : 0.0;
+        ++report.other_states;
+      }
     }
+    if (end == TerminationReason::kNone || end == TerminationReason::kMaxSteps) continue;
+    EndGroup& eg = report.ends[end == TerminationReason::kOutOfLane ? 0 : end == TerminationReason::kCollision ? 1 : 2];
+    ++eg.ends;
+    for (int j = 0; j < leads; ++j) {
+      const int k = std::min(report.end_leads[j], n);  // episodes shorter than the lead: from the start
+      const agent::PlanRollout ro =
+          agent.ImagineActions(states[n - k], std::vector<std::vector<float>>(actions.end() - k, actions.end()));
+      const double p = ro.discounts[k - 1] / gamma;
+      eg.mean_p[j] += p;
+      eg.below_half[j] += p < 0.5 ? 1.0 : 0.0;
+    }
+  }
+  for (EndGroup& eg : report.ends)
+    for (int j = 0; j < leads && eg.ends > 0; ++j) {
+      eg.mean_p[j] /= eg.ends;
+      eg.below_half[j] /= eg.ends;
+    }
+  if (report.other_states > 0) {
+    report.other_mean_p /= report.other_states;
+    report.other_below_half /= report.other_states;
   }
   for (OpenLoopGroup* g : {&report.corners, &report.elsewhere}) {
     if (g->starts == 0) continue;
@@ -320,6 +358,21 @@ std::string OpenLoopReport::Table() const {
                     : std::string("— | — | —");
   };
   md << "| sum of " << horizon << " | " << sums(corners) << " | " << sums(elsewhere) << " |\n";
+  md << "\nContinuation imagined for the state each episode ended in, from k steps before (mean p(continue); share "
+        "below 0.5):\n\n| k |";
+  for (const EndGroup& eg : ends) md << " " << eg.reason << " (" << eg.ends << " ends) |";
+  md << "\n|---:|";
+  for (size_t g = 0; g < ends.size(); ++g) md << "---:|";
+  md << "\n";
+  for (size_t j = 0; j < end_leads.size(); ++j) {
+    md << "| " << end_leads[j] << " |";
+    for (const EndGroup& eg : ends)
+      md << " " << (eg.ends ? FormatFixed(eg.mean_p[j], 2) + "; " + FormatFixed(eg.below_half[j], 2) : std::string("—"))
+         << " |";
+    md << "\n";
+  }
+  md << "\nEvery other imagined state (" << other_states << "): mean p(continue) " << FormatFixed(other_mean_p, 3)
+     << ", below 0.5 on " << FormatFixed(other_below_half, 3) << ".\n";
   return md.str();
 }
 
@@ -330,7 +383,18 @@ nlohmann::json OpenLoopReport::ToJson() const {
                           {"sum_abs_error", g.sum_abs_error}, {"sum_real", g.sum_real},
                           {"sum_imagined", g.sum_imagined}};
   };
-  return {{"horizon", horizon}, {"driver", driver}, {"corners", group(corners)}, {"elsewhere", group(elsewhere)}};
+  nlohmann::json ends_json = nlohmann::json::object();
+  for (const EndGroup& eg : ends)
+    ends_json[eg.reason] = {{"ends", eg.ends}, {"mean_p", eg.mean_p}, {"below_half", eg.below_half}};
+  return {{"horizon", horizon},
+          {"driver", driver},
+          {"corners", group(corners)},
+          {"elsewhere", group(elsewhere)},
+          {"end_leads", end_leads},
+          {"ends", ends_json},
+          {"other_states", other_states},
+          {"other_mean_p", other_mean_p},
+          {"other_below_half", other_below_half}};
 }
 
 FeatureProbeReport ProbeFeatures(DrivingEnv& env, agent::Agent& agent, const FeatureProbeOptions& o) {

@@ -92,3 +92,36 @@ TEST_CASE("probe --turns: left and right turns apart, and in SUMO the follower's
   CHECK_THAT(r.Table(), Catch::Contains("value where SUMO goes"));
   CHECK_THROWS_AS(egads::ProbeTurns(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }
+
+TEST_CASE("probe --open-loop: the continuation imagined for the state each episode ended in, by how it ended") {
+  const egads::RunConfig config = TinyAgentOnTown05();
+  egads::agent::Agent agent(config.agent, 3);
+  egads::DrivingEnv env(config.env);
+  const egads::OpenLoopReport r =
+      egads::ProbeOpenLoop(env, agent, config.train, {.episodes = 3, .horizon = 6, .seed = 2});
+  CHECK(r.end_leads == std::vector<int>{1, 3, 5, 6});
+  REQUIRE(r.ends.size() == 3);
+  CHECK(r.ends[0].reason == "out_of_lane");
+  CHECK(r.ends[1].reason == "collision");
+  int ends = 0;
+  for (const egads::EndGroup& g : r.ends) {
+    INFO(g.reason);
+    ends += g.ends;
+    REQUIRE(g.mean_p.size() == 4);
+    for (size_t j = 0; j < 4 && g.ends > 0; ++j) {
+      CHECK(g.mean_p[j] >= 0.0);
+      CHECK(g.mean_p[j] <= 1.0);
+      CHECK(g.below_half[j] >= 0.0);
+      CHECK(g.below_half[j] <= 1.0);
+    }
+  }
+  // The untrained policy leaves its lane or hits something (or stands at
+  // the step limit, which is no end here).
+  CHECK(ends >= 1);
+  CHECK(ends <= 3);
+  CHECK(r.other_states > 0);
+  CHECK(r.other_mean_p > 0.0);
+  CHECK(r.other_mean_p <= 1.0);
+  CHECK_THAT(r.Table(), Catch::Contains("Continuation imagined") && Catch::Contains("out_of_lane (" ));
+  CHECK(r.ToJson()["ends"]["out_of_lane"]["mean_p"].size() == 4);
+}

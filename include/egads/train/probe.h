@@ -81,7 +81,8 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
 // third state the model imagines the next H steps open loop under the
 // actions that were actually taken, and each imagined reward r_hat is set
 // beside the real one, step k = 1..H after the start. Starts are grouped by
-// whether the route turns >= corner_turn_deg within corner_ahead_m.
+// whether the route turns >= corner_turn_deg within corner_ahead_m. The same
+// rollouts give the continuation at the real ends (EndGroup).
 struct OpenLoopOptions {
   int episodes = 8;
   int horizon = 15;
@@ -96,10 +97,27 @@ struct OpenLoopGroup {
   double sum_abs_error = 0, sum_real = 0, sum_imagined = 0;  // means of the H-step sums
 };
 
+// The continuation imagination gives the state a real episode ended in
+// (collision, out of lane, destination, standstill; not the step limit),
+// imagined from k steps before under the actions taken: p(continue) =
+// discount / gamma of the last imagined state. Imagination ends an episode
+// where p < 0.5 dominates; a head that has learnt the end puts it there.
+struct EndGroup {
+  std::string reason;  // out_of_lane, collision or other
+  int ends = 0;
+  std::vector<double> mean_p, below_half;  // per lead k of OpenLoopReport::end_leads: mean p, share p < 0.5
+};
+
 struct OpenLoopReport {
   int horizon = 0;
   std::string driver;
   OpenLoopGroup corners, elsewhere;
+  std::vector<int> end_leads;   // k: 1, 3, 5, 10, ... up to the horizon
+  std::vector<EndGroup> ends;   // out_of_lane, collision, other
+  // Every other imagined state (its real counterpart not an episode's end):
+  // mean p(continue) and the share below 0.5.
+  int other_states = 0;
+  double other_mean_p = 0.0, other_below_half = 0.0;
   std::string Table() const;  // Markdown
   nlohmann::json ToJson() const;
 };
