@@ -33,7 +33,7 @@ EvalResult EvaluatePolicy(DrivingEnv& env, agent::Agent& agent, int episodes, ui
       // The step redraws the image buffers: the observer gets a copy.
       const cv::Mat acted_on = observer ? image.clone() : cv::Mat();
       const StepResult& r = env.Step(a[0], a[1]);
-      if (schedule) ret_train += TrainingReward(r.reward, *schedule);
+      if (schedule) ret_train += TrainingReward(r, *schedule);
       if (observer)
         observer({.episode = e, .step = step, .observation = &acted_on, .result = &r, .return_train = ret_train});
       obs = r.obs;

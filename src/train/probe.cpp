@@ -180,7 +180,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         }
         driven.push_back(a);
         const StepResult& r = env.Step(a[0], a[1]);
-        ret += discount * TrainingReward(r.reward, schedule);
+        ret += discount * TrainingReward(r, schedule);
         discount *= gamma;
         obs = r.obs;
         if (r.done) break;
@@ -270,7 +270,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
                               o.corner_turn_deg);
         },
         [&](const StepResult& r) {
-          rewards.push_back(TrainingReward(r.reward, schedule));
+          rewards.push_back(TrainingReward(r, schedule));
           end = r.reason;
         });
     // states[t] is the posterior of o_t; imagining actions[t..t+H) from it
@@ -542,7 +542,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
       const std::vector<float>& a = plan[static_cast<size_t>(t)];
       filtered.prev_action = a;  // the model is fed the action taken
       const StepResult& r = env.Step(a[0], a[1]);
-      if (t < return_steps) out.ret += discount * TrainingReward(r.reward, schedule);
+      if (t < return_steps) out.ret += discount * TrainingReward(r, schedule);
       discount *= gamma;
       if (r.done) break;
       if (t < imagined) {
@@ -607,7 +607,7 @@ TurnProbeReport ProbeTurns(DrivingEnv& env, agent::Agent& agent, const TrainSche
         along.prev_action = plans[0].back();
         if (t < kSteerSteps) follower_toward += side * plans[0].back()[1];
         const StepResult& r = env.Step(plans[0].back()[0], plans[0].back()[1]);
-        real[0] += discount * TrainingReward(r.reward, schedule);
+        real[0] += discount * TrainingReward(r, schedule);
         discount *= gamma;
         obs = r.obs;
         if (r.done) {

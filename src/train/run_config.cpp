@@ -145,6 +145,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("mirror_fraction", [](C& c) -> double& { return c.train.mirror_fraction; }, {0, 1})
         .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})
         .Number("train_max_offset_m", [](C& c) -> double& { return c.train.train_max_offset_m; }, {0, 1e6})
+        .Number("out_of_lane_end_penalty", [](C& c) -> double& { return c.train.out_of_lane_end_penalty; }, {0, 1e6})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)
@@ -186,6 +187,11 @@ const ConfigTable<RunConfig>& TrainTable() {
 double TrainingReward(const RewardTerms& r, const TrainSchedule& t) {
   return (t.reward == RewardKind::kF1 ? r.f1 : r.f2) + t.lane_centre_weight * r.r_lane + t.out_lane_weight * r.r_o +
          (t.steer_cost_weight - 1.0) * SteeringCost(r);
+}
+
+double TrainingReward(const StepResult& step, const TrainSchedule& t) {
+  const bool left_lane = step.done && step.reason == TerminationReason::kOutOfLane;
+  return TrainingReward(step.reward, t) - (left_lane ? t.out_of_lane_end_penalty : 0.0);
 }
 
 nlohmann::json ReadJsonWithComments(const std::string& path) {

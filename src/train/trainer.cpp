@@ -393,7 +393,7 @@ void Trainer::RunEpisode() {
     }
     const StepResult& r = *step;
     env_s_ += Since(t2);
-    const float reward = static_cast<float>(TrainingReward(r.reward, sched));
+    const float reward = static_cast<float>(TrainingReward(r, sched));
     held_reward += reward;
     if (hold_left == 0 || r.done || env_steps_ + 1 >= sched.total_steps) {
       replay_->Add(image.data(), a.data(), held_reward, first, /*terminal=*/false, focus, route_or_null(),

@@ -547,3 +547,41 @@ TEST_CASE("trainer: train.mirror_fraction trains on mirrored batches and is refu
   j["train"]["mirror_fraction"] = 1.5;
   CHECK_THROWS_WITH(egads::RunConfigFromJson(j), Catch::Contains("train.mirror_fraction"));
 }
+
+TEST_CASE("trainer: train.out_of_lane_end_penalty costs the step that ends an episode out of lane, and only it") {
+  // Random actions throughout (the prefill covers the run), so both runs
+  // drive the same episodes and only the training reward differs.
+  auto episodes = [](double penalty) {
+    const std::string out =
+        std::string(EGADS_BINARY_DIR) + "/test_data/end_penalty_" + std::to_string(static_cast<int>(penalty));
+    fs::remove_all(out);
+    egads::RunConfig config = TinyRun();
+    config.train.prefill_policy = "uniform";
+    config.train.prefill_steps = 400;
+    config.train.total_steps = 300;
+    config.train.eval_every = 1000;
+    config.train.out_of_lane_end_penalty = penalty;
+    config.env.termination.max_out_of_lane_distance_m = 1.0;  // random driving soon leaves the lane for good
+    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+    std::vector<nlohmann::json> lines;
+    for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
+      if (l["kind"] == "episode") lines.push_back(l);
+    return lines;
+  };
+  const std::vector<nlohmann::json> plain = episodes(0.0), costly = episodes(50.0);
+  REQUIRE(plain.size() == costly.size());
+  int out_of_lane = 0;
+  for (size_t i = 0; i < plain.size(); ++i) {
+    INFO(plain[i].dump());
+    REQUIRE(plain[i]["termination"] == costly[i]["termination"]);
+    const bool left = plain[i]["termination"] == "out_of_lane";
+    out_of_lane += left;
+    CHECK(costly[i]["return_train"].get<double>() ==
+          Approx(plain[i]["return_train"].get<double>() - (left ? 50.0 : 0.0)).margin(1e-3));
+    CHECK(costly[i]["return_f2"].get<double>() == Approx(plain[i]["return_f2"].get<double>()).margin(1e-6));
+  }
+  CHECK(out_of_lane > 0);
+  nlohmann::json j = TinyRun().ToJson();
+  j["train"]["out_of_lane_end_penalty"] = -1;
+  CHECK_THROWS_WITH(egads::RunConfigFromJson(j), Catch::Contains("train.out_of_lane_end_penalty"));
+}

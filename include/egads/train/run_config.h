@@ -87,6 +87,12 @@ struct TrainSchedule {
   // The out-of-lane distance is history the image does not show; an
   // offset is, so the continuation head can tell where such an end is.
   double train_max_offset_m = 0.0;
+  // Subtracted from the training reward on the step an episode ends out of
+  // lane (0 = off). A collision costs f1's -200; leaving the lane costs
+  // only r_o, so where f2's TTC terms make a left turn cost more than it
+  // earns, ending the episode by driving straight through was the cheaper
+  // plan (egads probe --turns).
+  double out_of_lane_end_penalty = 0.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
@@ -108,6 +114,9 @@ struct TrainSchedule {
 
 // The reward the agent trains on (see TrainSchedule).
 double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
+// The same for a whole step: with train.out_of_lane_end_penalty on the
+// step that ends an episode out of lane.
+double TrainingReward(const StepResult& step, const TrainSchedule& schedule);
 
 struct RunConfig {
   // env.net_file etc. come from the command line; env.obs.types holds the
