@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <random>
 
 #include "egads/common/error.h"
@@ -47,6 +48,28 @@ std::vector<nlohmann::json> ReadLines(const std::string& path) {
   std::vector<nlohmann::json> out;
   std::ifstream in(path);
   for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  return out;
+}
+
+// TinyRun in test_data/NAME (emptied first) with uniform random actions
+// for its first prefill_steps and `set` applied last; its metrics lines.
+std::vector<nlohmann::json> RunRandomActions(const std::string& name, int prefill_steps,
+                                             const std::function<void(egads::RunConfig&)>& set) {
+  const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/" + name;
+  fs::remove_all(out);
+  egads::RunConfig config = TinyRun();
+  config.train.prefill_policy = "uniform";
+  config.train.prefill_steps = prefill_steps;
+  set(config);
+  egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
+  return ReadLines(out + "/metrics.jsonl");
+}
+
+// The lines of `kind` ("episode", "train", "eval") among metrics lines.
+std::vector<nlohmann::json> LinesOfKind(const std::vector<nlohmann::json>& lines, const std::string& kind) {
+  std::vector<nlohmann::json> out;
+  for (const nlohmann::json& l : lines)
+    if (l["kind"] == kind) out.push_back(l);
   return out;
 }
 
@@ -401,18 +424,14 @@ TEST_CASE("trainer: with agent.action_repeat 2 the replay holds one step per dec
 
 TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' leash") {
   auto first_episodes = [](double leash) {
-    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/leash_" + std::to_string(static_cast<int>(leash));
-    fs::remove_all(out);
-    egads::RunConfig config = TinyRun();
-    config.train.prefill_policy = "uniform";
-    config.train.prefill_steps = 300;
-    config.train.eval_every = 1000;
-    config.env.termination.max_out_of_lane_distance_m = 1.0;  // random driving passes that soon
-    config.train.train_out_of_lane_m = leash;
-    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
-    std::vector<nlohmann::json> episodes;
-    for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
-      if (l["kind"] == "episode") episodes.push_back(l);
+    const std::vector<nlohmann::json> episodes = LinesOfKind(
+        RunRandomActions("leash_" + std::to_string(static_cast<int>(leash)), 300,
+                         [&](egads::RunConfig& config) {
+                           config.train.eval_every = 1000;
+                           config.env.termination.max_out_of_lane_distance_m = 1.0;  // random driving passes that soon
+                           config.train.train_out_of_lane_m = leash;
+                         }),
+        "episode");
     REQUIRE(!episodes.empty());
     return episodes;
   };
@@ -425,17 +444,13 @@ TEST_CASE("trainer: train.train_out_of_lane_m lengthens the training episodes' l
 
 TEST_CASE("trainer: train.train_max_offset_m ends training episodes at an offset, not evaluation ones") {
   auto run = [](double max_offset) {
-    const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/max_offset_" + std::to_string(static_cast<int>(max_offset * 10));
-    fs::remove_all(out);
-    egads::RunConfig config = TinyRun();
-    config.train.prefill_policy = "uniform";
-    config.train.prefill_steps = 300;
-    config.train.eval_every = 300;
-    config.train.eval_episodes = 1;
-    config.env.termination.max_out_of_lane_distance_m = 100000.0;  // the distance rule never ends them
-    config.train.train_max_offset_m = max_offset;
-    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
-    return ReadLines(out + "/metrics.jsonl");
+    return RunRandomActions("max_offset_" + std::to_string(static_cast<int>(max_offset * 10)), 300,
+                            [&](egads::RunConfig& config) {
+                              config.train.eval_every = 300;
+                              config.train.eval_episodes = 1;
+                              config.env.termination.max_out_of_lane_distance_m = 100000.0;  // the distance rule never ends them
+                              config.train.train_max_offset_m = max_offset;
+                            });
   };
   int out_of_lane = 0, episodes = 0;
   for (const nlohmann::json& l : run(2.5)) {
@@ -552,21 +567,15 @@ TEST_CASE("trainer: train.out_of_lane_end_penalty costs the step that ends an ep
   // Random actions throughout (the prefill covers the run), so both runs
   // drive the same episodes and only the training reward differs.
   auto episodes = [](double penalty) {
-    const std::string out =
-        std::string(EGADS_BINARY_DIR) + "/test_data/end_penalty_" + std::to_string(static_cast<int>(penalty));
-    fs::remove_all(out);
-    egads::RunConfig config = TinyRun();
-    config.train.prefill_policy = "uniform";
-    config.train.prefill_steps = 400;
-    config.train.total_steps = 300;
-    config.train.eval_every = 1000;
-    config.train.out_of_lane_end_penalty = penalty;
-    config.env.termination.max_out_of_lane_distance_m = 1.0;  // random driving soon leaves the lane for good
-    egads::Trainer(config, out, {.resume = false, .quiet = true}).Run();
-    std::vector<nlohmann::json> lines;
-    for (const nlohmann::json& l : ReadLines(out + "/metrics.jsonl"))
-      if (l["kind"] == "episode") lines.push_back(l);
-    return lines;
+    return LinesOfKind(RunRandomActions("end_penalty_" + std::to_string(static_cast<int>(penalty)), 400,
+                                        [&](egads::RunConfig& config) {
+                                          config.train.total_steps = 300;
+                                          config.train.eval_every = 1000;
+                                          config.train.out_of_lane_end_penalty = penalty;
+                                          // random driving soon leaves the lane for good
+                                          config.env.termination.max_out_of_lane_distance_m = 1.0;
+                                        }),
+                       "episode");
   };
   const std::vector<nlohmann::json> plain = episodes(0.0), costly = episodes(50.0);
   REQUIRE(plain.size() == costly.size());
