@@ -236,7 +236,7 @@ void RunImagine(const ImagineArgs& a) {
 }
 
 struct ProbeArgs {
-  std::string checkpoint, net, prefix = "policy", at = "anywhere";
+  std::string checkpoint, net, prefix = "policy", at = "anywhere", termination = "train";
   ProbeOptions options;
   int episodes = 0;  // 0: 8 with --open-loop, 30 with --features
   bool json = false, open_loop = false, features = false, turns = false, horizon_given = false;
@@ -260,6 +260,9 @@ void RunProbe(const ProbeArgs& a) {
   o.at_corners = a.at == "corners";
   o.horizon = o.horizon > 0 ? o.horizon : config.agent.horizon;
   DrivingEnv env(env_opts);
+  // SUMO drives the plans under the rule the world model learnt (training
+  // episodes may end sooner than evaluation's) unless asked for evaluation's.
+  env.SetTermination(a.termination == "train" ? TrainingTermination(config) : config.env.termination);
   if (a.turns) {
     if (a.features || a.open_loop) throw egads::ConfigError("--turns", a.features ? "--features" : "--open-loop", "one of --turns, --features and --open-loop");
     if (a.at != "anywhere" || a.prefix != "policy")
@@ -363,6 +366,11 @@ void AddTrainCommands(CLI::App& app) {
                     "anywhere | corners (each probe state just before the route turns >= 45 deg within 20 m)")
       ->capture_default_str();
   probe->add_option("--seed", pr->options.seed, "Seed")->check(kNonNegativeInt)->capture_default_str();
+  probe->add_option("--termination", pr->termination,
+                    "When SUMO ends an episode: train (the training rule the model learnt: train.train_out_of_lane_m, "
+                    "train.train_max_offset_m) | eval (env.termination)")
+      ->check(CLI::IsMember({"train", "eval"}))
+      ->capture_default_str();
   probe->add_flag("--open-loop", pr->open_loop,
                   "Instead: drive whole episodes (--prefix decides who) and report the open-loop reward error by steps "
                   "ahead, before turns and elsewhere");

@@ -169,6 +169,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         obs = env.Step(a[0], a[1]).obs;
       }
       double ret = 0.0, discount = 1.0;
+      bool ended = false;
       std::vector<std::vector<float>> driven;
       for (int t = 0; t < o.horizon; ++t) {
         std::vector<float> a = plan.action;
@@ -183,14 +184,22 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         ret += discount * TrainingReward(r, schedule);
         discount *= gamma;
         obs = r.obs;
-        if (r.done) break;
+        if (r.done) {
+          ended = r.reason != TerminationReason::kMaxSteps;
+          break;
+        }
       }
       // The follower's plan in the model is the actions it took (the model
       // cannot run pure pursuit); an episode that ended holds its last action.
       while (follow && static_cast<int>(driven.size()) < o.horizon) driven.push_back(driven.back());
-      plan.imagined.push_back(follow ? agent.ImagineActions(state, driven).ret
-                                     : agent.ImaginePlan(state, plan.action, o.horizon).ret);
+      const agent::PlanRollout rollout =
+          follow ? agent.ImagineActions(state, driven) : agent.ImaginePlan(state, plan.action, o.horizon);
+      double driving = 1.0;
+      for (double d : rollout.discounts) driving *= d / gamma;
+      plan.imagined.push_back(rollout.ret);
+      plan.imagined_driving.push_back(driving);
       plan.real.push_back(ret);
+      plan.real_ended.push_back(ended ? 1 : 0);
       imagined.push_back(plan.imagined.back());
       real.push_back(ret);
       sign_match += (plan.imagined.back() >= 0) == (ret >= 0) ? 1 : 0;
@@ -206,19 +215,22 @@ std::string ProbeReport::Table() const {
   std::ostringstream md;
   md << "Return over " << horizon << " steps from " << (plans.empty() ? 0 : plans[0].real.size())
      << " probe states (training reward, discounted), imagined by the world model vs driven in SUMO:\n\n";
-  md << "| plan | imagined (mean) | real (mean) | imagined - real (RMS) | same sign |\n|---|---:|---:|---:|---:|\n";
+  md << "| plan | imagined (mean) | real (mean) | imagined - real (RMS) | same sign | ended in SUMO | imagined p(driving at H) |\n"
+        "|---|---:|---:|---:|---:|---:|---:|\n";
   for (const PlanProbe& p : plans) {
-    double mi = 0, mr = 0, se = 0;
-    int same = 0;
+    double mi = 0, mr = 0, se = 0, driving = 0;
+    int same = 0, ended = 0;
     const size_t n = p.real.size();
     for (size_t i = 0; i < n; ++i) {
       mi += p.imagined[i] / n;
       mr += p.real[i] / n;
       se += (p.imagined[i] - p.real[i]) * (p.imagined[i] - p.real[i]) / n;
       same += (p.imagined[i] >= 0) == (p.real[i] >= 0) ? 1 : 0;
+      ended += p.real_ended[i];
+      driving += p.imagined_driving[i] / n;
     }
     md << "| " << p.name << " | " << FormatFixed(mi, 1) << " | " << FormatFixed(mr, 1) << " | " << FormatFixed(std::sqrt(se), 1) << " | "
-       << same << "/" << n << " |\n";
+       << same << "/" << n << " | " << ended << "/" << n << " | " << FormatFixed(driving, 2) << " |\n";
   }
   md << "\nSign agreement " << FormatFixed(sign_agreement, 2) << "; mean rank correlation of the plans (Spearman) "
      << FormatFixed(rank_correlation, 2) << ".\n";
@@ -228,7 +240,12 @@ std::string ProbeReport::Table() const {
 nlohmann::json ProbeReport::ToJson() const {
   nlohmann::json plans_json = nlohmann::json::array();
   for (const PlanProbe& p : plans)
-    plans_json.push_back({{"name", p.name}, {"action", p.action}, {"imagined", p.imagined}, {"real", p.real}});
+    plans_json.push_back({{"name", p.name},
+                          {"action", p.action},
+                          {"imagined", p.imagined},
+                          {"real", p.real},
+                          {"real_ended", p.real_ended},
+                          {"imagined_driving", p.imagined_driving}});
   return {{"horizon", horizon},
           {"plans", plans_json},
           {"sign_agreement", sign_agreement},

@@ -194,6 +194,13 @@ double TrainingReward(const StepResult& step, const TrainSchedule& t) {
   return TrainingReward(step.reward, t) - (left_lane ? t.out_of_lane_end_penalty : 0.0);
 }
 
+TerminationOptions TrainingTermination(const RunConfig& config) {
+  TerminationOptions t = config.env.termination;
+  if (config.train.train_out_of_lane_m > 0.0) t.max_out_of_lane_distance_m = config.train.train_out_of_lane_m;
+  if (config.train.train_max_offset_m > 0.0) t.max_lateral_offset_m = config.train.train_max_offset_m;
+  return t;
+}
+
 nlohmann::json ReadJsonWithComments(const std::string& path) {
   std::ifstream in(path);
   if (!in) throw IoError(path, "a readable JSON config file", "cannot open");

@@ -292,7 +292,7 @@ void Trainer::RunEpisode() {
   auto t0 = Clock::now();
   const Observation* obs = nullptr;
   try {
-    env_->SetTermination(TrainingTermination());
+    env_->SetTermination(TrainingTermination(config_));
     obs = &env_->Reset(MixSeed(config_.seed * 1000003ULL + episodes_));
   } catch (const SimError& e) {
     RecoverFromSimError(e, "reset");
@@ -432,16 +432,6 @@ void Trainer::RunEpisode() {
   line["collided"] = e.collided;
   line["off_road"] = e.off_road;
   Log(line);
-}
-
-// The termination rule of training episodes: the env's, with
-// train.train_out_of_lane_m as the out-of-lane distance and
-// train.train_max_offset_m as the largest offset when set.
-TerminationOptions Trainer::TrainingTermination() const {
-  TerminationOptions t = config_.env.termination;
-  if (config_.train.train_out_of_lane_m > 0.0) t.max_out_of_lane_distance_m = config_.train.train_out_of_lane_m;
-  if (config_.train.train_max_offset_m > 0.0) t.max_lateral_offset_m = config_.train.train_max_offset_m;
-  return t;
 }
 
 bool Trainer::Evaluate() {

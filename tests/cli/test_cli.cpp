@@ -173,6 +173,7 @@ TEST_CASE("cli: bad input gets a clear error and exit code 2") {
       {"study --out " + dir + "/s --seeds 1,x", "--seeds"},
       {"study --out " + dir + "/s --configs /no/such.json", "/no/such.json"},
       {"probe --checkpoint /no/such/run", "/no/such/run"},
+      {"probe --checkpoint /no/such/run --termination never", "--termination"},
       {"train --net " + Town("town03") + " --out /proc/egads_no_run", "/proc/egads_no_run"},
       {"train --net " + Town("town03") + " --seed -1 --out " + dir + "/never", "--seed"},
       {"train --net " + Town("town03") + " --steps 0 --out " + dir + "/never", "--steps"},  // not "the config's total"

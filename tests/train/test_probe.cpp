@@ -61,6 +61,43 @@ TEST_CASE("probe: every plan imagined and driven from the same states, reproduci
   CHECK_THROWS_AS(egads::ProbePlans(env, agent, config.train, {.states = 0}), egads::ConfigError);
 }
 
+TEST_CASE("probe: SUMO drives the plans under the training rule when set, and the table says which ended") {
+  egads::RunConfig config = TinyAgentOnTown05();
+  config.train.train_out_of_lane_m = 0.5;  // a short leash, as the default config's 3 m
+  config.train.out_of_lane_end_penalty = 100.0;
+  const egads::TerminationOptions train_rule = egads::TrainingTermination(config);
+  CHECK(train_rule.max_out_of_lane_distance_m == 0.5);
+  CHECK(config.env.termination.max_out_of_lane_distance_m == 10.0);  // evaluation keeps the standard rule
+  egads::agent::Agent agent(config.agent, 3);
+  egads::DrivingEnv env(config.env);
+  const egads::ProbeOptions options{.states = 2, .prefix_min = 40, .prefix_max = 50, .horizon = 20, .seed = 4,
+                                    .follower_prefix = true};
+  const egads::ProbeReport eval_rule = egads::ProbePlans(env, agent, config.train, options);
+  env.SetTermination(train_rule);
+  const egads::ProbeReport trained = egads::ProbePlans(env, agent, config.train, options);
+  INFO(eval_rule.Table() << trained.Table());
+  // Full left for 2 s leaves the lane: under the 0.5 m leash every such drive
+  // ends, under the 10 m rule not every one has yet, and where it has not,
+  // SUMO's return differs (the penalty, and no steps after the end).
+  const egads::PlanProbe& left_eval = eval_rule.plans[1];
+  const egads::PlanProbe& left_train = trained.plans[1];
+  REQUIRE(left_train.name == "left");
+  CHECK(left_train.real_ended == std::vector<int>{1, 1});
+  REQUIRE(left_eval.real_ended.size() == 2);
+  for (int i = 0; i < 2; ++i)
+    if (left_eval.real_ended[i] == 0) CHECK(left_train.real[i] != left_eval.real[i]);
+  CHECK(left_eval.real_ended[0] + left_eval.real_ended[1] < 2);
+  // The same states either way: braking in lane ends nothing, and its return is the same.
+  CHECK(trained.plans[3].real == eval_rule.plans[3].real);
+  for (const auto& p : trained.plans) {
+    INFO(p.name);
+    REQUIRE(p.imagined_driving.size() == 2);
+    for (double d : p.imagined_driving) CHECK((d >= 0.0 && d <= 1.0));
+  }
+  CHECK_THAT(trained.Table(), Catch::Contains("| ended in SUMO |") && Catch::Contains("| left |"));
+  CHECK(trained.ToJson()["plans"][1]["real_ended"][0].get<int>() == 1);
+}
+
 TEST_CASE("probe --turns: left and right turns apart, and in SUMO the follower's way beats its mirror and steers into the turn") {
   const egads::RunConfig config = TinyAgentOnTown05();
   egads::agent::Agent agent(config.agent, 3);

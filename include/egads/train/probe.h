@@ -52,6 +52,12 @@ struct PlanProbe {
   std::string name;                    // "straight", "left", "right", "brake", "follower", "policy"
   std::vector<float> action;           // the fixed action; empty = a closed-loop driver (follower, policy)
   std::vector<double> imagined, real;  // per probe state
+  // Per probe state: whether the SUMO drive ended in a terminal state
+  // (collision, out of lane, ...; not the step limit) within H steps, and
+  // the chance imagination gives the car to be still driving after H steps
+  // (the product of the continuation head's p(continue); 1 without the head).
+  std::vector<int> real_ended;
+  std::vector<double> imagined_driving;
 };
 
 struct ProbeReport {

@@ -143,6 +143,13 @@ struct RunConfig {
   void Validate() const;
 };
 
+// The termination rule of training episodes: env.termination with
+// train.train_out_of_lane_m as the out-of-lane distance and
+// train.train_max_offset_m as the largest offset when set. Evaluation keeps
+// env.termination; the probes drive SUMO under either (egads probe
+// --termination), since the world model learnt the training rule.
+TerminationOptions TrainingTermination(const RunConfig& config);
+
 // Parses JSON that may hold // and /* */ comments; IoError names the path
 // and the line of a syntax error.
 nlohmann::json ReadJsonWithComments(const std::string& path);

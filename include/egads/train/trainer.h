@@ -73,7 +73,6 @@ class Trainer {
   // checkpoint records which one it is; a kill between the two leaves the
   // older best in place, and resuming returns to it.
   void SaveBest(double score, const Summary& summary);
-  TerminationOptions TrainingTermination() const;
   void LockOutDir();
   void SaveCheckpoint();
   void LoadCheckpoint();
