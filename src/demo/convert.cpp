@@ -291,7 +291,7 @@ class Converter {
       e->actions.push_back(static_cast<float>(a.y()));
       e->rewards.push_back(static_cast<float>(options_.training_reward(r.reward)));
       const bool truncated = r.reason == TerminationReason::kMaxSteps || (!r.done && k == n - 1);
-      e->terminations.push_back(r.done && r.reason != TerminationReason::kMaxSteps);
+      e->terminations.push_back(IsTerminal(r));
       e->truncations.push_back(truncated);
       const RewardTerms& w = r.reward;
       for (auto [name, v] : {std::pair{"f1", w.f1}, {"f2", w.f2}, {"r_c", w.r_c}, {"v_lon", w.v_lon},

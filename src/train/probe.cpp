@@ -185,7 +185,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
         discount *= gamma;
         obs = r.obs;
         if (r.done) {
-          ended = r.reason != TerminationReason::kMaxSteps;
+          ended = IsTerminal(r);
           break;
         }
       }
@@ -312,14 +312,14 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
       ++g.starts;
       // Imagined state k + 1 stands for real state t + k + 1; state n is the end.
       for (int k = 0; k < H; ++k) {
-        if (t + k + 1 == n && end != TerminationReason::kMaxSteps) continue;
+        if (t + k + 1 == n && IsTerminal(end)) continue;
         const double p = ro.discounts[k] / gamma;
         report.other_mean_p += p;
         report.other_below_half += p < 0.5 ? 1.0 : 0.0;
         ++report.other_states;
       }
     }
-    if (end == TerminationReason::kNone || end == TerminationReason::kMaxSteps) continue;
+    if (!IsTerminal(end)) continue;
     EndGroup& eg = report.ends[end == TerminationReason::kOutOfLane ? 0 : end == TerminationReason::kCollision ? 1 : 2];
     ++eg.ends;
     for (int j = 0; j < leads; ++j) {

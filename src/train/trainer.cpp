@@ -413,7 +413,7 @@ void Trainer::RunEpisode() {
       const std::vector<float> no_action(a.size(), 0.0f);
       take_route_ahead();
       take_expert();
-      replay_->Add(last.data, no_action.data(), 0.0f, false, r.done && r.reason != TerminationReason::kMaxSteps,
+      replay_->Add(last.data, no_action.data(), 0.0f, false, IsTerminal(r),
                    focus_here(), route_or_null(), expert_or_null());
     }
     if (env_steps_ >= sched.prefill_steps && env_steps_ % sched.train_every == 0) TrainUpdates();

@@ -58,6 +58,14 @@ TEST_CASE("Termination at max steps", "[termination]") {
   CHECK(TerminationTracker().options().max_steps == 500);
 }
 
+TEST_CASE("The step limit truncates an episode and every other end is terminal", "[termination]") {
+  CHECK_FALSE(egads::IsTerminal(TerminationReason::kNone));
+  CHECK_FALSE(egads::IsTerminal(TerminationReason::kMaxSteps));
+  for (TerminationReason r : {TerminationReason::kCollision, TerminationReason::kDestination,
+                              TerminationReason::kOutOfLane, TerminationReason::kStandstill})
+    CHECK(egads::IsTerminal(r));
+}
+
 TEST_CASE("Termination at the destination", "[termination]") {
   TerminationTracker t;
   StepOutcome s = Driving();

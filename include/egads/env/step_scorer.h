@@ -44,6 +44,9 @@ struct StepResult {
   Eigen::Vector2d action = Eigen::Vector2d::Zero();  // normalized action taken, in [-1, 1]^2
 };
 
+// Whether this step ended the episode in a terminal state (not by the step limit).
+inline bool IsTerminal(const StepResult& r) { return r.done && IsTerminal(r.reason); }
+
 // How the ego was actuated in a step.
 struct Actuation {
   double accel_mps2 = 0.0;

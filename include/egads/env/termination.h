@@ -49,6 +49,13 @@ std::string ToString(TerminationReason reason);
 // Inverse of ToString; throws ConfigError on an unknown name.
 TerminationReason TerminationReasonFromString(const std::string& name);
 
+// Whether an episode that ended for `reason` ended in a terminal state. The
+// step limit truncates an episode: its last state is not terminal for value
+// learning, and neither is a state where nothing ended.
+constexpr bool IsTerminal(TerminationReason reason) {
+  return reason != TerminationReason::kNone && reason != TerminationReason::kMaxSteps;
+}
+
 struct TerminationOptions {
   int max_steps = 500;
   double max_lateral_offset_m = std::numeric_limits<double>::infinity();  // end at once beyond this; +inf = off
