@@ -170,6 +170,9 @@ void TtcOptions::Validate() const {
   RequireNonNegative("safety.front_corridor_margin_m", front_corridor_margin_m);
   RequireNonNegative("safety.max_lateral_gap_m", max_lateral_gap_m);
   RequireNonNegative("safety.lateral_window_m", lateral_window_m);
+  if (!(leader_max_angle_deg >= 0.0 && leader_max_angle_deg <= 180.0)) {
+    throw ConfigError("safety.leader_max_angle_deg", FormatValue(leader_max_angle_deg), "an angle in [0, 180] degrees");
+  }
   if (!(lateral_c_s >= 5.0 && lateral_c_s <= 7.0)) {
     throw ConfigError("safety.lateral_c_s", FormatValue(lateral_c_s), "a number in [5, 7]");
   }
@@ -209,8 +212,8 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
   const double c = options.lateral_c_s;
 
   std::optional<RouteAhead> ahead;
-  const bool along_route = options.front_corridor == FrontCorridor::kRoute ||
-                           options.front_corridor == FrontCorridor::kRouteYield;
+  const bool along_route = options.front_corridor != FrontCorridor::kStraight;
+  const double leader_min_cos = std::cos(options.leader_max_angle_deg * M_PI / 180.0);
   if (along_route && frame.segment >= 0)
     ahead.emplace(route_m, frame.segment, ego.center_m, options.range_m);
 
@@ -237,7 +240,9 @@ SafetyResult ComputeTtc(const VehicleState& ego, const std::vector<VehicleState>
     if (ahead) {
       // The corridor along the route's path.
       const RouteAhead::Place p = ahead->Project(o.center_m);
-      if (std::abs(p.offset - ahead->ego().offset) - h_n <= options.front_corridor_margin_m) {
+      const bool leader = options.front_corridor != FrontCorridor::kRouteLeader ||
+                          o.Heading().dot(p.tangent) >= leader_min_cos;
+      if (leader && std::abs(p.offset - ahead->ego().offset) - h_n <= options.front_corridor_margin_m) {
         const double along = p.s - ahead->ego().s;
         if (along <= 0.0) continue;
         double other_along = o.Velocity().dot(p.tangent);

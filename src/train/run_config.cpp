@@ -26,7 +26,8 @@ constexpr ConfigRange kPositive{0, 1e6, true};
 
 // env.front_ttc's names, both ways.
 constexpr std::pair<const char*, FrontCorridor> kFrontCorridors[] = {
-    {"straight", FrontCorridor::kStraight}, {"route", FrontCorridor::kRoute}, {"route_yield", FrontCorridor::kRouteYield}};
+    {"straight", FrontCorridor::kStraight}, {"route", FrontCorridor::kRoute}, {"route_yield", FrontCorridor::kRouteYield},
+    {"route_leader", FrontCorridor::kRouteLeader}};
 
 // The "env" section: the environment, observation, termination and reward
 // options, as the config file spells them.
@@ -79,7 +80,7 @@ const ConfigTable<RunConfig>& EnvTable() {
                   c->env.ttc.front_corridor = corridor;
                   return;
                 }
-              throw ConfigError("env.front_ttc", v.dump(), "straight, route or route_yield");
+              throw ConfigError("env.front_ttc", v.dump(), "straight, route, route_yield or route_leader");
             },
             [](const C& c) {
               for (const auto& [name, corridor] : kFrontCorridors)

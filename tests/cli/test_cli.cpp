@@ -138,7 +138,7 @@ TEST_CASE("cli: drive --steps-csv writes one row per step, with its reward terms
 
   RunResult bad = RunEgads("drive --net " + Town("town03") + " --set env.front_ttc=curved");
   CHECK(bad.exit_code == 2);
-  CHECK_THAT(bad.out, Catch::Contains("env.front_ttc") && Catch::Contains("straight, route or route_yield"));
+  CHECK_THAT(bad.out, Catch::Contains("env.front_ttc") && Catch::Contains("straight, route, route_yield or route_leader"));
   RunResult unwritable = RunEgads("drive --net " + Town("town03") + " --episodes 1 --steps-csv /nonexistent/dir/s.csv");
   CHECK(unwritable.exit_code == 2);
   CHECK_THAT(unwritable.out, Catch::Contains("/nonexistent/dir/s.csv"));

@@ -292,6 +292,56 @@ TEST_CASE("Front TTC along the route, yielding: traffic moving against the route
         Approx(*ComputeTtc(driving, {lead}, route, along_route).front_ttc_s));
 }
 
+TEST_CASE("Front TTC along the route, leaders only: crossing and oncoming traffic go to the lateral test", "[safety]") {
+  const std::vector<Eigen::Vector2d> route = LeftTurnRoute();
+  TtcOptions along_route, leaders;
+  along_route.front_corridor = egads::FrontCorridor::kRoute;
+  leaders.front_corridor = egads::FrontCorridor::kRouteLeader;
+  const VehicleState driving = Car("ego", 0, 0, 10, 0);
+
+  // Oncoming down the street the route turns into (heading against the
+  // route there): in front along the route, no leader, and too far ahead
+  // to be beside the ego.
+  const VehicleState oncoming = Car("oncoming", 20, 8, 0, -8);
+  REQUIRE(ComputeTtc(driving, {oncoming}, route, along_route).front_ttc_s);
+  SafetyResult r = ComputeTtc(driving, {oncoming}, route, leaders);
+  CHECK_FALSE(r.front_ttc_s);
+  CHECK_FALSE(r.lateral_ttc_s);
+  CHECK(r.front_penalty == 0.0);
+
+  // Crossing the route's path 5 m up that street, heading east.
+  const VehicleState crossing = Car("crossing", 20, 5, 6, 0);
+  REQUIRE(ComputeTtc(driving, {crossing}, route, along_route).front_ttc_s);
+  CHECK_FALSE(ComputeTtc(driving, {crossing}, route, leaders).front_ttc_s);
+
+  // Stopped 3 m up that street, facing along it: a leader, as under kRoute.
+  VehicleState queued = Car("queued", 20, 3, 0, 0);
+  queued.yaw_rad = M_PI / 2;
+  r = ComputeTtc(driving, {queued}, route, leaders);
+  REQUIRE(r.front_ttc_s);
+  CHECK(r.front_vehicle_id == "queued");
+  CHECK(*r.front_ttc_s == Approx((23.0 - 4.8) / 10.0));
+  CHECK(*r.front_ttc_s == Approx(*ComputeTtc(driving, {queued}, route, along_route).front_ttc_s));
+
+  // A car moving with the route on the straight stretch: the same TTC.
+  const VehicleState lead = Car("lead", 10, 0.4, 5, 0);
+  CHECK(*ComputeTtc(driving, {lead}, route, leaders).front_ttc_s ==
+        Approx(*ComputeTtc(driving, {lead}, route, along_route).front_ttc_s));
+
+  // Head-on in the ego's lane just ahead: no leader, but the lateral test
+  // prices it at its most severe tier (boxes meet in 1.2 / 15 s).
+  const VehicleState head_on = Car("head_on", 6, 0, -5, 0);
+  r = ComputeTtc(driving, {head_on}, route, leaders);
+  CHECK_FALSE(r.front_ttc_s);
+  REQUIRE(r.lateral_ttc_s);
+  CHECK(r.lateral_vehicle_id == "head_on");
+  CHECK(r.lateral_penalty == -1.5);
+
+  // The angle that makes a leader is checked.
+  leaders.leader_max_angle_deg = 200;
+  CHECK_THROWS_WITH(ComputeTtc(driving, {lead}, route, leaders), Catch::Contains("safety.leader_max_angle_deg"));
+}
+
 TEST_CASE("TTC falls back to the ego heading without a route", "[safety]") {
   VehicleState ego = Car("ego", 0, 0, 0, 8);  // heading north
   SafetyResult r = ComputeTtc(ego, {Car("lead", 0, 10, 0, 5)}, {});

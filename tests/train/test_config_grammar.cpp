@@ -48,7 +48,7 @@ TEST_CASE("every shipped config loads and round-trips") {
     }
   CHECK(configs >= 4);
 
-  for (const char* corridor : {"straight", "route", "route_yield"}) {
+  for (const char* corridor : {"straight", "route", "route_yield", "route_leader"}) {
     const egads::RunConfig c = egads::LoadRunConfig("", {std::string("env.front_ttc=") + corridor});
     CHECK(c.ToJson()["env"]["front_ttc"] == corridor);
     CHECK(egads::RunConfigFromJson(c.ToJson()).ToJson() == c.ToJson());

@@ -50,6 +50,18 @@
 // so yielding before a left turn costs as much as driving into it; here
 // waiting costs nothing and driving toward the crossing point still does.
 //
+// kRouteLeader is the route corridor for leaders only: a vehicle counts as
+// "in front" when, besides lying in the corridor, it heads along the route
+// where it projects (within leader_max_angle_deg of the route's tangent),
+// so it is a car the ego follows: a queue ahead, a slower car on the road
+// the route turns into. Traffic that crosses the route's path or comes
+// toward it (at a left turn: the oncoming lanes) is no leader and goes to
+// the lateral test, which prices it only when it is about to be beside the
+// ego. Under the other route corridors such a car is "in front" for as long
+// as it sits anywhere on the path ahead, so a left turn through oncoming
+// traffic costs the front-TTC penalty on most of its steps however it is
+// driven (docs/learning.md measures 37 a step for the route follower).
+//
 // Lateral TTC. Vehicles outside the corridor, with lateral gap
 // g_n = |d·n| - h_n <= max_lateral_gap_m (1.2 m, the EGADS condition) and
 // beside or nearly so (|d·t| - h_t <= lateral_window_m). Per axis we solve
@@ -109,12 +121,14 @@ enum class FrontCorridor {
   kStraight,  // along the route's tangent at the ego, a straight line (the paper's two-waypoint direction)
   kRoute,     // along the route's path ahead
   kRouteYield,  // kRoute, with vehicles moving against the route counted as standing
+  kRouteLeader,  // kRoute, only vehicles heading along the route: crossing and oncoming ones go to the lateral test
 };
 
 struct TtcOptions {
   double range_m = 50.0;                 // vehicles farther (centre to centre) are ignored
   FrontCorridor front_corridor = FrontCorridor::kStraight;
   double front_corridor_margin_m = 0.3;  // added to the half-width sum for the corridor
+  double leader_max_angle_deg = 45.0;    // kRouteLeader: heading within this of the route's tangent
   double max_lateral_gap_m = 1.2;        // lateral TTC only for side gaps up to this
   double lateral_window_m = 5.0;         // longitudinal gap up to which a car is "beside"
   double lateral_c_s = 7.0;              // the paper's c, in [5, 7]
