@@ -187,6 +187,8 @@ std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
 
 nlohmann::json Agent::TrainWorldModel(const SequenceBatch& batch) { return Train(batch, nullptr, false); }
 
+void Agent::SetActorLearningRate(double lr) { actor_adam_->set_lr(static_cast<float>(lr)); }
+
 nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos, bool behaviour) {
   ad::Rng rng(engine_());
   nlohmann::json out;

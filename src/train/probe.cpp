@@ -18,6 +18,11 @@
 namespace egads {
 namespace {
 
+// p(continue | s_{k+1}) of an imagined rollout: its discounts are gamma times it.
+double ContinueProbability(const agent::PlanRollout& rollout, size_t k, double gamma) {
+  return rollout.discounts[k] / gamma;
+}
+
 // Ranks with ties averaged.
 std::vector<double> Ranks(const std::vector<double>& v) {
   std::vector<size_t> idx(v.size());
@@ -195,7 +200,7 @@ ProbeReport ProbePlans(DrivingEnv& env, agent::Agent& agent, const TrainSchedule
       const agent::PlanRollout rollout =
           follow ? agent.ImagineActions(state, driven) : agent.ImaginePlan(state, plan.action, o.horizon);
       double driving = 1.0;
-      for (double d : rollout.discounts) driving *= d / gamma;
+      for (size_t k = 0; k < rollout.discounts.size(); ++k) driving *= ContinueProbability(rollout, k, gamma);
       plan.imagined.push_back(rollout.ret);
       plan.imagined_driving.push_back(driving);
       plan.real.push_back(ret);
@@ -313,7 +318,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
       // Imagined state k + 1 stands for real state t + k + 1; state n is the end.
       for (int k = 0; k < H; ++k) {
         if (t + k + 1 == n && IsTerminal(end)) continue;
-        const double p = ro.discounts[k] / gamma;
+        const double p = ContinueProbability(ro, static_cast<size_t>(k), gamma);
         report.other_mean_p += p;
         report.other_below_half += p < 0.5 ? 1.0 : 0.0;
         ++report.other_states;
@@ -326,7 +331,7 @@ OpenLoopReport ProbeOpenLoop(DrivingEnv& env, agent::Agent& agent, const TrainSc
       const int k = std::min(report.end_leads[j], n);  // episodes shorter than the lead: from the start
       const agent::PlanRollout ro =
           agent.ImagineActions(states[n - k], std::vector<std::vector<float>>(actions.end() - k, actions.end()));
-      const double p = ro.discounts[k - 1] / gamma;
+      const double p = ContinueProbability(ro, static_cast<size_t>(k - 1), gamma);
       eg.mean_p[j] += p;
       eg.below_half[j] += p < 0.5 ? 1.0 : 0.0;
     }

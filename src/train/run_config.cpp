@@ -147,6 +147,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})
         .Number("train_max_offset_m", [](C& c) -> double& { return c.train.train_max_offset_m; }, {0, 1e6})
         .Number("out_of_lane_end_penalty", [](C& c) -> double& { return c.train.out_of_lane_end_penalty; }, {0, 1e6})
+        .Number("actor_lr_end", [](C& c) -> double& { return c.train.actor_lr_end; }, {0, 1})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)
@@ -188,6 +189,11 @@ const ConfigTable<RunConfig>& TrainTable() {
 double TrainingReward(const RewardTerms& r, const TrainSchedule& t) {
   return (t.reward == RewardKind::kF1 ? r.f1 : r.f2) + t.lane_centre_weight * r.r_lane + t.out_lane_weight * r.r_o +
          (t.steer_cost_weight - 1.0) * SteeringCost(r);
+}
+
+double ActorLearningRate(double actor_lr, const TrainSchedule& t, int64_t env_steps) {
+  const double progress = t.total_steps > 0 ? std::min(1.0, static_cast<double>(env_steps) / t.total_steps) : 1.0;
+  return actor_lr * (1.0 - (1.0 - t.actor_lr_end) * progress);
 }
 
 double TrainingReward(const StepResult& step, const TrainSchedule& t) {

@@ -210,6 +210,8 @@ void Trainer::TrainUpdates() {
     agent_->TrainWorldModel(batch);
     ++updates_;
   }
+  const double actor_lr = ActorLearningRate(config_.agent.actor_lr, config_.train, env_steps_);
+  agent_->SetActorLearningRate(actor_lr);
   for (int i = 0; i < config_.train.train_iters && !g_stop_requested; ++i) {
     batch = SampleBatch();
     if (config_.train.bc_only) {
@@ -229,6 +231,7 @@ void Trainer::TrainUpdates() {
   if (losses.empty()) return;
   last_losses_ = MeanLosses(losses);
   nlohmann::json line = last_losses_;
+  line["actor_lr"] = actor_lr;
   // What the behaviour policy collected since the last train line.
   if (action_count_ > 0) {
     for (size_t k = 0; k < action_hist_.size(); ++k) {

@@ -144,10 +144,26 @@ TEST_CASE("run config: the training reward adds the lane terms and reweighs f1's
   CHECK(egads::TrainingReward(r, t) == Approx(2.0 - 1.0 - 1.0 - 1.2));
 }
 
+TEST_CASE("run config: the actor's learning rate falls linearly to train.actor_lr_end at total_steps") {
+  egads::TrainSchedule t;
+  t.total_steps = 20000;
+  CHECK(egads::ActorLearningRate(3e-4, t, 10000) == Approx(3e-4));  // actor_lr_end 1: constant
+  t.actor_lr_end = 0.1;
+  CHECK(egads::ActorLearningRate(3e-4, t, 0) == Approx(3e-4));
+  CHECK(egads::ActorLearningRate(3e-4, t, 10000) == Approx(3e-4 * 0.55));
+  CHECK(egads::ActorLearningRate(3e-4, t, 20000) == Approx(3e-5));
+  CHECK(egads::ActorLearningRate(3e-4, t, 30000) == Approx(3e-5));  // past the end it stays there
+  const std::string smoke = std::string(EGADS_SOURCE_DIR) + "/configs/smoke.json";
+  CHECK(egads::LoadRunConfig(smoke, {"train.actor_lr_end=0.25"}).train.actor_lr_end == 0.25);
+  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.actor_lr_end=1.5"}),
+                    Catch::Contains("train.actor_lr_end") && Catch::Contains("1.5"));
+}
+
 TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resume continues the step count") {
   const std::string out = std::string(EGADS_BINARY_DIR) + "/test_data/tiny_run";
   fs::remove_all(out);
   egads::RunConfig config = TinyRun();
+  config.train.actor_lr_end = 0.5;
   {
     egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
     trainer.Run();
@@ -168,8 +184,14 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
     if (l["kind"] == "train")
       for (const char* key : {"loss_model", "loss_actor", "loss_value", "kl", "loss_cont", "reward_rmse",
                               "cont_acc_nonterminal", "action_edge_0", "action_edge_1", "action_hist_1",
-                              "actor_std_0", "imag_return0", "imag_discount"})
+                              "actor_std_0", "imag_return0", "imag_discount", "actor_lr"})
         CHECK(l.contains(key));
+    if (l["kind"] == "train") {
+      // The schedule at this line's step (the updates ran just before it was written).
+      const double expected = egads::ActorLearningRate(config.agent.actor_lr, config.train, l["env_steps"].get<int64_t>());
+      CHECK(l["actor_lr"].get<double>() == Approx(expected).epsilon(0.05));
+      CHECK(l["actor_lr"].get<double>() < config.agent.actor_lr);
+    }
     if (l["kind"] == "episode" || l["kind"] == "eval")
       for (const char* key : {"return_train", "return_f1", "return_f2", "reward_terms", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));
   }

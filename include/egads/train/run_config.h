@@ -93,6 +93,11 @@ struct TrainSchedule {
   // earns, ending the episode by driving straight through was the cheaper
   // plan (egads probe --turns).
   double out_of_lane_end_penalty = 0.0;
+  // The actor's learning rate falls linearly with the environment steps,
+  // from agent.actor_lr at step 0 to this fraction of it at total_steps
+  // (1 = constant), so late updates refine the policy instead of moving it
+  // as far as early ones did.
+  double actor_lr_end = 1.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
@@ -117,6 +122,10 @@ double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
 // The same for a whole step: with train.out_of_lane_end_penalty on the
 // step that ends an episode out of lane.
 double TrainingReward(const StepResult& step, const TrainSchedule& schedule);
+
+// The actor's learning rate after env_steps environment steps: actor_lr
+// times 1 - (1 - train.actor_lr_end) * min(1, env_steps / total_steps).
+double ActorLearningRate(double actor_lr, const TrainSchedule& schedule, int64_t env_steps);
 
 struct RunConfig {
   // env.net_file etc. come from the command line; env.obs.types holds the
