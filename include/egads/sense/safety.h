@@ -60,7 +60,8 @@
 // ego. Under the other route corridors such a car is "in front" for as long
 // as it sits anywhere on the path ahead, so a left turn through oncoming
 // traffic costs the front-TTC penalty on most of its steps however it is
-// driven (docs/learning.md measures 37 a step for the route follower).
+// driven (docs/learning.md: 37 a step for the route follower under kRoute,
+// 12.9 under kRouteYield, 0 here).
 //
 // Lateral TTC. Vehicles outside the corridor, with lateral gap
 // g_n = |d·n| - h_n <= max_lateral_gap_m (1.2 m, the EGADS condition) and
