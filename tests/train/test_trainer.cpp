@@ -187,9 +187,9 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
                               "actor_std_0", "imag_return0", "imag_discount", "actor_lr"})
         CHECK(l.contains(key));
     if (l["kind"] == "train") {
-      // The schedule at this line's step (the updates ran just before it was written).
+      // The schedule at the step the line was written at, which is the step its updates ran at.
       const double expected = egads::ActorLearningRate(config.agent.actor_lr, config.train, l["env_steps"].get<int64_t>());
-      CHECK(l["actor_lr"].get<double>() == Approx(expected).epsilon(0.05));
+      CHECK(l["actor_lr"].get<double>() == Approx(expected));
       CHECK(l["actor_lr"].get<double>() < config.agent.actor_lr);
     }
     if (l["kind"] == "episode" || l["kind"] == "eval")
