@@ -187,7 +187,11 @@ std::vector<float> Agent::Act(ImageView image, ActState* state, bool explore) {
 
 nlohmann::json Agent::TrainWorldModel(const SequenceBatch& batch) { return Train(batch, nullptr, false); }
 
-void Agent::SetActorLearningRate(double lr) { actor_adam_->set_lr(static_cast<float>(lr)); }
+void Agent::SetLearningRates(double model_lr, double actor_lr, double value_lr) {
+  model_adam_->set_lr(static_cast<float>(model_lr));
+  actor_adam_->set_lr(static_cast<float>(actor_lr));
+  value_adam_->set_lr(static_cast<float>(value_lr));
+}
 
 nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* demos, bool behaviour) {
   ad::Rng rng(engine_());

@@ -148,6 +148,8 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("train_max_offset_m", [](C& c) -> double& { return c.train.train_max_offset_m; }, {0, 1e6})
         .Number("out_of_lane_end_penalty", [](C& c) -> double& { return c.train.out_of_lane_end_penalty; }, {0, 1e6})
         .Number("actor_lr_end", [](C& c) -> double& { return c.train.actor_lr_end; }, {0, 1})
+        .Number("model_lr_end", [](C& c) -> double& { return c.train.model_lr_end; }, {0, 1})
+        .Number("value_lr_end", [](C& c) -> double& { return c.train.value_lr_end; }, {0, 1})
         .Integer<int>("train_every", [](C& c) -> int& { return c.train.train_every; }, kCount)
         .Integer<int>("train_iters", [](C& c) -> int& { return c.train.train_iters; }, kCount)
         .Integer<int>("pretrain_updates", [](C& c) -> int& { return c.train.pretrain_updates; }, kCountOrZero)
@@ -191,9 +193,9 @@ double TrainingReward(const RewardTerms& r, const TrainSchedule& t) {
          (t.steer_cost_weight - 1.0) * SteeringCost(r);
 }
 
-double ActorLearningRate(double actor_lr, const TrainSchedule& t, int64_t env_steps) {
+double ScheduledLearningRate(double lr, double end_fraction, const TrainSchedule& t, int64_t env_steps) {
   const double progress = t.total_steps > 0 ? std::min(1.0, static_cast<double>(env_steps) / t.total_steps) : 1.0;
-  return actor_lr * (1.0 - (1.0 - t.actor_lr_end) * progress);
+  return lr * (1.0 - (1.0 - end_fraction) * progress);
 }
 
 double TrainingReward(const StepResult& step, const TrainSchedule& t) {

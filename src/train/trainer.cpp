@@ -203,6 +203,11 @@ void Trainer::TrainUpdates() {
   auto t0 = Clock::now();
   std::vector<nlohmann::json> losses;
   agent::SequenceBatch batch;
+  const auto& schedule = config_.train;
+  const double model_lr = ScheduledLearningRate(config_.agent.model_lr, schedule.model_lr_end, schedule, env_steps_);
+  const double actor_lr = ScheduledLearningRate(config_.agent.actor_lr, schedule.actor_lr_end, schedule, env_steps_);
+  const double value_lr = ScheduledLearningRate(config_.agent.value_lr, schedule.value_lr_end, schedule, env_steps_);
+  agent_->SetLearningRates(model_lr, actor_lr, value_lr);
   // Once, when the prefill is in: the world model alone, so that the actor's
   // first plans run in a model that has seen where episodes end.
   for (; pretrained_ < config_.train.pretrain_updates && !g_stop_requested; ++pretrained_) {
@@ -210,8 +215,6 @@ void Trainer::TrainUpdates() {
     agent_->TrainWorldModel(batch);
     ++updates_;
   }
-  const double actor_lr = ActorLearningRate(config_.agent.actor_lr, config_.train, env_steps_);
-  agent_->SetActorLearningRate(actor_lr);
   for (int i = 0; i < config_.train.train_iters && !g_stop_requested; ++i) {
     batch = SampleBatch();
     if (config_.train.bc_only) {
@@ -231,7 +234,9 @@ void Trainer::TrainUpdates() {
   if (losses.empty()) return;
   last_losses_ = MeanLosses(losses);
   nlohmann::json line = last_losses_;
+  line["model_lr"] = model_lr;
   line["actor_lr"] = actor_lr;
+  line["value_lr"] = value_lr;
   // What the behaviour policy collected since the last train line.
   if (action_count_ > 0) {
     for (size_t k = 0; k < action_hist_.size(); ++k) {

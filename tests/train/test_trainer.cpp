@@ -6,6 +6,7 @@
 #include <fstream>
 #include <functional>
 #include <random>
+#include <tuple>
 
 #include "egads/common/error.h"
 #include "egads/train/trainer.h"
@@ -144,19 +145,22 @@ TEST_CASE("run config: the training reward adds the lane terms and reweighs f1's
   CHECK(egads::TrainingReward(r, t) == Approx(2.0 - 1.0 - 1.0 - 1.2));
 }
 
-TEST_CASE("run config: the actor's learning rate falls linearly to train.actor_lr_end at total_steps") {
+TEST_CASE("run config: a learning rate falls linearly to its train.*_lr_end fraction at total_steps") {
   egads::TrainSchedule t;
   t.total_steps = 20000;
-  CHECK(egads::ActorLearningRate(3e-4, t, 10000) == Approx(3e-4));  // actor_lr_end 1: constant
-  t.actor_lr_end = 0.1;
-  CHECK(egads::ActorLearningRate(3e-4, t, 0) == Approx(3e-4));
-  CHECK(egads::ActorLearningRate(3e-4, t, 10000) == Approx(3e-4 * 0.55));
-  CHECK(egads::ActorLearningRate(3e-4, t, 20000) == Approx(3e-5));
-  CHECK(egads::ActorLearningRate(3e-4, t, 30000) == Approx(3e-5));  // past the end it stays there
+  CHECK(egads::ScheduledLearningRate(3e-4, t.actor_lr_end, t, 10000) == Approx(3e-4));  // 1: constant
+  CHECK(egads::ScheduledLearningRate(3e-4, 0.1, t, 0) == Approx(3e-4));
+  CHECK(egads::ScheduledLearningRate(3e-4, 0.1, t, 10000) == Approx(3e-4 * 0.55));
+  CHECK(egads::ScheduledLearningRate(3e-4, 0.1, t, 20000) == Approx(3e-5));
+  CHECK(egads::ScheduledLearningRate(3e-4, 0.1, t, 30000) == Approx(3e-5));  // past the end it stays there
   const std::string smoke = std::string(EGADS_SOURCE_DIR) + "/configs/smoke.json";
-  CHECK(egads::LoadRunConfig(smoke, {"train.actor_lr_end=0.25"}).train.actor_lr_end == 0.25);
-  CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {"train.actor_lr_end=1.5"}),
-                    Catch::Contains("train.actor_lr_end") && Catch::Contains("1.5"));
+  const auto loaded = egads::LoadRunConfig(smoke, {"train.actor_lr_end=0.25", "train.model_lr_end=0.5", "train.value_lr_end=0"});
+  CHECK(loaded.train.actor_lr_end == 0.25);
+  CHECK(loaded.train.model_lr_end == 0.5);
+  CHECK(loaded.train.value_lr_end == 0);
+  for (const char* key : {"train.actor_lr_end", "train.model_lr_end", "train.value_lr_end"})
+    CHECK_THROWS_WITH(egads::LoadRunConfig(smoke, {std::string(key) + "=1.5"}),
+                      Catch::Contains(key) && Catch::Contains("1.5"));
 }
 
 TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resume continues the step count") {
@@ -164,6 +168,8 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
   fs::remove_all(out);
   egads::RunConfig config = TinyRun();
   config.train.actor_lr_end = 0.5;
+  config.train.model_lr_end = 0.25;
+  config.train.value_lr_end = 0.75;
   {
     egads::Trainer trainer(config, out, {.resume = false, .quiet = true});
     trainer.Run();
@@ -187,10 +193,17 @@ TEST_CASE("trainer: a short run logs every kind of line, checkpoints, and --resu
                               "actor_std_0", "imag_return0", "imag_discount", "actor_lr"})
         CHECK(l.contains(key));
     if (l["kind"] == "train") {
-      // The schedule at the step the line was written at, which is the step its updates ran at.
-      const double expected = egads::ActorLearningRate(config.agent.actor_lr, config.train, l["env_steps"].get<int64_t>());
-      CHECK(l["actor_lr"].get<double>() == Approx(expected));
-      CHECK(l["actor_lr"].get<double>() < config.agent.actor_lr);
+      // The schedules at the step the line was written at, which is the step its updates ran at.
+      const auto steps = l["env_steps"].get<int64_t>();
+      const auto& a = config.agent;
+      const auto& t = config.train;
+      for (const auto& [key, lr, end] : {std::tuple{"model_lr", a.model_lr, t.model_lr_end},
+                                         std::tuple{"actor_lr", a.actor_lr, t.actor_lr_end},
+                                         std::tuple{"value_lr", a.value_lr, t.value_lr_end}}) {
+        REQUIRE(l.contains(key));
+        CHECK(l[key].get<double>() == Approx(egads::ScheduledLearningRate(lr, end, t, steps)));
+        CHECK(l[key].get<double>() < lr);
+      }
     }
     if (l["kind"] == "episode" || l["kind"] == "eval")
       for (const char* key : {"return_train", "return_f1", "return_f2", "reward_terms", "distance_m", "collided", "off_road"}) CHECK(l.contains(key));

@@ -85,9 +85,10 @@ class Agent {
   // The world model's update alone (e.g. on the prefill data before the
   // actor starts, so that it plans in a model that knows where episodes end).
   nlohmann::json TrainWorldModel(const SequenceBatch& batch);
-  // The actor's Adam step size from the next update on (a schedule; the
-  // config's agent.actor_lr is where it starts).
-  void SetActorLearningRate(double lr);
+  // The Adam step sizes of the world model, the actor and the critic from
+  // the next update on (a schedule; the config's agent.model_lr, actor_lr
+  // and value_lr are where they start).
+  void SetLearningRates(double model_lr, double actor_lr, double value_lr);
   // Behaviour cloning step of the actor only: loss -mean log pi(a_t | s_t)
   // with s_t the world model's posterior of the demo sequence. {"loss_bc"}.
   nlohmann::json TrainBehaviourCloning(const SequenceBatch& demos);

@@ -98,6 +98,11 @@ struct TrainSchedule {
   // (1 = constant), so late updates refine the policy instead of moving it
   // as far as early ones did.
   double actor_lr_end = 1.0;
+  // The same for the world model (agent.model_lr) and the critic
+  // (agent.value_lr): the actor's schedule alone leaves what it optimizes
+  // moving at full speed.
+  double model_lr_end = 1.0;
+  double value_lr_end = 1.0;
   int train_every = 100;           // C: collect this many steps, then
   int train_iters = 100;           //    run this many updates
   int pretrain_updates = 0;        // world-model-only updates once the prefill is collected
@@ -123,9 +128,10 @@ double TrainingReward(const RewardTerms& terms, const TrainSchedule& schedule);
 // step that ends an episode out of lane.
 double TrainingReward(const StepResult& step, const TrainSchedule& schedule);
 
-// The actor's learning rate after env_steps environment steps: actor_lr
-// times 1 - (1 - train.actor_lr_end) * min(1, env_steps / total_steps).
-double ActorLearningRate(double actor_lr, const TrainSchedule& schedule, int64_t env_steps);
+// A learning rate after env_steps environment steps: lr times
+// 1 - (1 - end_fraction) * min(1, env_steps / train.total_steps), for
+// end_fraction one of train.actor_lr_end, model_lr_end, value_lr_end.
+double ScheduledLearningRate(double lr, double end_fraction, const TrainSchedule& schedule, int64_t env_steps);
 
 struct RunConfig {
   // env.net_file etc. come from the command line; env.obs.types holds the
