@@ -106,7 +106,9 @@ void Gemm(bool ta, bool tb, int64_t m, int64_t n, int64_t k, const float* a, int
   }
   const int nt = omp_get_max_threads();
   const double flops = 2.0 * m * n * k;
-  if (nt == 1 || flops < 3e7) {  // below ~0.3 ms a parallel region costs more than it saves
+  // Below ~0.3 ms a parallel region costs more than it saves; inside one
+  // (a convolution's tile on its thread) the caller is already parallel.
+  if (nt == 1 || flops < 3e7 || omp_in_parallel()) {
     SerialGemm(ta, tb, 0, m, 0, n, 0, k, a, lda, b, ldb, beta, c, ldc);
     return;
   }

@@ -1,10 +1,17 @@
 // Convolutions as im2col + GEMM (and col2im for the way back), NCHW.
 //
-// The batch is folded into the GEMM: a chunk of nb images becomes one column
-// matrix col (C k k, nb P) with P = Ho Wo output pixels per image, so each
-// GEMM is large. Chunks bound the scratch memory; im2col/col2im run in
-// parallel over the images of a chunk (each image owns its own columns and
-// its own dx, so there are no races and results are deterministic).
+// The batch is folded into the GEMM: a tile of nb images becomes one column
+// matrix col (C k k, nb P) with P = Ho Wo output pixels per image. Tiles are
+// sized so that a tile's column matrix and GEMM output stay in a core's L2:
+// im2col writes the columns, the GEMM reads them and the result is scattered
+// back before they leave the cache. (A column matrix is 4-16x the size of
+// its images; written to memory and read back, it made the convolutions
+// memory-bound, and a second thread sped them up little.) Each thread runs
+// whole tiles on its own contiguous share of the images, with serial GEMMs:
+// one parallel region per op and no hand-off between threads. The split
+// depends only on N and the thread count, and per-thread weight-gradient
+// partial sums are added in thread order, so results are identical run to
+// run.
 #include <algorithm>
 #include <cstring>
 
@@ -24,13 +31,55 @@ struct ConvGeom {
   int64_t pixels() const { return ho * wo; }  // P per image
 };
 
-// Images per chunk so that a (rows, nb * P) column matrix stays near 8M floats.
-int64_t ChunkImages(const ConvGeom& g, int64_t n) {
-  const int64_t per = g.rows() * g.pixels();
-  return std::clamp<int64_t>((int64_t{8} << 20) / std::max<int64_t>(per, 1), 1, n);
+// Images per tile: a tile's scratch (floats_per_image each: its columns and
+// its GEMM output) stays near kTileFloats, inside a core's L2 cache.
+constexpr int64_t kTileFloats = int64_t{3} << 16;  // 768 KiB
+int64_t TileImages(int64_t floats_per_image, int64_t n) {
+  return std::clamp<int64_t>(kTileFloats / std::max<int64_t>(floats_per_image, 1), 1, std::max<int64_t>(n, 1));
 }
 
-// Reused scratch (ops run one at a time on a thread); grows to the largest need.
+// body(thread, n0, nb) over tiles of at most `tile` of the n images; thread t
+// of nt takes images [n t / nt, n (t + 1) / nt). Returns nt (1 when serial).
+template <class F>
+int ForEachTile(int64_t n, int64_t tile, F&& body) {
+  const int64_t tiles = (n + tile - 1) / tile;
+  const int nt = omp_in_parallel() ? 1 : static_cast<int>(std::min<int64_t>(omp_get_max_threads(), tiles));
+  auto run = [&](int t) {
+    const int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+    for (int64_t n0 = lo; n0 < hi; n0 += tile) body(t, n0, std::min(tile, hi - n0));
+  };
+  if (nt <= 1) {
+    run(0);
+    return 1;
+  }
+#pragma omp parallel num_threads(nt)
+  run(omp_get_thread_num());
+  return nt;
+}
+
+// Weight-gradient accumulators: thread 0 adds into dw itself, thread t > 0
+// into a zeroed partial of its own; AddPartials adds those in thread order.
+struct WeightGradPartials {
+  float* dw;
+  float* partials;  // (max_threads - 1) x size
+  int64_t size;
+  WeightGradPartials(Tape& tape, float* dw_, int64_t size_) : dw(dw_), partials(nullptr), size(size_) {
+    const int extra = omp_get_max_threads() - 1;
+    if (dw == nullptr || extra <= 0) return;
+    partials = tape.AllocFloats(extra * size);
+    std::fill(partials, partials + extra * size, 0.0f);
+  }
+  float* For(int thread) const { return thread == 0 ? dw : partials + (thread - 1) * size; }
+  void AddPartials(int threads) const {
+    for (int t = 1; t < threads; ++t) {
+      const float* p = For(t);
+      for (int64_t i = 0; i < size; ++i) dw[i] += p[i];
+    }
+  }
+};
+
+// Reused scratch of the calling thread (ops run one at a time on a thread,
+// a tile at a time in it); grows to the largest need.
 float* Scratch(int slot, int64_t n) {
   thread_local std::vector<float, CacheAlignedAllocator<float>> bufs[3];  // aligned: see tensor.h
   auto& b = bufs[slot];
@@ -119,7 +168,6 @@ void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float*
 
 // (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
 void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* cols) {
-#pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     for (int64_t c = 0; c < ch; ++c)
       std::memcpy(cols + c * nb * pix + n * pix, x + (n * ch + c) * pix, static_cast<size_t>(pix) * 4);
@@ -128,7 +176,6 @@ void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* col
 template <bool kAccumulate, bool kRelu = false>
 void ColsToBatch(const float* cols, int64_t nb, int64_t ch, int64_t pix, const float* bias, float* x) {
   static_assert(!(kAccumulate && kRelu), "a fused ReLU follows a plain write");
-#pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     for (int64_t c = 0; c < ch; ++c) {
       const float* src = cols + c * nb * pix + n * pix;
@@ -166,7 +213,6 @@ void MaskImageGrad(const float* dy, const float* y, int64_t ch, int64_t pix, flo
 // BatchToCols does; part: (nb, ch).
 void MaskedGradToCols(const float* dy, const float* y, int64_t nb, int64_t ch, int64_t pix, float* cols,
                       float* part) {
-#pragma omp parallel for schedule(dynamic, 1)
   for (int64_t n = 0; n < nb; ++n)
     MaskImageGrad(dy + n * ch * pix, y + n * ch * pix, ch, pix, cols + n * pix, nb * pix, part + n * ch);
 }
@@ -235,9 +281,9 @@ void Conv2dBackward(Tape& tape, const Node& node) {
   // With a fused ReLU, dY is masked by the output while it is copied into
   // the GEMM layout, and the bias gradient is summed from the masked rows.
   float* parts = relu ? tape.AllocFloats(n_total * o) : nullptr;
-  const int64_t chunk = ChunkImages(g, n_total);
-  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
-    const int64_t nb = std::min(chunk, n_total - n0);
+  const WeightGradPartials dws(tape, dw, o * kk);
+  const int64_t img = g.c * g.h * g.w;
+  const int threads = ForEachTile(n_total, TileImages((o + kk) * pix, n_total), [&](int t, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* dyc = Scratch(0, o * cols);                              // dY: (O, nb P)
     if (relu) {
@@ -247,21 +293,16 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     }
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     if (dw != nullptr) {
-      const float* xcol = node.saved != nullptr ? node.saved + n0 * kk * pix : col;  // saved by forward
-      if (node.saved == nullptr) {
-#pragma omp parallel for schedule(dynamic, 1)
-        for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
-      }
-      Gemm(false, true, o, kk, cols, dyc, cols, xcol, cols, 1.0f, dw, kk);  // dW (O, K) += dY col^T
-      tape.AddFlops(2.0 * o * kk * cols);
+      for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * img, col, cols, n * pix);
+      Gemm(false, true, o, kk, cols, dyc, cols, col, cols, 1.0f, dws.For(t), kk);  // dW (O, K) += dY col^T
     }
     if (dx != nullptr) {
       Gemm(true, false, kk, cols, o, nw.value, kk, dyc, cols, 0.0f, col, cols);  // dcol (K, nb P) = W^T dY
-      tape.AddFlops(2.0 * o * kk * cols);
-#pragma omp parallel for schedule(dynamic, 1)
-      for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * g.c * g.h * g.w);
+      for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * img);
     }
-  }
+  });
+  dws.AddPartials(threads);
+  tape.AddFlops(2.0 * o * kk * pix * n_total * ((dw != nullptr) + (dx != nullptr)));
   if (db != nullptr && relu) BiasFromParts(parts, n_total, o, db);
 }
 }  // namespace
@@ -291,17 +332,12 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activatio
   const float* bv = bias.valid() ? tape.node(bias.id()).value : nullptr;
   const float* wv = tape.node(w.id()).value;                        // W: (O, K)
   const int64_t kk = g.rows(), pix = g.pixels();
-  const int64_t chunk = ChunkImages(g, n_total);
   float* yv = node.value;
-  // When dW will be needed, keep the columns for backward (K N P floats on
-  // the tape) instead of recomputing them there — up to 1 GiB per conv.
-  const bool save = node.requires_grad && tape.node(w.id()).requires_grad && kk * pix * n_total <= (int64_t{1} << 28);
-  if (save) node.saved = tape.AllocFloats(kk * pix * n_total);   // chunk after chunk, each (K, nb P)
-  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
-    const int64_t nb = std::min(chunk, n_total - n0);
+  // The backward pass builds the columns again, tile by tile: cheaper than
+  // keeping them (K N P floats, 4-16x the images) in memory until then.
+  ForEachTile(n_total, TileImages((o + kk) * pix, n_total), [&](int, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
-    float* col = save ? node.saved + n0 * kk * pix : Scratch(1, kk * cols);  // col: (K, nb P)
-#pragma omp parallel for schedule(dynamic, 1)
+    float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
     Gemm(false, false, o, cols, kk, wv, kk, col, cols, 0.0f, yc, cols);  // Y (O, nb P) = W col
@@ -310,7 +346,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activatio
     } else {
       ColsToBatch<false>(yc, nb, o, pix, bv, yv + n0 * o * pix);
     }
-  }
+  });
   tape.AddFlops(2.0 * o * kk * pix * n_total);
   return y;
 }
@@ -371,12 +407,10 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     tape.AddFlops(2.0 * c * kk * n_total * ((dw != nullptr) + (dx != nullptr)));
     return;
   }
-  const int64_t chunk = ChunkImages(g, n_total);
-  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
-    const int64_t nb = std::min(chunk, n_total - n0);
+  const WeightGradPartials dws(tape, dw, c * kk);
+  const int threads = ForEachTile(n_total, TileImages((c + kk) * pix, n_total), [&](int t, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
-#pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) {
       const float* dy = node.grad + (n0 + n) * out_img;
       if (relu) {
@@ -389,15 +423,15 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
     if (dw != nullptr) {
       BatchToCols(nx.value + n0 * c * pix, nb, c, pix, xc);
-      Gemm(false, true, c, kk, cols, xc, cols, dcol, cols, 1.0f, dw, kk);  // dW (C, K) += X dcol^T
-      tape.AddFlops(2.0 * c * kk * cols);
+      Gemm(false, true, c, kk, cols, xc, cols, dcol, cols, 1.0f, dws.For(t), kk);  // dW (C, K) += X dcol^T
     }
     if (dx != nullptr) {
       Gemm(false, false, c, cols, kk, nw.value, kk, dcol, cols, 0.0f, xc, cols);  // dX (C, nb P) = W dcol
-      tape.AddFlops(2.0 * c * kk * cols);
       ColsToBatch<true>(xc, nb, c, pix, nullptr, dx + n0 * c * pix);
     }
-  }
+  });
+  dws.AddPartials(threads);
+  tape.AddFlops(2.0 * c * kk * pix * n_total * ((dw != nullptr) + (dx != nullptr)));
   if (db != nullptr && relu) BiasFromParts(parts, n_total, g.c, db);
 }
 }  // namespace
@@ -443,22 +477,19 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation 
       });
     return y;
   }
-  const int64_t chunk = ChunkImages(g, n_total);
-  for (int64_t n0 = 0; n0 < n_total; n0 += chunk) {
-    const int64_t nb = std::min(chunk, n_total - n0);
+  ForEachTile(n_total, TileImages((c + kk) * pix, n_total), [&](int, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* xc = Scratch(0, c * cols);                               // X: (C, nb P)
     BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     Gemm(true, false, kk, cols, c, wv, kk, xc, cols, 0.0f, col, cols);  // col (K, nb P) = W^T X
-#pragma omp parallel for schedule(dynamic, 1)
     for (int64_t n = 0; n < nb; ++n) {
       float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)
       for (int64_t oc = 0; oc < o; ++oc) std::fill(img + oc * ho * wo, img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);
       Col2Im(g, col, cols, n * pix, img);
       if (relu) ReluInPlace(img, out_img);                          // while the image is in cache
     }
-  }
+  });
   return y;
 }
 

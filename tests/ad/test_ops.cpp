@@ -155,7 +155,7 @@ TEST_CASE("conv_transpose2d of a 1x1 input is the dense layer it stamps, with it
 }
 
 TEST_CASE("a ReLU fused into a convolution gives Relu(conv)'s values and gradients bit for bit", "[ad][conv]") {
-  // Shapes of two column chunks (so the masked bias sums cross a chunk),
+  // Shapes of several tiles (so the masked bias sums cross a tile and a thread),
   // the decoder's 1x1-input layer, with and without bias, 1 and 2 threads.
   Rng rng(12);
   const int threads_before = NumThreads();
@@ -165,9 +165,9 @@ TEST_CASE("a ReLU fused into a convolution gives Relu(conv)'s values and gradien
     Shape x, w;
     int stride, pad;
   };
-  const Case cases[] = {{"conv2d, two chunks", false, {6, 64, 40, 40}, {4, 64, 4, 4}, 1, 0},
+  const Case cases[] = {{"conv2d, several tiles", false, {6, 64, 40, 40}, {4, 64, 4, 4}, 1, 0},
                         {"conv2d, stride 2, pad 1", false, {3, 2, 9, 8}, {5, 2, 3, 3}, 2, 1},
-                        {"conv_transpose2d, two chunks", true, {6, 4, 37, 37}, {4, 64, 4, 4}, 1, 0},
+                        {"conv_transpose2d, several tiles", true, {6, 4, 37, 37}, {4, 64, 4, 4}, 1, 0},
                         {"conv_transpose2d, stride 2", true, {3, 3, 5, 4}, {3, 2, 4, 4}, 2, 1},
                         {"conv_transpose2d, 1x1 input", true, {5, 6, 1, 1}, {6, 3, 5, 5}, 2, 0}};
   for (const Case& c : cases)
@@ -319,6 +319,42 @@ TEST_CASE("results are identical run to run with two threads", "[ad][threads]") 
   auto b = run();
   REQUIRE(a.first == b.first);
   REQUIRE(a.second == b.second);
+}
+
+TEST_CASE("convolutions split over tiles and two threads match one thread", "[ad][threads][conv]") {
+  // Each thread runs its own tiles and keeps its own weight-gradient sum;
+  // the sums must add up to the one-thread gradient.
+  const int threads_before = NumThreads();
+  Rng rng(21);
+  for (bool transposed : {false, true}) {
+    INFO((transposed ? "conv_transpose2d" : "conv2d"));
+    const Shape xs = transposed ? Shape{13, 32, 14, 14} : Shape{13, 16, 30, 30};
+    const Shape ws = transposed ? Shape{32, 16, 4, 4} : Shape{32, 16, 4, 4};
+    Parameter x = RandParam(xs, rng), w = RandParam(ws, rng), b = RandParam({ws[transposed ? 1 : 0]}, rng);
+    auto run = [&](int threads) {
+      SetNumThreads(threads);
+      for (Parameter* p : {&x, &w, &b}) p->grad.Fill(0.0f);
+      Tape t;
+      Var y = transposed ? ConvTranspose2d(t.Param(x), t.Param(w), t.Param(b), 2, 1, ConvActivation::kRelu)
+                         : Conv2d(t.Param(x), t.Param(w), t.Param(b), 2, 1, ConvActivation::kRelu);
+      Rng weights(3);
+      t.Backward(SumAll(Mul(y, t.Constant(Tensor::Uniform(y.shape(), weights, -1.0f, 1.0f)))));
+      return std::vector<std::vector<float>>{y.ToTensor().vec(), x.grad.vec(), w.grad.vec(), b.grad.vec()};
+    };
+    const auto one = run(1), two = run(2), again = run(2);
+    for (size_t part = 0; part < one.size(); ++part) {
+      INFO("part " << part << " (y, dx, dw, db)");
+      CHECK(two[part] == again[part]);  // run to run
+      REQUIRE(two[part].size() == one[part].size());
+      double worst = 0.0, scale = 0.0;
+      for (size_t i = 0; i < one[part].size(); ++i) {
+        worst = std::max(worst, static_cast<double>(std::abs(two[part][i] - one[part][i])));
+        scale = std::max(scale, static_cast<double>(std::abs(one[part][i])));
+      }
+      CHECK(worst <= 1e-5 * std::max(1.0, scale));
+    }
+  }
+  SetNumThreads(threads_before);
 }
 
 TEST_CASE("threaded GEMM paths match a naive product", "[ad][threads]") {

@@ -54,7 +54,6 @@ struct Node {
   // Op-specific saved state (sizes, strides, flags, scalars, scratch).
   std::array<int64_t, 8> iarg{};
   std::array<float, 4> farg{};
-  float* saved = nullptr;       // arena buffer an op keeps for backward
   const int64_t* index = nullptr;  // arena index array (gather ops)
 };
 
