@@ -258,11 +258,11 @@ ConvGeom Conv2dGeom(const Node& node) {
 
 // ---------------------------------------------------------------------------
 // Conv2d: x: (N, C, H, W), w: (O, C, k, k), bias: (O) -> y: (N, O, Ho, Wo),
-// Ho = (H + 2p - k)/s + 1. Per chunk of nb images (K = C k k, P = Ho Wo):
+// Ho = (H + 2p - k)/s + 1. Per tile of nb images (K = C k k, P = Ho Wo):
 //   forward   col (K, nb P) = im2col(x)           ; Y (O, nb P) = W (O, K) col
 //             y[n, o, :] = Y[o, n P:] + bias[o]
 //   backward  dY (O, nb P) <- dy                   ; dbias[o] += sum dy[:, o]
-//             col = im2col(x) (kept from the forward when dW is needed)
+//             col = im2col(x) (built again: see Conv2d)
 //             dW (O, K) += dY col^T               ; dcol (K, nb P) = W^T dY
 //             dx += col2im(dcol)
 // ---------------------------------------------------------------------------
@@ -355,7 +355,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activatio
 // ConvTranspose2d: x: (N, C, H, W), w: (C, O, k, k), bias: (O)
 //   -> y: (N, O, Ho, Wo), Ho = (H - 1)s - 2p + k. It is the adjoint of a
 // Conv2d from y-space (O, Ho, Wo) to x-space (C, H, W); g below is that
-// conv's geometry (K = O k k rows, P = H W pixels). Per chunk of nb images:
+// conv's geometry (K = O k k rows, P = H W pixels). Per tile of nb images:
 //   forward   X (C, nb P) <- x                     ; col (K, nb P) = W^T (K, C) X
 //             y = col2im(col) + bias
 //   backward  dcol (K, nb P) = im2col(dy)          ; dbias[o] += sum dy[:, o]
