@@ -38,40 +38,46 @@ int64_t TileImages(int64_t floats_per_image, int64_t n) {
   return std::clamp<int64_t>(kTileFloats / std::max<int64_t>(floats_per_image, 1), 1, std::max<int64_t>(n, 1));
 }
 
-// body(thread, n0, nb) over tiles of at most `tile` of the n images; thread t
-// of nt takes images [n t / nt, n (t + 1) / nt). Returns nt (1 when serial).
-template <class F>
-int ForEachTile(int64_t n, int64_t tile, F&& body) {
+// How many threads run the tiles of n images: one per tile at most, and one
+// inside a parallel region (the caller is already parallel).
+int TileThreads(int64_t n, int64_t tile) {
   const int64_t tiles = (n + tile - 1) / tile;
-  const int nt = omp_in_parallel() ? 1 : static_cast<int>(std::min<int64_t>(omp_get_max_threads(), tiles));
+  return omp_in_parallel() ? 1 : static_cast<int>(std::clamp<int64_t>(tiles, 1, omp_get_max_threads()));
+}
+
+// body(thread, n0, nb) over tiles of at most `tile` of the n images; thread t
+// of nt takes images [n t / nt, n (t + 1) / nt).
+template <class F>
+void ForEachTile(int64_t n, int64_t tile, int nt, F&& body) {
   auto run = [&](int t) {
     const int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
     for (int64_t n0 = lo; n0 < hi; n0 += tile) body(t, n0, std::min(tile, hi - n0));
   };
   if (nt <= 1) {
     run(0);
-    return 1;
+    return;
   }
 #pragma omp parallel num_threads(nt)
   run(omp_get_thread_num());
-  return nt;
 }
 
-// Weight-gradient accumulators: thread 0 adds into dw itself, thread t > 0
-// into a zeroed partial of its own; AddPartials adds those in thread order.
+// Weight-gradient accumulators for nt threads: thread 0 adds into dw itself,
+// thread t > 0 into a zeroed partial of its own; AddPartials adds those in
+// thread order.
 struct WeightGradPartials {
   float* dw;
-  float* partials;  // (max_threads - 1) x size
+  float* partials = nullptr;  // (nt - 1) x size
   int64_t size;
-  WeightGradPartials(Tape& tape, float* dw_, int64_t size_) : dw(dw_), partials(nullptr), size(size_) {
-    const int extra = omp_get_max_threads() - 1;
-    if (dw == nullptr || extra <= 0) return;
-    partials = tape.AllocFloats(extra * size);
-    std::fill(partials, partials + extra * size, 0.0f);
+  int nt;
+  WeightGradPartials(Tape& tape, float* dw_, int64_t size_, int nt_) : dw(dw_), size(size_), nt(nt_) {
+    if (dw == nullptr || nt <= 1) return;
+    partials = tape.AllocFloats((nt - 1) * size);
+    std::fill(partials, partials + (nt - 1) * size, 0.0f);
   }
   float* For(int thread) const { return thread == 0 ? dw : partials + (thread - 1) * size; }
-  void AddPartials(int threads) const {
-    for (int t = 1; t < threads; ++t) {
+  void AddPartials() const {
+    if (partials == nullptr) return;
+    for (int t = 1; t < nt; ++t) {
       const float* p = For(t);
       for (int64_t i = 0; i < size; ++i) dw[i] += p[i];
     }
@@ -281,9 +287,10 @@ void Conv2dBackward(Tape& tape, const Node& node) {
   // With a fused ReLU, dY is masked by the output while it is copied into
   // the GEMM layout, and the bias gradient is summed from the masked rows.
   float* parts = relu ? tape.AllocFloats(n_total * o) : nullptr;
-  const WeightGradPartials dws(tape, dw, o * kk);
-  const int64_t img = g.c * g.h * g.w;
-  const int threads = ForEachTile(n_total, TileImages((o + kk) * pix, n_total), [&](int t, int64_t n0, int64_t nb) {
+  const int64_t img = g.c * g.h * g.w, tile = TileImages((o + kk) * pix, n_total);
+  const int nt = TileThreads(n_total, tile);
+  const WeightGradPartials dws(tape, dw, o * kk, nt);
+  ForEachTile(n_total, tile, nt, [&](int t, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* dyc = Scratch(0, o * cols);                              // dY: (O, nb P)
     if (relu) {
@@ -301,7 +308,7 @@ void Conv2dBackward(Tape& tape, const Node& node) {
       for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * img);
     }
   });
-  dws.AddPartials(threads);
+  dws.AddPartials();
   tape.AddFlops(2.0 * o * kk * pix * n_total * ((dw != nullptr) + (dx != nullptr)));
   if (db != nullptr && relu) BiasFromParts(parts, n_total, o, db);
 }
@@ -335,7 +342,8 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activatio
   float* yv = node.value;
   // The backward pass builds the columns again, tile by tile: cheaper than
   // keeping them (K N P floats, 4-16x the images) in memory until then.
-  ForEachTile(n_total, TileImages((o + kk) * pix, n_total), [&](int, int64_t n0, int64_t nb) {
+  const int64_t tile = TileImages((o + kk) * pix, n_total);
+  ForEachTile(n_total, tile, TileThreads(n_total, tile), [&](int, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
@@ -407,8 +415,10 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
     tape.AddFlops(2.0 * c * kk * n_total * ((dw != nullptr) + (dx != nullptr)));
     return;
   }
-  const WeightGradPartials dws(tape, dw, c * kk);
-  const int threads = ForEachTile(n_total, TileImages((c + kk) * pix, n_total), [&](int t, int64_t n0, int64_t nb) {
+  const int64_t tile = TileImages((c + kk) * pix, n_total);
+  const int nt = TileThreads(n_total, tile);
+  const WeightGradPartials dws(tape, dw, c * kk, nt);
+  ForEachTile(n_total, tile, nt, [&](int t, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
     for (int64_t n = 0; n < nb; ++n) {
@@ -430,7 +440,7 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
       ColsToBatch<true>(xc, nb, c, pix, nullptr, dx + n0 * c * pix);
     }
   });
-  dws.AddPartials(threads);
+  dws.AddPartials();
   tape.AddFlops(2.0 * c * kk * pix * n_total * ((dw != nullptr) + (dx != nullptr)));
   if (db != nullptr && relu) BiasFromParts(parts, n_total, g.c, db);
 }
@@ -477,7 +487,8 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation 
       });
     return y;
   }
-  ForEachTile(n_total, TileImages((c + kk) * pix, n_total), [&](int, int64_t n0, int64_t nb) {
+  const int64_t tile = TileImages((c + kk) * pix, n_total);
+  ForEachTile(n_total, tile, TileThreads(n_total, tile), [&](int, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* xc = Scratch(0, c * cols);                               // X: (C, nb P)
     BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
