@@ -172,6 +172,67 @@ void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float*
       }
 }
 
+// Narrow outputs (the deep encoder layers, 6 and 2 pixels a row; the
+// decoder's 5) go through an index table instead: a row of 2-6 floats costs
+// Im2Col's per-row work (window bounds, zero fill, stride dispatch) for
+// little copying, so those layers ran several times slower per float than
+// the wide ones. Without padding every window lies inside the image, so
+// output pixel j = (n, oh, ow) of a tile reads tap (ki, kj) of channel c at
+// c h w + ki w + kj + table[j]: one flat loop over the tile's nb P columns
+// per (c, ki, kj). Col2Im's scatter through the table adds each column's
+// entries in the row code's order, so both paths give the same bits.
+constexpr int64_t kTableMaxWidth = 8;
+bool UsesIndexTable(const ConvGeom& g, int64_t nb, int64_t img) {
+  return g.p == 0 && g.wo <= kTableMaxWidth && nb * img < (int64_t{1} << 31);
+}
+
+// table[n P + oh wo + ow] = n img + oh s w + ow s (this thread's, reused).
+const int32_t* IndexTable(const ConvGeom& g, int64_t nb, int64_t img) {
+  thread_local std::vector<int32_t> table;
+  const int64_t pix = g.pixels();
+  table.resize(static_cast<size_t>(nb * pix));
+  for (int64_t n = 0; n < nb; ++n)
+    for (int64_t oh = 0; oh < g.ho; ++oh)
+      for (int64_t ow = 0; ow < g.wo; ++ow)
+        table[static_cast<size_t>((n * g.ho + oh) * g.wo + ow)] = static_cast<int32_t>(n * img + (oh * g.w + ow) * g.s);
+  return table.data();
+}
+
+// Im2Col of nb images img floats apart into col (rows, nb P), image n at
+// column n P.
+void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb, float* col) {
+  const int64_t cols = nb * g.pixels();
+  if (!UsesIndexTable(g, nb, img)) {
+    for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * g.pixels());
+    return;
+  }
+  const int32_t* __restrict table = IndexTable(g, nb, img);
+  for (int64_t c = 0; c < g.c; ++c)
+    for (int64_t ki = 0; ki < g.k; ++ki)
+      for (int64_t kj = 0; kj < g.k; ++kj) {
+        float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+        const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+        for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
+      }
+}
+
+// Col2Im of col (rows, nb P) into nb images img floats apart.
+void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, int64_t img) {
+  const int64_t cols = nb * g.pixels();
+  if (!UsesIndexTable(g, nb, img)) {
+    for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * g.pixels(), imgs + n * img);
+    return;
+  }
+  const int32_t* __restrict table = IndexTable(g, nb, img);
+  for (int64_t c = 0; c < g.c; ++c)
+    for (int64_t ki = 0; ki < g.k; ++ki)
+      for (int64_t kj = 0; kj < g.k; ++kj) {
+        const float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+        float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+        for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
+      }
+}
+
 // (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
 void BatchToCols(const float* x, int64_t nb, int64_t ch, int64_t pix, float* cols) {
   for (int64_t n = 0; n < nb; ++n)
@@ -300,12 +361,12 @@ void Conv2dBackward(Tape& tape, const Node& node) {
     }
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     if (dw != nullptr) {
-      for (int64_t n = 0; n < nb; ++n) Im2Col(g, nx.value + (n0 + n) * img, col, cols, n * pix);
+      Im2ColImages(g, nx.value + n0 * img, img, nb, col);
       Gemm(false, true, o, kk, cols, dyc, cols, col, cols, 1.0f, dws.For(t), kk);  // dW (O, K) += dY col^T
     }
     if (dx != nullptr) {
       Gemm(true, false, kk, cols, o, nw.value, kk, dyc, cols, 0.0f, col, cols);  // dcol (K, nb P) = W^T dY
-      for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, dx + (n0 + n) * img);
+      Col2ImImages(g, col, nb, dx + n0 * img, img);
     }
   });
   dws.AddPartials();
@@ -346,7 +407,7 @@ Var Conv2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation activatio
   ForEachTile(n_total, tile, TileThreads(n_total, tile), [&](int, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
-    for (int64_t n = 0; n < nb; ++n) Im2Col(g, xv + (n0 + n) * g.c * g.h * g.w, col, cols, n * pix);
+    Im2ColImages(g, xv + n0 * g.c * g.h * g.w, g.c * g.h * g.w, nb, col);
     float* yc = Scratch(0, o * cols);                               // Y: (O, nb P)
     Gemm(false, false, o, cols, kk, wv, kk, col, cols, 0.0f, yc, cols);  // Y (O, nb P) = W col
     if (activation == ConvActivation::kRelu) {
@@ -421,15 +482,15 @@ void ConvTranspose2dBackward(Tape& tape, const Node& node) {
   ForEachTile(n_total, tile, nt, [&](int t, int64_t n0, int64_t nb) {
     const int64_t cols = nb * pix;
     float* dcol = Scratch(1, kk * cols);                            // dcol: (K, nb P)
-    for (int64_t n = 0; n < nb; ++n) {
-      const float* dy = node.grad + (n0 + n) * out_img;
-      if (relu) {
-        float* masked = Scratch(2, out_img);  // this thread's
-        MaskImageGrad(dy, node.value + (n0 + n) * out_img, g.c, g.h * g.w, masked, g.h * g.w, parts + (n0 + n) * g.c);
-        dy = masked;
-      }
-      Im2Col(g, dy, dcol, cols, n * pix);
+    const float* dy = node.grad + n0 * out_img;
+    if (relu) {
+      float* masked = Scratch(2, nb * out_img);  // this thread's
+      for (int64_t n = 0; n < nb; ++n)
+        MaskImageGrad(dy + n * out_img, node.value + (n0 + n) * out_img, g.c, g.h * g.w, masked + n * out_img, g.h * g.w,
+                      parts + (n0 + n) * g.c);
+      dy = masked;
     }
+    Im2ColImages(g, dy, out_img, nb, dcol);
     float* xc = Scratch(0, c * cols);                               // X / dX: (C, nb P)
     if (dw != nullptr) {
       BatchToCols(nx.value + n0 * c * pix, nb, c, pix, xc);
@@ -494,12 +555,12 @@ Var ConvTranspose2d(Var x, Var w, Var bias, int stride, int pad, ConvActivation 
     BatchToCols(xv + n0 * c * pix, nb, c, pix, xc);
     float* col = Scratch(1, kk * cols);                             // col: (K, nb P)
     Gemm(true, false, kk, cols, c, wv, kk, xc, cols, 0.0f, col, cols);  // col (K, nb P) = W^T X
-    for (int64_t n = 0; n < nb; ++n) {
-      float* img = yv + (n0 + n) * out_img;                         // (O, Ho, Wo)
-      for (int64_t oc = 0; oc < o; ++oc) std::fill(img + oc * ho * wo, img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);
-      Col2Im(g, col, cols, n * pix, img);
-      if (relu) ReluInPlace(img, out_img);                          // while the image is in cache
-    }
+    float* imgs = yv + n0 * out_img;                                // nb x (O, Ho, Wo)
+    for (int64_t n = 0; n < nb; ++n)
+      for (int64_t oc = 0; oc < o; ++oc)
+        std::fill(imgs + n * out_img + oc * ho * wo, imgs + n * out_img + (oc + 1) * ho * wo, bv ? bv[oc] : 0.0f);
+    Col2ImImages(g, col, nb, imgs, out_img);
+    if (relu) ReluInPlace(imgs, nb * out_img);                      // while the tile is in cache
   });
   return y;
 }

@@ -264,6 +264,67 @@ TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {
   REQUIRE_THROWS_AS(Conv2d(x, t.Full({1, 2, 2, 2}, 1.0f), Var(), 1, 0), std::logic_error);
 }
 
+TEST_CASE("narrow and wide convolutions match direct sums in values and gradients", "[ad][conv]") {
+  // Outputs 8 pixels wide or narrower (without padding) take the index-table
+  // path, wider ones the row path; tiles of several images, one thread and two.
+  const int threads_before = NumThreads();
+  Rng rng(31);
+  struct Case { int64_t n, c, h, o, k, s; };
+  for (const Case& cs : {Case{7, 5, 14, 6, 4, 2}, Case{9, 4, 6, 3, 4, 2}, Case{3, 3, 40, 4, 4, 2}, Case{5, 2, 9, 3, 3, 1}}) {
+    const int64_t ho = (cs.h - cs.k) / cs.s + 1;
+    INFO("n " << cs.n << " c " << cs.c << " h " << cs.h << " k " << cs.k << " s " << cs.s << " -> " << ho);
+    for (bool transposed : {false, true}) {
+      INFO((transposed ? "conv_transpose2d" : "conv2d"));
+      // The conv maps image (c, h, h) to output (o, ho, ho); the transposed
+      // conv maps that output space back: x (n, o, ho, ho) -> y (n, c, h, h).
+      Parameter x = RandParam(transposed ? Shape{cs.n, cs.o, ho, ho} : Shape{cs.n, cs.c, cs.h, cs.h}, rng);
+      Parameter w = RandParam({cs.o, cs.c, cs.k, cs.k}, rng);  // conv (O, C, k, k); transposed (its C = o, its O = c)
+      const Shape ys = transposed ? Shape{cs.n, cs.c, cs.h, cs.h} : Shape{cs.n, cs.o, ho, ho};
+      Rng weights(4);
+      const Tensor r = Tensor::Uniform(ys, weights, -1.0f, 1.0f);
+      // Direct sums: each (image, out channel, in channel, tap, output pixel)
+      // term of the conv, in the double precision.
+      std::vector<double> y(static_cast<size_t>(ys.numel()), 0.0), dx(static_cast<size_t>(x.value.numel()), 0.0),
+          dw(static_cast<size_t>(w.value.numel()), 0.0);
+      for (int64_t n = 0; n < cs.n; ++n)
+        for (int64_t o = 0; o < cs.o; ++o)
+          for (int64_t c = 0; c < cs.c; ++c)
+            for (int64_t ki = 0; ki < cs.k; ++ki)
+              for (int64_t kj = 0; kj < cs.k; ++kj)
+                for (int64_t oh = 0; oh < ho; ++oh)
+                  for (int64_t ow = 0; ow < ho; ++ow) {
+                    const int64_t image = ((n * cs.c + c) * cs.h + oh * cs.s + ki) * cs.h + ow * cs.s + kj;
+                    const int64_t out = ((n * cs.o + o) * ho + oh) * ho + ow;
+                    const int64_t tap = ((o * cs.c + c) * cs.k + ki) * cs.k + kj;
+                    const int64_t xi = transposed ? out : image, yi = transposed ? image : out;
+                    y[yi] += static_cast<double>(x.value.data()[xi]) * w.value.data()[tap];
+                    dx[xi] += static_cast<double>(r.data()[yi]) * w.value.data()[tap];
+                    dw[tap] += static_cast<double>(r.data()[yi]) * x.value.data()[xi];
+                  }
+      for (int threads : {1, 2}) {
+        INFO(threads << " threads");
+        SetNumThreads(threads);
+        x.grad.Fill(0.0f);
+        w.grad.Fill(0.0f);
+        Tape t;
+        Var out = transposed ? ConvTranspose2d(t.Param(x), t.Param(w), Var(), static_cast<int>(cs.s), 0)
+                             : Conv2d(t.Param(x), t.Param(w), Var(), static_cast<int>(cs.s), 0);
+        REQUIRE(out.shape() == ys);
+        t.Backward(SumAll(Mul(out, t.Constant(r))));
+        auto near = [](const std::vector<double>& want, const float* got) {
+          double worst = 0.0;
+          for (size_t i = 0; i < want.size(); ++i) worst = std::max(worst, std::abs(want[i] - got[i]) / (1.0 + std::abs(want[i])));
+          return worst;
+        };
+        CHECK(near(y, out.data()) < 1e-5);
+        CHECK(near(dx, x.grad.data()) < 1e-5);
+        CHECK(near(dw, w.grad.data()) < 1e-5);
+      }
+    }
+  }
+  SetNumThreads(threads_before);
+}
+
 TEST_CASE("tape: accumulation, skipping, no-grad and reuse", "[ad][tape]") {
   Parameter w({2, 2});
   w.value = Tensor({2, 2}, {1, 2, 3, 4});
