@@ -362,6 +362,29 @@ TEST_CASE("tape: accumulation, skipping, no-grad and reuse", "[ad][tape]") {
   REQUIRE(w.grad.vec() == std::vector<float>{1, 2, 3, 4});
 }
 
+TEST_CASE("a reused tape zeroes large gradient buffers over two threads", "[ad][tape][threads]") {
+  // A gradient buffer of several MiB is cleared block by block on every
+  // thread; after Reset the arena still holds the last step's gradients, so
+  // a block left out would add them in again. 1.3M floats: not a whole
+  // number of blocks.
+  const int threads_before = NumThreads();
+  SetNumThreads(2);
+  Rng rng(17);
+  Parameter x = RandParam({1300001}, rng);
+  Tape tape;
+  for (int step = 0; step < 3; ++step) {
+    x.grad.Fill(0.0f);
+    tape.Reset();
+    Var y = MulScalar(tape.Param(x), 2.0f);  // its gradient lives in the arena
+    tape.Backward(SumAll(Square(y)));         // dL/dx = 2 * 2 y = 8 x
+    int64_t wrong = 0;
+    for (int64_t i = 0; i < x.value.numel(); ++i) wrong += x.grad.data()[i] != 8.0f * x.value.data()[i];
+    INFO("step " << step);
+    REQUIRE(wrong == 0);
+  }
+  SetNumThreads(threads_before);
+}
+
 TEST_CASE("results are identical run to run with two threads", "[ad][threads]") {
   SetNumThreads(2);
   Rng rng(9);
