@@ -3,7 +3,6 @@
 #include <omp.h>
 
 #include <Eigen/Core>
-#include <algorithm>
 #include <cstdlib>
 #include <cstring>
 
@@ -157,29 +156,12 @@ Var Tape::AppendNode(const Shape& shape, const Var* begin, const Var* end, Backw
   return Var(this, static_cast<int>(nodes_.size()) - 1);
 }
 
-namespace {
-// Zeroes n floats; large buffers (activation gradients of a whole batch,
-// 10-100 MB) on every thread, since a single thread's memset left the
-// other core idle for several percent of a training step.
-void ZeroFloats(float* p, int64_t n) {
-  constexpr int64_t kBlock = int64_t{1} << 18;  // 1 MiB
-  const int64_t blocks = (n + kBlock - 1) / kBlock;
-  if (blocks < 4 || omp_in_parallel() || omp_get_max_threads() == 1) {
-    std::memset(p, 0, static_cast<size_t>(n) * 4);
-    return;
-  }
-#pragma omp parallel for schedule(static)
-  for (int64_t b = 0; b < blocks; ++b)
-    std::memset(p + b * kBlock, 0, static_cast<size_t>(std::min(kBlock, n - b * kBlock)) * 4);
-}
-}  // namespace
-
 float* Tape::InputGrad(const Node& n, int i) {
   Node& in = nodes_[static_cast<size_t>(input_ids_[n.input_begin + i])];
   if (!in.requires_grad) return nullptr;
   if (in.grad == nullptr) {
     in.grad = arena_->Alloc(in.shape.numel());
-    ZeroFloats(in.grad, in.shape.numel());
+    std::memset(in.grad, 0, static_cast<size_t>(in.shape.numel()) * 4);
   }
   return in.grad;
 }

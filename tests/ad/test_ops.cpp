@@ -362,11 +362,9 @@ TEST_CASE("tape: accumulation, skipping, no-grad and reuse", "[ad][tape]") {
   REQUIRE(w.grad.vec() == std::vector<float>{1, 2, 3, 4});
 }
 
-TEST_CASE("a reused tape zeroes large gradient buffers over two threads", "[ad][tape][threads]") {
-  // A gradient buffer of several MiB is cleared block by block on every
-  // thread; after Reset the arena still holds the last step's gradients, so
-  // a block left out would add them in again. 1.3M floats: not a whole
-  // number of blocks.
+TEST_CASE("a reused tape starts every gradient buffer from zero", "[ad][tape][threads]") {
+  // After Reset the arena still holds the last step's gradients (5 MB of
+  // them here); any part of a buffer not cleared would add them in again.
   const int threads_before = NumThreads();
   SetNumThreads(2);
   Rng rng(17);
