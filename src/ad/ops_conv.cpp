@@ -87,7 +87,7 @@ struct WeightGradPartials {
 // Reused scratch of the calling thread (ops run one at a time on a thread,
 // a tile at a time in it); grows to the largest need.
 float* Scratch(int slot, int64_t n) {
-  thread_local std::vector<float, CacheAlignedAllocator<float>> bufs[3];  // aligned: see tensor.h
+  thread_local std::vector<float, CacheAlignedAllocator<float>> bufs[4];  // aligned: see tensor.h
   auto& b = bufs[slot];
   if (static_cast<int64_t>(b.size()) < n) b.resize(static_cast<size_t>(n));
   return b.data();
@@ -198,10 +198,91 @@ const int32_t* IndexTable(const ConvGeom& g, int64_t nb, int64_t img) {
   return table.data();
 }
 
+// Wide outputs of a strided convolution without padding read (and Col2Im
+// adds into) an image whose rows are split into their stride phases:
+// columns 0, s, 2s, ... first, then 1, s + 1, ..., and so on. Tap kj of
+// output column ow is input column ow s + kj, which is entry ow + kj / s of
+// phase kj % s: every output row becomes a contiguous copy (or add) instead
+// of a strided gather, and the split and its merge back cost one pass over
+// an image that is in cache. Same values, same order of adds.
+bool UsesPhaseSplit(const ConvGeom& g) { return g.p == 0 && g.s >= 2; }
+
+// Where phase q of a row of w columns starts in the split row.
+int64_t PhaseStart(int64_t w, int64_t s, int64_t q) {
+  int64_t start = 0;
+  for (int64_t r = 0; r < q; ++r) start += (w - r + s - 1) / s;
+  return start;
+}
+
+// split[row, PhaseStart(q) + i] = img[row, q + i s] (kMerge: the way back).
+// Stride 2, the model's, interleaves two phases in one loop that vectorises.
+template <bool kMerge>
+void SplitPhases(const ConvGeom& g, const float* from, float* to) {
+  const int64_t rows = g.c * g.h, w = g.w;
+  if (g.s == 2) {
+    const int64_t e = (w + 1) / 2;  // even columns
+    for (int64_t r = 0; r < rows; ++r) {
+      const float* __restrict in = from + r * w;
+      float* __restrict out = to + r * w;
+      for (int64_t i = 0; i < w / 2; ++i) {
+        if constexpr (kMerge) {
+          out[2 * i] = in[i];
+          out[2 * i + 1] = in[e + i];
+        } else {
+          out[i] = in[2 * i];
+          out[e + i] = in[2 * i + 1];
+        }
+      }
+      if (w % 2 == 1) {
+        if constexpr (kMerge) {
+          out[w - 1] = in[e - 1];
+        } else {
+          out[e - 1] = in[w - 1];
+        }
+      }
+    }
+    return;
+  }
+  for (int64_t q = 0; q < g.s; ++q) {
+    const int64_t start = PhaseStart(w, g.s, q), len = (w - q + g.s - 1) / g.s;
+    for (int64_t r = 0; r < rows; ++r) {
+      const float* __restrict in = from + r * w;
+      float* __restrict out = to + r * w;
+      for (int64_t i = 0; i < len; ++i) {
+        if constexpr (kMerge) {
+          out[q + i * g.s] = in[start + i];
+        } else {
+          out[start + i] = in[q + i * g.s];
+        }
+      }
+    }
+  }
+}
+
+// The image's first row of tap (c, ki, kj) in the split layout.
+inline int64_t SplitTap(const ConvGeom& g, int64_t c, int64_t ki, int64_t kj) {
+  return (c * g.h + ki) * g.w + PhaseStart(g.w, g.s, kj % g.s) + kj / g.s;
+}
+
 // Im2Col of nb images img floats apart into col (rows, nb P), image n at
 // column n P.
 void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb, float* col) {
   const int64_t cols = nb * g.pixels();
+  if (!UsesIndexTable(g, nb, img) && UsesPhaseSplit(g)) {
+    float* split = Scratch(3, img);
+    for (int64_t n = 0; n < nb; ++n) {
+      SplitPhases<false>(g, imgs + n * img, split);
+      for (int64_t c = 0; c < g.c; ++c)
+        for (int64_t ki = 0; ki < g.k; ++ki)
+          for (int64_t kj = 0; kj < g.k; ++kj) {
+            float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * g.pixels();
+            const float* tap = split + SplitTap(g, c, ki, kj);
+            for (int64_t oh = 0; oh < g.ho; ++oh)
+              std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
+          }
+    }
+    return;
+  }
   if (!UsesIndexTable(g, nb, img)) {
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * g.pixels());
     return;
@@ -219,6 +300,25 @@ void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb,
 // Col2Im of col (rows, nb P) into nb images img floats apart.
 void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, int64_t img) {
   const int64_t cols = nb * g.pixels();
+  if (!UsesIndexTable(g, nb, img) && UsesPhaseSplit(g)) {
+    float* split = Scratch(3, img);
+    for (int64_t n = 0; n < nb; ++n) {
+      SplitPhases<false>(g, imgs + n * img, split);
+      for (int64_t c = 0; c < g.c; ++c)
+        for (int64_t ki = 0; ki < g.k; ++ki)
+          for (int64_t kj = 0; kj < g.k; ++kj) {
+            const float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * g.pixels();
+            float* tap = split + SplitTap(g, c, ki, kj);
+            for (int64_t oh = 0; oh < g.ho; ++oh) {
+              const float* __restrict in = row + oh * g.wo;
+              float* __restrict out = tap + oh * g.s * g.w;
+              for (int64_t ow = 0; ow < g.wo; ++ow) out[ow] += in[ow];
+            }
+          }
+      SplitPhases<true>(g, split, imgs + n * img);
+    }
+    return;
+  }
   if (!UsesIndexTable(g, nb, img)) {
     for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * g.pixels(), imgs + n * img);
     return;

@@ -266,11 +266,16 @@ TEST_CASE("conv2d matches a hand-computed output", "[ad][conv]") {
 
 TEST_CASE("narrow and wide convolutions match direct sums in values and gradients", "[ad][conv]") {
   // Outputs 8 pixels wide or narrower (without padding) take the index-table
-  // path, wider ones the row path; tiles of several images, one thread and two.
+  // path, wider ones the phase-split path; tiles of several images, one
+  // thread and two. (Padded convolutions take the row path: the gradcheck
+  // and tile tests.)
   const int threads_before = NumThreads();
   Rng rng(31);
   struct Case { int64_t n, c, h, o, k, s; };
-  for (const Case& cs : {Case{7, 5, 14, 6, 4, 2}, Case{9, 4, 6, 3, 4, 2}, Case{3, 3, 40, 4, 4, 2}, Case{5, 2, 9, 3, 3, 1}}) {
+  // Narrow: 6, 2 and 7 (stride 1) pixels a row; wide: strides 2 and 3 over
+  // even and odd image widths (rows split into their stride phases).
+  for (const Case& cs : {Case{7, 5, 14, 6, 4, 2}, Case{9, 4, 6, 3, 4, 2}, Case{5, 2, 9, 3, 3, 1}, Case{3, 3, 40, 4, 4, 2},
+                         Case{2, 3, 31, 4, 5, 2}, Case{2, 2, 30, 3, 6, 2}, Case{2, 2, 50, 3, 5, 3}}) {
     const int64_t ho = (cs.h - cs.k) / cs.s + 1;
     INFO("n " << cs.n << " c " << cs.c << " h " << cs.h << " k " << cs.k << " s " << cs.s << " -> " << ho);
     for (bool transposed : {false, true}) {
