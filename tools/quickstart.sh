@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The main job on a fresh machine: install what is missing, build, train
 # NFRL+SC on the Town03 analogue with the default config (configs/nfrl_sc.json,
-# 9000 environment steps, about 10 minutes on 2 cores), then evaluate the trained policy on Town03-06,
+# 9000 environment steps, about 6 minutes on 2 cores), then evaluate the trained policy on Town03-06,
 # print the metrics table, the imagined-vs-real probe and the learning curves.
 # The run lands in runs/quickstart/ (metrics.jsonl, checkpoint/, previews/);
 # run again to start afresh.
