@@ -265,49 +265,56 @@ inline int64_t SplitTap(const ConvGeom& g, int64_t c, int64_t ki, int64_t kj) {
 }
 
 // Im2Col of nb images img floats apart into col (rows, nb P), image n at
-// column n P.
+// column n P: through the index table, the phase split or row by row.
 void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb, float* col) {
-  const int64_t cols = nb * g.pixels();
-  if (!UsesIndexTable(g, nb, img) && UsesPhaseSplit(g)) {
+  const int64_t pix = g.pixels(), cols = nb * pix;
+  if (UsesIndexTable(g, nb, img)) {
+    const int32_t* __restrict table = IndexTable(g, nb, img);
+    for (int64_t c = 0; c < g.c; ++c)
+      for (int64_t ki = 0; ki < g.k; ++ki)
+        for (int64_t kj = 0; kj < g.k; ++kj) {
+          float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+          const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+          for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
+        }
+  } else if (UsesPhaseSplit(g)) {
     float* split = Scratch(3, img);
     for (int64_t n = 0; n < nb; ++n) {
       SplitPhases<false>(g, imgs + n * img, split);
       for (int64_t c = 0; c < g.c; ++c)
         for (int64_t ki = 0; ki < g.k; ++ki)
           for (int64_t kj = 0; kj < g.k; ++kj) {
-            float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * g.pixels();
+            float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
             const float* tap = split + SplitTap(g, c, ki, kj);
             for (int64_t oh = 0; oh < g.ho; ++oh)
               std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
           }
     }
-    return;
+  } else {
+    for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * pix);
   }
-  if (!UsesIndexTable(g, nb, img)) {
-    for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * g.pixels());
-    return;
-  }
-  const int32_t* __restrict table = IndexTable(g, nb, img);
-  for (int64_t c = 0; c < g.c; ++c)
-    for (int64_t ki = 0; ki < g.k; ++ki)
-      for (int64_t kj = 0; kj < g.k; ++kj) {
-        float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
-        const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-        for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
-      }
 }
 
-// Col2Im of col (rows, nb P) into nb images img floats apart.
+// Col2Im of col (rows, nb P) into nb images img floats apart, the same ways.
 void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, int64_t img) {
-  const int64_t cols = nb * g.pixels();
-  if (!UsesIndexTable(g, nb, img) && UsesPhaseSplit(g)) {
+  const int64_t pix = g.pixels(), cols = nb * pix;
+  if (UsesIndexTable(g, nb, img)) {
+    const int32_t* __restrict table = IndexTable(g, nb, img);
+    for (int64_t c = 0; c < g.c; ++c)
+      for (int64_t ki = 0; ki < g.k; ++ki)
+        for (int64_t kj = 0; kj < g.k; ++kj) {
+          const float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+          float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+          for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
+        }
+  } else if (UsesPhaseSplit(g)) {
     float* split = Scratch(3, img);
     for (int64_t n = 0; n < nb; ++n) {
       SplitPhases<false>(g, imgs + n * img, split);
       for (int64_t c = 0; c < g.c; ++c)
         for (int64_t ki = 0; ki < g.k; ++ki)
           for (int64_t kj = 0; kj < g.k; ++kj) {
-            const float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * g.pixels();
+            const float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
             float* tap = split + SplitTap(g, c, ki, kj);
             for (int64_t oh = 0; oh < g.ho; ++oh) {
               const float* __restrict in = row + oh * g.wo;
@@ -317,20 +324,9 @@ void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, 
           }
       SplitPhases<true>(g, split, imgs + n * img);
     }
-    return;
+  } else {
+    for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, imgs + n * img);
   }
-  if (!UsesIndexTable(g, nb, img)) {
-    for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * g.pixels(), imgs + n * img);
-    return;
-  }
-  const int32_t* __restrict table = IndexTable(g, nb, img);
-  for (int64_t c = 0; c < g.c; ++c)
-    for (int64_t ki = 0; ki < g.k; ++ki)
-      for (int64_t kj = 0; kj < g.k; ++kj) {
-        const float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
-        float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-        for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
-      }
 }
 
 // (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
