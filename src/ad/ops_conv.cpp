@@ -172,14 +172,6 @@ void Col2Im(const ConvGeom& g, const float* col, int64_t ld, int64_t off, float*
       }
 }
 
-// f(r, c, ki, kj) for every row r = (c k + ki) k + kj of the column matrix.
-template <class F>
-inline void ForEachTap(const ConvGeom& g, F&& f) {
-  for (int64_t c = 0; c < g.c; ++c)
-    for (int64_t ki = 0; ki < g.k; ++ki)
-      for (int64_t kj = 0; kj < g.k; ++kj) f((c * g.k + ki) * g.k + kj, c, ki, kj);
-}
-
 // Narrow outputs (the deep encoder layers, 6 and 2 pixels a row; the
 // decoder's 5) go through an index table instead: a row of 2-6 floats costs
 // Im2Col's per-row work (window bounds, zero fill, stride dispatch) for
@@ -278,21 +270,25 @@ void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb,
   const int64_t pix = g.pixels(), cols = nb * pix;
   if (UsesIndexTable(g, nb, img)) {
     const int32_t* __restrict table = IndexTable(g, nb, img);
-    ForEachTap(g, [&](int64_t r, int64_t c, int64_t ki, int64_t kj) {
-      float* __restrict row = col + r * cols;
-      const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-      for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
-    });
+    for (int64_t c = 0; c < g.c; ++c)
+      for (int64_t ki = 0; ki < g.k; ++ki)
+        for (int64_t kj = 0; kj < g.k; ++kj) {
+          float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+          const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+          for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
+        }
   } else if (UsesPhaseSplit(g)) {
     float* split = Scratch(3, img);
     for (int64_t n = 0; n < nb; ++n) {
       SplitPhases<false>(g, imgs + n * img, split);
-      ForEachTap(g, [&](int64_t r, int64_t c, int64_t ki, int64_t kj) {
-        float* row = col + r * cols + n * pix;
-        const float* tap = split + SplitTap(g, c, ki, kj);
-        for (int64_t oh = 0; oh < g.ho; ++oh)
-          std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
-      });
+      for (int64_t c = 0; c < g.c; ++c)
+        for (int64_t ki = 0; ki < g.k; ++ki)
+          for (int64_t kj = 0; kj < g.k; ++kj) {
+            float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
+            const float* tap = split + SplitTap(g, c, ki, kj);
+            for (int64_t oh = 0; oh < g.ho; ++oh)
+              std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
+          }
     }
   } else {
     for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * pix);
@@ -304,24 +300,28 @@ void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, 
   const int64_t pix = g.pixels(), cols = nb * pix;
   if (UsesIndexTable(g, nb, img)) {
     const int32_t* __restrict table = IndexTable(g, nb, img);
-    ForEachTap(g, [&](int64_t r, int64_t c, int64_t ki, int64_t kj) {
-      const float* __restrict row = col + r * cols;
-      float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-      for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
-    });
+    for (int64_t c = 0; c < g.c; ++c)
+      for (int64_t ki = 0; ki < g.k; ++ki)
+        for (int64_t kj = 0; kj < g.k; ++kj) {
+          const float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+          float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+          for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
+        }
   } else if (UsesPhaseSplit(g)) {
     float* split = Scratch(3, img);
     for (int64_t n = 0; n < nb; ++n) {
       SplitPhases<false>(g, imgs + n * img, split);
-      ForEachTap(g, [&](int64_t r, int64_t c, int64_t ki, int64_t kj) {
-        const float* row = col + r * cols + n * pix;
-        float* tap = split + SplitTap(g, c, ki, kj);
-        for (int64_t oh = 0; oh < g.ho; ++oh) {
-          const float* __restrict in = row + oh * g.wo;
-          float* __restrict out = tap + oh * g.s * g.w;
-          for (int64_t ow = 0; ow < g.wo; ++ow) out[ow] += in[ow];
-        }
-      });
+      for (int64_t c = 0; c < g.c; ++c)
+        for (int64_t ki = 0; ki < g.k; ++ki)
+          for (int64_t kj = 0; kj < g.k; ++kj) {
+            const float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
+            float* tap = split + SplitTap(g, c, ki, kj);
+            for (int64_t oh = 0; oh < g.ho; ++oh) {
+              const float* __restrict in = row + oh * g.wo;
+              float* __restrict out = tap + oh * g.s * g.w;
+              for (int64_t ow = 0; ow < g.wo; ++ow) out[ow] += in[ow];
+            }
+          }
       SplitPhases<true>(g, split, imgs + n * img);
     }
   } else {
