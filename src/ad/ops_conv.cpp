@@ -14,6 +14,7 @@
 // run.
 #include <algorithm>
 #include <cstring>
+#include <type_traits>
 
 #include "egads/ad/ops.h"
 #include "egads/common/error.h"
@@ -264,18 +265,29 @@ inline int64_t SplitTap(const ConvGeom& g, int64_t c, int64_t ki, int64_t kj) {
   return (c * g.h + ki) * g.w + PhaseStart(g.w, g.s, kj % g.s) + kj / g.s;
 }
 
-// Im2Col of nb images img floats apart into col (rows, nb P), image n at
-// column n P: through the index table, the phase split or row by row.
-void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb, float* col) {
+// Both directions between nb images img floats apart and col (rows, nb P),
+// image n at column n P: kToCols gathers the images' taps into col (Im2Col),
+// otherwise col is added back into the images (Col2Im, its adjoint). Narrow
+// outputs go through the index table, wide strided ones through the phase
+// split, the rest row by row.
+template <bool kToCols>
+void MoveTaps(const ConvGeom& g, std::conditional_t<kToCols, const float*, float*> imgs, int64_t img, int64_t nb,
+              std::conditional_t<kToCols, float*, const float*> col) {
   const int64_t pix = g.pixels(), cols = nb * pix;
   if (UsesIndexTable(g, nb, img)) {
     const int32_t* __restrict table = IndexTable(g, nb, img);
     for (int64_t c = 0; c < g.c; ++c)
       for (int64_t ki = 0; ki < g.k; ++ki)
         for (int64_t kj = 0; kj < g.k; ++kj) {
-          float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
-          const float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-          for (int64_t j = 0; j < cols; ++j) row[j] = tap[table[j]];
+          auto* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
+          auto* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
+          for (int64_t j = 0; j < cols; ++j) {
+            if constexpr (kToCols) {
+              row[j] = tap[table[j]];
+            } else {
+              tap[table[j]] += row[j];  // one column per pixel of a row: no clash
+            }
+          }
         }
   } else if (UsesPhaseSplit(g)) {
     float* split = Scratch(3, img);
@@ -284,49 +296,37 @@ void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb,
       for (int64_t c = 0; c < g.c; ++c)
         for (int64_t ki = 0; ki < g.k; ++ki)
           for (int64_t kj = 0; kj < g.k; ++kj) {
-            float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
-            const float* tap = split + SplitTap(g, c, ki, kj);
-            for (int64_t oh = 0; oh < g.ho; ++oh)
-              std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
+            auto* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
+            float* tap = split + SplitTap(g, c, ki, kj);
+            for (int64_t oh = 0; oh < g.ho; ++oh) {
+              if constexpr (kToCols) {
+                std::memcpy(row + oh * g.wo, tap + oh * g.s * g.w, static_cast<size_t>(g.wo) * 4);
+              } else {
+                const float* __restrict in = row + oh * g.wo;
+                float* __restrict out = tap + oh * g.s * g.w;
+                for (int64_t ow = 0; ow < g.wo; ++ow) out[ow] += in[ow];
+              }
+            }
           }
+      if constexpr (!kToCols) SplitPhases<true>(g, split, imgs + n * img);
     }
   } else {
-    for (int64_t n = 0; n < nb; ++n) Im2Col(g, imgs + n * img, col, cols, n * pix);
+    for (int64_t n = 0; n < nb; ++n) {
+      if constexpr (kToCols) {
+        Im2Col(g, imgs + n * img, col, cols, n * pix);
+      } else {
+        Col2Im(g, col, cols, n * pix, imgs + n * img);
+      }
+    }
   }
 }
 
-// Col2Im of col (rows, nb P) into nb images img floats apart, the same ways.
+// Im2Col of nb images into col (rows, nb P), and Col2Im back.
+void Im2ColImages(const ConvGeom& g, const float* imgs, int64_t img, int64_t nb, float* col) {
+  MoveTaps<true>(g, imgs, img, nb, col);
+}
 void Col2ImImages(const ConvGeom& g, const float* col, int64_t nb, float* imgs, int64_t img) {
-  const int64_t pix = g.pixels(), cols = nb * pix;
-  if (UsesIndexTable(g, nb, img)) {
-    const int32_t* __restrict table = IndexTable(g, nb, img);
-    for (int64_t c = 0; c < g.c; ++c)
-      for (int64_t ki = 0; ki < g.k; ++ki)
-        for (int64_t kj = 0; kj < g.k; ++kj) {
-          const float* __restrict row = col + ((c * g.k + ki) * g.k + kj) * cols;
-          float* __restrict tap = imgs + (c * g.h + ki) * g.w + kj;
-          for (int64_t j = 0; j < cols; ++j) tap[table[j]] += row[j];  // one column per pixel of a row: no clash
-        }
-  } else if (UsesPhaseSplit(g)) {
-    float* split = Scratch(3, img);
-    for (int64_t n = 0; n < nb; ++n) {
-      SplitPhases<false>(g, imgs + n * img, split);
-      for (int64_t c = 0; c < g.c; ++c)
-        for (int64_t ki = 0; ki < g.k; ++ki)
-          for (int64_t kj = 0; kj < g.k; ++kj) {
-            const float* row = col + ((c * g.k + ki) * g.k + kj) * cols + n * pix;
-            float* tap = split + SplitTap(g, c, ki, kj);
-            for (int64_t oh = 0; oh < g.ho; ++oh) {
-              const float* __restrict in = row + oh * g.wo;
-              float* __restrict out = tap + oh * g.s * g.w;
-              for (int64_t ow = 0; ow < g.wo; ++ow) out[ow] += in[ow];
-            }
-          }
-      SplitPhases<true>(g, split, imgs + n * img);
-    }
-  } else {
-    for (int64_t n = 0; n < nb; ++n) Col2Im(g, col, cols, n * pix, imgs + n * img);
-  }
+  MoveTaps<false>(g, imgs, img, nb, col);
 }
 
 // (nb, ch, P) block of a batch tensor <-> (ch, nb*P) GEMM layout.
