@@ -1,6 +1,7 @@
 #include "egads/train/study.h"
 
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
@@ -22,6 +23,22 @@ double Median(std::vector<double> v) {
   std::sort(v.begin(), v.end());
   const size_t n = v.size();
   return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+// "0.44 ± 0.07": a rate over n episodes with its standard error sqrt(p (1 - p) / n).
+std::string RateWithError(double p, int64_t n) {
+  const double se = n > 0 ? std::sqrt(std::max(0.0, p * (1.0 - p)) / static_cast<double>(n)) : 0.0;
+  return FormatFixed(p, 2) + " ± " + FormatFixed(se, 2);
+}
+
+// "0.27 ± 0.24": the mean and the standard deviation over seeds ("0.44 ± —" for one).
+std::string MeanAndSd(const std::vector<double>& v) {
+  double mean = 0.0;
+  for (double x : v) mean += x / static_cast<double>(v.size());
+  if (v.size() < 2) return FormatFixed(mean, 2) + " ± —";
+  double ss = 0.0;
+  for (double x : v) ss += (x - mean) * (x - mean);
+  return FormatFixed(mean, 2) + " ± " + FormatFixed(std::sqrt(ss / static_cast<double>(v.size() - 1)), 2);
 }
 
 // RUN/final_eval.json: `egads eval --json` output, one network.
@@ -198,6 +215,32 @@ std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector
     } else {
       md << " " << FormatFixed(asd / finals, 1) << " / " << FormatFixed(off_road / finals, 2) << " / "
          << FormatFixed(collisions / finals, 2) << " / " << FormatFixed(stuck / finals, 2) << " (" << finals << ") |\n";
+    }
+  }
+  // Seed by seed: a config's final evaluations, each rate with its own
+  // standard error and the spread over seeds, so that a difference between
+  // configs can be read against both.
+  if (any_final) {
+    md << "\nFinal evaluations seed by seed (each rate ± its standard error over the run's episodes, "
+          "sqrt(p (1 - p) / n); over the seeds: mean ± standard deviation):\n\n"
+       << "| config | seeds | OR per seed | collision rate per seed | OR over seeds | collision rate over seeds |\n"
+       << "|---|---|---|---|---:|---:|\n";
+    for (const auto& [config, runs] : by_config) {
+      std::string seeds, off_road_cells, collision_cells;
+      std::vector<double> off_road, collisions;
+      for (const RunCurve* c : runs) {
+        const std::optional<Summary>& f = c->final_eval;
+        if (!f) continue;
+        const std::string sep = off_road.empty() ? "" : ", ";
+        seeds += sep + std::to_string(c->run.seed);
+        off_road_cells += sep + RateWithError(f->off_road_rate, f->episodes);
+        collision_cells += sep + RateWithError(f->collision_rate, f->episodes);
+        off_road.push_back(f->off_road_rate);
+        collisions.push_back(f->collision_rate);
+      }
+      if (off_road.empty()) continue;
+      md << "| " << config << " | " << seeds << " | " << off_road_cells << " | " << collision_cells << " | "
+         << MeanAndSd(off_road) << " | " << MeanAndSd(collisions) << " |\n";
     }
   }
   // Every round: how the episodes of each ended.

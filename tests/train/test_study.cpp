@@ -60,6 +60,7 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK_THAT(md, Catch::Contains("| nfrl_sc_s1 | 4000 | 20 / 2000 / 0.50 | 40 / 4000 / 1.00 | — |"));
   CHECK_THAT(md, Catch::Contains("nfrl_sc_s2 | 2000 (unfinished) | — | — | — |"));
   CHECK_THAT(md, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | — |"));  // no final evaluation yet
+  CHECK_THAT(md, !Catch::Contains("seed by seed"));
   // Every round, with how its episodes ended ("—": logged before the shares existed).
   CHECK_THAT(md, Catch::Contains("| stuck | destination |") &&
                      Catch::Contains("| nfrl_sc_s1 | 3000 | 30 | 40.0 | 0.10 | 0.20 | 0.30 | 0.10 |") &&
@@ -96,6 +97,7 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   CHECK(egads::StudyToJson(curves, {50})["runs"][0]["final_eval"]["OR"] == Approx(0.44));
   // Per config, the mean of the final evaluations there are.
   CHECK_THAT(with_final, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | 151.3 / 0.44 / 0.12 / 0.04 (1) |"));
+  CHECK_THAT(with_final, Catch::Contains("| nfrl_sc | 1 | 0.44 ± 0.07 | 0.12 ± 0.05 | 0.44 ± — | 0.12 ± — |"));
   egads::Summary other = final_summary;
   other.avg_safe_distance_m = 101.3;
   other.off_road_rate = 0.10;
@@ -103,8 +105,13 @@ TEST_CASE("study: first reach of each ASD threshold, tables, JSON and chart") {
   other.stuck_rate = 0.0;
   std::ofstream(b.dir + "/final_eval.json") << nlohmann::json{{"town03.net.xml", {{"summary", other.ToJson()}}}}.dump();
   curves[1] = egads::ReadRunCurve(b);
-  CHECK_THAT(egads::StudyMarkdown(curves, {50, 100, 200}),
-             Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | 126.3 / 0.27 / 0.16 / 0.02 (2) |"));
+  const std::string two_finals = egads::StudyMarkdown(curves, {50, 100, 200});
+  CHECK_THAT(two_finals, Catch::Contains("| nfrl_sc | 20 (1/2) | 40 (1/2) | — (0/2) | 126.3 / 0.27 / 0.16 / 0.02 (2) |"));
+  // Seed by seed: sqrt(0.44 0.56 / 50) = 0.070, sqrt(0.1 0.9 / 50) = 0.042,
+  // sqrt(0.12 0.88 / 50) = 0.046, sqrt(0.2 0.8 / 50) = 0.057; over the seeds
+  // OR 0.27 with sd 0.24 (|0.44 - 0.10| / sqrt 2), collisions 0.16 with 0.06.
+  CHECK_THAT(two_finals, Catch::Contains("| nfrl_sc | 1, 2 | 0.44 ± 0.07, 0.10 ± 0.04 | 0.12 ± 0.05, 0.20 ± 0.06 | "
+                                         "0.27 ± 0.24 | 0.16 ± 0.06 |"));
   fs::remove(b.dir + "/final_eval.json");
   curves[1] = egads::ReadRunCurve(b);
   // The best checkpoint's final evaluation (egads eval --best) gets a column and a row of its own.

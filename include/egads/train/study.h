@@ -70,7 +70,9 @@ nlohmann::json StudyToJson(const std::vector<RunCurve>& curves, const std::vecto
 // Markdown: one row per run (episodes / env steps / wall hours to each
 // threshold, "—" when not reached; the last round's ASD, DS, OR and collision
 // rate; the final evaluation's when any run has one), the per-config medians
-// over seeds, then every round of every run (and its final evaluation) with
+// over seeds, each config's final evaluations seed by seed (every rate with
+// its standard error over the run's episodes; mean and standard deviation
+// over the seeds), then every round of every run (and its final evaluation) with
 // the shares of episodes stuck and at the destination, which tell a policy
 // that drives its routes from one that keeps its lane by standing still.
 std::string StudyMarkdown(const std::vector<RunCurve>& curves, const std::vector<double>& thresholds_m);
