@@ -128,7 +128,7 @@ VehicleState DrivingEnv::StartPose() const {
 
 void DrivingEnv::PlaceEgo() {
   const VehicleState pose = ego_.State();
-  sumo_->PlaceVehicle(ego_id_, pose, MoveToXYMatchRadius(roads_, pose.Front()));
+  sumo_->PlaceVehicle(ego_id_, pose, MoveToXYTargetFor(roads_, pose.Front()));
 }
 
 void DrivingEnv::SpawnEgo() {

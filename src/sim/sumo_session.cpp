@@ -1,6 +1,9 @@
 #include "egads/sim/sumo_session.h"
 
+#include <algorithm>
 #include <cstdlib>
+#include <limits>
+#include <optional>
 #include <filesystem>
 
 #include "egads/common/error.h"
@@ -209,10 +212,67 @@ double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p) {
   return reach_all + 1.0;
 }
 
-void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose, double match_radius_m) {
+namespace {
+
+// The distance from p to the lane's centre line, or nullopt where the
+// nearest point is one of the line's two ends with p beyond it (or the line
+// has no length): the lanes moveToXY's mapping keeps (Helper::moveToXYMap,
+// SUMO 1.15, drops a lane whose nearest point is no perpendicular foot).
+std::optional<double> DistanceBeside(const Lane& lane, const Eigen::Vector2d& p) {
+  const std::vector<Eigen::Vector2d>& pts = lane.shape_m;
+  const size_t last = pts.size() - 2;
+  double best = std::numeric_limits<double>::max();
+  bool beyond_end = true;
+  for (size_t k = 0; k + 1 < pts.size(); ++k) {
+    const Eigen::Vector2d ab = pts[k + 1] - pts[k];
+    const double len2 = ab.squaredNorm();
+    if (len2 < 1e-12) continue;
+    const double t = (p - pts[k]).dot(ab) / len2;
+    const double d = (p - (pts[k] + std::clamp(t, 0.0, 1.0) * ab)).norm();
+    if (d < best) {
+      best = d;
+      beyond_end = (k == 0 && t < 0.0) || (k == last && t > 1.0);
+    }
+  }
+  if (beyond_end) return std::nullopt;
+  return best;
+}
+
+// The point at arc length s along a lane's centre line.
+Eigen::Vector2d PointAlong(const Lane& lane, double s) {
+  for (size_t k = 0; k + 1 < lane.shape_m.size(); ++k) {
+    const Eigen::Vector2d ab = lane.shape_m[k + 1] - lane.shape_m[k];
+    const double len = ab.norm();
+    if (s <= len || k + 2 == lane.shape_m.size()) return lane.shape_m[k] + (len > 0.0 ? std::min(s, len) / len : 0.0) * ab;
+    s -= len;
+  }
+  return lane.shape_m.back();
+}
+
+}  // namespace
+
+MoveToXYTarget MoveToXYTargetFor(const RoadNetwork& roads, const Eigen::Vector2d& p) {
+  const double radius = MoveToXYMatchRadius(roads, p);
+  const Eigen::Vector2d reach = Eigen::Vector2d::Constant(radius);
+  for (int i : roads.LanesInBox(p - reach, p + reach))
+    if (std::optional<double> d = DistanceBeside(roads.lane(i), p); d && *d < radius - 0.5) return {p, radius};
+  const std::optional<LaneHit> hit = roads.NearestLane(p, radius);
+  if (!hit) return {p, radius};  // no lanes at all
+  const Lane& lane = roads.lane(hit->lane);
+  double length = 0.0;
+  for (size_t k = 0; k + 1 < lane.shape_m.size(); ++k) length += (lane.shape_m[k + 1] - lane.shape_m[k]).norm();
+  const double inset = std::min(0.5, 0.5 * length);
+  return {PointAlong(lane, std::clamp(hit->s_m, inset, length - inset)), kMoveToXYRadiusM};
+}
+
+void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose) {
+  PlaceVehicle(vehicle_id, pose, {pose.Front(), kMoveToXYRadiusM});
+}
+
+void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose, const MoveToXYTarget& target) {
   Guarded("moveToXY(" + vehicle_id + ")", [&] {
-    Eigen::Vector2d front = pose.Front();
-    backend_->MoveToXY(vehicle_id, front.x(), front.y(), SumoAngleFromYaw(pose.yaw_rad), match_radius_m);
+    backend_->MoveToXY(vehicle_id, target.front_m.x(), target.front_m.y(), SumoAngleFromYaw(pose.yaw_rad),
+                       target.match_radius_m);
     backend_->SetSpeed(vehicle_id, pose.speed_mps);
   });
 }

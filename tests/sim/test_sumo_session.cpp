@@ -166,10 +166,46 @@ TEST_CASE("sumo session: the moveToXY match radius reaches a lane, and a vehicle
   egads::VehicleState pose = PlaceEgo(sumo, route);
   pose.center_m = *far;
   for (int i = 0; i < 5; ++i) {
-    sumo.PlaceVehicle("ego", pose, egads::MoveToXYMatchRadius(roads, pose.Front()));
+    sumo.PlaceVehicle("ego", pose, egads::MoveToXYTargetFor(roads, pose.Front()));
     sumo.Step();
   }
   auto got = sumo.Vehicle("ego");
   REQUIRE(got);
   CHECK((got->center_m - pose.center_m).norm() < 0.05);
+}
+
+TEST_CASE("sumo session: a front no lane is beside goes onto the nearest lane, where moveToXY maps it") {
+  // One straight lane from (0, 0) to (20, 0) and one from (0, 10) to (40, 10).
+  const egads::RoadNetwork roads({{.id = "a_0", .edge_id = "a", .shape_m = {{0.0, 0.0}, {20.0, 0.0}}},
+                                  {.id = "b_0", .edge_id = "b", .shape_m = {{0.0, 10.0}, {40.0, 10.0}}}});
+  // Beside lane a, or beside b though beyond a's end: the front itself.
+  for (const Eigen::Vector2d& p : {Eigen::Vector2d(5.0, 3.0), Eigen::Vector2d(23.0, 1.0), Eigen::Vector2d(15.0, 12.0)}) {
+    const egads::MoveToXYTarget t = egads::MoveToXYTargetFor(roads, p);
+    CHECK((t.front_m - p).norm() == 0.0);
+  }
+  // Beyond the ends of both (a dead end): 0.5 m inside the nearest lane's end.
+  CHECK((egads::MoveToXYTargetFor(roads, {24.0, -6.0}).front_m - Eigen::Vector2d(19.5, 0.0)).norm() < 1e-9);
+  CHECK((egads::MoveToXYTargetFor(roads, {-3.0, 11.0}).front_m - Eigen::Vector2d(0.5, 10.0)).norm() < 1e-9);
+
+  // A real dead end: SUMO's A10KW game network, where an evaluated policy
+  // stood 4 m past the U-turn at the end of edge 279915141#1 and moveToXY
+  // aborted the process on its unset lane position.
+  const char* home = std::getenv("SUMO_HOME");
+  const std::string net_path = std::string(home != nullptr ? home : "/usr/share/sumo") + "/tools/game/A10KW/osm.net.xml";
+  egads::NetFile net = egads::ReadNetFile(net_path);
+  const egads::RoadNetwork city(net.DrivableLanes());
+  const Eigen::Vector2d past_end(1644.0, 1978.5);
+  const egads::MoveToXYTarget target = egads::MoveToXYTargetFor(city, past_end);
+  REQUIRE(city.NearestLane(target.front_m, 0.01));
+  CHECK((target.front_m - past_end).norm() > 2.0);
+  egads::SumoSession sumo({.net_file = net_path, .seed = 3});
+  egads::VehicleState pose = PlaceEgo(sumo, FirstRandomRoute(net));
+  pose.center_m = past_end - 0.5 * pose.length_m * pose.Heading();
+  for (int i = 0; i < 50; ++i) {
+    sumo.PlaceVehicle("ego", pose, egads::MoveToXYTargetFor(city, pose.Front()));
+    sumo.Step();
+  }
+  auto got = sumo.Vehicle("ego");
+  REQUIRE(got);
+  CHECK((got->Front() - target.front_m).norm() < 0.1);
 }

@@ -61,6 +61,21 @@ inline constexpr double kMoveToXYRadiusM = 15.0;
 // every restart from its checkpoint.
 double MoveToXYMatchRadius(const RoadNetwork& roads, const Eigen::Vector2d& p);
 
+// Where PlaceVehicle asks moveToXY to put a vehicle's front, and the match
+// radius it gives it.
+struct MoveToXYTarget {
+  Eigen::Vector2d front_m = Eigen::Vector2d::Zero();
+  double match_radius_m = kMoveToXYRadiusM;
+};
+// The target for a vehicle whose front is at p: p itself, with
+// MoveToXYMatchRadius, wherever some lane of roads within that radius has p
+// beside it (its nearest point on the lane's centre line is not one of the
+// line's two ends with p beyond it). SUMO 1.15's moveToXY (keepRoute 2)
+// calls every other lane an ambiguous match, and with none left it asserts
+// on the lane position it never set, as past a dead end: there the target
+// is the nearest lane's nearest point, kept 0.5 m inside its ends.
+MoveToXYTarget MoveToXYTargetFor(const RoadNetwork& roads, const Eigen::Vector2d& p);
+
 class SumoSession {
  public:
   explicit SumoSession(SumoOptions options);
@@ -103,11 +118,11 @@ class SumoSession {
   std::string TrafficLightState(const std::string& tls_id);
 
   // Places a vehicle at a pose of ours (moveToXY, keepRoute=2), with the
-  // speed it has there; SUMO's traffic reacts to it. SUMO maps the vehicle
-  // onto a lane within match_radius_m of the pose's front (see
-  // MoveToXYMatchRadius: there must be one).
-  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose,
-                    double match_radius_m = kMoveToXYRadiusM);
+  // speed it has there; SUMO's traffic reacts to it. SUMO maps the vehicle's
+  // front, the pose's own or target.front_m, onto a lane within the match
+  // radius (see MoveToXYTargetFor: there must be one beside it).
+  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose);
+  void PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose, const MoveToXYTarget& target);
   // Turns off SUMO's own speed and lane-change control of a vehicle.
   void SetExternalControl(const std::string& vehicle_id);
   void TrackInGui(const std::string& vehicle_id);
