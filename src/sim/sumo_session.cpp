@@ -2,9 +2,9 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <filesystem>
 #include <limits>
 #include <optional>
-#include <filesystem>
 
 #include "egads/common/error.h"
 #include "egads/common/list.h"
@@ -220,18 +220,20 @@ namespace {
 // SUMO 1.15, drops a lane whose nearest point is no perpendicular foot).
 std::optional<double> DistanceBeside(const Lane& lane, const Eigen::Vector2d& p) {
   const std::vector<Eigen::Vector2d>& pts = lane.shape_m;
-  const size_t last = pts.size() - 2;
+  auto has_length = [&](size_t k) { return (pts[k + 1] - pts[k]).squaredNorm() >= 1e-12; };
+  size_t first = 0, last = pts.size() - 2;  // the first and last segments with a length
+  while (first < last && !has_length(first)) ++first;
+  while (last > first && !has_length(last)) --last;
   double best = std::numeric_limits<double>::max();
   bool beyond_end = true;
-  for (size_t k = 0; k + 1 < pts.size(); ++k) {
+  for (size_t k = first; k <= last; ++k) {
+    if (!has_length(k)) continue;
     const Eigen::Vector2d ab = pts[k + 1] - pts[k];
-    const double len2 = ab.squaredNorm();
-    if (len2 < 1e-12) continue;
-    const double t = (p - pts[k]).dot(ab) / len2;
+    const double t = (p - pts[k]).dot(ab) / ab.squaredNorm();
     const double d = (p - (pts[k] + std::clamp(t, 0.0, 1.0) * ab)).norm();
     if (d < best) {
       best = d;
-      beyond_end = (k == 0 && t < 0.0) || (k == last && t > 1.0);
+      beyond_end = (k == first && t < 0.0) || (k == last && t > 1.0);
     }
   }
   if (beyond_end) return std::nullopt;

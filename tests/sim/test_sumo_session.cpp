@@ -186,6 +186,10 @@ TEST_CASE("sumo session: a front no lane is beside goes onto the nearest lane, w
   // Beyond the ends of both (a dead end): 0.5 m inside the nearest lane's end.
   CHECK((egads::MoveToXYTargetFor(roads, {24.0, -6.0}).front_m - Eigen::Vector2d(19.5, 0.0)).norm() < 1e-9);
   CHECK((egads::MoveToXYTargetFor(roads, {-3.0, 11.0}).front_m - Eigen::Vector2d(0.5, 10.0)).norm() < 1e-9);
+  // A repeated first shape point does not hide the lane's start.
+  const egads::RoadNetwork repeated({{.id = "c_0", .edge_id = "c", .shape_m = {{0.0, 0.0}, {0.0, 0.0}, {10.0, 0.0}}}});
+  CHECK((egads::MoveToXYTargetFor(repeated, {-2.0, 1.0}).front_m - Eigen::Vector2d(0.5, 0.0)).norm() < 1e-9);
+  CHECK((egads::MoveToXYTargetFor(repeated, {2.0, 1.0}).front_m - Eigen::Vector2d(2.0, 1.0)).norm() == 0.0);
 
   // A real dead end: SUMO's A10KW game network, where an evaluated policy
   // stood 4 m past the U-turn at the end of edge 279915141#1 and moveToXY
