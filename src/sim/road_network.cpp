@@ -135,6 +135,18 @@ LaneHit RoadNetwork::ProjectOnLane(int lane_index, const Eigen::Vector2d& p) con
   return best;
 }
 
+Eigen::Vector2d RoadNetwork::PointOnLane(int lane_index, double s_m) const {
+  EGADS_CHECK(lane_index >= 0 && lane_index < static_cast<int>(lanes_.size()),
+              "lane index " << lane_index << " out of range");
+  const std::vector<Eigen::Vector2d>& pts = lanes_[lane_index].shape_m;
+  const std::vector<double>& cum = cumulative_s_[lane_index];
+  const double s = std::clamp(s_m, 0.0, cum.back());
+  // The segment [k, k + 1] that holds s: the first shape point past it, less one.
+  const size_t k = std::min<size_t>(std::upper_bound(cum.begin(), cum.end(), s) - cum.begin(), pts.size() - 1) - 1;
+  const double len = cum[k + 1] - cum[k];
+  return len > 0.0 ? Eigen::Vector2d(pts[k] + (s - cum[k]) / len * (pts[k + 1] - pts[k])) : pts[k];
+}
+
 std::optional<LaneHit> RoadNetwork::NearestLane(const Eigen::Vector2d& p, double search_radius_m) const {
   std::optional<LaneHit> best;
   double best_dist = search_radius_m;

@@ -240,17 +240,6 @@ std::optional<double> DistanceBeside(const Lane& lane, const Eigen::Vector2d& p)
   return best;
 }
 
-// The point at arc length s along a lane's centre line.
-Eigen::Vector2d PointAlong(const Lane& lane, double s) {
-  for (size_t k = 0; k + 1 < lane.shape_m.size(); ++k) {
-    const Eigen::Vector2d ab = lane.shape_m[k + 1] - lane.shape_m[k];
-    const double len = ab.norm();
-    if (s <= len || k + 2 == lane.shape_m.size()) return lane.shape_m[k] + (len > 0.0 ? std::min(s, len) / len : 0.0) * ab;
-    s -= len;
-  }
-  return lane.shape_m.back();
-}
-
 }  // namespace
 
 MoveToXYTarget MoveToXYTargetFor(const RoadNetwork& roads, const Eigen::Vector2d& p) {
@@ -260,11 +249,8 @@ MoveToXYTarget MoveToXYTargetFor(const RoadNetwork& roads, const Eigen::Vector2d
     if (std::optional<double> d = DistanceBeside(roads.lane(i), p); d && *d < radius - 0.5) return {p, radius};
   const std::optional<LaneHit> hit = roads.NearestLane(p, radius);
   if (!hit) return {p, radius};  // no lanes at all
-  const Lane& lane = roads.lane(hit->lane);
-  double length = 0.0;
-  for (size_t k = 0; k + 1 < lane.shape_m.size(); ++k) length += (lane.shape_m[k + 1] - lane.shape_m[k]).norm();
-  const double inset = std::min(0.5, 0.5 * length);
-  return {PointAlong(lane, std::clamp(hit->s_m, inset, length - inset)), kMoveToXYRadiusM};
+  const double length = roads.LaneLength(hit->lane), inset = std::min(0.5, 0.5 * length);
+  return {roads.PointOnLane(hit->lane, std::clamp(hit->s_m, inset, length - inset)), kMoveToXYRadiusM};
 }
 
 void SumoSession::PlaceVehicle(const std::string& vehicle_id, const VehicleState& pose) {

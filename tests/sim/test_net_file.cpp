@@ -67,6 +67,14 @@ TEST_CASE("road network: nearest lane, signed lateral offset and on-road test") 
   CHECK(net.LanesInBox({0, -5}, {300, 5}) == std::vector<int>{0, 1});
   CHECK(net.LaneIndex("b_0") == 1);
   CHECK_FALSE(net.LaneIndex("zz"));
+  // Arc length along a lane, clamped to its ends; a repeated point is skipped.
+  egads::Lane bent{.id = "c_0", .edge_id = "c", .shape_m = {{0, 10}, {0, 10}, {10, 10}, {10, 20}}};
+  egads::RoadNetwork with_bend({bent});
+  CHECK(with_bend.LaneLength(0) == Approx(20.0));
+  CHECK((with_bend.PointOnLane(0, 4.0) - Eigen::Vector2d(4, 10)).norm() < 1e-12);
+  CHECK((with_bend.PointOnLane(0, 13.0) - Eigen::Vector2d(10, 13)).norm() < 1e-12);
+  CHECK((with_bend.PointOnLane(0, -1.0) - Eigen::Vector2d(0, 10)).norm() < 1e-12);
+  CHECK((with_bend.PointOnLane(0, 25.0) - Eigen::Vector2d(10, 20)).norm() < 1e-12);
 }
 
 TEST_CASE("road network: spatial index agrees with brute force on town05") {

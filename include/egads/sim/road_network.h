@@ -55,6 +55,11 @@ class RoadNetwork {
   // search_radius_m; nullopt when none is.
   std::optional<LaneHit> NearestLane(const Eigen::Vector2d& p, double search_radius_m = 10.0) const;
 
+  // A lane's centre-line length, and the point at arc length s along it
+  // (clamped to the line).
+  double LaneLength(int lane_index) const { return cumulative_s_[lane_index].back(); }
+  Eigen::Vector2d PointOnLane(int lane_index, double s_m) const;
+
   // Projection of p onto one given lane.
   LaneHit ProjectOnLane(int lane_index, const Eigen::Vector2d& p) const;
 
