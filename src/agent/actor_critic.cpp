@@ -98,10 +98,11 @@ Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_beli
   im.features = ad::Stack(feats, 0);  // (H+1, N, F)
   im.values = ad::Reshape(critic.Forward(ad::Reshape(im.features, {(h_len + 1) * n, f_dim})), {h_len + 1, n});
   Var next_feats = ad::Reshape(ad::Slice(im.features, 0, 1, h_len + 1), {h_len * n, f_dim});
-  im.rewards = ad::Reshape(wm.Reward(next_feats), {h_len, n});
   const float gamma = static_cast<float>(c.gamma);
+  Var cont_logit = c.continuation ? wm.ContinueLogit(next_feats) : Var();
+  im.rewards = ad::Reshape(wm.Reward(next_feats, cont_logit), {h_len, n});
   if (c.continuation)
-    im.discounts = ad::Sigmoid(ad::Reshape(wm.ContinueLogit(next_feats), {h_len, n})) * gamma;
+    im.discounts = ad::Sigmoid(ad::Reshape(cont_logit, {h_len, n})) * gamma;
   else
     im.discounts = RowConstant(tape, h_len, n, [&](int64_t) { return gamma; });
   im.returns = LambdaReturns(im.rewards, im.values, im.discounts, static_cast<float>(c.lambda));

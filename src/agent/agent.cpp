@@ -432,8 +432,9 @@ PlanRollout Agent::Rollout(const ActState& state, int horizon,
     h = world_model_->Transition(h, s, a);
     s = world_model_->SamplePrior(h, tape.Zeros({1, config_.stoch}));
     Var f = ad::Concat({h, s}, 1);
-    const double r = world_model_->Reward(f).item();
-    const double d = config_.gamma * (config_.continuation ? ad::Sigmoid(world_model_->ContinueLogit(f)).item() : 1.0);
+    Var cont_logit = config_.continuation ? world_model_->ContinueLogit(f) : Var();
+    const double r = world_model_->Reward(f, cont_logit).item();
+    const double d = config_.gamma * (config_.continuation ? ad::Sigmoid(cont_logit).item() : 1.0);
     out.rewards.push_back(r);
     out.discounts.push_back(d);
     out.ret += w * r;

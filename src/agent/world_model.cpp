@@ -95,6 +95,16 @@ WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
                                       nn::Activation::kElu, rng);
     RegisterModule("continuation", *cont_);
   }
+  if (c.terminal_reward) {
+    end_reward_ = std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units),
+                                            std::max(1, c.reward_bins), nn::Activation::kElu, rng);
+    if (c.reward_bins > 0) {
+      nn::Linear& out = end_reward_->layer(end_reward_->num_layers() - 1);
+      out.weight().value.Fill(0.0f);
+      if (out.bias()) out.bias()->value.Fill(0.0f);
+    }
+    RegisterModule("terminal_reward", *end_reward_);
+  }
   if (c.route_points > 0) {
     route_ = std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units),
                                        2 * c.route_points, nn::Activation::kElu, rng);
@@ -252,7 +262,33 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
   return c_.reward_symlog ? Symexp(h) : h;
 }
 
-Var WorldModel::Reward(Var features) { return RewardFromHead(reward_.Forward(features)); }
+Var WorldModel::Reward(Var features, Var cont_logit) {
+  Var r = RewardFromHead(reward_.Forward(features));
+  if (!end_reward_) return r;
+  Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
+  Var r_end = RewardFromHead(end_reward_->Forward(features));
+  return r_end + p * (r - r_end);
+}
+
+float WorldModel::TerminalLogitShift() const {
+  return c_.terminal_weight > 0.0 ? static_cast<float>(std::log(c_.terminal_weight)) : 0.0f;
+}
+
+void WorldModel::SplitRewardMask(const std::vector<float>& mask, const std::vector<uint8_t>& terminal_row,
+                                 std::vector<float>* reward_mask, std::vector<float>* end_mask) const {
+  *reward_mask = mask;
+  end_mask->assign(mask.size(), 0.0f);
+  if (!end_reward_ || terminal_row.empty()) return;
+  for (size_t i = 0; i < mask.size(); ++i)
+    if (terminal_row[i]) (*end_mask)[i] = mask[i], (*reward_mask)[i] = 0.0f;
+}
+
+float WorldModel::PredictedMixedReward(const Var& head, const Var& end_head, const Var& logit, int64_t i) const {
+  const float r = PredictedReward(head, i);
+  if (!end_reward_) return r;
+  const float p = 1.0f / (1.0f + std::exp(-(logit.data()[i] + TerminalLogitShift())));
+  return p * r + (1.0f - p) * PredictedReward(end_head, i);
+}
 
 Var WorldModel::ContinueLogit(Var features) {
   EGADS_CHECK(cont_ != nullptr, "the continuation head is off (agent.continuation = 0)");
@@ -418,15 +454,32 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
       count += 1.0f;
     }
   Var head = reward_.Forward(f.features);  // (T*B, 1 or bins)
-  out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, reward_mask_)) *
-               (RewardLossScale() / std::max(1.0f, count));
-  // Stats in reward units.
+  Var logit = cont_ ? ContinueLogit(f.features) : Var();
+  Var end_head;
+  if (end_reward_) {
+    // Each head's squared error is averaged over its own rows: the terminal
+    // ones are ~1 % of the replay, and a mean over all rows would leave the
+    // terminal head all but untrained.
+    std::vector<float> dense_mask;
+    SplitRewardMask(reward_mask_, batch.terminal, &dense_mask, &end_mask_);
+    float dense_count = 0.0f, end_count = 0.0f;
+    for (size_t i = 0; i < dense_mask.size(); ++i) dense_count += dense_mask[i], end_count += end_mask_[i];
+    end_head = end_reward_->Forward(f.features);
+    out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, dense_mask)) *
+                     (RewardLossScale() / std::max(1.0f, dense_count)) +
+                 ad::SumAll(RewardRowLoss(tape, end_head, reward_target_, end_mask_)) *
+                     (RewardLossScale() / std::max(1.0f, end_count));
+  } else {
+    out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, reward_mask_)) *
+                 (RewardLossScale() / std::max(1.0f, count));
+  }
+  // Stats in reward units, of the reward imagination uses.
   WorldModelStats& st = out.stats;
   double se_all = 0.0, se_term = 0.0;
   int n_term_targets = 0;
   for (int64_t i = 0; i < n; ++i) {
     if (reward_mask_[static_cast<size_t>(i)] == 0.0f) continue;
-    const float pred = PredictedReward(head, i);
+    const float pred = PredictedMixedReward(head, end_head, logit, i);
     const float target = batch.rewards[static_cast<size_t>(i - b)];
     const double e2 = static_cast<double>(pred - target) * (pred - target);
     se_all += e2;
@@ -443,7 +496,6 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
       cont_target_[static_cast<size_t>(i)] = term ? 0.0f : 1.0f;
       cont_weight_[static_cast<size_t>(i)] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
     }
-    Var logit = ContinueLogit(f.features);
     Var nll = ad::Softplus(logit) - logit * tape.Constant({n}, cont_target_.data());
     out.cont = ad::MeanAll(nll * tape.Constant({n}, cont_weight_.data()));
     int right_term = 0, right_other = 0;
@@ -526,7 +578,8 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
   if (rows <= 0) return tape.Full({}, 0.0f);
   Var h = ad::Slice(f.beliefs, 0, 0, rows);
   Var s = ad::Slice(f.stochs, 0, 0, rows);
-  std::vector<uint8_t> alive(static_cast<size_t>(rows), 1);
+  std::vector<uint8_t> alive(static_cast<size_t>(rows), 1), terminal_row(static_cast<size_t>(rows), 0);
+  std::vector<float> dense_mask, end_mask;
   std::vector<float> actions(static_cast<size_t>(rows * a_dim)), target(static_cast<size_t>(rows)),
       mask(static_cast<size_t>(rows)), cont_target(static_cast<size_t>(rows)), cont_weight(static_cast<size_t>(rows));
   auto terminal = [&](size_t i) { return !batch.terminal.empty() && batch.terminal[i] != 0; };
@@ -546,9 +599,11 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
         mask[row] = alive[row] ? 1.0f : 0.0f;
         target[row] = 0.0f;
         cont_target[row] = 1.0f;
+        terminal_row[row] = 0;
         if (alive[row]) {
           target[row] = batch.rewards[prev];
           const bool term = terminal(static_cast<size_t>(t * b + j));
+          terminal_row[row] = term ? 1 : 0;
           cont_target[row] = term ? 0.0f : 1.0f;
           cont_weight[row] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
           ++live;
@@ -561,15 +616,21 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
     s = SamplePrior(h, tape.Randn({rows, c_.stoch}, rng));
     Var feat = ad::Concat({h, s}, 1);
     Var head = reward_.Forward(feat);
-    Var err = ad::SumAll(RewardRowLoss(tape, head, target, mask));
+    Var logit = cont_ ? ContinueLogit(feat) : Var();
+    Var end_head = end_reward_ ? end_reward_->Forward(feat) : Var();
+    // Here every head's error is summed over its rows and the total divided
+    // by the live targets, as before the terminal head: the open-loop term
+    // is an auxiliary of the posterior one.
+    SplitRewardMask(mask, terminal_row, &dense_mask, &end_mask);
+    Var err = ad::SumAll(RewardRowLoss(tape, head, target, dense_mask));
+    if (end_reward_) err = err + ad::SumAll(RewardRowLoss(tape, end_head, target, end_mask));
     reward_sum = reward_sum.valid() ? reward_sum + err : err;
     for (int64_t i = 0; i < rows; ++i) {
       if (mask[static_cast<size_t>(i)] == 0.0f) continue;
-      const float pred = PredictedReward(head, i), real = target[static_cast<size_t>(i)];
+      const float pred = PredictedMixedReward(head, end_head, logit, i), real = target[static_cast<size_t>(i)];
       se += static_cast<double>(pred - real) * (pred - real);
     }
     if (cont_) {
-      Var logit = ContinueLogit(feat);
       Var nll = (ad::Softplus(logit) - logit * tape.Constant({rows}, cont_target.data())) *
                 tape.Constant({rows}, cont_weight.data());
       Var sum = ad::SumAll(nll);

@@ -105,7 +105,9 @@ void RunEval(const EvalArgs& a) {
   // SUMO assertion that aborts, keeps and prints what the others finished,
   // then fails naming it.
   std::exception_ptr failed;
-  for (const std::string& net : nets) {
+  const std::vector<std::string> names = UniqueNetNames(nets);
+  for (size_t k = 0; k < nets.size(); ++k) {
+    const std::string &net = nets[k], &name = names[k];
     try {
       const nlohmann::json result = nlohmann::json::parse(RunInChild("evaluating on " + net, [&] {
         EnvOptions env_opts = config.env;
@@ -117,12 +119,12 @@ void RunEval(const EvalArgs& a) {
         env_opts.seed = a.seed;
         ApplyGuiFlags(a.gui, &env_opts);
         DrivingEnv env(env_opts);
-        const EvalObserver frames = a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + NetName(net));
+        const EvalObserver frames = a.frames.empty() ? EvalObserver() : WriteFramesTo(a.frames + "/" + name);
         std::optional<StepCsv> csv;
         if (!a.steps_csv.empty()) {
           std::error_code ignored;  // a directory that cannot be made fails below, naming the file
           fs::create_directories(a.steps_csv, ignored);
-          csv.emplace(a.steps_csv + "/" + NetName(net) + ".csv");
+          csv.emplace(a.steps_csv + "/" + name + ".csv");
         }
         const EvalResult r = EvaluatePolicy(env, *agent, a.episodes, a.seed, &config.train, [&](const EvalStep& s) {
           if (frames) frames(s);
@@ -135,13 +137,13 @@ void RunEval(const EvalArgs& a) {
         }
         nlohmann::json summary = r.summary.ToJson();
         summary["AR_train"] = r.avg_return_train;
-        return nlohmann::json{{"name", NetName(net)}, {"net", net}, {"summary", summary}, {"episodes", episodes}}.dump();
+        return nlohmann::json{{"name", name}, {"net", net}, {"summary", summary}, {"episodes", episodes}}.dump();
       }));
       // Keyed by the path as given: two nets may share a file name (DRT/osm.net.xml, A10KW/osm.net.xml).
       out[net] = result;
       const Summary summary = Summary::FromJson(result["summary"]);
-      rows.push_back({NetName(net), summary});
-      std::cerr << "[eval] " << NetName(net) << ": " << FormatSummaryLine(summary) << "\n";
+      rows.push_back({name, summary});
+      std::cerr << "[eval] " << name << ": " << FormatSummaryLine(summary) << "\n";
     } catch (const egads::Error& e) {
       std::cerr << "[eval] " << net << ": failed: " << e.what() << "\n";
       if (!failed) failed = std::current_exception();
@@ -337,7 +339,7 @@ void AddTrainCommands(CLI::App& app) {
                  "Drive RUN/best, the agent of the training evaluation round with the highest ASD x (1 - OR) x "
                  "(1 - collision rate), instead of the last checkpoint");
   eval->add_option("--steps-csv", e->steps_csv, "Write every step as DIR/<net>.csv (as egads drive --steps-csv)");
-  eval->add_flag("--json", e->json, "Print JSON keyed by network name, each with summary and episodes");
+  eval->add_flag("--json", e->json, "Print JSON keyed by the network file as given, each with its name, summary and episodes");
   AddGuiFlags(eval, &e->gui);
   eval->callback([e] { RunEval(*e); });
 

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <filesystem>
+#include <map>
 #include <opencv2/imgproc.hpp>
 #include <sstream>
 
@@ -144,6 +145,25 @@ std::string NetName(const std::string& net_file) {
   std::string name = fs::path(net_file).filename().string();
   const size_t dot = name.find('.');
   return dot == std::string::npos ? name : name.substr(0, dot);
+}
+
+std::vector<std::string> UniqueNetNames(const std::vector<std::string>& net_files) {
+  std::vector<std::string> names;
+  std::map<std::string, int> uses;
+  for (const std::string& f : net_files) ++uses[NetName(f)];
+  for (const std::string& f : net_files) {
+    std::string name = NetName(f);
+    if (uses[name] > 1) {
+      const std::string folder = fs::path(f).lexically_normal().parent_path().filename().string();
+      if (!folder.empty() && folder != ".") name = folder + "-" + name;
+    }
+    names.push_back(name);
+  }
+  // Still shared (the same folder name, or the same file twice): number the repeats.
+  std::map<std::string, int> seen;
+  for (std::string& name : names)
+    if (const int k = ++seen[name]; k > 1) name += "-" + std::to_string(k);
+  return names;
 }
 
 std::string BundledRoutesFor(const std::string& net_file) {

@@ -402,3 +402,84 @@ TEST_CASE("A twohot reward head predicts the mean of f2-like spikes where a syml
   CHECK(std::abs(twohot - (-1.3)) < 1.5);
   CHECK(symlog > 2.0);  // symexp(0.9 symlog(7) + 0.1 symlog(-80)) = 3.2
 }
+
+// The mean reward the world model expects after fitting episodes whose end
+// does not depend on the state: a step is terminal one time in ten and
+// costs -80 there, +7 elsewhere (mean -1.3). The continuation head weighs
+// terminal rows x5, so its own odds are skewed five-fold.
+static double FittedMeanOfTerminalSpikes(int terminal_reward) {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.terminal_reward = terminal_reward;
+  c.terminal_weight = 5.0;
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  optim::Adam adam(wm.Parameters(), {.lr = 1e-2f, .clip_norm = 100.0f});
+  std::mt19937_64 ends(9);
+  std::bernoulli_distribution ends_here(0.1);
+  auto batch_with_ends = [&](uint64_t seed) {
+    agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 8, 4, seed);
+    batch.terminal.assign(batch.first.size(), 0);
+    // Row t's reward target is r_{t-1}: the step into a terminal state costs -80.
+    for (int t = 1; t < batch.chunk; ++t)
+      for (int j = 0; j < batch.batch; ++j) {
+        const size_t i = static_cast<size_t>(t * batch.batch + j);
+        batch.terminal[i] = ends_here(ends) ? 1 : 0;
+        batch.rewards[i - static_cast<size_t>(batch.batch)] = batch.terminal[i] ? -80.0f : 7.0f;
+      }
+    return batch;
+  };
+  for (int update = 0; update < 400; ++update) {
+    agent::SequenceBatch batch = batch_with_ends(100 + update);
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+    adam.ZeroGrad();
+    tape.Backward(out.reward + out.cont);
+    adam.Step();
+  }
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::SequenceBatch batch = batch_with_ends(7);
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  // Rows t >= 1 only: at t = 0 the reset belief tells the heads that no
+  // episode ends there.
+  return ad::MeanAll(ad::Slice(wm.Reward(out.features), 0, batch.batch, out.features.dim(0))).item();
+}
+
+TEST_CASE("A terminal reward head prices the steps episodes end on where one symlog head overrates them",
+          "[agent][world_model]") {
+  const double split = FittedMeanOfTerminalSpikes(1), one_head = FittedMeanOfTerminalSpikes(0);
+  INFO("terminal head " << split << ", one head " << one_head << ", true mean -1.3");
+  CHECK(std::abs(split - (-1.3)) < 1.5);  // with the weighted odds it would be about -24
+  CHECK(one_head > 2.0);  // symexp(0.9 symlog(7) + 0.1 symlog(-80)) = 3.2
+}
+
+TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the unweighted p(continue)",
+          "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.terminal_reward = 1;
+  c.terminal_weight = 4.0;
+  ad::Rng rng(3);
+  WorldModel wm(c, rng);
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 1);
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  ad::Var logit = wm.ContinueLogit(out.features);
+  ad::Var mixed = wm.Reward(out.features), given = wm.Reward(out.features, logit);
+  // The same two heads with the continuation forced to 1 and to 0.
+  ad::Var dense = wm.Reward(out.features, tape.Full({logit.dim(0)}, 50.0f));
+  ad::Var end = wm.Reward(out.features, tape.Full({logit.dim(0)}, -50.0f));
+  for (int64_t i = 0; i < logit.dim(0); ++i) {
+    const double p = 1.0 / (1.0 + std::exp(-(logit.data()[i] + std::log(4.0))));
+    CHECK(mixed.data()[i] == Approx(p * dense.data()[i] + (1.0 - p) * end.data()[i]).margin(1e-4));
+    CHECK(given.data()[i] == Approx(mixed.data()[i]).margin(1e-6));
+  }
+  CHECK(dense.data()[0] != Approx(end.data()[0]).margin(1e-4));  // two heads, not one
+}
+
+TEST_CASE("The terminal reward head needs the continuation head", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.terminal_reward = 1;
+  c.continuation = 0;
+  CHECK_THROWS_WITH(c.Validate(), Catch::Contains("agent.terminal_reward") && Catch::Contains("agent.continuation"));
+}

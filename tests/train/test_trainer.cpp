@@ -629,3 +629,11 @@ TEST_CASE("trainer: train.out_of_lane_end_penalty costs the step that ends an ep
   j["train"]["out_of_lane_end_penalty"] = -1;
   CHECK_THROWS_WITH(egads::RunConfigFromJson(j), Catch::Contains("train.out_of_lane_end_penalty"));
 }
+
+TEST_CASE("Evaluation names networks uniquely: a shared file name gets its folder, a repeat its number") {
+  using V = std::vector<std::string>;
+  CHECK(egads::UniqueNetNames({"networks/town03/town03.net.xml", "networks/town04/town04.net.xml"}) == V{"town03", "town04"});
+  CHECK(egads::UniqueNetNames({"/usr/share/sumo/tools/game/DRT/osm.net.xml", "networks/town05/town05.net.xml",
+                        "/usr/share/sumo/tools/game/A10KW/osm.net.xml"}) == V{"DRT-osm", "town05", "A10KW-osm"});
+  CHECK(egads::UniqueNetNames({"a/x.net.xml", "a/x.net.xml", "x.net.xml"}) == V{"a-x", "a-x-2", "x"});
+}

@@ -47,6 +47,17 @@ struct AgentConfig {
   // continuation = 0 drops it (constant gamma, episodes never end in imagination).
   int continuation = 1;
   double cont_scale = 1.0, terminal_weight = 5.0;
+  // Terminal reward head: a second reward head, trained only on the rewards
+  // of the steps episodes end on (a collision's -200, the out-of-lane end
+  // penalty, arriving), while the reward head learns the other steps';
+  // imagination scores a state p(continue) r(s) + (1 - p(continue)) r_end(s).
+  // One regression over both mixes the rare spikes into the dense rewards,
+  // and under symlog its mean, symexp(E[symlog r]), all but drops them: a
+  // state that ends the episode with probability 0.3 at -200 and otherwise
+  // earns +1 is scored about -2 instead of -59. p(continue) here is the
+  // head's with terminal_weight taken out of its odds (the discount keeps
+  // the weighted one). Needs continuation. 0 = off.
+  int terminal_reward = 0;
   // Open-loop reward loss: from every posterior state of a batch, the prior
   // steps open_loop_steps times under the replay's actions, and the reward
   // and continuation heads on those prior states regress the real rewards and

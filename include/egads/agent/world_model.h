@@ -128,8 +128,12 @@ class WorldModel : public nn::Module {
   // features: (N, F) -> images (N, C, S, S) (mean of a unit-variance Gaussian).
   ad::Var Decode(ad::Var features);
   // features: (N, F) -> reward (N) in reward units (the bins' mean with
-  // reward_bins, else symexp of the head when reward_symlog).
-  ad::Var Reward(ad::Var features);
+  // reward_bins, else symexp of the head when reward_symlog). With
+  // agent.terminal_reward, the expected reward p r(s) + (1 - p) r_end(s),
+  // where p = sigmoid(cont_logit + log terminal_weight) is p(continue) with
+  // the terminal rows' weight taken out of the odds the head learnt
+  // (cont_logit is computed from features when not given).
+  ad::Var Reward(ad::Var features, ad::Var cont_logit = ad::Var());
   // features: (N, F) -> logit of p(continue) (N). Needs config().continuation.
   ad::Var ContinueLogit(ad::Var features);
   // belief (B, D), stoch (B, S), action (B, A) -> next belief (B, D).
@@ -202,8 +206,22 @@ class WorldModel : public nn::Module {
   float PredictedReward(const ad::Var& head, int64_t i) const;
   float RewardLossScale() const { return reward_bins_.empty() ? 0.5f : 1.0f; }
   std::unique_ptr<nn::Mlp> cont_;  // present iff config().continuation
+  std::unique_ptr<nn::Mlp> end_reward_;  // present iff config().terminal_reward
+  // The continuation head learns the odds of continuing over terminal_weight
+  // x those of ending; adding log terminal_weight to its logit gives the
+  // plain odds, as the expected reward needs them (0 at weight 0).
+  float TerminalLogitShift() const;
+  // Per-row masks of the reward head and of the terminal reward head from
+  // one of the rows with a reward target: with the terminal head, terminal
+  // rows train it and the other rows the reward head; without, every row
+  // trains the reward head.
+  void SplitRewardMask(const std::vector<float>& mask, const std::vector<uint8_t>& terminal_row,
+                       std::vector<float>* reward_mask, std::vector<float>* end_mask) const;
+  // The reward of row i as Reward() gives it (no tape): the reward head's, or
+  // with the terminal head the mix by sigmoid(logit[i]).
+  float PredictedMixedReward(const ad::Var& head, const ad::Var& end_head, const ad::Var& logit, int64_t i) const;
   std::unique_ptr<nn::Mlp> route_;  // present iff config().route_points > 0
-  std::vector<float> reward_target_, reward_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused
+  std::vector<float> reward_target_, reward_mask_, end_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused
 };
 
 }  // namespace egads::agent

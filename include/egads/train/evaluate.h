@@ -94,5 +94,11 @@ std::string DescribeBest(const std::string& run_dir);
 std::string BundledRoutesFor(const std::string& net_file);
 // "town03" for ".../town03.net.xml": the file name up to its first dot.
 std::string NetName(const std::string& net_file);
+// NetName of each file, made unique within the list: where two share one
+// (DRT/osm.net.xml, A10KW/osm.net.xml) each is prefixed by its folder's name
+// ("DRT-osm", "A10KW-osm"), and a name still shared gets "-2", "-3", ... in
+// list order. Per-network outputs (frames, CSVs, table rows) are named by
+// these, so no network's files overwrite another's.
+std::vector<std::string> UniqueNetNames(const std::vector<std::string>& net_files);
 
 }  // namespace egads
