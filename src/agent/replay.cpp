@@ -105,12 +105,14 @@ void ReplayBuffer::Add(const uint8_t* image_hwc, const float* action, float rewa
   first_[static_cast<size_t>(slot)] = first ? 1 : 0;
   flags_[static_cast<size_t>(slot)] = (terminal ? kTerminal : 0) | (focus ? kFocus : 0);
   if (focus) focus_.push_back(total_added_);
+  if (terminal) ends_.push_back(total_added_);
   ++total_added_;
   if (tracks_returns()) {
     return_valid_[static_cast<size_t>(slot)] = 0;
     if (terminal) BackfillReturns(size_ - 1);
   }
-  while (!focus_.empty() && focus_.front() < total_added_ - size_) focus_.pop_front();  // evicted
+  for (std::deque<int64_t>* marked : {&focus_, &ends_})  // drop the evicted
+    while (!marked->empty() && marked->front() < total_added_ - size_) marked->pop_front();
 }
 
 void MirrorSequences(SequenceBatch& b, const std::vector<uint8_t>& mirror, int steer_dim, int keep_edge_px) {
@@ -192,7 +194,8 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   return c;
 }
 
-SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction) const {
+SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction,
+                                   double end_fraction) const {
   EGADS_CHECK(batch >= 1, "batch must be >= 1, got " << batch);
   EGADS_CHECK(CanSample(chunk), "cannot sample chunks of " << chunk << " from " << size_ << " steps");
   SequenceBatch b;
@@ -212,9 +215,12 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
   b.expert_actions.resize(expert_labels_ ? tb * action_dim_ : 0);
   std::uniform_int_distribution<int64_t> start_dist(0, size_ - chunk);
   const int focused = focus_.empty() ? 0 : std::clamp(static_cast<int>(std::lround(focus_fraction * batch)), 0, batch);
+  const int ending =
+      ends_.empty() ? 0 : std::clamp(static_cast<int>(std::lround(end_fraction * batch)), 0, batch - focused);
   const int64_t oldest = total_added_ - size_;  // the number of logical step 0
-  auto focused_start = [&] {
-    const int64_t f = focus_[std::uniform_int_distribution<size_t>(0, focus_.size() - 1)(rng)] - oldest;
+  // A start whose chunk holds one of the marked steps, drawn uniformly.
+  auto start_around = [&](const std::deque<int64_t>& marked) {
+    const int64_t f = marked[std::uniform_int_distribution<size_t>(0, marked.size() - 1)(rng)] - oldest;
     return std::uniform_int_distribution<int64_t>(std::max<int64_t>(0, f - chunk + 1), std::min(f, size_ - chunk))(rng);
   };
   if (tracks_returns()) {
@@ -222,7 +228,8 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
     b.return_valid.resize(tb);
   }
   for (int j = 0; j < batch; ++j) {
-    const int64_t start = j < focused ? focused_start() : start_dist(rng);
+    const int64_t start =
+        j < focused ? start_around(focus_) : j < focused + ending ? start_around(ends_) : start_dist(rng);
     for (int t = 0; t < chunk; ++t) {
       const int64_t logical = start + t;
       const int64_t p = Physical(logical);
@@ -364,6 +371,7 @@ void ReplayBuffer::Load(const std::string& path) {
   auto fail = [&](const std::string& why) {
     head_ = size_ = total_added_ = 0;  // never leave a half-loaded buffer behind
     focus_.clear();
+    ends_.clear();
     throw IoError(path, "a replay file", why);
   };
   // Reads `count` records of `record` bytes, dropping the first `skip` (only
@@ -395,8 +403,11 @@ void ReplayBuffer::Load(const std::string& path) {
   size_ = keep;
   total_added_ = h.total_added;
   focus_.clear();
-  for (int64_t i = 0; i < size_; ++i)
+  ends_.clear();
+  for (int64_t i = 0; i < size_; ++i) {
     if (flags_[static_cast<size_t>(i)] & kFocus) focus_.push_back(total_added_ - size_ + i);
+    if (flags_[static_cast<size_t>(i)] & kTerminal) ends_.push_back(total_added_ - size_ + i);
+  }
   if (tracks_returns()) RecomputeReturns();
 }
 

@@ -154,15 +154,15 @@ std::vector<std::string> UniqueNetNames(const std::vector<std::string>& net_file
   for (const std::string& f : net_files) {
     std::string name = NetName(f);
     if (uses[name] > 1) {
-      const std::string folder = fs::path(f).lexically_normal().parent_path().filename().string();
-      if (!folder.empty() && folder != ".") name = folder + "-" + name;
+      std::string folder = fs::path(f).lexically_normal().parent_path().filename().string();
+      if (!folder.empty() && folder != ".") name = folder.append("-").append(name);
     }
     names.push_back(name);
   }
   // Still shared (the same folder name, or the same file twice): number the repeats.
   std::map<std::string, int> seen;
   for (std::string& name : names)
-    if (const int k = ++seen[name]; k > 1) name += "-" + std::to_string(k);
+    if (const int k = ++seen[name]; k > 1) name.append("-").append(std::to_string(k));
   return names;
 }
 

@@ -143,6 +143,7 @@ const ConfigTable<RunConfig>& TrainTable() {
         .Number("follower_turn_deg", [](C& c) -> double& { return c.train.follower_turn_deg; }, {0, 180})
         .Number("focus_turn_deg", [](C& c) -> double& { return c.train.focus_turn_deg; }, {0, 180})
         .Number("focus_fraction", [](C& c) -> double& { return c.train.focus_fraction; }, {0, 1})
+        .Number("end_fraction", [](C& c) -> double& { return c.train.end_fraction; }, {0, 1})
         .Number("mirror_fraction", [](C& c) -> double& { return c.train.mirror_fraction; }, {0, 1})
         .Number("train_out_of_lane_m", [](C& c) -> double& { return c.train.train_out_of_lane_m; }, {0, 1e6})
         .Number("train_max_offset_m", [](C& c) -> double& { return c.train.train_max_offset_m; }, {0, 1e6})

@@ -141,14 +141,15 @@ void Trainer::Progress(bool force) {
 }
 
 // A world-model batch: with demos, train.demo_fraction of its sequences
-// come from them; with train.mirror_fraction, that share of all of them is
-// mirrored.
+// come from them; of the replay's own, train.focus_fraction hold a turn
+// (train.focus_turn_deg) and train.end_fraction an episode end; with
+// train.mirror_fraction, that share of all of them is mirrored.
 agent::SequenceBatch Trainer::SampleBatch() {
   const int batch = config_.agent.batch, chunk = config_.agent.chunk;
   const double focus = config_.train.focus_turn_deg > 0.0 ? config_.train.focus_fraction : 0.0;
   const int from_demos =
       demos_.buffer ? std::clamp(static_cast<int>(std::lround(config_.train.demo_fraction * batch)), 0, batch - 1) : 0;
-  agent::SequenceBatch b = replay_->Sample(batch - from_demos, chunk, rng_, focus);
+  agent::SequenceBatch b = replay_->Sample(batch - from_demos, chunk, rng_, focus, config_.train.end_fraction);
   if (from_demos > 0) b = agent::ConcatBatches(b, demos_.buffer->Sample(from_demos, chunk, rng_));
   if (config_.train.mirror_fraction > 0.0) MirrorShare(b);
   return b;

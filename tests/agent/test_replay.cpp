@@ -1,6 +1,7 @@
 #include <catch2/catch.hpp>
 #include <filesystem>
 #include <fstream>
+#include <initializer_list>
 #include <iterator>
 #include <string>
 #include <utility>
@@ -224,6 +225,52 @@ TEST_CASE("Replay focus steps: a share of the sequences contains one, through ev
   AddSteps(&plain, 0, 30);
   std::mt19937_64 rng(2);
   CHECK(plain.Sample(4, 5, rng, 1.0).batch == 4);
+}
+
+TEST_CASE("Replay episode ends: a share of the sequences holds a terminal observation, beside focus steps and after load",
+          "[agent][replay]") {
+  ReplayBuffer r(60, 4, 4, 3, 2);
+  std::vector<uint8_t> img(4 * 4 * 3, 0);
+  // Steps 0..119, reward = step; episodes of 30 steps end at 29, 59, 89, 119
+  // (terminal) and the next starts after; focus on 70. The buffer keeps
+  // 60..119: 89 and 119 are the retained ends.
+  for (int i = 0; i < 120; ++i) {
+    const float a[2] = {0.0f, 0.0f};
+    r.Add(img.data(), a, static_cast<float>(i), i % 30 == 0, /*terminal=*/i % 30 == 29, /*focus=*/i == 70);
+  }
+  CHECK(r.terminal_steps() == 2);
+  auto holds = [](const SequenceBatch& b, int j, std::initializer_list<int> steps) {
+    for (int t = 0; t < b.chunk; ++t)
+      for (int s : steps)
+        if (static_cast<int>(b.rewards[static_cast<size_t>(t) * b.batch + j]) == s) return true;
+    return false;
+  };
+  auto share_with_end = [&](const ReplayBuffer& buffer, double focus, double ends) {
+    std::mt19937_64 rng(9);
+    int with_end = 0, total = 0;
+    for (int rep = 0; rep < 200; ++rep) {
+      const SequenceBatch b = buffer.Sample(8, 6, rng, focus, ends);
+      for (int j = 0; j < 8; ++j) {
+        if (j < 2 && focus == 0.25) CHECK(holds(b, j, {70}));         // the focused ones come first ...
+        if (j >= 2 && j < 6 && focus == 0.25) CHECK(holds(b, j, {89, 119}));  // ... then those with an end
+        if (j < 4 && focus == 0.0 && ends == 0.5) CHECK(holds(b, j, {89, 119}));
+        with_end += holds(b, j, {89, 119}) ? 1 : 0;
+        ++total;
+      }
+    }
+    return static_cast<double>(with_end) / total;
+  };
+  // Uniform: 7 of the 55 start positions hold 89 (119 is the last step, in one).
+  CHECK(share_with_end(r, 0.0, 0.0) < 0.25);
+  CHECK(share_with_end(r, 0.0, 0.5) > 0.5);
+  CHECK(share_with_end(r, 0.25, 0.5) > 0.5);
+  const std::string path = TempPath("ends.bin");
+  r.Save(path);
+  ReplayBuffer loaded(60, 4, 4, 3, 2);
+  loaded.Load(path);
+  CHECK(loaded.terminal_steps() == 2);
+  CHECK(share_with_end(loaded, 0.0, 0.5) > 0.5);
+  std::filesystem::remove(path);
 }
 
 TEST_CASE("Replay route targets: stored per step, sampled with their steps, saved, and marked in joined batches",

@@ -49,6 +49,8 @@
 // Focus steps: a step added with focus = true (e.g. the route turns just
 // ahead) can be asked for: Sample(..., focus_fraction) draws that share of
 // its sequences so that each contains a focus step, the rest uniformly.
+// Episode ends likewise: Sample(..., end_fraction) draws that share so that
+// each contains a terminal observation.
 #pragma once
 
 #include <cstdint>
@@ -109,6 +111,7 @@ class ReplayBuffer {
   bool expert_labels() const { return expert_labels_; }
   int64_t size() const { return size_; }
   int64_t focus_steps() const { return static_cast<int64_t>(focus_.size()); }  // retained ones
+  int64_t terminal_steps() const { return static_cast<int64_t>(ends_.size()); }  // retained ones
   int64_t total_added() const { return total_added_; }
   int64_t capacity() const { return capacity_; }
   bool CanSample(int chunk) const { return chunk >= 1 && size_ >= chunk; }
@@ -118,8 +121,10 @@ class ReplayBuffer {
   // at which the buffer's retained history begins is always marked first.
   // With focus_fraction > 0, round(focus_fraction * batch) of the sequences
   // each contain a retained focus step (uniform over those steps), when there
-  // are any.
-  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0) const;
+  // are any; with end_fraction > 0, round(end_fraction * batch) of the
+  // others each contain a retained terminal observation.
+  SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0,
+                       double end_fraction = 0.0) const;
   // From now on the buffer keeps every step's return to go (see the file
   // comment), computed at once for the steps it holds; Load recomputes them
   // (they are not stored in the file). gamma in [0, 1].
@@ -149,6 +154,7 @@ class ReplayBuffer {
   static constexpr uint8_t kTerminal = 1, kFocus = 2;
   std::vector<uint8_t> first_, flags_;
   std::deque<int64_t> focus_;  // focus steps' numbers in the order added (total_added_ at their Add)
+  std::deque<int64_t> ends_;   // the same for terminal observations
   double return_gamma_ = -1.0;  // < 0: returns to go not tracked
   std::vector<float> returns_;
   std::vector<uint8_t> return_valid_;

@@ -71,6 +71,13 @@ struct TrainSchedule {
   // imagination starts from their states too). 0 = uniform sampling.
   double focus_turn_deg = 0.0;
   double focus_fraction = 0.5;
+  // Episode-end replay: this share of every world-model batch's own
+  // sequences each contain a terminal observation (a collision, the end out
+  // of lane, arriving, standing). They are ~1 % of the replay steps, so
+  // uniform batches hold about one: the continuation head and the terminal
+  // reward head (agent.terminal_reward) learn from that one, and few
+  // imagination starts lie just before an end. 0 = uniform sampling.
+  double end_fraction = 0.0;
   // Mirrored replay: this share of every world-model batch's sequences is
   // mirrored left to right (agent::MirrorSequences: images flipped about the
   // ego's axis, the speed gauge kept on the left edge, steer negated). The
