@@ -211,6 +211,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["reward_loss"] = wm.reward.item();
   out["reward_rmse"] = wm.stats.reward_rmse;
   if (wm.stats.terminal_rows > 0 || !wm.cont.valid()) out["reward_rmse_terminal"] = wm.stats.reward_rmse_terminal;
+  if (config_.terminal_reward && wm.stats.terminal_rows > 0) out["terminal_head_rmse"] = wm.stats.terminal_head_rmse;
   if (wm.cont.valid()) {
     out["loss_cont"] = wm.cont.item();
     out["cont_acc_nonterminal"] = wm.stats.cont_acc_nonterminal;

@@ -475,7 +475,7 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
   }
   // Stats in reward units, of the reward imagination uses.
   WorldModelStats& st = out.stats;
-  double se_all = 0.0, se_term = 0.0;
+  double se_all = 0.0, se_term = 0.0, se_end_head = 0.0;
   int n_term_targets = 0;
   for (int64_t i = 0; i < n; ++i) {
     if (reward_mask_[static_cast<size_t>(i)] == 0.0f) continue;
@@ -483,10 +483,13 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     const float target = batch.rewards[static_cast<size_t>(i - b)];
     const double e2 = static_cast<double>(pred - target) * (pred - target);
     se_all += e2;
-    if (terminal(i)) se_term += e2, ++n_term_targets;
+    if (!terminal(i)) continue;
+    se_term += e2, ++n_term_targets;
+    if (end_reward_) se_end_head += std::pow(static_cast<double>(PredictedReward(end_head, i) - target), 2);
   }
   st.reward_rmse = std::sqrt(se_all / std::max(1.0f, count));
   st.reward_rmse_terminal = n_term_targets ? std::sqrt(se_term / n_term_targets) : 0.0;
+  st.terminal_head_rmse = n_term_targets ? std::sqrt(se_end_head / n_term_targets) : 0.0;
   // Continuation: weighted Bernoulli NLL softplus(x) - y x of y = 1 - terminal.
   if (cont_) {
     cont_target_.resize(static_cast<size_t>(n));

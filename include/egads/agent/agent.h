@@ -79,7 +79,8 @@ class Agent {
   // "reward_rmse", "reward_rmse_terminal", "loss_cont", "cont_acc_terminal",
   // "cont_acc_nonterminal", "terminal_rows", "batch_reward", "imag_return0",
   // "imag_discount", "actor_std_<k>" (see WorldModelStats and Imagination);
-  // with agent.open_loop_steps > 0 also "loss_open_loop", "open_loop_rmse".
+  // with agent.open_loop_steps > 0 also "loss_open_loop", "open_loop_rmse";
+  // with agent.terminal_reward "terminal_head_rmse".
   // behaviour = false: step (1) only.
   nlohmann::json Train(const SequenceBatch& batch, const SequenceBatch* demos = nullptr, bool behaviour = true);
   // The world model's update alone (e.g. on the prefill data before the
