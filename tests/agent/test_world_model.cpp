@@ -365,14 +365,34 @@ TEST_CASE("Twohot weights put their mean on the reward and the bins span +-symex
   CHECK(w.front() == 1.0f);
 }
 
+// Fits a world model of config c to batches make_batch(seed) for `updates`
+// Adam steps on its reward and continuation losses; returns the mean reward
+// Reward() gives on a fresh batch's rows from `from_row` on.
+template <class MakeBatch>
+static double FittedMeanReward(const agent::AgentConfig& c, MakeBatch make_batch, int updates, int64_t from_row) {
+  ad::Rng rng(5);
+  WorldModel wm(c, rng);
+  optim::Adam adam(wm.Parameters(), {.lr = 1e-2f, .clip_norm = 100.0f});
+  for (int update = 0; update < updates; ++update) {
+    agent::SequenceBatch batch = make_batch(100 + update);
+    ad::Tape tape;
+    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+    adam.ZeroGrad();
+    tape.Backward(out.cont.valid() ? out.reward + out.cont : out.reward);
+    adam.Step();
+  }
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::SequenceBatch batch = make_batch(7);
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  return ad::MeanAll(ad::Slice(wm.Reward(out.features), 0, from_row, out.features.dim(0))).item();
+}
+
 // The reward head's mean prediction after fitting rewards that do not depend
 // on the state: +7, or -80 one time in ten (mean -1.3).
 static double FittedMeanOfSpikyReward(int reward_bins) {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.reward_bins = reward_bins;
-  ad::Rng rng(5);
-  WorldModel wm(c, rng);
-  optim::Adam adam(wm.Parameters(), {.lr = 1e-2f, .clip_norm = 100.0f});
   std::mt19937_64 spikes(9);
   std::bernoulli_distribution spike(0.1);
   auto batch_with_spikes = [&](uint64_t seed) {
@@ -380,19 +400,7 @@ static double FittedMeanOfSpikyReward(int reward_bins) {
     for (float& r : batch.rewards) r = spike(spikes) ? -80.0f : 7.0f;
     return batch;
   };
-  for (int update = 0; update < 300; ++update) {
-    agent::SequenceBatch batch = batch_with_spikes(100 + update);
-    ad::Tape tape;
-    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
-    adam.ZeroGrad();
-    tape.Backward(out.reward);
-    adam.Step();
-  }
-  ad::NoGradGuard no_grad;
-  ad::Tape tape;
-  agent::SequenceBatch batch = batch_with_spikes(7);
-  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
-  return ad::MeanAll(wm.Reward(out.features)).item();
+  return FittedMeanReward(c, batch_with_spikes, 300, 0);
 }
 
 TEST_CASE("A twohot reward head predicts the mean of f2-like spikes where a symlog head overrates it",
@@ -411,9 +419,6 @@ static double FittedMeanOfTerminalSpikes(int terminal_reward) {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.terminal_reward = terminal_reward;
   c.terminal_weight = 5.0;
-  ad::Rng rng(5);
-  WorldModel wm(c, rng);
-  optim::Adam adam(wm.Parameters(), {.lr = 1e-2f, .clip_norm = 100.0f});
   std::mt19937_64 ends(9);
   std::bernoulli_distribution ends_here(0.1);
   auto batch_with_ends = [&](uint64_t seed) {
@@ -428,21 +433,9 @@ static double FittedMeanOfTerminalSpikes(int terminal_reward) {
       }
     return batch;
   };
-  for (int update = 0; update < 400; ++update) {
-    agent::SequenceBatch batch = batch_with_ends(100 + update);
-    ad::Tape tape;
-    agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
-    adam.ZeroGrad();
-    tape.Backward(out.reward + out.cont);
-    adam.Step();
-  }
-  ad::NoGradGuard no_grad;
-  ad::Tape tape;
-  agent::SequenceBatch batch = batch_with_ends(7);
-  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
   // Rows t >= 1 only: at t = 0 the reset belief tells the heads that no
   // episode ends there.
-  return ad::MeanAll(ad::Slice(wm.Reward(out.features), 0, batch.batch, out.features.dim(0))).item();
+  return FittedMeanReward(c, batch_with_ends, 400, /*from_row=*/8);
 }
 
 TEST_CASE("A terminal reward head prices the steps episodes end on where one symlog head overrates them",
