@@ -163,6 +163,13 @@ SequenceBatch ConcatBatches(const SequenceBatch& a, const SequenceBatch& b) {
   c.route_valid.assign(rd > 0 ? c.rewards.size() : 0, 0);
   const bool expert = !a.expert_actions.empty() || !b.expert_actions.empty();
   c.expert_actions.assign(expert ? c.actions.size() : 0, 0.0f);
+  if (!a.sample_weight.empty() || !b.sample_weight.empty()) {
+    c.sample_weight.assign(static_cast<size_t>(c.batch), 1.0f);
+    for (int j = 0; j < c.batch; ++j) {
+      const SequenceBatch& src = j < a.batch ? a : b;
+      if (!src.sample_weight.empty()) c.sample_weight[static_cast<size_t>(j)] = src.sample_weight[j < a.batch ? j : j - a.batch];
+    }
+  }
   const bool returns = !a.returns_to_go.empty() || !b.returns_to_go.empty();
   c.returns_to_go.assign(returns ? c.rewards.size() : 0, 0.0f);
   c.return_valid.assign(returns ? c.rewards.size() : 0, 0);
@@ -227,9 +234,19 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
     b.returns_to_go.resize(tb);
     b.return_valid.resize(tb);
   }
+  if (ending > 0) b.sample_weight.resize(static_cast<size_t>(batch));
   for (int j = 0; j < batch; ++j) {
     const int64_t start =
         j < focused ? start_around(focus_) : j < focused + ending ? start_around(ends_) : start_dist(rng);
+    if (ending > 0) {
+      // The batch as one draw from the mixture of its three ways of drawing
+      // a start (the balance heuristic): weight = uniform / mixture.
+      const double uniform = 1.0 / static_cast<double>(size_ - chunk + 1);
+      double mixture = static_cast<double>(batch - focused - ending) / batch * uniform +
+                       static_cast<double>(ending) / batch * AroundProbability(ends_, start, chunk);
+      if (focused > 0) mixture += static_cast<double>(focused) / batch * AroundProbability(focus_, start, chunk);
+      b.sample_weight[static_cast<size_t>(j)] = static_cast<float>(uniform / mixture);
+    }
     for (int t = 0; t < chunk; ++t) {
       const int64_t logical = start + t;
       const int64_t p = Physical(logical);
@@ -255,6 +272,20 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
     }
   }
   return b;
+}
+
+double ReplayBuffer::AroundProbability(const std::deque<int64_t>& marked, int64_t start, int chunk) const {
+  if (marked.empty()) return 0.0;
+  const int64_t oldest = total_added_ - size_, last_start = size_ - chunk;
+  // The marked steps inside [start, start + chunk), found by bisection (marked is ascending).
+  auto it = std::lower_bound(marked.begin(), marked.end(), oldest + start);
+  double p = 0.0;
+  for (; it != marked.end() && *it - oldest < start + chunk; ++it) {
+    const int64_t f = *it - oldest;
+    const int64_t starts = std::min(f, last_start) - std::max<int64_t>(0, f - chunk + 1) + 1;
+    p += 1.0 / static_cast<double>(starts);
+  }
+  return p / static_cast<double>(marked.size());
 }
 
 void ReplayBuffer::TrackReturns(double gamma) {

@@ -270,6 +270,10 @@ Var WorldModel::Reward(Var features, Var cont_logit) {
   return r_end + p * (r - r_end);
 }
 
+float WorldModel::SampleWeight(const SequenceBatch& batch, int64_t j) {
+  return batch.sample_weight.empty() ? 1.0f : batch.sample_weight[static_cast<size_t>(j)];
+}
+
 float WorldModel::TerminalLogitShift() const {
   return c_.terminal_weight > 0.0 ? static_cast<float>(std::log(c_.terminal_weight)) : 0.0f;
 }
@@ -497,7 +501,8 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     for (int64_t i = 0; i < n; ++i) {
       const bool term = terminal(i);
       cont_target_[static_cast<size_t>(i)] = term ? 0.0f : 1.0f;
-      cont_weight_[static_cast<size_t>(i)] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
+      cont_weight_[static_cast<size_t>(i)] =
+          (term ? static_cast<float>(c_.terminal_weight) : 1.0f) * SampleWeight(batch, i % b);
     }
     Var nll = ad::Softplus(logit) - logit * tape.Constant({n}, cont_target_.data());
     out.cont = ad::MeanAll(nll * tape.Constant({n}, cont_weight_.data()));
@@ -608,7 +613,7 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
           const bool term = terminal(static_cast<size_t>(t * b + j));
           terminal_row[row] = term ? 1 : 0;
           cont_target[row] = term ? 0.0f : 1.0f;
-          cont_weight[row] = term ? static_cast<float>(c_.terminal_weight) : 1.0f;
+          cont_weight[row] = (term ? static_cast<float>(c_.terminal_weight) : 1.0f) * SampleWeight(batch, j);
           ++live;
         } else {
           cont_weight[row] = 0.0f;

@@ -264,6 +264,28 @@ TEST_CASE("Replay episode ends: a share of the sequences holds a terminal observ
   CHECK(share_with_end(r, 0.0, 0.0) < 0.25);
   CHECK(share_with_end(r, 0.0, 0.5) > 0.5);
   CHECK(share_with_end(r, 0.25, 0.5) > 0.5);
+  // Weighted by sample_weight, the drawn batches hold ends as uniform ones do.
+  auto weighted_share = [&](double focus, double ends) {
+    std::mt19937_64 rng(11);
+    double with_end = 0.0, weight = 0.0;
+    for (int rep = 0; rep < 2000; ++rep) {
+      const SequenceBatch b = r.Sample(8, 6, rng, focus, ends);
+      REQUIRE(b.sample_weight.size() == 8u);
+      for (int j = 0; j < 8; ++j) {
+        const double w = b.sample_weight[static_cast<size_t>(j)];
+        with_end += holds(b, j, {89, 119}) ? w : 0.0;
+        weight += w;
+      }
+    }
+    INFO("mean weight " << weight / 16000);
+    CHECK(weight / 16000 == Approx(1.0).margin(0.05));
+    return with_end / 16000;
+  };
+  const double uniform = 7.0 / 55.0 + 1.0 / 55.0;  // the starts whose chunk holds 89 or 119
+  CHECK(weighted_share(0.0, 0.5) == Approx(uniform).margin(0.02));
+  CHECK(weighted_share(0.25, 0.5) == Approx(uniform).margin(0.02));
+  std::mt19937_64 plain_rng(3);
+  CHECK(r.Sample(8, 6, plain_rng, 0.0, 0.0).sample_weight.empty());  // uniform batches carry none
   const std::string path = TempPath("ends.bin");
   r.Save(path);
   ReplayBuffer loaded(60, 4, 4, 3, 2);

@@ -476,3 +476,23 @@ TEST_CASE("The terminal reward head needs the continuation head", "[agent][world
   c.continuation = 0;
   CHECK_THROWS_WITH(c.Validate(), Catch::Contains("agent.terminal_reward") && Catch::Contains("agent.continuation"));
 }
+
+TEST_CASE("The continuation loss weighs each sequence by its sample weight", "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  ad::Rng rng(3);
+  WorldModel wm(c, rng);
+  ad::NoGradGuard no_grad;
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 1);
+  batch.terminal.assign(batch.first.size(), 0);
+  batch.terminal[3 * 2 + 1] = 1;  // sequence 1 ends at its last step
+  auto cont_loss = [&](std::vector<float> weights) {
+    batch.sample_weight = std::move(weights);
+    ad::Tape tape;
+    ad::Rng same(7);  // the same posterior draws every time
+    return wm.Loss(tape, batch, same).cont.item();
+  };
+  const double plain = cont_loss({}), first_only = cont_loss({1.0f, 0.0f}), second_only = cont_loss({0.0f, 1.0f});
+  CHECK(cont_loss({1.0f, 1.0f}) == Approx(plain));
+  CHECK(first_only + second_only == Approx(plain));
+  CHECK(cont_loss({3.0f, 0.5f}) == Approx(3.0 * first_only + 0.5 * second_only));
+}

@@ -74,6 +74,10 @@ struct SequenceBatch {
   std::vector<float> expert_actions;  // (T, B, A); empty = no expert labels
   std::vector<float> returns_to_go;    // (T, B) discounted returns to the episode's end; empty = not tracked
   std::vector<uint8_t> return_valid;   // (T, B); whether a row's return is a target
+  // (B) per sequence: its probability under uniform sampling over that
+  // under the draw that made the batch (Sample with end_fraction > 0), so a
+  // loss weighted by it has the expectation of uniform batches; empty = 1.
+  std::vector<float> sample_weight;
   int action_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(actions.size() / (chunk * batch)); }
   int route_dim() const { return chunk * batch == 0 ? 0 : static_cast<int>(route.size() / (chunk * batch)); }
 };
@@ -122,7 +126,9 @@ class ReplayBuffer {
   // With focus_fraction > 0, round(focus_fraction * batch) of the sequences
   // each contain a retained focus step (uniform over those steps), when there
   // are any; with end_fraction > 0, round(end_fraction * batch) of the
-  // others each contain a retained terminal observation.
+  // others each contain a retained terminal observation, and the batch
+  // carries every sequence's sample_weight (the world model weighs its
+  // continuation loss by it, so that p(continue) stays the replay's).
   SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0,
                        double end_fraction = 0.0) const;
   // From now on the buffer keeps every step's return to go (see the file
@@ -143,6 +149,9 @@ class ReplayBuffer {
   // Returns to go of the episode whose terminal observation is logical step `last`.
   void BackfillReturns(int64_t last);
   void RecomputeReturns();
+  // The probability that a start drawn around one of `marked` (uniform over
+  // them, then over the starts whose chunk holds it) is `start`.
+  double AroundProbability(const std::deque<int64_t>& marked, int64_t start, int chunk) const;
   int64_t capacity_;
   int height_, width_, channels_, action_dim_, route_dim_;
   bool expert_labels_;
