@@ -244,10 +244,13 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   actor_tape_.Reset();
   Var h0 = actor_tape_.Constant({n, config_.belief}, wm.beliefs.data());
   Var s0 = actor_tape_.Constant({n, config_.stoch}, wm.stochs.data());
-  // Terminal start states have nothing to imagine: weight 0.
+  // Terminal start states imagine nothing; a batch drawn around episode
+  // ends (train.end_fraction) weighs each start by its sequence's sample
+  // weight, so the actor and the critic learn on the replay's states.
   std::vector<float> start_weight(static_cast<size_t>(n));
   for (int64_t i = 0; i < n; ++i) start_weight[static_cast<size_t>(i)] =
-        !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] ? 0.0f : 1.0f;
+        !batch.terminal.empty() && batch.terminal[static_cast<size_t>(i)] ? 0.0f
+                                                                          : WorldModel::SampleWeight(batch, i % batch.batch);
   Var w0 = actor_tape_.Constant({n}, start_weight.data());
   Imagination im = agent::Imagine(*world_model_, *actor_, target_critic(), h0, s0, config_, rng, w0);
   const float return_scale = config_.return_norm ? ReturnSpread(im) : 1.0f;

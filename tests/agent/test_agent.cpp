@@ -428,3 +428,14 @@ TEST_CASE("The same seed trains the same agent wherever the heap places it", "[a
     CHECK(losses[k] == losses[0]);
   }
 }
+
+TEST_CASE("Imagination starts weigh by their sequence's sample weight", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 3);
+  Agent plain(c, 1), weighted(c, 1), zero(c, 1);
+  const double value = plain.Train(b)["loss_value"].get<double>();
+  b.sample_weight = {2.0f, 2.0f};  // the critic's loss is linear in the start weights
+  CHECK(weighted.Train(b)["loss_value"].get<double>() == Approx(2.0 * value).epsilon(1e-3));
+  b.sample_weight = {0.0f, 0.0f};  // no start counts: nothing for the critic to fit
+  CHECK(zero.Train(b)["loss_value"].get<double>() == 0.0);
+}

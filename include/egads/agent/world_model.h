@@ -172,6 +172,11 @@ class WorldModel : public nn::Module {
   WorldModelLoss Loss(ad::Tape& tape, const SequenceBatch& batch, ad::Rng& rng,
                       const ad::Tensor* posterior_noise = nullptr);
 
+  // Sequence j's batch.sample_weight (1 when the batch has none): the
+  // continuation loss weighs its rows by it, so that batches drawn around
+  // episode ends (train.end_fraction) teach the replay's p(continue); the
+  // agent weighs its imagination starts by it.
+  static float SampleWeight(const SequenceBatch& batch, int64_t j);
   // NCHW float images in [-0.5, 0.5] (n, C, S, S) -> n uint8 HWC frames.
   std::vector<std::vector<uint8_t>> ToFrames(const float* nchw, int64_t n) const;
 
@@ -212,10 +217,6 @@ class WorldModel : public nn::Module {
   // x those of ending; adding log terminal_weight to its logit gives the
   // plain odds, as the expected reward needs them (0 at weight 0).
   float TerminalLogitShift() const;
-  // Sequence j's batch.sample_weight (1 when the batch has none): the
-  // continuation loss weighs its rows by it, so that batches drawn around
-  // episode ends (train.end_fraction) teach the replay's p(continue).
-  static float SampleWeight(const SequenceBatch& batch, int64_t j);
   // Per-row masks of the reward head and of the terminal reward head from
   // one of the rows with a reward target: with the terminal head, terminal
   // rows train it and the other rows the reward head; without, every row
