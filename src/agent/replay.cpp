@@ -228,7 +228,8 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
   // A start whose chunk holds one of the marked steps, drawn uniformly.
   auto start_around = [&](const std::deque<int64_t>& marked) {
     const int64_t f = marked[std::uniform_int_distribution<size_t>(0, marked.size() - 1)(rng)] - oldest;
-    return std::uniform_int_distribution<int64_t>(std::max<int64_t>(0, f - chunk + 1), std::min(f, size_ - chunk))(rng);
+    const auto [lo, hi] = StartsHolding(f, chunk);
+    return std::uniform_int_distribution<int64_t>(lo, hi)(rng);
   };
   if (tracks_returns()) {
     b.returns_to_go.resize(tb);
@@ -274,16 +275,19 @@ SequenceBatch ReplayBuffer::Sample(int batch, int chunk, std::mt19937_64& rng, d
   return b;
 }
 
+std::pair<int64_t, int64_t> ReplayBuffer::StartsHolding(int64_t logical, int chunk) const {
+  return {std::max<int64_t>(0, logical - chunk + 1), std::min(logical, size_ - chunk)};
+}
+
 double ReplayBuffer::AroundProbability(const std::deque<int64_t>& marked, int64_t start, int chunk) const {
   if (marked.empty()) return 0.0;
-  const int64_t oldest = total_added_ - size_, last_start = size_ - chunk;
+  const int64_t oldest = total_added_ - size_;
   // The marked steps inside [start, start + chunk), found by bisection (marked is ascending).
   auto it = std::lower_bound(marked.begin(), marked.end(), oldest + start);
   double p = 0.0;
   for (; it != marked.end() && *it - oldest < start + chunk; ++it) {
-    const int64_t f = *it - oldest;
-    const int64_t starts = std::min(f, last_start) - std::max<int64_t>(0, f - chunk + 1) + 1;
-    p += 1.0 / static_cast<double>(starts);
+    const auto [lo, hi] = StartsHolding(*it - oldest, chunk);
+    p += 1.0 / static_cast<double>(hi - lo + 1);
   }
   return p / static_cast<double>(marked.size());
 }

@@ -57,6 +57,7 @@
 #include <deque>
 #include <random>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace egads::agent {
@@ -128,7 +129,8 @@ class ReplayBuffer {
   // are any; with end_fraction > 0, round(end_fraction * batch) of the
   // others each contain a retained terminal observation, and the batch
   // carries every sequence's sample_weight (the world model weighs its
-  // continuation loss by it, so that p(continue) stays the replay's).
+  // continuation loss and the agent its imagination starts by it, so that
+  // p(continue) and the actor's states stay the replay's).
   SequenceBatch Sample(int batch, int chunk, std::mt19937_64& rng, double focus_fraction = 0.0,
                        double end_fraction = 0.0) const;
   // From now on the buffer keeps every step's return to go (see the file
@@ -149,6 +151,9 @@ class ReplayBuffer {
   // Returns to go of the episode whose terminal observation is logical step `last`.
   void BackfillReturns(int64_t last);
   void RecomputeReturns();
+  // The first and last chunk starts whose chunk holds logical step `logical`
+  // and does not span the write position.
+  std::pair<int64_t, int64_t> StartsHolding(int64_t logical, int chunk) const;
   // The probability that a start drawn around one of `marked` (uniform over
   // them, then over the starts whose chunk holds it) is `start`.
   double AroundProbability(const std::deque<int64_t>& marked, int64_t start, int chunk) const;

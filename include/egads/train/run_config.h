@@ -76,9 +76,10 @@ struct TrainSchedule {
   // of lane, arriving, standing). They are ~1 % of the replay steps, so
   // uniform batches hold about one: the continuation head and the terminal
   // reward head (agent.terminal_reward) learn from that one, and few
-  // imagination starts lie just before an end. The continuation loss weighs
-  // each sequence by its uniform over its actual sampling probability, so
-  // p(continue) stays that of the replay (without, the oversampled ends
+  // imagination starts lie just before an end. The continuation loss and
+  // the imagination starts weigh each sequence by its uniform over its
+  // actual sampling probability, so p(continue) and the actor's states stay
+  // those of the replay (without, the oversampled ends
   // skew its odds about five-fold at 0.25 and the policy stands still:
   // docs/learning.md). 0 = uniform sampling.
   double end_fraction = 0.0;
