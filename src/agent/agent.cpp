@@ -486,6 +486,8 @@ void Agent::Save(const std::string& dir) const {
   std::ostringstream rng_state;
   rng_state << engine_;
   nlohmann::json meta = {{"config", config_.ToJson()}, {"rng", rng_state.str()}, {"train_steps", train_steps_}};
+  const auto [reward_lo, reward_hi] = world_model_->TrainedRewardRange();
+  if (reward_lo <= reward_hi) meta["reward_range"] = {reward_lo, reward_hi};
   WriteFileAtomically(dir + "/agent.json", meta.dump(2));
 }
 
@@ -528,6 +530,14 @@ void Agent::Load(const std::string& dir) {
   rng_state >> engine_;
   if (!rng_state) throw IoError(meta_path, "an agent checkpoint (agent.json)", "bad rng state");
   train_steps_ = meta["train_steps"].get<int64_t>();
+  // Checkpoints written before the range was kept have none: the first
+  // training batch sets it again.
+  const nlohmann::json range = meta.value("reward_range", nlohmann::json());
+  if (!range.is_null()) {
+    if (!range.is_array() || range.size() != 2 || !range[0].is_number() || !range[1].is_number())
+      throw IoError(meta_path, "an agent checkpoint (agent.json)", "reward_range must be [lowest, highest]");
+    world_model_->SetTrainedRewardRange(range[0].get<float>(), range[1].get<float>());
+  }
 }
 
 int64_t Agent::NumParameters() const {

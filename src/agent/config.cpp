@@ -41,6 +41,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Check([](const C& c) {
           return c.terminal_reward == 0 || c.continuation ? "" : std::string("0 when agent.continuation = 0 (it needs p(continue))");
         })
+        .Integer("reward_bound", &C::reward_bound, {0, 1})
         .Integer("open_loop_steps", &C::open_loop_steps, {0, 64})
         .Check([](const C& c) {
           return c.open_loop_steps < c.chunk ? "" : std::string("a number < agent.chunk (a chunk holds chunk - 1 steps ahead)");

@@ -264,10 +264,13 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
 
 Var WorldModel::Reward(Var features, Var cont_logit) {
   Var r = RewardFromHead(reward_.Forward(features));
-  if (!end_reward_) return r;
-  Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
-  Var r_end = RewardFromHead(end_reward_->Forward(features));
-  return r_end + p * (r - r_end);
+  if (end_reward_) {
+    Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
+    Var r_end = RewardFromHead(end_reward_->Forward(features));
+    r = r_end + p * (r - r_end);
+  }
+  if (c_.reward_bound && reward_lo_ <= reward_hi_) r = ad::Clamp(r, reward_lo_, reward_hi_);
+  return r;
 }
 
 float WorldModel::SampleWeight(const SequenceBatch& batch, int64_t j) {
@@ -456,6 +459,7 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
       reward_target_[i] = batch.rewards[i - static_cast<size_t>(b)];
       reward_mask_[i] = 1.0f;
       count += 1.0f;
+      reward_lo_ = std::min(reward_lo_, reward_target_[i]), reward_hi_ = std::max(reward_hi_, reward_target_[i]);
     }
   Var head = reward_.Forward(f.features);  // (T*B, 1 or bins)
   Var logit = cont_ ? ContinueLogit(f.features) : Var();

@@ -63,6 +63,9 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
   Agent other(c, 99);  // different init and RNG
   other.Load(dir);
   CHECK(other.train_steps() == 1);
+  const auto trained_range = a.world_model().TrainedRewardRange();
+  CHECK(trained_range.first <= trained_range.second);
+  CHECK(other.world_model().TrainedRewardRange() == trained_range);
   agent::ActState sa = a.InitialState(), sb = other.InitialState();
   for (int t = 0; t < 3; ++t) {
     const uint8_t* img = b.images.data() + static_cast<size_t>(t) * 2 * 64 * 64 * 3;
@@ -110,6 +113,14 @@ TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent
     g.write(reinterpret_cast<const char*>(&nan), 4);
     g.close();
     CHECK_THROWS_WITH(other.Load(dir), Catch::Contains("actor.ckpt") && Catch::Contains("NaN"));
+  }
+  {  // A reward range that is not [lowest, highest] is named.
+    a.Save(dir);
+    nlohmann::json meta;
+    std::ifstream(dir + "/agent.json") >> meta;
+    meta["reward_range"] = "wide";
+    std::ofstream(dir + "/agent.json") << meta.dump();
+    CHECK_THROWS_WITH(other.Load(dir), Catch::Contains("agent.json") && Catch::Contains("reward_range"));
   }
   std::filesystem::remove_all(dir);
 }

@@ -470,6 +470,41 @@ TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the un
   CHECK(dense.data()[0] != Approx(end.data()[0]).margin(1e-4));  // two heads, not one
 }
 
+// Reward() on a batch whose targets lie in [-3, 2], from a model whose reward
+// head's output was set to +20 (symexp: ~5e8), as a symlog head may
+// extrapolate on states the replay does not hold.
+static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float, float>* range) {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.reward_bound = reward_bound;
+  ad::Rng rng(3);
+  WorldModel wm(c, rng);
+  ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // the head's last layer
+  for (auto& [name, p] : wm.Parameters())
+    if (name.rfind("reward.", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
+  out_weight->value.Fill(0.0f);
+  out_bias->value.Fill(20.0f);
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 4, 4, 1);
+  for (size_t i = 0; i < batch.rewards.size(); ++i) batch.rewards[i] = -3.0f + 5.0f * static_cast<float>(i % 6) / 5.0f;
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  *range = wm.TrainedRewardRange();
+  ad::Var r = wm.Reward(out.features);
+  return std::vector<float>(r.data(), r.data() + r.numel());
+}
+
+TEST_CASE("With agent.reward_bound, imagined rewards stay inside the range of the rewards trained on",
+          "[agent][world_model]") {
+  std::pair<float, float> range;
+  for (float r : RewardsOfOverrunHead(1, &range)) {
+    CHECK(r >= -3.0f);
+    CHECK(r <= 2.0f);
+  }
+  CHECK(range.first == Approx(-3.0f));
+  CHECK(range.second == Approx(2.0f));
+  for (float r : RewardsOfOverrunHead(0, &range)) CHECK(r > 1e6f);  // unbounded, the head's own value
+}
+
 TEST_CASE("The terminal reward head needs the continuation head", "[agent][world_model]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.terminal_reward = 1;

@@ -33,7 +33,9 @@
 
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <memory>
+#include <utility>
 #include <vector>
 
 #include "egads/agent/config.h"
@@ -134,7 +136,12 @@ class WorldModel : public nn::Module {
   // where p = sigmoid(cont_logit + log terminal_weight) is p(continue) with
   // the terminal rows' weight taken out of the odds the head learnt
   // (cont_logit is computed from features when not given).
+  // With agent.reward_bound, clamped to TrainedRewardRange() once known.
   ad::Var Reward(ad::Var features, ad::Var cont_logit = ad::Var());
+  // The lowest and highest reward target Loss() has regressed so far
+  // (lo > hi before the first batch); the agent saves and restores it.
+  std::pair<float, float> TrainedRewardRange() const { return {reward_lo_, reward_hi_}; }
+  void SetTrainedRewardRange(float lo, float hi) { reward_lo_ = lo, reward_hi_ = hi; }
   // features: (N, F) -> logit of p(continue) (N). Needs config().continuation.
   ad::Var ContinueLogit(ad::Var features);
   // belief (B, D), stoch (B, S), action (B, A) -> next belief (B, D).
@@ -193,6 +200,7 @@ class WorldModel : public nn::Module {
   };
   AgentConfig c_;
   int64_t embed_dim_ = 0, dec_input_ = 0;
+  float reward_lo_ = std::numeric_limits<float>::infinity(), reward_hi_ = -std::numeric_limits<float>::infinity();
   std::vector<std::unique_ptr<nn::Conv2d>> encoder_;
   nn::Linear fc_input_;
   nn::GRUCell gru_;
