@@ -51,6 +51,13 @@ TEST_CASE("Agent acts in [-1, 1] and Train reports every loss term", "[agent]") 
   nlohmann::json lb = bc.Train(b, &demos);
   CHECK(lb.contains("loss_bc"));
   CHECK(a.train_steps() == 1);
+  CHECK_FALSE(l.contains("imag_reward_bounded"));
+  agent::AgentConfig bounded = c;
+  bounded.reward_bound = 1;
+  nlohmann::json lr = Agent(bounded, 1).Train(b);
+  REQUIRE(lr.contains("imag_reward_bounded"));
+  CHECK(lr["imag_reward_bounded"].get<double>() >= 0.0);
+  CHECK(lr["imag_reward_bounded"].get<double>() <= 1.0);
 }
 
 TEST_CASE("Agent save -> load gives identical actions and Train losses", "[agent]") {
