@@ -217,15 +217,20 @@ Var LogSoftmaxRows(ad::Tape& tape, Var logits) {
 
 Var WorldModel::RewardFromHead(Var head) {
   const int64_t n = head.dim(0);
+  Var r;
   if (!reward_bins_.empty()) {
     ad::Tape& tape = *head.tape();
     Var p = ad::Exp(LogSoftmaxRows(tape, head));
     const auto k = static_cast<int64_t>(reward_bins_.size());
-    return ad::Reshape(ad::MatMul(p, tape.Constant({k, 1}, reward_bins_.data())), {n});
+    r = ad::Reshape(ad::MatMul(p, tape.Constant({k, 1}, reward_bins_.data())), {n});
+  } else {
+    r = ad::Reshape(head, {n});
+    if (c_.reward_symlog) r = Symexp(r);
   }
-  Var r = ad::Reshape(head, {n});
-  return c_.reward_symlog ? Symexp(r) : r;
+  return RewardBounded() ? ad::Clamp(r, reward_lo_, reward_hi_) : r;
 }
+
+bool WorldModel::RewardBounded() const { return c_.reward_bound && reward_lo_ <= reward_hi_; }
 
 Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>& rewards,
                               const std::vector<float>& mask) {
@@ -256,10 +261,12 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
       num += e * reward_bins_[static_cast<size_t>(j)];
       den += e;
     }
-    return static_cast<float>(num / den);
+    const auto r = static_cast<float>(num / den);
+    return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
   }
   const float h = head.data()[i];
-  return c_.reward_symlog ? Symexp(h) : h;
+  const float r = c_.reward_symlog ? Symexp(h) : h;
+  return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
 }
 
 Var WorldModel::Reward(Var features, Var cont_logit) {
@@ -269,7 +276,6 @@ Var WorldModel::Reward(Var features, Var cont_logit) {
     Var r_end = RewardFromHead(end_reward_->Forward(features));
     r = r_end + p * (r - r_end);
   }
-  if (c_.reward_bound && reward_lo_ <= reward_hi_) r = ad::Clamp(r, reward_lo_, reward_hi_);
   return r;
 }
 

@@ -470,17 +470,20 @@ TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the un
   CHECK(dense.data()[0] != Approx(end.data()[0]).margin(1e-4));  // two heads, not one
 }
 
-// Reward() on a batch whose targets lie in [-3, 2], from a model whose reward
-// head's output was set to +20 (symexp: ~5e8), as a symlog head may
-// extrapolate on states the replay does not hold.
-static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float, float>* range) {
+// Reward() on a batch whose targets lie in [-3, 2], from a model whose head
+// `head` ("reward" or, with the terminal head on, "terminal_reward") has its
+// output set to +20 (symexp: ~5e8), as a symlog head may extrapolate on
+// states it was not trained on.
+static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float, float>* range,
+                                               const std::string& head = "reward") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.reward_bound = reward_bound;
+  c.terminal_reward = head == "terminal_reward" ? 1 : 0;
   ad::Rng rng(3);
   WorldModel wm(c, rng);
   ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // the head's last layer
   for (auto& [name, p] : wm.Parameters())
-    if (name.rfind("reward.", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
+    if (name.rfind(head + ".", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
   out_weight->value.Fill(0.0f);
   out_bias->value.Fill(20.0f);
   agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 4, 4, 1);
@@ -503,6 +506,14 @@ TEST_CASE("With agent.reward_bound, imagined rewards stay inside the range of th
   CHECK(range.first == Approx(-3.0f));
   CHECK(range.second == Approx(2.0f));
   for (float r : RewardsOfOverrunHead(0, &range)) CHECK(r > 1e6f);  // unbounded, the head's own value
+  // The terminal head is bounded before the mix, so where it overruns the
+  // state keeps the dense head's reward for its p(continue) share instead
+  // of being scored at the highest reward there is.
+  for (float r : RewardsOfOverrunHead(1, &range, "terminal_reward")) {
+    CHECK(r >= -3.0f);
+    CHECK(r < 1.9f);
+  }
+  for (float r : RewardsOfOverrunHead(0, &range, "terminal_reward")) CHECK(r > 1e6f);
 }
 
 TEST_CASE("The terminal reward head needs the continuation head", "[agent][world_model]") {

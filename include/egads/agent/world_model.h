@@ -136,7 +136,9 @@ class WorldModel : public nn::Module {
   // where p = sigmoid(cont_logit + log terminal_weight) is p(continue) with
   // the terminal rows' weight taken out of the odds the head learnt
   // (cont_logit is computed from features when not given).
-  // With agent.reward_bound, clamped to TrainedRewardRange() once known.
+  // With agent.reward_bound, each head's reward is clamped to
+  // TrainedRewardRange() once known, before the two are mixed: the terminal
+  // head is trained on terminal rows only and may extrapolate anywhere else.
   ad::Var Reward(ad::Var features, ad::Var cont_logit = ad::Var());
   // The lowest and highest reward target Loss() has regressed so far
   // (lo > hi before the first batch); the agent saves and restores it.
@@ -212,11 +214,14 @@ class WorldModel : public nn::Module {
   std::vector<float> reward_bins_;  // agent.reward_bins > 0: the bins in reward units
   // The reward head's output (N, 1 or bins) -> reward in reward units (N).
   ad::Var RewardFromHead(ad::Var head);
+  // agent.reward_bound is on and a range is known.
+  bool RewardBounded() const;
   // Per-row loss (N) of the head's output against rewards in reward units,
   // 0 where mask is 0: squared error (of symlog r with reward_symlog) or the
   // twohot cross-entropy. The joint loss takes 0.5 x the squared error.
   ad::Var RewardRowLoss(ad::Tape& tape, ad::Var head, const std::vector<float>& rewards, const std::vector<float>& mask);
-  // The reward the head predicts for row i, in reward units (no tape).
+  // The reward the head predicts for row i, in reward units (no tape),
+  // bounded as RewardFromHead bounds it.
   float PredictedReward(const ad::Var& head, int64_t i) const;
   float RewardLossScale() const { return reward_bins_.empty() ? 0.5f : 1.0f; }
   std::unique_ptr<nn::Mlp> cont_;  // present iff config().continuation
