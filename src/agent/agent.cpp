@@ -288,13 +288,7 @@ nlohmann::json Agent::Train(const SequenceBatch& batch, const SequenceBatch* dem
   out["imag_discount"] = ad::MeanAll(im.discounts).item();
   for (size_t k = 0; k < im.actor_std.size(); ++k) out["actor_std_" + std::to_string(k)] = im.actor_std[k];
   out["imag_reward"] = ad::MeanAll(im.rewards).item();
-  if (config_.reward_bound) {
-    // A clamped reward equals a bound exactly; a head's own output all but never does.
-    const auto [lo, hi] = world_model_->TrainedRewardRange();
-    int64_t at_bound = 0;
-    for (int64_t i = 0; i < im.rewards.numel(); ++i) at_bound += im.rewards.data()[i] == lo || im.rewards.data()[i] == hi;
-    out["imag_reward_bounded"] = static_cast<double>(at_bound) / static_cast<double>(std::max<int64_t>(1, im.rewards.numel()));
-  }
+  if (config_.reward_bound) out["imag_reward_bounded"] = world_model_->TakeBoundedShare();
   out["imag_value"] = ad::MeanAll(im.values).item();
 
   const auto t2 = Clock::now();

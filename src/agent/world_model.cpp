@@ -227,7 +227,10 @@ Var WorldModel::RewardFromHead(Var head) {
     r = ad::Reshape(head, {n});
     if (c_.reward_symlog) r = Symexp(r);
   }
-  return RewardBounded() ? ad::Clamp(r, reward_lo_, reward_hi_) : r;
+  if (!RewardBounded()) return r;
+  for (int64_t i = 0; i < n; ++i) bound_hits_ += r.data()[i] < reward_lo_ || r.data()[i] > reward_hi_;
+  bound_checked_ += n;
+  return ad::Clamp(r, reward_lo_, reward_hi_);
 }
 
 bool WorldModel::RewardBounded() const { return c_.reward_bound && reward_lo_ <= reward_hi_; }
@@ -271,12 +274,16 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
 
 Var WorldModel::Reward(Var features, Var cont_logit) {
   Var r = RewardFromHead(reward_.Forward(features));
-  if (end_reward_) {
-    Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
-    Var r_end = RewardFromHead(end_reward_->Forward(features));
-    r = r_end + p * (r - r_end);
-  }
-  return r;
+  if (!end_reward_) return r;
+  Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
+  Var r_end = RewardFromHead(end_reward_->Forward(features));
+  return r_end + p * (r - r_end);
+}
+
+double WorldModel::TakeBoundedShare() {
+  const double share = bound_checked_ ? static_cast<double>(bound_hits_) / static_cast<double>(bound_checked_) : 0.0;
+  bound_hits_ = bound_checked_ = 0;
+  return share;
 }
 
 float WorldModel::SampleWeight(const SequenceBatch& batch, int64_t j) {

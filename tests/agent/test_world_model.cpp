@@ -475,7 +475,7 @@ TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the un
 // output set to +20 (symexp: ~5e8), as a symlog head may extrapolate on
 // states it was not trained on.
 static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float, float>* range,
-                                               const std::string& head = "reward") {
+                                               const std::string& head = "reward", double* bounded_share = nullptr) {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.reward_bound = reward_bound;
   c.terminal_reward = head == "terminal_reward" ? 1 : 0;
@@ -492,27 +492,33 @@ static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float
   ad::Tape tape;
   agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
   *range = wm.TrainedRewardRange();
+  wm.TakeBoundedShare();  // what Loss() did not count is Reward()'s below
   ad::Var r = wm.Reward(out.features);
+  if (bounded_share) *bounded_share = wm.TakeBoundedShare();
   return std::vector<float>(r.data(), r.data() + r.numel());
 }
 
 TEST_CASE("With agent.reward_bound, imagined rewards stay inside the range of the rewards trained on",
           "[agent][world_model]") {
   std::pair<float, float> range;
-  for (float r : RewardsOfOverrunHead(1, &range)) {
+  double share = -1.0;
+  for (float r : RewardsOfOverrunHead(1, &range, "reward", &share)) {
     CHECK(r >= -3.0f);
     CHECK(r <= 2.0f);
   }
   CHECK(range.first == Approx(-3.0f));
   CHECK(range.second == Approx(2.0f));
+  CHECK(share == Approx(1.0));  // every output of the one head was clamped
   for (float r : RewardsOfOverrunHead(0, &range)) CHECK(r > 1e6f);  // unbounded, the head's own value
   // The terminal head is bounded before the mix, so where it overruns the
   // state keeps the dense head's reward for its p(continue) share instead
   // of being scored at the highest reward there is.
-  for (float r : RewardsOfOverrunHead(1, &range, "terminal_reward")) {
+  for (float r : RewardsOfOverrunHead(1, &range, "terminal_reward", &share)) {
     CHECK(r >= -3.0f);
     CHECK(r < 1.9f);
   }
+  CHECK(share >= 0.5);  // the terminal head's outputs, half of those of the two heads
+  CHECK(share < 1.0);
   for (float r : RewardsOfOverrunHead(0, &range, "terminal_reward")) CHECK(r > 1e6f);
 }
 

@@ -81,7 +81,7 @@ class Agent {
   // "imag_discount", "actor_std_<k>" (see WorldModelStats and Imagination);
   // with agent.open_loop_steps > 0 also "loss_open_loop", "open_loop_rmse";
   // with agent.terminal_reward "terminal_head_rmse"; with agent.reward_bound
-  // "imag_reward_bounded" (the share of imagined rewards held at a bound).
+  // "imag_reward_bounded" (the share of the heads' imagined rewards clamped).
   // behaviour = false: step (1) only.
   nlohmann::json Train(const SequenceBatch& batch, const SequenceBatch* demos = nullptr, bool behaviour = true);
   // The world model's update alone (e.g. on the prefill data before the

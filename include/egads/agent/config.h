@@ -58,11 +58,12 @@ struct AgentConfig {
   // head's with terminal_weight taken out of its odds (the discount keeps
   // the weighted one). Needs continuation. 0 = off.
   int terminal_reward = 0;
-  // Imagined rewards held to the range of the rewards the heads have been
-  // trained on (the lowest and highest reward target of every batch so far,
-  // kept in the checkpoint): a symlog head's symexp grows without bound on
-  // states the replay does not hold, and one such state can give the actor a
-  // reward of 10^5 a step to chase. 0 = off.
+  // Each reward head's imagined reward held, before the mix, to the range of
+  // the rewards the heads have been trained on (the lowest and highest
+  // reward target of every batch so far, kept in the checkpoint): a symlog
+  // head's symexp grows without bound on states it was not trained on (the
+  // terminal head's: all but the terminal rows), and one such state can give
+  // the actor a reward of 10^5 a step to chase. 0 = off.
   int reward_bound = 0;
   // Open-loop reward loss: from every posterior state of a batch, the prior
   // steps open_loop_steps times under the replay's actions, and the reward

@@ -144,6 +144,9 @@ class WorldModel : public nn::Module {
   // (lo > hi before the first batch); the agent saves and restores it.
   std::pair<float, float> TrainedRewardRange() const { return {reward_lo_, reward_hi_}; }
   void SetTrainedRewardRange(float lo, float hi) { reward_lo_ = lo, reward_hi_ = hi; }
+  // The share of head outputs Reward() has clamped since the last call
+  // (each head's counted apart, before the mix; 0 when none were bounded).
+  double TakeBoundedShare();
   // features: (N, F) -> logit of p(continue) (N). Needs config().continuation.
   ad::Var ContinueLogit(ad::Var features);
   // belief (B, D), stoch (B, S), action (B, A) -> next belief (B, D).
@@ -203,6 +206,7 @@ class WorldModel : public nn::Module {
   AgentConfig c_;
   int64_t embed_dim_ = 0, dec_input_ = 0;
   float reward_lo_ = std::numeric_limits<float>::infinity(), reward_hi_ = -std::numeric_limits<float>::infinity();
+  int64_t bound_hits_ = 0, bound_checked_ = 0;  // for TakeBoundedShare
   std::vector<std::unique_ptr<nn::Conv2d>> encoder_;
   nn::Linear fc_input_;
   nn::GRUCell gru_;
