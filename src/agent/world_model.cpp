@@ -254,6 +254,7 @@ Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>
 }
 
 float WorldModel::PredictedReward(const Var& head, int64_t i) const {
+  float r;
   if (!reward_bins_.empty()) {
     const auto k = static_cast<int64_t>(reward_bins_.size());
     const float* z = head.data() + i * k;
@@ -264,11 +265,11 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
       num += e * reward_bins_[static_cast<size_t>(j)];
       den += e;
     }
-    const auto r = static_cast<float>(num / den);
-    return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
+    r = static_cast<float>(num / den);
+  } else {
+    const float h = head.data()[i];
+    r = c_.reward_symlog ? Symexp(h) : h;
   }
-  const float h = head.data()[i];
-  const float r = c_.reward_symlog ? Symexp(h) : h;
   return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
 }
 

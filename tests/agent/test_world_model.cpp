@@ -492,7 +492,7 @@ static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float
   ad::Tape tape;
   agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
   *range = wm.TrainedRewardRange();
-  wm.TakeBoundedShare();  // what Loss() did not count is Reward()'s below
+  wm.TakeBoundedShare();  // the share below is Reward()'s alone
   ad::Var r = wm.Reward(out.features);
   if (bounded_share) *bounded_share = wm.TakeBoundedShare();
   return std::vector<float>(r.data(), r.data() + r.numel());
