@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <string>
 #include <vector>
 
 #include "egads/common/error.h"
@@ -63,12 +64,28 @@ nn::TanhNormal Actor::Forward(Var features) {
   return {mean, std};
 }
 
-Critic::Critic(const AgentConfig& c, ad::Rng& rng)
-    : mlp_(c.belief + c.stoch, Hidden(c.value_layers, c.value_units), 1, nn::Activation::kElu, rng) {
-  RegisterModule("mlp", mlp_);
+Critic::Critic(const AgentConfig& c, ad::Rng& rng) {
+  EGADS_CHECK(c.critics >= 1, "agent.critics must be >= 1, got " << c.critics);
+  for (int k = 0; k < c.critics; ++k) {
+    mlps_.push_back(
+        std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.value_layers, c.value_units), 1, nn::Activation::kElu, rng));
+    // The first keeps the one critic's name, so checkpoints of one critic load.
+    RegisterModule(k == 0 ? "mlp" : "mlp" + std::to_string(k + 1), *mlps_.back());
+  }
 }
 
-Var Critic::Forward(Var features) { return ad::Reshape(mlp_.Forward(features), {features.dim(0)}); }
+std::vector<Var> Critic::Heads(Var features) {
+  std::vector<Var> v;
+  for (auto& mlp : mlps_) v.push_back(ad::Reshape(mlp->Forward(features), {features.dim(0)}));
+  return v;
+}
+
+Var Critic::Forward(Var features) {
+  std::vector<Var> v = Heads(features);
+  Var lowest = v[0];
+  for (size_t k = 1; k < v.size(); ++k) lowest = ad::Minimum(lowest, v[k]);
+  return lowest;
+}
 
 Imagination Imagine(WorldModel& wm, Actor& actor, Critic& critic, Var start_belief, Var start_stoch,
                     const AgentConfig& c, ad::Rng& rng, Var start_weight) {
@@ -174,8 +191,12 @@ std::vector<float> ReplayLambdaReturns(const std::vector<float>& rewards, const 
 }
 
 Var ValueLoss(Critic& critic, Var features, Var targets, Var weights) {
-  Var v = critic.Forward(features);
-  return ad::MeanAll(weights * ad::Square(v - targets)) * 0.5f;
+  Var loss;
+  for (Var v : critic.Heads(features)) {
+    Var head = ad::MeanAll(weights * ad::Square(v - targets)) * 0.5f;
+    loss = loss.valid() ? loss + head : head;
+  }
+  return loss;
 }
 
 Var BcLogProb(Actor& actor, Var features, Var actions, std::vector<float>* mode) {

@@ -72,6 +72,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Number("actor_lr", &C::actor_lr, {0, 1, true})
         .Number("value_lr", &C::value_lr, {0, 1, true})
         .Number("slow_critic", &C::slow_critic, {0, 1})
+        .Integer("critics", &C::critics, {1, 4})
         .Number("actor_ema", &C::actor_ema, {0, 1})
         .Number("replay_value_scale", &C::replay_value_scale, {0, 1e3})
         .Number("demo_value_scale", &C::demo_value_scale, {0, 1e3})

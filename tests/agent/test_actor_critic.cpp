@@ -252,3 +252,41 @@ TEST_CASE("Replay lambda-returns: real rewards, cut at terminations, bootstrappe
   CHECK(w == expected_w);
   CHECK_THROWS(agent::ReplayLambdaReturns(rewards, values, first, terminal, 3, 3, gamma, lambda, &w));
 }
+
+TEST_CASE("Two critics: values read as their minimum, each head fitted to the returns", "[agent][actor_critic]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.critics = 2;
+  ad::Rng rng(7);
+  agent::Critic critic(c, rng);
+  ad::Tape tape;
+  const int64_t n = 16;
+  ad::Var feats = tape.Constant(ad::Tensor::Randn({n, c.belief + c.stoch}, rng));
+  std::vector<ad::Var> heads = critic.Heads(feats);
+  REQUIRE(heads.size() == 2);
+  ad::Var v = critic.Forward(feats);
+  int first_lower = 0, second_lower = 0;
+  for (int64_t i = 0; i < n; ++i) {
+    const float a = heads[0].data()[i], b = heads[1].data()[i];
+    REQUIRE(v.data()[i] == std::min(a, b));
+    (a < b ? first_lower : second_lower) += 1;
+  }
+  // Initialised apart: neither head is the lower one everywhere by construction.
+  CHECK(heads[0].data()[0] != heads[1].data()[0]);
+  // The loss is the sum of each head's own error toward the targets.
+  std::vector<float> target(n, 3.0f), weight(n, 1.0f);
+  ad::Var t = tape.Constant({n}, target.data()), w = tape.Constant({n}, weight.data());
+  double expected = 0.0;
+  for (const ad::Var& h : heads)
+    for (int64_t i = 0; i < n; ++i) expected += 0.5 * std::pow(h.data()[i] - 3.0, 2) / n;
+  ad::Var loss = agent::ValueLoss(critic, feats, t, w);
+  CHECK(loss.item() == Approx(expected).epsilon(1e-5));
+  critic.ZeroGrad();
+  tape.Backward(loss);
+  CHECK(AbsGradSum(critic, "mlp.") > 0.0);
+  CHECK(AbsGradSum(critic, "mlp2.") > 0.0);
+  // One critic keeps the one critic's parameter names (older checkpoints load).
+  agent::AgentConfig one = agent::testing::TinyConfig();
+  ad::Rng rng1(7);
+  agent::Critic single(one, rng1);
+  for (auto& p : single.Parameters()) CHECK(p.name.rfind("mlp.", 0) == 0);
+}

@@ -313,6 +313,37 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   std::filesystem::remove_all(dir);
 }
 
+TEST_CASE("Two critics train, both move, and are checkpointed; one critic's checkpoint does not load into two", "[agent]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.critics = 2;
+  agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 5);
+  Agent a(c, 3);
+  auto head = [](Agent& agent, const std::string& prefix) {
+    std::vector<float> v;
+    for (auto& p : agent.critic().Parameters())
+      if (p.name.rfind(prefix, 0) == 0) v.insert(v.end(), p.param->value.data(), p.param->value.data() + p.param->value.numel());
+    return v;
+  };
+  const std::vector<float> first0 = head(a, "mlp."), second0 = head(a, "mlp2.");
+  REQUIRE(!second0.empty());
+  a.Train(b);
+  CHECK(head(a, "mlp.") != first0);
+  CHECK(head(a, "mlp2.") != second0);
+  const std::string dir = TempDir("two_critics");
+  a.Save(dir);
+  Agent other(c, 99);
+  other.Load(dir);
+  CHECK(Flat(other.critic()) == Flat(a.critic()));
+  agent::AgentConfig one = agent::testing::TinyConfig();
+  Agent single(one, 5);
+  const std::string dir1 = TempDir("one_critic");
+  single.Save(dir1);
+  Agent two(c, 6);
+  CHECK_THROWS(two.Load(dir1));
+  std::filesystem::remove_all(dir);
+  std::filesystem::remove_all(dir1);
+}
+
 TEST_CASE("An averaged actor follows agent.actor_ema of the way, drives evaluation and is checkpointed", "[agent]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   {

@@ -22,6 +22,7 @@
 // are themselves terminal.
 #pragma once
 
+#include <memory>
 #include <vector>
 
 #include "egads/agent/config.h"
@@ -54,14 +55,18 @@ class Actor : public nn::Module {
   nn::Mlp mlp_;
 };
 
-// features (N, F) -> value (N). MLP value_layers x value_units (ELU) to 1.
+// features (N, F) -> value (N). agent.critics MLPs value_layers x
+// value_units (ELU) to 1, each initialised from its own draws; Forward is
+// their elementwise minimum (the one MLP's value when critics = 1), Heads
+// each one's value, for the loss that fits every one of them.
 class Critic : public nn::Module {
  public:
   Critic(const AgentConfig& config, ad::Rng& rng);
   ad::Var Forward(ad::Var features);
+  std::vector<ad::Var> Heads(ad::Var features);
 
  private:
-  nn::Mlp mlp_;
+  std::vector<std::unique_ptr<nn::Mlp>> mlps_;
 };
 
 struct Imagination {
@@ -109,7 +114,8 @@ std::vector<float> ReplayLambdaReturns(const std::vector<float>& rewards, const 
                                        int chunk, int batch, float gamma, float lambda, std::vector<float>* weights);
 
 // features: (M, F), targets: (M), weights: (M), all constants -> () =
-// 0.5 mean(weights * (v(features) - targets)^2).
+// 0.5 mean(weights * (v(features) - targets)^2), summed over the critic's
+// heads (each fitted to the targets, not their minimum).
 ad::Var ValueLoss(Critic& critic, ad::Var features, ad::Var targets, ad::Var weights);
 
 // features: (N, F) (posterior states of demo steps, no gradient), actions:

@@ -114,6 +114,14 @@ struct AgentConfig {
   // way toward the critic after every update (Dreamer v3: 0.02), so the
   // critic does not chase targets it has just moved. 0 = the critic itself.
   double slow_critic = 0.0;
+  // Number of critics (clipped double critics, as TD3's twin Q-functions):
+  // each is initialised apart and regresses the same lambda-returns, and
+  // wherever a value is read (the returns' bootstrap, the actor's
+  // objective, the probe) it is the lowest of them. The actor's gradient
+  // climbs the critic; a state one critic overrates by chance is not
+  // overrated by the minimum, so the actor cannot steer toward it. 1 = the
+  // one critic of the paper.
+  int critics = 1;
   // > 0: the agent drives without exploring (evaluation) with an average of
   // the actor's weights, moved this fraction of the way toward the actor
   // after every actor update (0.005: about the last 200 updates). The policy
