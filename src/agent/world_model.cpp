@@ -482,12 +482,11 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     // Each head's squared error is averaged over its own rows: the terminal
     // ones are ~1 % of the replay, and a mean over all rows would leave the
     // terminal head all but untrained.
-    std::vector<float> dense_mask;
-    SplitRewardMask(reward_mask_, batch.terminal, &dense_mask, &end_mask_);
+    SplitRewardMask(reward_mask_, batch.terminal, &dense_mask_, &end_mask_);
     float dense_count = 0.0f, end_count = 0.0f;
-    for (size_t i = 0; i < dense_mask.size(); ++i) dense_count += dense_mask[i], end_count += end_mask_[i];
+    for (size_t i = 0; i < dense_mask_.size(); ++i) dense_count += dense_mask_[i], end_count += end_mask_[i];
     end_head = end_reward_->Forward(f.features);
-    out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, dense_mask)) *
+    out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, dense_mask_)) *
                      (RewardLossScale() / std::max(1.0f, dense_count)) +
                  ad::SumAll(RewardRowLoss(tape, end_head, reward_target_, end_mask_)) *
                      (RewardLossScale() / std::max(1.0f, end_count));

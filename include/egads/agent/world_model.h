@@ -244,7 +244,7 @@ class WorldModel : public nn::Module {
   // with the terminal head the mix by sigmoid(logit[i]).
   float PredictedMixedReward(const ad::Var& head, const ad::Var& end_head, const ad::Var& logit, int64_t i) const;
   std::unique_ptr<nn::Mlp> route_;  // present iff config().route_points > 0
-  std::vector<float> reward_target_, reward_mask_, end_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused
+  std::vector<float> reward_target_, reward_mask_, dense_mask_, end_mask_, cont_target_, cont_weight_, route_target_, route_mask_;  // scratch, reused
 };
 
 }  // namespace egads::agent
