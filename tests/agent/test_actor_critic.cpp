@@ -264,14 +264,8 @@ TEST_CASE("Two critics: values read as their minimum, each head fitted to the re
   std::vector<ad::Var> heads = critic.Heads(feats);
   REQUIRE(heads.size() == 2);
   ad::Var v = critic.Forward(feats);
-  int first_lower = 0, second_lower = 0;
-  for (int64_t i = 0; i < n; ++i) {
-    const float a = heads[0].data()[i], b = heads[1].data()[i];
-    REQUIRE(v.data()[i] == std::min(a, b));
-    (a < b ? first_lower : second_lower) += 1;
-  }
-  // Initialised apart: neither head is the lower one everywhere by construction.
-  CHECK(heads[0].data()[0] != heads[1].data()[0]);
+  for (int64_t i = 0; i < n; ++i) REQUIRE(v.data()[i] == std::min(heads[0].data()[i], heads[1].data()[i]));
+  CHECK(heads[0].data()[0] != heads[1].data()[0]);  // initialised from their own draws
   // The loss is the sum of each head's own error toward the targets.
   std::vector<float> target(n, 3.0f), weight(n, 1.0f);
   ad::Var t = tape.Constant({n}, target.data()), w = tape.Constant({n}, weight.data());

@@ -339,7 +339,7 @@ TEST_CASE("Two critics train, both move, and are checkpointed; one critic's chec
   const std::string dir1 = TempDir("one_critic");
   single.Save(dir1);
   Agent two(c, 6);
-  CHECK_THROWS(two.Load(dir1));
+  CHECK_THROWS_WITH(two.Load(dir1), Catch::Contains("value.ckpt"));  // the error names the critic's file
   std::filesystem::remove_all(dir);
   std::filesystem::remove_all(dir1);
 }
