@@ -313,7 +313,7 @@ TEST_CASE("A slow critic moves agent.slow_critic of the way toward the critic an
   std::filesystem::remove_all(dir);
 }
 
-TEST_CASE("Two critics train, both move, and are checkpointed; one critic's checkpoint does not load into two", "[agent]") {
+TEST_CASE("Two critics train, both move, are checkpointed, and a one-critic checkpoint does not load into two", "[agent]") {
   agent::AgentConfig c = agent::testing::TinyConfig();
   c.critics = 2;
   agent::SequenceBatch b = agent::testing::SyntheticBatch(c, 2, 4, 5);
