@@ -37,7 +37,7 @@ const ConfigTable<AgentConfig>& Table() {
         .Integer("continuation", &C::continuation, {0, 1})
         .Number("cont_scale", &C::cont_scale, {0, 1e3})
         .Number("terminal_weight", &C::terminal_weight, {0, 1e4})
-        .Integer("terminal_reward", &C::terminal_reward, {0, 1})
+        .Integer("terminal_reward", &C::terminal_reward, {0, 2})
         .Check([](const C& c) {
           return c.terminal_reward == 0 || c.continuation ? "" : std::string("0 when agent.continuation = 0 (it needs p(continue))");
         })

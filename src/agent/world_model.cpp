@@ -96,9 +96,13 @@ WorldModel::WorldModel(const AgentConfig& c, ad::Rng& rng)
     RegisterModule("continuation", *cont_);
   }
   if (c.terminal_reward) {
+    const bool end_over_all_rows = c.terminal_reward == 2;
     end_reward_ = std::make_unique<nn::Mlp>(c.belief + c.stoch, Hidden(c.reward_layers, c.reward_units),
-                                            std::max(1, c.reward_bins), nn::Activation::kElu, rng);
-    if (c.reward_bins > 0) {
+                                            end_over_all_rows ? 1 : std::max(1, c.reward_bins), nn::Activation::kElu,
+                                            rng);
+    // Zero output at the start: no bin favoured, and (over all rows) no end
+    // priced before any was seen.
+    if (c.reward_bins > 0 || end_over_all_rows) {
       nn::Linear& out = end_reward_->layer(end_reward_->num_layers() - 1);
       out.weight().value.Fill(0.0f);
       if (out.bias()) out.bias()->value.Fill(0.0f);
@@ -227,10 +231,33 @@ Var WorldModel::RewardFromHead(Var head) {
     r = ad::Reshape(head, {n});
     if (c_.reward_symlog) r = Symexp(r);
   }
+  return BoundReward(r);
+}
+
+Var WorldModel::BoundReward(Var r) {
   if (!RewardBounded()) return r;
+  const int64_t n = r.dim(0);
   for (int64_t i = 0; i < n; ++i) bound_hits_ += r.data()[i] < reward_lo_ || r.data()[i] > reward_hi_;
   bound_checked_ += n;
   return ad::Clamp(r, reward_lo_, reward_hi_);
+}
+
+Var WorldModel::EndRewardFromHead(Var end_head) {
+  if (!EndOverAllRows()) return RewardFromHead(end_head);
+  return BoundReward(ad::Reshape(end_head, {end_head.dim(0)}) * kEndRewardUnit);
+}
+
+Var WorldModel::EndRowLoss(ad::Tape& tape, Var end_head, const std::vector<float>& rewards,
+                           const std::vector<float>& mask, const std::vector<uint8_t>& terminal_row) {
+  if (!EndOverAllRows()) return RewardRowLoss(tape, end_head, rewards, mask);
+  // The target is the row's reward where its state is terminal and 0
+  // elsewhere, so the head's mean is E[terminal x r | s]: no symlog, whose
+  // mean would drop the rare spike again.
+  const int64_t n = end_head.dim(0);
+  std::vector<float> target(static_cast<size_t>(n), 0.0f);
+  for (size_t i = 0; i < target.size() && i < terminal_row.size(); ++i)
+    if (terminal_row[i] && mask[i] != 0.0f) target[i] = rewards[i] / kEndRewardUnit;
+  return ad::Square(ad::Reshape(end_head, {n}) - tape.Constant({n}, target.data())) * tape.Constant({n}, mask.data());
 }
 
 bool WorldModel::RewardBounded() const { return c_.reward_bound && reward_lo_ <= reward_hi_; }
@@ -251,6 +278,12 @@ Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>
     target[static_cast<size_t>(i)] = c_.reward_symlog ? Symlog(r) : r;
   }
   return ad::Square(ad::Reshape(head, {n}) - tape.Constant({n}, target.data())) * tape.Constant({n}, mask.data());
+}
+
+float WorldModel::PredictedEndReward(const Var& end_head, int64_t i) const {
+  if (!EndOverAllRows()) return PredictedReward(end_head, i);
+  const float r = end_head.data()[i] * kEndRewardUnit;
+  return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
 }
 
 float WorldModel::PredictedReward(const Var& head, int64_t i) const {
@@ -277,7 +310,8 @@ Var WorldModel::Reward(Var features, Var cont_logit) {
   Var r = RewardFromHead(reward_.Forward(features));
   if (!end_reward_) return r;
   Var p = ad::Sigmoid((cont_logit.valid() ? cont_logit : ContinueLogit(features)) + TerminalLogitShift());
-  Var r_end = RewardFromHead(end_reward_->Forward(features));
+  Var r_end = EndRewardFromHead(end_reward_->Forward(features));
+  if (EndOverAllRows()) return p * r + r_end;  // r_end is already E[terminal x r | s]
   return r_end + p * (r - r_end);
 }
 
@@ -299,7 +333,9 @@ void WorldModel::SplitRewardMask(const std::vector<float>& mask, const std::vect
                                  std::vector<float>* reward_mask, std::vector<float>* end_mask) const {
   *reward_mask = mask;
   end_mask->assign(mask.size(), 0.0f);
-  if (!end_reward_ || terminal_row.empty()) return;
+  if (!end_reward_) return;
+  if (EndOverAllRows()) *end_mask = mask;
+  if (terminal_row.empty()) return;
   for (size_t i = 0; i < mask.size(); ++i)
     if (terminal_row[i]) (*end_mask)[i] = mask[i], (*reward_mask)[i] = 0.0f;
 }
@@ -308,7 +344,8 @@ float WorldModel::PredictedMixedReward(const Var& head, const Var& end_head, con
   const float r = PredictedReward(head, i);
   if (!end_reward_) return r;
   const float p = 1.0f / (1.0f + std::exp(-(logit.data()[i] + TerminalLogitShift())));
-  return p * r + (1.0f - p) * PredictedReward(end_head, i);
+  if (EndOverAllRows()) return p * r + PredictedEndReward(end_head, i);
+  return p * r + (1.0f - p) * PredictedEndReward(end_head, i);
 }
 
 Var WorldModel::ContinueLogit(Var features) {
@@ -488,7 +525,7 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     end_head = end_reward_->Forward(f.features);
     out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, dense_mask_)) *
                      (RewardLossScale() / std::max(1.0f, dense_count)) +
-                 ad::SumAll(RewardRowLoss(tape, end_head, reward_target_, end_mask_)) *
+                 ad::SumAll(EndRowLoss(tape, end_head, reward_target_, end_mask_, batch.terminal)) *
                      (RewardLossScale() / std::max(1.0f, end_count));
   } else {
     out.reward = ad::SumAll(RewardRowLoss(tape, head, reward_target_, reward_mask_)) *
@@ -506,7 +543,7 @@ WorldModelLoss WorldModel::Loss(ad::Tape& tape, const SequenceBatch& batch, ad::
     se_all += e2;
     if (!terminal(i)) continue;
     se_term += e2, ++n_term_targets;
-    if (end_reward_) se_end_head += std::pow(static_cast<double>(PredictedReward(end_head, i) - target), 2);
+    if (end_reward_) se_end_head += std::pow(static_cast<double>(PredictedEndReward(end_head, i) - target), 2);
   }
   st.reward_rmse = std::sqrt(se_all / std::max(1.0f, count));
   st.reward_rmse_terminal = n_term_targets ? std::sqrt(se_term / n_term_targets) : 0.0;
@@ -648,7 +685,7 @@ Var WorldModel::OpenLoopLoss(ad::Tape& tape, const SequenceBatch& batch, const F
     // is an auxiliary of the posterior one.
     SplitRewardMask(mask, terminal_row, &dense_mask, &end_mask);
     Var err = ad::SumAll(RewardRowLoss(tape, head, target, dense_mask));
-    if (end_reward_) err = err + ad::SumAll(RewardRowLoss(tape, end_head, target, end_mask));
+    if (end_reward_) err = err + ad::SumAll(EndRowLoss(tape, end_head, target, end_mask, terminal_row));
     reward_sum = reward_sum.valid() ? reward_sum + err : err;
     for (int64_t i = 0; i < rows; ++i) {
       if (mask[static_cast<size_t>(i)] == 0.0f) continue;

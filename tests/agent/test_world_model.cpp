@@ -446,6 +446,41 @@ TEST_CASE("A terminal reward head prices the steps episodes end on where one sym
   CHECK(one_head > 2.0);  // symexp(0.9 symlog(7) + 0.1 symlog(-80)) = 3.2
 }
 
+TEST_CASE("A terminal head over all rows prices the steps episodes end on as their expected reward",
+          "[agent][world_model]") {
+  const double over_all_rows = FittedMeanOfTerminalSpikes(2);
+  INFO("terminal head over all rows " << over_all_rows << ", true mean -1.3");
+  CHECK(std::abs(over_all_rows - (-1.3)) < 1.5);  // one symlog head: > 2 (the test above)
+}
+
+TEST_CASE("With the terminal head over all rows, Reward() adds its output to the reward head's times p(continue)",
+          "[agent][world_model]") {
+  agent::AgentConfig c = agent::testing::TinyConfig();
+  c.terminal_reward = 2;
+  c.terminal_weight = 4.0;
+  ad::Rng rng(3);
+  WorldModel wm(c, rng);
+  ad::NoGradGuard no_grad;
+  ad::Tape tape;
+  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 1);
+  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
+  ad::Var logit = wm.ContinueLogit(out.features);
+  // The head starts at 0; give it a constant output, -50 in reward units.
+  ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // its last layer
+  for (auto& [name, p] : wm.Parameters())
+    if (name.rfind("terminal_reward.", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
+  out_weight->value.Fill(0.0f);
+  out_bias->value.Fill(-0.25f);
+  ad::Var mixed = wm.Reward(out.features, logit);
+  ad::Var dense = wm.Reward(out.features, tape.Full({logit.dim(0)}, 50.0f));  // p = 1: r(s) - 50
+  ad::Var end = wm.Reward(out.features, tape.Full({logit.dim(0)}, -50.0f));   // p = 0: the end term alone
+  for (int64_t i = 0; i < logit.dim(0); ++i) {
+    const double p = 1.0 / (1.0 + std::exp(-(logit.data()[i] + std::log(4.0))));
+    CHECK(end.data()[i] == Approx(-50.0).margin(1e-3));
+    CHECK(mixed.data()[i] == Approx(p * (dense.data()[i] + 50.0) - 50.0).margin(1e-3));
+  }
+}
+
 TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the unweighted p(continue)",
           "[agent][world_model]") {
   agent::AgentConfig c = agent::testing::TinyConfig();

@@ -57,6 +57,13 @@ struct AgentConfig {
   // earns +1 is scored about -2 instead of -59. p(continue) here is the
   // head's with terminal_weight taken out of its odds (the discount keeps
   // the weighted one). Needs continuation. 0 = off.
+  // 2: the terminal head learns over every row instead, the reward where the
+  // state is terminal and 0 elsewhere, by a plain squared error (in units of
+  // 200): its mean is E[terminal x r | s] itself, the state's expected end
+  // reward, so imagination scores p(continue) r(s) + that. Trained on every
+  // row it has nowhere to extrapolate to (1's head, trained on the ~1 % of
+  // terminal rows, blew up elsewhere), and no symlog takes the spike's
+  // mean away.
   int terminal_reward = 0;
   // Each reward head's imagined reward held, before the mix, to the range of
   // the rewards the heads have been trained on (the lowest and highest

@@ -135,7 +135,8 @@ class WorldModel : public nn::Module {
   // agent.terminal_reward, the expected reward p r(s) + (1 - p) r_end(s),
   // where p = sigmoid(cont_logit + log terminal_weight) is p(continue) with
   // the terminal rows' weight taken out of the odds the head learnt
-  // (cont_logit is computed from features when not given).
+  // (cont_logit is computed from features when not given); with
+  // agent.terminal_reward = 2, p r(s) + e(s), e(s) = E[terminal x r | s].
   // With agent.reward_bound, each head's reward is clamped to
   // TrainedRewardRange() once known, before the two are mixed: the terminal
   // head is trained on terminal rows only and may extrapolate anywhere else.
@@ -218,6 +219,22 @@ class WorldModel : public nn::Module {
   std::vector<float> reward_bins_;  // agent.reward_bins > 0: the bins in reward units
   // The reward head's output (N, 1 or bins) -> reward in reward units (N).
   ad::Var RewardFromHead(ad::Var head);
+  // r clamped to the trained range (and the clamps counted) with
+  // agent.reward_bound, else r.
+  ad::Var BoundReward(ad::Var r);
+  // agent.terminal_reward = 2: the terminal head regresses, over every row,
+  // the row's reward where its state is terminal and 0 elsewhere, in units
+  // of kEndRewardUnit (a collision's cost in f1) by a plain squared error.
+  bool EndOverAllRows() const { return c_.terminal_reward == 2; }
+  static constexpr float kEndRewardUnit = 200.0f;
+  // The terminal head's output -> its reward in reward units (N): as
+  // RewardFromHead, or over all rows kEndRewardUnit x the output.
+  ad::Var EndRewardFromHead(ad::Var end_head);
+  // The terminal head's per-row loss: RewardRowLoss on the terminal rows,
+  // or over all rows the squared error of the target above.
+  ad::Var EndRowLoss(ad::Tape& tape, ad::Var end_head, const std::vector<float>& rewards,
+                     const std::vector<float>& mask, const std::vector<uint8_t>& terminal_row);
+  float PredictedEndReward(const ad::Var& end_head, int64_t i) const;
   // agent.reward_bound is on and a range is known.
   bool RewardBounded() const;
   // Per-row loss (N) of the head's output against rewards in reward units,
@@ -236,8 +253,8 @@ class WorldModel : public nn::Module {
   float TerminalLogitShift() const;
   // Per-row masks of the reward head and of the terminal reward head from
   // one of the rows with a reward target: with the terminal head, terminal
-  // rows train it and the other rows the reward head; without, every row
-  // trains the reward head.
+  // rows train it (every row with terminal_reward = 2) and the other rows
+  // the reward head; without, every row trains the reward head.
   void SplitRewardMask(const std::vector<float>& mask, const std::vector<uint8_t>& terminal_row,
                        std::vector<float>* reward_mask, std::vector<float>* end_mask) const;
   // The reward of row i as Reward() gives it (no tape): the reward head's, or
