@@ -453,27 +453,42 @@ TEST_CASE("A terminal head over all rows prices the steps episodes end on as the
   CHECK(std::abs(over_all_rows - (-1.3)) < 1.5);  // one symlog head: > 2 (the test above)
 }
 
-TEST_CASE("With the terminal head over all rows, Reward() adds its output to the reward head's times p(continue)",
-          "[agent][world_model]") {
-  agent::AgentConfig c = agent::testing::TinyConfig();
-  c.terminal_reward = 2;
-  c.terminal_weight = 4.0;
-  ad::Rng rng(3);
-  WorldModel wm(c, rng);
+// A tiny world model with the terminal head `mode` (terminal_weight 4) and
+// the features and continuation logits of one synthetic batch: how Reward()
+// mixes the heads.
+struct TerminalHeadModel {
+  static agent::AgentConfig Config(int mode) {
+    agent::AgentConfig c = agent::testing::TinyConfig();
+    c.terminal_reward = mode;
+    c.terminal_weight = 4.0;
+    return c;
+  }
+  explicit TerminalHeadModel(int mode) : c(Config(mode)), rng(3), wm(c, rng) {
+    features = wm.Loss(tape, agent::testing::SyntheticBatch(c, 2, 4, 1), rng).features;
+    logit = wm.ContinueLogit(features);
+  }
+  agent::AgentConfig c;
+  ad::Rng rng;
+  WorldModel wm;
   ad::NoGradGuard no_grad;
   ad::Tape tape;
-  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 1);
-  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
-  ad::Var logit = wm.ContinueLogit(out.features);
+  ad::Var features, logit;
+};
+
+TEST_CASE("With the terminal head over all rows, Reward() adds its output to the reward head's times p(continue)",
+          "[agent][world_model]") {
+  TerminalHeadModel m(2);
+  WorldModel& wm = m.wm;
+  ad::Var &features = m.features, &logit = m.logit;
   // The head starts at 0; give it a constant output, -50 in reward units.
   ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // its last layer
   for (auto& [name, p] : wm.Parameters())
     if (name.rfind("terminal_reward.", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
   out_weight->value.Fill(0.0f);
   out_bias->value.Fill(-0.25f);
-  ad::Var mixed = wm.Reward(out.features, logit);
-  ad::Var dense = wm.Reward(out.features, tape.Full({logit.dim(0)}, 50.0f));  // p = 1: r(s) - 50
-  ad::Var end = wm.Reward(out.features, tape.Full({logit.dim(0)}, -50.0f));   // p = 0: the end term alone
+  ad::Var mixed = wm.Reward(features, logit);
+  ad::Var dense = wm.Reward(features, m.tape.Full({logit.dim(0)}, 50.0f));  // p = 1: r(s) - 50
+  ad::Var end = wm.Reward(features, m.tape.Full({logit.dim(0)}, -50.0f));   // p = 0: the end term alone
   for (int64_t i = 0; i < logit.dim(0); ++i) {
     const double p = 1.0 / (1.0 + std::exp(-(logit.data()[i] + std::log(4.0))));
     CHECK(end.data()[i] == Approx(-50.0).margin(1e-3));
@@ -483,20 +498,13 @@ TEST_CASE("With the terminal head over all rows, Reward() adds its output to the
 
 TEST_CASE("With the terminal reward head, Reward() mixes the two heads by the unweighted p(continue)",
           "[agent][world_model]") {
-  agent::AgentConfig c = agent::testing::TinyConfig();
-  c.terminal_reward = 1;
-  c.terminal_weight = 4.0;
-  ad::Rng rng(3);
-  WorldModel wm(c, rng);
-  ad::NoGradGuard no_grad;
-  ad::Tape tape;
-  agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 2, 4, 1);
-  agent::WorldModelLoss out = wm.Loss(tape, batch, rng);
-  ad::Var logit = wm.ContinueLogit(out.features);
-  ad::Var mixed = wm.Reward(out.features), given = wm.Reward(out.features, logit);
+  TerminalHeadModel m(1);
+  WorldModel& wm = m.wm;
+  ad::Var &features = m.features, &logit = m.logit;
+  ad::Var mixed = wm.Reward(features), given = wm.Reward(features, logit);
   // The same two heads with the continuation forced to 1 and to 0.
-  ad::Var dense = wm.Reward(out.features, tape.Full({logit.dim(0)}, 50.0f));
-  ad::Var end = wm.Reward(out.features, tape.Full({logit.dim(0)}, -50.0f));
+  ad::Var dense = wm.Reward(features, m.tape.Full({logit.dim(0)}, 50.0f));
+  ad::Var end = wm.Reward(features, m.tape.Full({logit.dim(0)}, -50.0f));
   for (int64_t i = 0; i < logit.dim(0); ++i) {
     const double p = 1.0 / (1.0 + std::exp(-(logit.data()[i] + std::log(4.0))));
     CHECK(mixed.data()[i] == Approx(p * dense.data()[i] + (1.0 - p) * end.data()[i]).margin(1e-4));
