@@ -56,7 +56,7 @@ enum class KlMode { kAuto, kClosedForm, kSample };  // kAuto: closed form iff fl
 struct WorldModelStats {
   double reward_rmse = 0.0;           // over all reward targets
   double reward_rmse_terminal = 0.0;  // over targets whose state is terminal (the last reward of an episode)
-  double terminal_head_rmse = 0.0;    // agent.terminal_reward: the terminal head alone on those targets
+  double terminal_head_rmse = 0.0;    // agent.terminal_reward: the terminal head alone on those targets (with 2: its E[terminal x r | s])
   double cont_acc_terminal = 0.0;     // share of terminal rows with p(continue) < 0.5
   double cont_acc_nonterminal = 0.0;  // share of other rows with p(continue) >= 0.5
   int terminal_rows = 0;
