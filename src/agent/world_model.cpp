@@ -262,6 +262,10 @@ Var WorldModel::EndRowLoss(ad::Tape& tape, Var end_head, const std::vector<float
 
 bool WorldModel::RewardBounded() const { return c_.reward_bound && reward_lo_ <= reward_hi_; }
 
+float WorldModel::BoundReward(float r) const {
+  return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
+}
+
 Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>& rewards,
                               const std::vector<float>& mask) {
   const int64_t n = head.dim(0);
@@ -283,7 +287,7 @@ Var WorldModel::RewardRowLoss(ad::Tape& tape, Var head, const std::vector<float>
 float WorldModel::PredictedEndReward(const Var& end_head, int64_t i) const {
   if (!EndOverAllRows()) return PredictedReward(end_head, i);
   const float r = end_head.data()[i] * kEndRewardUnit;
-  return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
+  return BoundReward(r);
 }
 
 float WorldModel::PredictedReward(const Var& head, int64_t i) const {
@@ -303,7 +307,7 @@ float WorldModel::PredictedReward(const Var& head, int64_t i) const {
     const float h = head.data()[i];
     r = c_.reward_symlog ? Symexp(h) : h;
   }
-  return RewardBounded() ? std::clamp(r, reward_lo_, reward_hi_) : r;
+  return BoundReward(r);
 }
 
 Var WorldModel::Reward(Var features, Var cont_logit) {

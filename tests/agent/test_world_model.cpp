@@ -411,6 +411,18 @@ TEST_CASE("A twohot reward head predicts the mean of f2-like spikes where a syml
   CHECK(symlog > 2.0);  // symexp(0.9 symlog(7) + 0.1 symlog(-80)) = 3.2
 }
 
+// Sets the output of the head named `head` ("reward", "terminal_reward") to
+// `value` at every state: its last layer's weights 0, its bias `value`.
+static void SetHeadOutput(WorldModel& wm, const std::string& head, float value) {
+  ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // the last of the head's layers found
+  for (auto& [name, p] : wm.Parameters())
+    if (name.rfind(head + ".", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
+  REQUIRE(out_weight != nullptr);
+  REQUIRE(out_bias != nullptr);
+  out_weight->value.Fill(0.0f);
+  out_bias->value.Fill(value);
+}
+
 // The mean reward the world model expects after fitting episodes whose end
 // does not depend on the state: a step is terminal one time in ten and
 // costs -80 there, +7 elsewhere (mean -1.3). The continuation head weighs
@@ -480,12 +492,7 @@ TEST_CASE("With the terminal head over all rows, Reward() adds its output to the
   TerminalHeadModel m(2);
   WorldModel& wm = m.wm;
   ad::Var &features = m.features, &logit = m.logit;
-  // The head starts at 0; give it a constant output, -50 in reward units.
-  ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // its last layer
-  for (auto& [name, p] : wm.Parameters())
-    if (name.rfind("terminal_reward.", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
-  out_weight->value.Fill(0.0f);
-  out_bias->value.Fill(-0.25f);
+  SetHeadOutput(wm, "terminal_reward", -0.25f);  // it starts at 0; now -50 in reward units everywhere
   ad::Var mixed = wm.Reward(features, logit);
   ad::Var dense = wm.Reward(features, m.tape.Full({logit.dim(0)}, 50.0f));  // p = 1: r(s) - 50
   ad::Var end = wm.Reward(features, m.tape.Full({logit.dim(0)}, -50.0f));   // p = 0: the end term alone
@@ -524,11 +531,7 @@ static std::vector<float> RewardsOfOverrunHead(int reward_bound, std::pair<float
   c.terminal_reward = head == "terminal_reward" ? 1 : 0;
   ad::Rng rng(3);
   WorldModel wm(c, rng);
-  ad::Parameter *out_weight = nullptr, *out_bias = nullptr;  // the head's last layer
-  for (auto& [name, p] : wm.Parameters())
-    if (name.rfind(head + ".", 0) == 0) (name.find("bias") != std::string::npos ? out_bias : out_weight) = p;
-  out_weight->value.Fill(0.0f);
-  out_bias->value.Fill(20.0f);
+  SetHeadOutput(wm, head, 20.0f);
   agent::SequenceBatch batch = agent::testing::SyntheticBatch(c, 4, 4, 1);
   for (size_t i = 0; i < batch.rewards.size(); ++i) batch.rewards[i] = -3.0f + 5.0f * static_cast<float>(i % 6) / 5.0f;
   ad::NoGradGuard no_grad;

@@ -220,8 +220,9 @@ class WorldModel : public nn::Module {
   // The reward head's output (N, 1 or bins) -> reward in reward units (N).
   ad::Var RewardFromHead(ad::Var head);
   // r clamped to the trained range (and the clamps counted) with
-  // agent.reward_bound, else r.
+  // agent.reward_bound, else r; the scalar one, for statistics, counts none.
   ad::Var BoundReward(ad::Var r);
+  float BoundReward(float r) const;
   // agent.terminal_reward = 2: the terminal head regresses, over every row,
   // the row's reward where its state is terminal and 0 elsewhere, in units
   // of kEndRewardUnit (a collision's cost in f1) by a plain squared error.
