@@ -142,7 +142,7 @@ endif()
 if(EGADS_BUILD_TESTS)
   find_package(Python3 COMPONENTS Interpreter)
   if(Python3_Interpreter_FOUND)
-    add_test(NAME "tools: departures.py puts each departure at the turn before it and names a bad CSV"
+    add_test(NAME "tools: departures.py puts each departure at the turn before it, counts sharp turns taken and missed, and names a bad CSV"
              COMMAND ${Python3_EXECUTABLE} ${PROJECT_SOURCE_DIR}/tests/tools/test_departures.py ${PROJECT_SOURCE_DIR})
   endif()
 endif()

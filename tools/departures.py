@@ -14,7 +14,16 @@ it), the mean steer action toward the turn over the window (+1: full lock
 into it) and how much the speed changed over it (> 0: speeding up into the
 turn).
 
-  tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30]
+Then every sharp turn the episodes came to, taken or not: a passage is a
+run of steps with the route turning at least --turn degrees ahead whose
+largest turn is at least --sharp; it is missed when the episode's
+departure comes inside it or within --window steps after it. Per turn
+direction: the passages, the share missed, the mean over passages of the
+peak steer action toward the turn, and the share whose peak reached full
+lock (> 0.9). A policy that never reaches full lock cannot make the
+turns tighter than its wheel's smallest radius.
+
+  tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30] [--sharp 60]
 """
 import argparse
 import sys
@@ -42,7 +51,7 @@ def read_episodes(path):
 
 def classify(rows, offset, window, turn):
     """The departure's kind (left, right, straight) and what led to it, or None."""
-    first = next((i for i, r in enumerate(rows) if r["_offset"] > offset), None)
+    first = first_departure(rows, offset)
     if first is None:
         return None, None
     before = rows[max(0, first - window):first + 1]
@@ -58,6 +67,32 @@ def classify(rows, offset, window, turn):
     }
 
 
+def first_departure(rows, offset):
+    """Index of the first step whose |offset| exceeds `offset`, or None."""
+    return next((i for i, r in enumerate(rows) if r["_offset"] > offset), None)
+
+
+def sharp_passages(rows, offset, window, turn, sharp):
+    """(direction, missed, peak steer toward the turn) of every sharp turn of one episode."""
+    departure = first_departure(rows, offset) if rows[-1]["termination"] == "out_of_lane" else None
+    found = []
+    i = 0
+    while i < len(rows):
+        if abs(rows[i]["_turn"]) < turn:
+            i += 1
+            continue
+        j = i
+        while j < len(rows) and abs(rows[j]["_turn"]) >= turn:
+            j += 1
+        largest = max((r["_turn"] for r in rows[i:j]), key=abs)
+        if abs(largest) >= sharp:
+            side = 1.0 if largest > 0 else -1.0
+            missed = departure is not None and i <= departure < j + window
+            found.append(("left" if side > 0 else "right", missed, max(r["_steer"] * side for r in rows[i:j])))
+        i = j
+    return found
+
+
 def mean(values):
     return sum(values) / len(values)
 
@@ -68,9 +103,10 @@ def main():
     p.add_argument("--offset", type=float, default=2.0, help="lateral offset (m) that marks the departure")
     p.add_argument("--window", type=int, default=30, help="steps up to the departure searched for the route's turn")
     p.add_argument("--turn", type=float, default=30.0, help="route turn (deg within 20 m) that counts as a turn")
+    p.add_argument("--sharp", type=float, default=60.0, help="largest route turn (deg) of a passage that makes it sharp")
     a = p.parse_args()
-    if a.offset <= 0 or a.window < 0 or a.turn <= 0:
-        sys.exit("--offset and --turn must be > 0 and --window >= 0")
+    if a.offset <= 0 or a.window < 0 or a.turn <= 0 or a.sharp < a.turn:
+        sys.exit("--offset and --turn must be > 0, --window >= 0 and --sharp >= --turn")
     for path in a.csv:
         episodes = read_episodes(path)
         ends = defaultdict(int)
@@ -99,6 +135,16 @@ def main():
             outside = sum(x["outside"] for x in d)
             toward = mean([x["steer_toward"] for x in d])
             print(f"| {kind} | {len(d)} | {speed:.1f} | {outside} | {toward:+.2f} | {change:+.1f} |")
+        passages = [x for rows in episodes for x in sharp_passages(rows, a.offset, a.window, a.turn, a.sharp)]
+        print(f"\n| sharp (>= {a.sharp:g} deg) turn | passages | missed | peak steer toward the turn | reached full lock (> 0.9) |")
+        print("|---|---:|---:|---:|---:|")
+        for kind in ("left", "right"):
+            d = [x for x in passages if x[0] == kind]
+            if not d:
+                print(f"| {kind} | 0 | — | — | — |")
+                continue
+            missed = mean([float(x[1]) for x in d])
+            print(f"| {kind} | {len(d)} | {missed:.2f} | {mean([x[2] for x in d]):+.2f} | {mean([float(x[2] > 0.9) for x in d]):.2f} |")
 
 
 if __name__ == "__main__":
