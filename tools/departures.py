@@ -19,8 +19,8 @@ run of steps with the route turning at least --turn degrees ahead whose
 largest turn is at least --sharp; it is missed when the episode's
 departure comes inside it or within --window steps after it. Per turn
 direction: the passages, the share missed, the mean over passages of the
-peak steer action toward the turn, and the share whose peak reached full
-lock (> 0.9). A policy that never reaches full lock cannot make the
+peak steer action toward the turn and of its mean over the passage, and
+the share whose peak reached full lock (> 0.9). A policy that never reaches full lock cannot make the
 turns tighter than its wheel's smallest radius.
 
   tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30] [--sharp 60]
@@ -73,7 +73,7 @@ def first_departure(rows, offset):
 
 
 def sharp_passages(rows, offset, window, turn, sharp):
-    """(direction, missed, peak steer toward the turn) of every sharp turn of one episode."""
+    """(direction, missed, peak and mean steer toward the turn) of every sharp turn of one episode."""
     departure = first_departure(rows, offset) if rows[-1]["termination"] == "out_of_lane" else None
     found = []
     i = 0
@@ -88,7 +88,8 @@ def sharp_passages(rows, offset, window, turn, sharp):
         if abs(largest) >= sharp:
             side = 1.0 if largest > 0 else -1.0
             missed = departure is not None and i <= departure < j + window
-            found.append(("left" if side > 0 else "right", missed, max(r["_steer"] * side for r in rows[i:j])))
+            toward = [r["_steer"] * side for r in rows[i:j]]
+            found.append(("left" if side > 0 else "right", missed, max(toward), mean(toward)))
         i = j
     return found
 
@@ -136,15 +137,16 @@ def main():
             toward = mean([x["steer_toward"] for x in d])
             print(f"| {kind} | {len(d)} | {speed:.1f} | {outside} | {toward:+.2f} | {change:+.1f} |")
         passages = [x for rows in episodes for x in sharp_passages(rows, a.offset, a.window, a.turn, a.sharp)]
-        print(f"\n| sharp (>= {a.sharp:g} deg) turn | passages | missed | peak steer toward the turn | reached full lock (> 0.9) |")
-        print("|---|---:|---:|---:|---:|")
+        print(f"\n| sharp (>= {a.sharp:g} deg) turn | passages | missed | peak steer toward the turn | mean steer toward it | reached full lock (> 0.9) |")
+        print("|---|---:|---:|---:|---:|---:|")
         for kind in ("left", "right"):
             d = [x for x in passages if x[0] == kind]
             if not d:
-                print(f"| {kind} | 0 | — | — | — |")
+                print(f"| {kind} | 0 | — | — | — | — |")
                 continue
             missed = mean([float(x[1]) for x in d])
-            print(f"| {kind} | {len(d)} | {missed:.2f} | {mean([x[2] for x in d]):+.2f} | {mean([float(x[2] > 0.9) for x in d]):.2f} |")
+            print(f"| {kind} | {len(d)} | {missed:.2f} | {mean([x[2] for x in d]):+.2f} | {mean([x[3] for x in d]):+.2f} | "
+                  f"{mean([float(x[2] > 0.9) for x in d]):.2f} |")
 
 
 if __name__ == "__main__":

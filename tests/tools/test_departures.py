@@ -25,9 +25,10 @@ for t in range(5):
 # Episode 4 cuts a right turn: off to the right (the inside), steering -0.6.
 for t in range(20):
     rows.append(f"4,{t},5,-0.6,{-0.3 * t if t > 10 else 0.0},-90,{'out_of_lane' if t == 19 else ''}")
-# Episode 5 takes a sharp left turn at full lock and reaches its destination.
+# Episode 5 takes a sharp left turn, at full lock every other step, and
+# reaches its destination.
 for t in range(6):
-    rows.append(f"5,{t},6,1.0,0.1,70,{'destination' if t == 5 else ''}")
+    rows.append(f"5,{t},6,{1.0 if t % 2 == 0 else 0.0},0.1,70,{'destination' if t == 5 else ''}")
 with tempfile.TemporaryDirectory() as d:
     good = os.path.join(d, "town.csv")
     with open(good, "w") as f:
@@ -39,13 +40,14 @@ with tempfile.TemporaryDirectory() as d:
     assert "| left | 1 | 6.0 | 1 | +0.20 | +2.0 |" in out.stdout, out.stdout
     assert "| right | 1 | 5.0 | 0 | +0.60 | +0.0 |" in out.stdout, out.stdout
     assert "| straight | 1 | 9.0 | — | — | +0.0 |" in out.stdout, out.stdout
-    # Sharp turns: the left of episode 1 missed (peak 0.2) and episode 5's
-    # taken at full lock; the rights of episodes 3 (taken, 0.5) and 4 (missed, 0.6).
-    assert "| left | 2 | 0.50 | +0.60 | 0.50 |" in out.stdout, out.stdout
-    assert "| right | 2 | 0.50 | +0.55 | 0.00 |" in out.stdout, out.stdout
+    # Sharp turns: the left of episode 1 missed (steer 0.2) and episode 5's
+    # taken (peak 1, mean 0.5); the rights of episodes 3 (taken, 0.5) and 4
+    # (missed, 0.6).
+    assert "| left | 2 | 0.50 | +0.60 | +0.35 | 0.50 |" in out.stdout, out.stdout
+    assert "| right | 2 | 0.50 | +0.55 | +0.55 | 0.00 |" in out.stdout, out.stdout
     # Above every turn of the file: no sharp passages.
     out = subprocess.run(tool + [good, "--sharp", "95"], capture_output=True, text=True)
-    assert "| left | 0 | — | — | — |" in out.stdout and "| right | 0 | — | — | — |" in out.stdout, out.stdout
+    assert "| left | 0 | — | — | — | — |" in out.stdout and "| right | 0 | — | — | — | — |" in out.stdout, out.stdout
     out = subprocess.run(tool + [good, "--sharp", "20"], capture_output=True, text=True)
     assert out.returncode != 0 and "--sharp >= --turn" in out.stderr, out.stderr
     # A window that ends before the turn comes into view: straight road.
