@@ -20,8 +20,8 @@ largest turn is at least --sharp; it is missed when the episode's
 departure comes inside it or within --window steps after it. Per turn
 direction: the passages, the share missed, the mean over passages of the
 peak steer action toward the turn and of its mean over the passage, and
-the share whose peak reached full lock (> 0.9). A policy that never reaches full lock cannot make the
-turns tighter than its wheel's smallest radius.
+the share whose peak reached full lock (> 0.9): whether a missed turn
+direction is steered into too gently or hardly at all.
 
   tools/departures.py DIR/town03.csv [more.csv ...] [--turn 30] [--window 30] [--sharp 60]
 """

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """tools/departures.py on a hand-made steps CSV: each departure is put at
 the turn before it, every sharp turn is counted as taken or missed with its
-peak steer, and a CSV without the columns is refused naming the file.
+peak and mean steer, and a CSV without the columns is refused naming the file.
 Usage: test_departures.py SOURCE_DIR"""
 import os
 import subprocess
