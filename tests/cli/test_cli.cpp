@@ -14,6 +14,7 @@
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/videoio.hpp>
 #include <nlohmann/json.hpp>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -387,12 +388,24 @@ TEST_CASE("cli: train, then eval --json, imagine and report on the run directory
   INFO(gui.out);
   REQUIRE(gui.exit_code == 0);
   CHECK(nlohmann::json::parse(gui.out)[Town("town03")]["episodes"].size() == 2);
+  // A successful execve of sumo-gui; strace splits the call into
+  // "<unfinished ...>" and "<... execve resumed> = 0" lines of the same pid
+  // when another process makes a syscall in between.
   int gui_starts = 0;
+  std::set<std::string> split_gui_execs;  // pids
   std::ifstream exec_lines(exec_log);
-  for (std::string line; std::getline(exec_lines, line);)
-    if (line.find("execve(\"") != std::string::npos && line.find("sumo-gui\", [") != std::string::npos &&
-        line.find("= 0") != std::string::npos)
+  for (std::string line; std::getline(exec_lines, line);) {
+    const std::string pid = line.substr(0, line.find(' '));
+    const bool gui_exec = line.find("execve(\"") != std::string::npos && line.find("sumo-gui\", [") != std::string::npos;
+    const bool succeeded = line.find("= 0") != std::string::npos;
+    if (gui_exec && succeeded) {
       ++gui_starts;
+    } else if (gui_exec && line.find("<unfinished") != std::string::npos) {
+      split_gui_execs.insert(pid);
+    } else if (line.find("<... execve resumed>") != std::string::npos && split_gui_execs.erase(pid) > 0 && succeeded) {
+      ++gui_starts;
+    }
+  }
   CHECK(gui_starts == 1);
   // Evaluation drives the actor's weight average (agent.actor_ema), or with
   // --trained-actor the actor itself: the same episode, other actions.
