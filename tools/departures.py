@@ -73,7 +73,7 @@ def first_departure(rows, offset):
 
 
 def sharp_passages(rows, offset, window, turn, sharp):
-    """(direction, missed, peak and mean steer toward the turn) of every sharp turn of one episode."""
+    """Every sharp turn of one episode: its direction, whether it was missed, and the peak and mean steer toward it."""
     departure = first_departure(rows, offset) if rows[-1]["termination"] == "out_of_lane" else None
     found = []
     i = 0
@@ -89,7 +89,7 @@ def sharp_passages(rows, offset, window, turn, sharp):
             side = 1.0 if largest > 0 else -1.0
             missed = departure is not None and i <= departure < j + window
             toward = [r["_steer"] * side for r in rows[i:j]]
-            found.append(("left" if side > 0 else "right", missed, max(toward), mean(toward)))
+            found.append({"kind": "left" if side > 0 else "right", "missed": missed, "peak": max(toward), "mean": mean(toward)})
         i = j
     return found
 
@@ -140,13 +140,15 @@ def main():
         print(f"\n| sharp (>= {a.sharp:g} deg) turn | passages | missed | peak steer toward the turn | mean steer toward it | reached full lock (> 0.9) |")
         print("|---|---:|---:|---:|---:|---:|")
         for kind in ("left", "right"):
-            d = [x for x in passages if x[0] == kind]
+            d = [x for x in passages if x["kind"] == kind]
             if not d:
                 print(f"| {kind} | 0 | — | — | — | — |")
                 continue
-            missed = mean([float(x[1]) for x in d])
-            print(f"| {kind} | {len(d)} | {missed:.2f} | {mean([x[2] for x in d]):+.2f} | {mean([x[3] for x in d]):+.2f} | "
-                  f"{mean([float(x[2] > 0.9) for x in d]):.2f} |")
+            missed = mean([float(x["missed"]) for x in d])
+            peak = mean([x["peak"] for x in d])
+            toward = mean([x["mean"] for x in d])
+            full_lock = mean([float(x["peak"] > 0.9) for x in d])
+            print(f"| {kind} | {len(d)} | {missed:.2f} | {peak:+.2f} | {toward:+.2f} | {full_lock:.2f} |")
 
 
 if __name__ == "__main__":
